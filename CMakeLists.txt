@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.24)
+# C is required: VTK's CMake config looks for MPI's C compiler wrapper.
+project(Rotafold VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Folding motion of rotationally symmetric curved-crease origami")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROTAFOLD_STRICT_BUILD "Treat warnings as errors (-Wall -Wextra -Wshadow -Werror)" OFF)
+set(ROTAFOLD_SANITIZER "none" CACHE STRING "Sanitizer: none, address, undefined, address,undefined")
+option(ROTAFOLD_BUILD_GUI "Build the Qt/VTK desktop application" ON)
+option(ROTAFOLD_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(BUILD_TESTING "Build the test suite" ON)
+
+# Warnings for our own targets only (VTK and Qt headers are system includes).
+add_library(rotafold_warnings INTERFACE)
+target_compile_options(rotafold_warnings INTERFACE -Wall -Wextra -Wshadow -Wpedantic
+                       -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
+if(ROTAFOLD_STRICT_BUILD)
+  target_compile_options(rotafold_warnings INTERFACE -Werror)
+endif()
+if(NOT ROTAFOLD_SANITIZER STREQUAL "none")
+  add_compile_options(-fsanitize=${ROTAFOLD_SANITIZER} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ROTAFOLD_SANITIZER})
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(NLopt 2.7 REQUIRED CONFIG
+             HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui)
+if(ROTAFOLD_BUILD_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets)
+  # Always name the components: a bare find_package(VTK) looks for Qt5 and fails.
+  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
+               FiltersSources FiltersGeneral RenderingCore RenderingOpenGL2 RenderingUI
+               InteractionStyle IOImage)
+endif()
+
+set(CMAKE_AUTOMOC ON)
+set(CMAKE_AUTORCC ON)
+
+add_subdirectory(core)
+add_subdirectory(core/model)
+if(ROTAFOLD_BUILD_GUI)
+  add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(ROTAFOLD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+message(STATUS "Rotafold ${PROJECT_VERSION} configuration:")
+message(STATUS "  build type     ${CMAKE_BUILD_TYPE}")
+message(STATUS "  strict build   ${ROTAFOLD_STRICT_BUILD}")
+message(STATUS "  sanitizer      ${ROTAFOLD_SANITIZER}")
+message(STATUS "  Eigen          ${Eigen3_VERSION}")
+message(STATUS "  nlopt          ${NLopt_VERSION}")
+message(STATUS "  nlohmann_json  ${nlohmann_json_VERSION}")
+message(STATUS "  Qt             ${Qt6_VERSION}")
+message(STATUS "  GUI (VTK)      ${ROTAFOLD_BUILD_GUI} ${VTK_VERSION}")
+message(STATUS "  tests          ${BUILD_TESTING}")
+message(STATUS "  benchmarks     ${ROTAFOLD_BUILD_BENCHMARKS}")

@@ -1,0 +1,19 @@
+# rotafold::core — Qt-free geometry, motion and file formats (Eigen, nlopt, nlohmann-json).
+add_library(rotafold_core STATIC
+    src/crease_pattern.cpp
+    src/error.cpp
+    src/fold_parameters.cpp
+    src/frenet.cpp
+    src/gap.cpp
+    src/metrics.cpp
+    src/pchip.cpp
+    src/sampling.cpp
+    src/segment_builder.cpp
+    src/segment_pose.cpp
+)
+add_library(rotafold::core ALIAS rotafold_core)
+set_target_properties(rotafold_core PROPERTIES AUTOMOC OFF AUTORCC OFF)
+target_include_directories(rotafold_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rotafold_core
+    PUBLIC Eigen3::Eigen
+    PRIVATE nlohmann_json::nlohmann_json NLopt::nlopt_cxx rotafold_warnings)

@@ -1,0 +1,33 @@
+#pragma once
+// Monotone piecewise cubic Hermite interpolation (PCHIP, Fritsch–Butland slopes) of control
+// values at evenly spaced positions over [0, length]; identical to SciPy's PchipInterpolator
+// (math.md §1.2). One control value means a constant, two mean a straight line.
+
+#include <vector>
+
+namespace rotafold {
+
+class Pchip {
+public:
+    // The zero function.
+    Pchip() = default;
+    // Throws InvalidInputError for no values, a non-finite value or a length that is not > 0.
+    Pchip(std::vector<double> values, double length);
+
+    double value(double s) const;
+    double derivative(double s) const;
+    // Value and first derivative at s in one evaluation; s is clamped to [0, length].
+    void evaluate(double s, double& value, double& derivative) const;
+
+    const std::vector<double>& values() const { return m_values; }
+    const std::vector<double>& slopes() const { return m_slopes; }
+    double length() const { return m_length; }
+
+private:
+    std::vector<double> m_values{0.0};
+    std::vector<double> m_slopes{0.0};
+    double m_length = 1.0;
+    double m_step = 1.0;
+};
+
+}  // namespace rotafold

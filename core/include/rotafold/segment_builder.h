@@ -1,0 +1,78 @@
+#pragma once
+// Builds the folded segment from fold angle and torsion (forward mode) or from ruling angles
+// given on the flat pattern (inverse mode), math.md §1.4–§1.8, §2, §3.
+
+#include <optional>
+
+#include "rotafold/crease_pattern.h"
+#include "rotafold/fold_parameters.h"
+#include "rotafold/pchip.h"
+#include "rotafold/sampling.h"
+#include "rotafold/segment_shape.h"
+
+namespace rotafold {
+
+// The sign variants of the ruling formula. Only `Derived` is developable; the others exist so
+// that tests can show the metrics detect a wrong sign (math.md §4.4).
+enum class RulingFormula { Derived, TorsionSignFlipped, FoldRateSignFlipped };
+
+struct BuildOptions {
+    // Direction of approach for the flat state (math.md §2.3): the fold whose ε-multiple the
+    // flat state is the limit of, usually the next key frame. Without it flat rulings are 90°.
+    std::optional<FoldParameters> flatLimitDirection;
+    RulingFormula rulingFormula = RulingFormula::Derived;
+};
+
+// The inverse mode's fold angle and torsion as functions of arc length (math.md §1.8).
+class InverseFold {
+public:
+    InverseFold(const CreasePattern& pattern, const RulingParameters& rulings, int gridIntervals);
+    // α, α' and τ at arc length s.
+    void evaluate(double s, double& alpha, double& alphaRate, double& torsion) const;
+    double rulingAngle(double s, Side side) const;
+    // Fold angle ρ and torsion at `controlPoints` evenly spaced points, for a key frame.
+    FoldParameters toFoldParameters(int controlPoints) const;
+    bool infeasible() const { return m_infeasible; }
+    double maxSinAlpha() const { return m_maxSinAlpha; }
+
+private:
+    double logSinAlphaRate(double s) const;  // (κ2D/2)(cot βL − cot βR)
+
+    const CreasePattern* m_pattern;
+    Pchip m_left, m_right;
+    double m_sign = 1.0;
+    double m_step = 0.0;
+    std::vector<double> m_logSin;  // ln|sin α| on the grid
+    std::vector<double> m_rate;    // its derivative on the grid
+    bool m_infeasible = false;
+    double m_maxSinAlpha = 0.0;
+};
+
+// Reuses the flat crease between rebuilds: it depends only on the pattern and the sampling.
+class SegmentBuilder {
+public:
+    // Throws InvalidInputError for a bad sampling.
+    SegmentBuilder(CreasePattern pattern, Sampling sampling);
+
+    const CreasePattern& pattern() const { return m_pattern; }
+    const Sampling& sampling() const { return m_sampling; }
+    const FlatCrease& flatCrease() const { return m_flat; }
+
+    // Forward mode. Throws InvalidInputError for invalid fold parameters.
+    SegmentShape build(const FoldParameters& fold, const BuildOptions& options = {}) const;
+    // Inverse mode: rulings given on the flat pattern. The shape's foldInfeasible flag is set
+    // (and the fold clamped just below 180°) when the rulings demand |ρ| >= 180°.
+    SegmentShape buildFromRulings(const RulingParameters& rulings) const;
+
+private:
+    struct SampleAngles;
+    // The mode-independent construction: Frenet integration, rulings, clipping, faces.
+    template <class FoldAt, class AnglesAt>
+    SegmentShape assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) const;
+
+    CreasePattern m_pattern;
+    Sampling m_sampling;
+    FlatCrease m_flat;
+};
+
+}  // namespace rotafold

@@ -1,0 +1,244 @@
+#include "rotafold/metrics.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace rotafold {
+
+namespace {
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+}
+
+double wrapAngle(double angle) {
+    return std::remainder(angle, 2.0 * std::numbers::pi);
+}
+
+// Intersection parameters of segments p + t·r and q + u·s; false when parallel.
+bool intersect(const Eigen::Vector2d& p, const Eigen::Vector2d& r, const Eigen::Vector2d& q,
+               const Eigen::Vector2d& s, double& t, double& u) {
+    const double det = cross2(r, s);
+    if (std::abs(det) < 1e-15) {
+        return false;
+    }
+    const Eigen::Vector2d w = q - p;
+    t = cross2(w, s) / det;
+    u = cross2(w, r) / det;
+    return true;
+}
+
+}  // namespace
+
+bool SegmentMetrics::valid() const {
+    return crossings.empty() && focal.violations == 0 && tangentRulings == 0 && !foldInfeasible;
+}
+
+double maxFlatness(const SegmentShape& shape) {
+    double worst = 0.0;
+    for (const Face& face : shape.faces) {
+        const auto& v = face.vertices;
+        if (v.size() < 4) {
+            continue;
+        }
+        if (v.size() == 4) {
+            // Vertex-to-plane distance of each vertex from the plane of the other three (flat_vp).
+            for (int k = 0; k < 4; ++k) {
+                const Eigen::Vector3d& a = shape.vertices3d[v[(k + 1) % 4]];
+                const Eigen::Vector3d& b = shape.vertices3d[v[(k + 2) % 4]];
+                const Eigen::Vector3d& c = shape.vertices3d[v[(k + 3) % 4]];
+                const Eigen::Vector3d normal = (b - a).cross(c - a);
+                const double norm = normal.norm();
+                if (norm < 1e-14) {
+                    continue;
+                }
+                worst = std::max(worst, std::abs((shape.vertices3d[v[k]] - a).dot(normal)) / norm);
+            }
+            continue;
+        }
+        // More corners: distance to the least-squares plane.
+        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+        for (int index : v) {
+            centroid += shape.vertices3d[index];
+        }
+        centroid /= static_cast<double>(v.size());
+        Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+        for (int index : v) {
+            const Eigen::Vector3d d = shape.vertices3d[index] - centroid;
+            covariance += d * d.transpose();
+        }
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+        const Eigen::Vector3d normal = solver.eigenvectors().col(0);
+        for (int index : v) {
+            worst = std::max(worst, std::abs((shape.vertices3d[index] - centroid).dot(normal)));
+        }
+    }
+    return worst;
+}
+
+double maxAngleSumError(const SegmentShape& shape) {
+    const int n = shape.creaseSampleCount;
+    std::vector<double> sum(n, 0.0);
+    for (const Face& face : shape.faces) {
+        const auto& v = face.vertices;
+        const auto count = v.size();
+        for (std::size_t k = 0; k < count; ++k) {
+            if (v[k] >= n) {
+                continue;
+            }
+            const Eigen::Vector3d& x = shape.vertices3d[v[k]];
+            const Eigen::Vector3d a = shape.vertices3d[v[(k + count - 1) % count]] - x;
+            const Eigen::Vector3d b = shape.vertices3d[v[(k + 1) % count]] - x;
+            sum[v[k]] += std::atan2(a.cross(b).norm(), a.dot(b));
+        }
+    }
+    double worst = 0.0;
+    for (int i = 1; i + 1 < n; ++i) {
+        if (shape.rulingsLeft[i].length > 0.0 && shape.rulingsRight[i].length > 0.0) {
+            worst = std::max(worst, std::abs(sum[i] - 2.0 * std::numbers::pi));
+        }
+    }
+    return worst * kDegrees;
+}
+
+double maxIsometryError(const SegmentShape& shape) {
+    double worst = 0.0;
+    for (const Face& face : shape.faces) {
+        const auto& v = face.vertices;
+        for (std::size_t a = 0; a < v.size(); ++a) {
+            for (std::size_t b = a + 1; b < v.size(); ++b) {
+                const double flat = (shape.vertices2d[v[a]] - shape.vertices2d[v[b]]).norm();
+                const double folded = (shape.vertices3d[v[a]] - shape.vertices3d[v[b]]).norm();
+                worst = std::max(worst, std::abs(folded - flat));
+            }
+        }
+    }
+    return worst;
+}
+
+double maxFoldError(const SegmentShape& shape) {
+    const int n = shape.creaseSampleCount;
+    std::vector<const Face*> leftFace(n, nullptr), rightFace(n, nullptr);
+    for (const Face& face : shape.faces) {
+        if (face.kind == FaceKind::Ruling) {
+            (face.side == Side::Left ? leftFace : rightFace)[face.interval] = &face;
+        }
+    }
+    double worst = 0.0;
+    for (int i = 0; i + 1 < n; ++i) {
+        if (!leftFace[i] || !rightFace[i]) {
+            continue;
+        }
+        // Signed dihedral atan2((n_R × n_L)·ê, n_L·n_R), §1.6.
+        const Eigen::Vector3d nL = faceNormal(shape, *leftFace[i]);
+        const Eigen::Vector3d nR = faceNormal(shape, *rightFace[i]);
+        const Eigen::Vector3d edge = (shape.vertices3d[i + 1] - shape.vertices3d[i]).normalized();
+        const double fold = std::atan2(nR.cross(nL).dot(edge), nL.dot(nR));
+        worst = std::max(worst, std::abs(wrapAngle(fold - shape.foldAngleMidpoint[i])));
+    }
+    return worst * kDegrees;
+}
+
+std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
+    constexpr double kEps = 1e-9;
+    std::vector<RulingCrossing> crossings;
+    const int n = shape.creaseSampleCount;
+    for (Side side : {Side::Left, Side::Right}) {
+        const auto& rulings = shape.rulings(side);
+        for (int i = 0; i < n; ++i) {
+            const Ruling& first = rulings[i];
+            if (first.length <= 0.0) {
+                continue;
+            }
+            const Eigen::Vector2d& p = shape.vertices2d[i];
+            const Eigen::Vector2d r = first.length * first.direction2d;
+            const Eigen::Vector2d pMin = p.cwiseMin(p + r), pMax = p.cwiseMax(p + r);
+            // Against every later ruling of the same side.
+            for (int j = i + 1; j < n; ++j) {
+                const Ruling& second = rulings[j];
+                if (second.length <= 0.0) {
+                    continue;
+                }
+                const Eigen::Vector2d& q = shape.vertices2d[j];
+                const Eigen::Vector2d s = second.length * second.direction2d;
+                const Eigen::Vector2d qMin = q.cwiseMin(q + s), qMax = q.cwiseMax(q + s);
+                if ((pMax.array() < qMin.array()).any() || (qMax.array() < pMin.array()).any()) {
+                    continue;
+                }
+                double t = 0.0, u = 0.0;
+                if (intersect(p, r, q, s, t, u) && t > kEps && t < 1.0 - kEps && u > kEps &&
+                    u < 1.0 - kEps) {
+                    crossings.push_back({side, i, j, false, p + t * r});
+                }
+            }
+            // Against every crease edge not adjacent to the ruling's crease vertex.
+            for (int k = 0; k + 1 < n; ++k) {
+                if (k == i - 1 || k == i) {
+                    continue;
+                }
+                const Eigen::Vector2d& q = shape.vertices2d[k];
+                const Eigen::Vector2d s = shape.vertices2d[k + 1] - q;
+                double t = 0.0, u = 0.0;
+                if (intersect(p, r, q, s, t, u) && t > kEps && t <= 1.0 && u >= 0.0 && u <= 1.0) {
+                    crossings.push_back({side, i, k, true, p + t * r});
+                }
+            }
+        }
+    }
+    return crossings;
+}
+
+FocalCheck checkFocalDistances(const SegmentShape& shape) {
+    FocalCheck check;
+    const int n = shape.creaseSampleCount;
+    if (n < 3) {
+        return check;
+    }
+    for (Side side : {Side::Left, Side::Right}) {
+        const auto& rulings = shape.rulings(side);
+        for (int i = 0; i < n; ++i) {
+            const Ruling& ruling = rulings[i];
+            if (ruling.length <= 0.0) {
+                continue;
+            }
+            const int lo = std::max(i - 1, 0), hi = std::min(i + 1, n - 1);
+            const double rate = (rulings[hi].angle - rulings[lo].angle) /
+                                (shape.arcLength[hi] - shape.arcLength[lo]);
+            const double k2d = shape.curvature2d[i];
+            // left: v* = sin β / (κ2D + β'),  right: v* = sin β / (β' − κ2D)   (§2.5)
+            const double denominator = side == Side::Left ? k2d + rate : rate - k2d;
+            if (denominator == 0.0) {
+                continue;
+            }
+            const double focal = std::sin(ruling.angle) / denominator;
+            if (focal <= 0.0) {
+                continue;
+            }
+            if (focal < ruling.length) {
+                ++check.violations;
+            }
+            check.margin = std::min(check.margin, (focal - ruling.length) / ruling.length);
+        }
+    }
+    return check;
+}
+
+SegmentMetrics measureSegment(const SegmentShape& shape) {
+    SegmentMetrics metrics;
+    metrics.flatnessMax = maxFlatness(shape);
+    metrics.angleSumErrorMax = maxAngleSumError(shape);
+    metrics.isometryMax = maxIsometryError(shape);
+    metrics.foldErrorMax = maxFoldError(shape);
+    metrics.crossings = findRulingCrossings(shape);
+    metrics.focal = checkFocalDistances(shape);
+    metrics.tangentRulings = shape.tangentRulingCount();
+    metrics.foldInfeasible = shape.foldInfeasible;
+    return metrics;
+}
+
+}  // namespace rotafold

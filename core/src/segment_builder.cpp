@@ -1,0 +1,567 @@
+#include "rotafold/segment_builder.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "rotafold/error.h"
+#include "rotafold/frenet.h"
+
+namespace rotafold {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kHalfPi = 0.5 * std::numbers::pi;
+// Below this |sin α| the state is flat and rulings come from the direction of approach (§2.3).
+constexpr double kFlatSinAlpha = 1e-9;
+// Straight-piece rule (§2.2): both terms this small means the rulings are free; use 90°.
+constexpr double kStraightTolerance = 1e-12;
+// sin 2°: rulings closer to the crease than this are reported as tangent (§2.4).
+const double kTangentSin = std::sin(2.0 * kPi / 180.0);
+// Grid refinement of the inverse mode's quadrature relative to the crease sampling (§1.8).
+constexpr int kInverseGridPerInterval = 8;
+
+// β from K = κ sin α and the numerator of cot β, without dividing (§1.7 robust evaluation).
+double rulingAngleFrom(double k, double numerator) {
+    if (std::abs(k) < kStraightTolerance && std::abs(numerator) < kStraightTolerance) {
+        return kHalfPi;
+    }
+    const double sign = k >= 0.0 ? 1.0 : -1.0;
+    return std::atan2(std::abs(k), sign * numerator);
+}
+
+struct DevelopmentMap {
+    // Rigid map of the face's flat plane into 3D: x3 = rotation·(x2, 0) + translation.
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+    Eigen::Vector3d apply(const Eigen::Vector2d& p) const {
+        return rotation * Eigen::Vector3d(p.x(), p.y(), 0.0) + translation;
+    }
+};
+
+}  // namespace
+
+// ============================================================ inverse mode (§1.8)
+
+InverseFold::InverseFold(const CreasePattern& pattern, const RulingParameters& rulings,
+                         int gridIntervals)
+    : m_pattern(&pattern) {
+    rulings.validate();
+    const double length = pattern.creaseLength();
+    m_left = Pchip(rulings.leftAngle, length);
+    m_right = Pchip(rulings.rightAngle, length);
+    m_sign = rulings.foldAngleAtStart > 0.0 ? 1.0 : -1.0;
+    const int intervals = std::max(gridIntervals, 1);
+    m_step = length / intervals;
+    m_logSin.resize(intervals + 1);
+    m_rate.resize(intervals + 1);
+    m_logSin[0] = std::log(std::abs(std::sin(0.5 * rulings.foldAngleAtStart)));
+    m_rate[0] = logSinAlphaRate(0.0);
+    for (int k = 1; k <= intervals; ++k) {
+        // Simpson's rule per grid interval (the prototype's trapezoid is one order lower).
+        const double s0 = (k - 1) * m_step;
+        const double middle = logSinAlphaRate(s0 + 0.5 * m_step);
+        m_rate[k] = logSinAlphaRate(k * m_step);
+        m_logSin[k] = m_logSin[k - 1] + m_step / 6.0 * (m_rate[k - 1] + 4.0 * middle + m_rate[k]);
+    }
+    for (double logSin : m_logSin) {
+        m_maxSinAlpha = std::max(m_maxSinAlpha, std::exp(logSin));
+    }
+    m_infeasible = m_maxSinAlpha >= 1.0;
+}
+
+double InverseFold::logSinAlphaRate(double s) const {
+    const double betaL = m_left.value(s);
+    const double betaR = m_right.value(s);
+    const double k2d = m_pattern->creaseCurvature().value(s);
+    return 0.5 * k2d * (std::cos(betaL) / std::sin(betaL) - std::cos(betaR) / std::sin(betaR));
+}
+
+double InverseFold::rulingAngle(double s, Side side) const {
+    return side == Side::Left ? m_left.value(s) : m_right.value(s);
+}
+
+void InverseFold::evaluate(double s, double& alpha, double& alphaRate, double& torsion) const {
+    // Cubic Hermite in ln|sin α| between grid nodes, using the exact derivative at the nodes.
+    const int intervals = static_cast<int>(m_logSin.size()) - 1;
+    const double clamped = std::clamp(s, 0.0, m_step * intervals);
+    const int k = std::min(static_cast<int>(clamped / m_step), intervals - 1);
+    const double t = (clamped - k * m_step) / m_step;
+    const double t2 = t * t, t3 = t2 * t;
+    const double logSin = (2 * t3 - 3 * t2 + 1) * m_logSin[k] +
+                          (t3 - 2 * t2 + t) * m_step * m_rate[k] +
+                          (-2 * t3 + 3 * t2) * m_logSin[k + 1] + (t3 - t2) * m_step * m_rate[k + 1];
+    // Infeasible rulings (|sin α| >= 1) are reported by the caller; keep the fold just below π.
+    const double sinAlpha = std::min(std::exp(logSin), 1.0 - 1e-12);
+    alpha = m_sign * std::asin(sinAlpha);
+    const double betaL = m_left.value(clamped);
+    const double betaR = m_right.value(clamped);
+    const double cotL = std::cos(betaL) / std::sin(betaL);
+    const double cotR = std::cos(betaR) / std::sin(betaR);
+    const double scale = 0.5 * m_pattern->creaseCurvature().value(clamped) * std::tan(alpha);
+    alphaRate = scale * (cotL - cotR);
+    torsion = scale * (cotL + cotR);
+}
+
+FoldParameters InverseFold::toFoldParameters(int controlPoints) const {
+    ROTAFOLD_ASSERT(controlPoints >= 1, "need at least one control point");
+    FoldParameters fold;
+    fold.foldAngle.resize(controlPoints);
+    fold.torsion.resize(controlPoints);
+    const double length = m_pattern->creaseLength();
+    for (int j = 0; j < controlPoints; ++j) {
+        const double s = controlPoints == 1 ? 0.0 : length * j / (controlPoints - 1);
+        double alpha = 0.0, alphaRate = 0.0, torsion = 0.0;
+        evaluate(s, alpha, alphaRate, torsion);
+        fold.foldAngle[j] = 2.0 * alpha;
+        fold.torsion[j] = torsion;
+    }
+    return fold;
+}
+
+// ============================================================ builder
+
+struct SegmentBuilder::SampleAngles {
+    double alpha = 0.0, alphaRate = 0.0, torsion = 0.0;
+    double betaLeft = kHalfPi, betaRight = kHalfPi;
+};
+
+SegmentBuilder::SegmentBuilder(CreasePattern pattern, Sampling sampling)
+    : m_pattern(std::move(pattern)), m_sampling(sampling) {
+    m_sampling.validate();
+    m_flat = sampleFlatCrease(m_pattern, m_sampling.creaseSamples, m_sampling.integratorSubsteps);
+}
+
+SegmentShape SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& options) const {
+    fold.validate();
+    const double length = m_pattern.creaseLength();
+    const Pchip rho(fold.foldAngle, length);
+    const Pchip tau(fold.torsion, length);
+    std::optional<Pchip> directionRho, directionTau;
+    if (options.flatLimitDirection) {
+        options.flatLimitDirection->validate();
+        directionRho.emplace(options.flatLimitDirection->foldAngle, length);
+        directionTau.emplace(options.flatLimitDirection->torsion, length);
+    }
+    const RulingFormula formula = options.rulingFormula;
+    auto foldAt = [&](double s, double& alpha, double& alphaRate, double& torsion) {
+        double value = 0.0, rate = 0.0;
+        rho.evaluate(s, value, rate);
+        alpha = 0.5 * value;
+        alphaRate = 0.5 * rate;
+        torsion = tau.value(s);
+    };
+    auto anglesAt = [&](double s, double k2d, SampleAngles& angles) {
+        foldAt(s, angles.alpha, angles.alphaRate, angles.torsion);
+        double k = 0.0, rate = 0.0, torsion = 0.0;
+        if (std::abs(std::sin(angles.alpha)) < kFlatSinAlpha) {
+            if (!directionRho) {
+                angles.betaLeft = angles.betaRight = kHalfPi;
+                return;
+            }
+            // Limit along (α, τ) = ε·(a, t), ε → 0: cot β → (a' ± t)/(κ2D a).
+            double a = 0.0, aRate = 0.0;
+            directionRho->evaluate(s, a, aRate);
+            k = k2d * 0.5 * a;
+            rate = 0.5 * aRate;
+            torsion = directionTau->value(s);
+        } else {
+            k = k2d * std::tan(angles.alpha);  // κ sin α with κ = κ2D / cos α
+            rate = angles.alphaRate;
+            torsion = angles.torsion;
+        }
+        if (formula == RulingFormula::TorsionSignFlipped) {
+            torsion = -torsion;
+        } else if (formula == RulingFormula::FoldRateSignFlipped) {
+            rate = -rate;
+        }
+        // cot βL = (α' + τ)/(κ sin α),  cot βR = (τ − α')/(κ sin α)   (§1.7)
+        angles.betaLeft = rulingAngleFrom(k, rate + torsion);
+        angles.betaRight = rulingAngleFrom(k, torsion - rate);
+    };
+    SegmentShape shape = assemble(foldAt, anglesAt);
+    const double h = length / (m_sampling.creaseSamples - 1);
+    for (int i = 0; i + 1 < m_sampling.creaseSamples; ++i) {
+        shape.foldAngleMidpoint[i] = rho.value((i + 0.5) * h);
+    }
+    return shape;
+}
+
+SegmentShape SegmentBuilder::buildFromRulings(const RulingParameters& rulings) const {
+    const InverseFold inverse(m_pattern, rulings,
+                              (m_sampling.creaseSamples - 1) * kInverseGridPerInterval);
+    auto foldAt = [&](double s, double& alpha, double& alphaRate, double& torsion) {
+        inverse.evaluate(s, alpha, alphaRate, torsion);
+    };
+    auto anglesAt = [&](double s, double /*k2d*/, SampleAngles& angles) {
+        inverse.evaluate(s, angles.alpha, angles.alphaRate, angles.torsion);
+        angles.betaLeft = inverse.rulingAngle(s, Side::Left);
+        angles.betaRight = inverse.rulingAngle(s, Side::Right);
+    };
+    SegmentShape shape = assemble(foldAt, anglesAt);
+    shape.foldInfeasible = inverse.infeasible();
+    const double h = m_pattern.creaseLength() / (m_sampling.creaseSamples - 1);
+    for (int i = 0; i + 1 < m_sampling.creaseSamples; ++i) {
+        double alpha = 0.0, alphaRate = 0.0, torsion = 0.0;
+        inverse.evaluate((i + 0.5) * h, alpha, alphaRate, torsion);
+        shape.foldAngleMidpoint[i] = 2.0 * alpha;
+    }
+    return shape;
+}
+
+template <class FoldAt, class AnglesAt>
+SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) const {
+    const int n = m_sampling.creaseSamples;
+    const int substeps = m_sampling.integratorSubsteps;
+    const double length = m_pattern.creaseLength();
+    const double h = length / (n - 1);
+    const Pchip& curvature = m_pattern.creaseCurvature();
+    const BoundaryLoop& loop = m_pattern.loop();
+
+    SegmentShape shape;
+    shape.creaseSampleCount = n;
+    shape.arcLength = m_flat.arcLength;
+    shape.curvature2d = m_flat.curvature;
+    shape.foldAngle.resize(n);
+    shape.torsion.resize(n);
+    shape.frames.resize(n);
+    shape.rulingsLeft.resize(n);
+    shape.rulingsRight.resize(n);
+    shape.foldAngleMidpoint.resize(n - 1);
+    shape.vertices2d.reserve(3 * n + 8);
+    shape.vertices3d.reserve(3 * n + 8);
+    shape.vertexKinds.reserve(3 * n + 8);
+
+    // --- 3D crease: κ = κ2D / cos α with the torsion τ (§1.4, §3.2), same s-samples as 2D.
+    auto curvatureTorsion = [&](double s, double& kappa, double& tau) {
+        double alpha = 0.0, alphaRate = 0.0;
+        foldAt(s, alpha, alphaRate, tau);
+        kappa = curvature.value(s) / std::cos(alpha);
+    };
+    FrenetFrame state;
+    {
+        const Eigen::Vector2d& t0 = m_flat.tangent[0];
+        const Eigen::Vector2d& n0 = m_flat.normal[0];
+        state.position << m_flat.position[0], 0.0;
+        state.frame << t0.x(), n0.x(), 0.0, t0.y(), n0.y(), 0.0, 0.0, 0.0, 1.0;
+    }
+    std::vector<double> vertexSigma;
+    vertexSigma.reserve(3 * n + 8);
+    for (int i = 0; i < n; ++i) {
+        if (i > 0) {
+            state = integrateFrenet(state, (i - 1) * h, i * h, substeps, curvatureTorsion);
+        }
+        shape.frames[i] = state.frame;
+        shape.vertices2d.push_back(m_flat.position[i]);
+        // The last 2D vertex was snapped onto the rim; the 3D end keeps its integrated position.
+        shape.vertices3d.push_back(state.position);
+        shape.vertexKinds.push_back(VertexKind::Crease);
+        vertexSigma.push_back(std::numeric_limits<double>::quiet_NaN());
+    }
+    vertexSigma[0] = 0.0;  // the apex; B+ sees it at σ = P
+    vertexSigma[n - 1] = m_pattern.creaseEndSigma();
+
+    // --- Rulings (§1.7, §3.3) and their clipping against the outline (§2.6, §3.4).
+    for (int i = 0; i < n; ++i) {
+        const double s = shape.arcLength[i];
+        SampleAngles angles;
+        anglesAt(s, shape.curvature2d[i], angles);
+        shape.foldAngle[i] = 2.0 * angles.alpha;
+        shape.torsion[i] = angles.torsion;
+        const Eigen::Matrix3d& frame = shape.frames[i];
+        const Eigen::Vector3d tangent = frame.col(0);
+        const double cosAlpha = std::cos(angles.alpha), sinAlpha = std::sin(angles.alpha);
+        const Eigen::Vector3d dLeft = cosAlpha * frame.col(1) + sinAlpha * frame.col(2);
+        const Eigen::Vector3d dRight = -cosAlpha * frame.col(1) + sinAlpha * frame.col(2);
+        const Eigen::Vector2d& t2 = m_flat.tangent[i];
+        const Eigen::Vector2d& n2 = m_flat.normal[i];
+        for (Side side : {Side::Left, Side::Right}) {
+            const bool left = side == Side::Left;
+            Ruling& ruling = left ? shape.rulingsLeft[i] : shape.rulingsRight[i];
+            ruling.angle = left ? angles.betaLeft : angles.betaRight;
+            const double c = std::cos(ruling.angle), sn = std::sin(ruling.angle);
+            ruling.tangent = sn < kTangentSin;
+            ruling.direction2d = left ? Eigen::Vector2d(c * t2 + sn * n2)
+                                      : Eigen::Vector2d(c * t2 - sn * n2);
+            ruling.direction3d = c * tangent + sn * (left ? dLeft : dRight);
+            const Eigen::Vector2d& origin = m_flat.position[i];
+            const std::optional<RayHit> hit = m_pattern.castRay(origin, ruling.direction2d);
+            bool inside = hit.has_value();
+            if (inside && (i == 0 || i == n - 1)) {
+                // The crease point is on the outline: the ruling exists only if it points inwards.
+                const double probe = std::min(0.5 * hit->distance, 1e-3);
+                inside = m_pattern.contains(origin + probe * ruling.direction2d);
+            }
+            if (inside) {
+                ruling.length = hit->distance;
+                ruling.endLabel = hit->label;
+                ruling.endSigma = hit->sigma;
+                ruling.endVertex = static_cast<int>(shape.vertices2d.size());
+                shape.vertices2d.push_back(origin + ruling.length * ruling.direction2d);
+                shape.vertices3d.push_back(shape.vertices3d[i] +
+                                           ruling.length * ruling.direction3d);
+                shape.vertexKinds.push_back(VertexKind::RulingEnd);
+                vertexSigma.push_back(ruling.endSigma);
+            } else {
+                ruling.length = 0.0;
+                ruling.endVertex = i;
+                if (i == 0) {
+                    ruling.endSigma = left ? loop.perimeter : 0.0;
+                } else if (i == n - 1) {
+                    ruling.endSigma = m_pattern.creaseEndSigma();
+                } else {
+                    // An interior crease point always sees the outline; keep the order intact.
+                    const auto& previous = left ? shape.rulingsLeft[i - 1] : shape.rulingsRight[i - 1];
+                    ruling.endSigma = previous.endSigma;
+                }
+            }
+        }
+    }
+
+    // Tangent-plane development of ruling j's face, for the planar fills (§3.6).
+    auto developmentOfRuling = [&](int j, Side side) {
+        DevelopmentMap map;
+        const Eigen::Matrix3d& frame = shape.frames[j];
+        const double alpha = 0.5 * shape.foldAngle[j];
+        const Eigen::Vector3d bAxis =
+            side == Side::Left ? Eigen::Vector3d(std::cos(alpha) * frame.col(1) +
+                                                 std::sin(alpha) * frame.col(2))
+                               : Eigen::Vector3d(std::cos(alpha) * frame.col(1) -
+                                                 std::sin(alpha) * frame.col(2));
+        // C = X_j + a T_j + b d_L (left) or X_j + a T_j − b d_R (right), a, b in the (t, n2) frame.
+        Eigen::Matrix<double, 3, 2> linear;
+        linear.col(0) = frame.col(0);
+        linear.col(1) = bAxis;
+        Eigen::Matrix2d flatFrame;
+        flatFrame.col(0) = m_flat.tangent[j];
+        flatFrame.col(1) = m_flat.normal[j];
+        const Eigen::Matrix<double, 3, 2> toFolded = linear * flatFrame.transpose();
+        map.rotation.leftCols<2>() = toFolded;
+        map.rotation.col(2) = toFolded.col(0).cross(toFolded.col(1));
+        map.translation = shape.vertices3d[j] - toFolded * m_flat.position[j];
+        return map;
+    };
+
+    // --- Faces (§3.6). Outline corners are created by the first face that contains them.
+    std::vector<int> cornerVertex(loop.points.size(), -1);
+    std::vector<int> corners;
+    std::vector<int> polygon;
+    auto addFace = [&](Side side, FaceKind kind, int interval, const DevelopmentMap* fillMap) {
+        // Drop repeated consecutive vertices (a zero-length ruling's end is its crease vertex).
+        std::vector<int> unique;
+        unique.reserve(polygon.size());
+        for (int v : polygon) {
+            if (v < 0) {
+                unique.push_back(v);  // a corner placeholder: loop point -(v + 1)
+            } else if (unique.empty() || unique.back() != v) {
+                unique.push_back(v);
+            }
+        }
+        while (unique.size() > 1 && unique.front() == unique.back()) {
+            unique.pop_back();
+        }
+        if (unique.size() < 3) {
+            return;
+        }
+        bool hasNewCorner = false;
+        for (int v : unique) {
+            hasNewCorner = hasNewCorner || (v < 0 && cornerVertex[-(v + 1)] < 0);
+        }
+        DevelopmentMap map;
+        if (hasNewCorner) {
+            int baseCount = 0;
+            for (int v : unique) {
+                baseCount += v >= 0 ? 1 : 0;
+            }
+            if (fillMap) {
+                map = *fillMap;
+            } else if (baseCount < 3) {
+                map = developmentOfRuling(interval, side);
+            } else {
+                // Rigid best fit (Kabsch) of the face's flat vertices onto their 3D images.
+                Eigen::Matrix3Xd flat(3, unique.size()), folded(3, unique.size());
+                int count = 0;
+                for (int v : unique) {
+                    if (v >= 0) {
+                        flat.col(count) << shape.vertices2d[v], 0.0;
+                        folded.col(count) = shape.vertices3d[v];
+                        ++count;
+                    }
+                }
+                const Eigen::Matrix4d fit =
+                    Eigen::umeyama(flat.leftCols(count), folded.leftCols(count), false);
+                map.rotation = fit.topLeftCorner<3, 3>();
+                map.translation = fit.topRightCorner<3, 1>();
+            }
+        }
+        Face face;
+        face.side = side;
+        face.kind = kind;
+        face.interval = interval;
+        face.vertices.reserve(unique.size());
+        for (int v : unique) {
+            if (v < 0) {
+                const int corner = -(v + 1);
+                if (cornerVertex[corner] < 0) {
+                    cornerVertex[corner] = static_cast<int>(shape.vertices2d.size());
+                    shape.vertices2d.push_back(loop.points[corner]);
+                    shape.vertices3d.push_back(map.apply(loop.points[corner]));
+                    shape.vertexKinds.push_back(VertexKind::Corner);
+                    vertexSigma.push_back(loop.sigma[corner]);
+                }
+                v = cornerVertex[corner];
+            }
+            face.vertices.push_back(v);
+        }
+        shape.faces.push_back(std::move(face));
+    };
+    auto appendCorners = [&](double from, double to) {
+        m_pattern.cornersBetween(from, to, corners);
+        for (int corner : corners) {
+            polygon.push_back(-(corner + 1));
+        }
+    };
+    const double perimeter = loop.perimeter;
+    const double endSigma = m_pattern.creaseEndSigma();
+    const auto& left = shape.rulingsLeft;
+    const auto& right = shape.rulingsRight;
+    {
+        const DevelopmentMap map = developmentOfRuling(0, Side::Left);
+        polygon = {0, left[0].endVertex};
+        appendCorners(left[0].endSigma, perimeter);
+        addFace(Side::Left, FaceKind::StartFill, 0, &map);
+    }
+    {
+        const DevelopmentMap map = developmentOfRuling(0, Side::Right);
+        polygon = {0};
+        appendCorners(0.0, right[0].endSigma);
+        polygon.push_back(right[0].endVertex);
+        addFace(Side::Right, FaceKind::StartFill, 0, &map);
+    }
+    for (int i = 0; i + 1 < n; ++i) {
+        polygon = {i, i + 1, left[i + 1].endVertex};
+        appendCorners(left[i + 1].endSigma, left[i].endSigma);
+        polygon.push_back(left[i].endVertex);
+        addFace(Side::Left, FaceKind::Ruling, i, nullptr);
+
+        polygon = {i, right[i].endVertex};
+        appendCorners(right[i].endSigma, right[i + 1].endSigma);
+        polygon.push_back(right[i + 1].endVertex);
+        polygon.push_back(i + 1);
+        addFace(Side::Right, FaceKind::Ruling, i, nullptr);
+    }
+    {
+        const DevelopmentMap map = developmentOfRuling(n - 1, Side::Left);
+        polygon = {n - 1};
+        appendCorners(endSigma, left[n - 1].endSigma);
+        polygon.push_back(left[n - 1].endVertex);
+        addFace(Side::Left, FaceKind::EndFill, n - 1, &map);
+    }
+    {
+        const DevelopmentMap map = developmentOfRuling(n - 1, Side::Right);
+        polygon = {n - 1, right[n - 1].endVertex};
+        appendCorners(right[n - 1].endSigma, endSigma);
+        addFace(Side::Right, FaceKind::EndFill, n - 1, &map);
+    }
+
+    // --- Boundary creases in 3D (§3.7): the mesh vertices on B+ and B−, sorted by u.
+    const double sigmaCornerMinus = loop.sigma[loop.cornerMinus];
+    const double sigmaCornerPlus = loop.sigma[loop.cornerPlus];
+    constexpr double kOnBoundary = 1e-9;
+    std::vector<std::pair<double, int>> onLeft{{0.0, 0}}, onRight{{0.0, 0}};
+    for (int v = n; v < static_cast<int>(vertexSigma.size()); ++v) {
+        const double sigma = vertexSigma[v];
+        if (sigma <= sigmaCornerMinus + kOnBoundary) {
+            onRight.emplace_back(sigma, v);
+        }
+        if (sigma >= sigmaCornerPlus - kOnBoundary) {
+            onLeft.emplace_back(perimeter - sigma, v);
+        }
+    }
+    auto finish = [&](std::vector<std::pair<double, int>>& entries, BoundaryCrease& crease) {
+        std::sort(entries.begin(), entries.end());
+        for (const auto& [u, v] : entries) {
+            if (!crease.arcLength.empty() && u - crease.arcLength.back() < kOnBoundary) {
+                continue;  // the same outline point reached twice (coincident ends)
+            }
+            crease.arcLength.push_back(std::max(u, 0.0));
+            crease.vertices.push_back(v);
+            crease.points.push_back(shape.vertices3d[v]);
+        }
+    };
+    finish(onLeft, shape.leftBoundary);
+    finish(onRight, shape.rightBoundary);
+    return shape;
+}
+
+// ============================================================ shape helpers
+
+int SegmentShape::tangentRulingCount() const {
+    int count = 0;
+    for (const auto* list : {&rulingsLeft, &rulingsRight}) {
+        for (const Ruling& ruling : *list) {
+            count += (ruling.tangent && ruling.length > 0.0) ? 1 : 0;
+        }
+    }
+    return count;
+}
+
+Eigen::Vector3d BoundaryCrease::pointAt(double u) const {
+    ROTAFOLD_ASSERT(!points.empty(), "empty boundary crease");
+    if (points.size() == 1 || u <= arcLength.front()) {
+        return points.front();
+    }
+    if (u >= arcLength.back()) {
+        return points.back();
+    }
+    const auto it = std::upper_bound(arcLength.begin(), arcLength.end(), u);
+    const auto k = static_cast<std::size_t>(it - arcLength.begin()) - 1;
+    const double t = (u - arcLength[k]) / (arcLength[k + 1] - arcLength[k]);
+    return (1.0 - t) * points[k] + t * points[k + 1];
+}
+
+Eigen::Vector3d faceNormal(const SegmentShape& shape, const Face& face) {
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    const auto count = face.vertices.size();
+    for (std::size_t k = 0; k < count; ++k) {
+        const Eigen::Vector3d& a = shape.vertices3d[face.vertices[k]];
+        const Eigen::Vector3d& b = shape.vertices3d[face.vertices[(k + 1) % count]];
+        normal += a.cross(b);
+    }
+    const double norm = normal.norm();
+    return norm > 0.0 ? Eigen::Vector3d(normal / norm) : Eigen::Vector3d::UnitZ();
+}
+
+Triangulation triangulate(const SegmentShape& shape) {
+    Triangulation result;
+    result.triangles.reserve(shape.faces.size() * 2);
+    result.faceOfTriangle.reserve(shape.faces.size() * 2);
+    for (std::size_t f = 0; f < shape.faces.size(); ++f) {
+        const auto& v = shape.faces[f].vertices;
+        const auto face = static_cast<int>(f);
+        if (v.size() == 4) {
+            const double d02 = (shape.vertices3d[v[0]] - shape.vertices3d[v[2]]).squaredNorm();
+            const double d13 = (shape.vertices3d[v[1]] - shape.vertices3d[v[3]]).squaredNorm();
+            if (d02 <= d13) {
+                result.triangles.emplace_back(v[0], v[1], v[2]);
+                result.triangles.emplace_back(v[0], v[2], v[3]);
+            } else {
+                result.triangles.emplace_back(v[0], v[1], v[3]);
+                result.triangles.emplace_back(v[1], v[2], v[3]);
+            }
+            result.faceOfTriangle.push_back(face);
+            result.faceOfTriangle.push_back(face);
+            continue;
+        }
+        for (std::size_t k = 1; k + 1 < v.size(); ++k) {
+            result.triangles.emplace_back(v[0], v[k], v[k + 1]);
+            result.faceOfTriangle.push_back(face);
+        }
+    }
+    return result;
+}
+
+}  // namespace rotafold

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Installs, from Debian 12's own archive, every package Rotafold needs to build, test and run.
+# Idempotent: only packages that are missing are installed; run as root (or it re-runs itself
+# under sudo when available). Safe to run on every build.
+set -euo pipefail
+
+# package            why
+PACKAGES=(
+  build-essential      # g++ 12 and make: the C++20 compiler
+  cmake                # the build system (>= 3.24 for presets)
+  ninja-build          # fast parallel builds on 2 cores
+  pkg-config           # lets CMake find a few C libraries
+  qt6-base-dev         # Qt 6.4 Core/Gui/Widgets/OpenGL/OpenGLWidgets/Test: document model and GUI
+  libqt6opengl6-dev    # the Qt6::OpenGLWidgets CMake package sits beside it
+  qt6-charts-dev       # QtCharts: parameter graphs and metrics chart
+  libgl-dev            # OpenGL headers for the VTK bridge
+  libvtk9-dev          # VTK 9.1: the 3D viewport (its Qt5 module is never linked)
+  libeigen3-dev        # Eigen 3.4: vectors, frames, Kabsch fits
+  libnlopt-cxx-dev     # nlopt 2.7 C++ API: pose optimisation
+  nlohmann-json3-dev   # JSON for the project file and FOLD export
+  libgtest-dev         # GoogleTest: unit tests
+  libgmock-dev         # GoogleMock, shipped with GoogleTest's CMake package
+  libbenchmark-dev     # Google Benchmark: speed targets
+  xvfb                 # a virtual X server: GUI and rendering tests run headless
+  xauth                # needed by xvfb-run
+  libgl1-mesa-dri      # Mesa llvmpipe: software OpenGL under Xvfb
+  qt6-qpa-plugins      # the xcb platform plugin that the GUI uses under X11/Xvfb
+  fonts-dejavu-core    # a font for the GUI when the machine has none
+)
+
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then exec sudo "$0" "$@"; fi
+  echo "install-deps.sh: run as root (it installs Debian packages)" >&2
+  exit 1
+fi
+
+missing=()
+for pkg in "${PACKAGES[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null || true)
+  [ "$status" = "install ok installed" ] || missing+=("$pkg")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps.sh: all ${#PACKAGES[@]} packages are already installed"
+  exit 0
+fi
+
+echo "install-deps.sh: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,96 @@
+// The flat segment pattern: crease length by root finding, outline, ray casting (math.md §1.1–1.2).
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "core/test_support.h"
+#include "rotafold/error.h"
+
+namespace rotafold {
+namespace {
+
+TEST(CreasePattern, CreaseLengthsMatchReference) {
+    const CreasePattern a(test::creaseA());
+    EXPECT_NEAR(a.creaseLength(), 174.74059916106762, 1e-8);
+    EXPECT_NEAR(a.creaseEnd().x(), 173.20508075688772, 1e-9);
+    EXPECT_NEAR(a.creaseEnd().y(), 0.0, 1e-9);
+    const CreasePattern b(test::creaseB());
+    const auto& ref = test::referenceValues()["caseC_n81"];
+    EXPECT_NEAR(b.creaseLength(), ref["L"].get<double>(), 1e-8);
+    EXPECT_NEAR(b.creaseEnd().x(), ref["gamma_end"][0].get<double>(), 1e-8);
+    EXPECT_NEAR(b.creaseEnd().y(), ref["gamma_end"][1].get<double>(), 1e-8);
+}
+
+TEST(CreasePattern, EndSnapShrinksWithSampling) {
+    const CreasePattern b(test::creaseB());
+    const double snap41 = sampleFlatCrease(b, 41, 4).endSnapDistance;
+    const double snap81 = sampleFlatCrease(b, 81, 4).endSnapDistance;
+    EXPECT_LT(snap41, 1e-8);
+    EXPECT_LT(snap81, snap41);
+}
+
+TEST(CreasePattern, OutlineOfTheHexagonSegment) {
+    const CreasePattern a(test::creaseA());
+    const BoundaryLoop& loop = a.loop();
+    ASSERT_EQ(loop.points.size(), 3u);  // apex, C−, C+
+    EXPECT_NEAR(loop.perimeter, 600.0, 1e-9);
+    EXPECT_NEAR(a.creaseEndSigma(), 300.0, 1e-6);
+    EXPECT_TRUE(a.contains({100.0, 0.0}));
+    EXPECT_FALSE(a.contains({100.0, 80.0}));
+    const auto hit = a.castRay({100.0, 0.0}, {0.0, 1.0});
+    ASSERT_TRUE(hit.has_value());
+    EXPECT_EQ(hit->label, LoopLabel::LeftBoundary);
+    EXPECT_NEAR(hit->distance, 100.0 * std::tan(std::numbers::pi / 6.0), 1e-12);
+    const Eigen::Vector2d centroid = a.areaCentroid();
+    EXPECT_NEAR(centroid.y(), 0.0, 1e-12);
+    EXPECT_NEAR(centroid.x(), 2.0 / 3.0 * 173.20508075688772, 1e-9);
+}
+
+TEST(CreasePattern, CurvedBoundariesAndArcRim) {
+    CreasePatternSpec spec = test::creaseA();
+    spec.segmentCount = 5;
+    spec.boundaryCurvature = 0.002;
+    spec.rim = RimShape::Arc;
+    spec.creaseStartAngle = 0.0;
+    spec.creaseCurvature = {0.002};
+    const CreasePattern pattern(spec, 32);
+    const BoundaryLoop& loop = pattern.loop();
+    EXPECT_EQ(loop.points.size(), 1u + 31u + 1u + 31u + 1u + 31u);
+    // C+ is C− turned by 2π/N and both ends lie on the arc about the apex.
+    const Eigen::Vector2d cMinus = loop.points[loop.cornerMinus];
+    const Eigen::Vector2d cPlus = loop.points[loop.cornerPlus];
+    EXPECT_NEAR(cMinus.norm(), cPlus.norm(), 1e-9);
+    EXPECT_NEAR(std::atan2(cPlus.y(), cPlus.x()) - std::atan2(cMinus.y(), cMinus.x()),
+                2.0 * std::numbers::pi / 5.0, 1e-12);
+    EXPECT_NEAR(pattern.creaseEnd().norm(), cMinus.norm(), 1e-9);
+    EXPECT_GT(pattern.creaseLength(), 0.0);
+}
+
+TEST(CreasePattern, RejectsInvalidInputWithClearMessages) {
+    CreasePatternSpec spec = test::creaseA();
+    spec.segmentCount = 2;
+    EXPECT_THROW(CreasePattern{spec}, InvalidInputError);
+    spec = test::creaseA();
+    spec.boundaryLength = 0.0;
+    EXPECT_THROW(CreasePattern{spec}, InvalidInputError);
+    spec = test::creaseA();
+    spec.boundaryLength = std::nan("");
+    EXPECT_THROW(CreasePattern{spec}, InvalidInputError);
+    spec = test::creaseA();
+    spec.creaseCurvature = {std::numeric_limits<double>::infinity()};
+    EXPECT_THROW(CreasePattern{spec}, InvalidInputError);
+    spec = test::creaseA();
+    spec.creaseStartAngle = 0.6;  // outside ±30°
+    try {
+        CreasePattern pattern(spec);
+        FAIL() << "expected an error";
+    } catch (const InvalidInputError& error) {
+        EXPECT_NE(std::string(error.what()).find("start angle"), std::string::npos);
+    }
+    spec = test::creaseA();
+    spec.creaseCurvature = {0.02};  // turns into B+ long before the rim
+    EXPECT_THROW(CreasePattern{spec}, GeometryError);
+}
+
+}  // namespace
+}  // namespace rotafold

@@ -1,0 +1,128 @@
+// Pose, gauge and gap metric (math.md §5, §6.2, §7 tests 12–13 for the stored reference poses).
+#include <gtest/gtest.h>
+
+#include "core/test_support.h"
+#include "rotafold/gap.h"
+#include "rotafold/segment_pose.h"
+
+namespace rotafold {
+namespace {
+
+using test::kDeg;
+
+FoldParameters referenceFold(const char* key) {
+    const auto& k = test::referenceExample()[key]["key"];
+    FoldParameters fold;
+    fold.foldAngle.clear();
+    for (double rho : k["rho_deg"]) {
+        fold.foldAngle.push_back(rho * kDeg);
+    }
+    fold.torsion = k["tau"].get<std::vector<double>>();
+    return fold;
+}
+
+SegmentPose referencePose(const char* key, int n) {
+    const auto& result = test::referenceExample()[key]["results"]["n" + std::to_string(n)];
+    Eigen::Matrix3d rotation;
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            rotation(r, c) = result["R"][r][c];
+        }
+    }
+    SegmentPose pose;
+    pose.rotation = Eigen::Quaterniond(rotation).normalized();
+    pose.translation = Eigen::Vector3d(result["t"][0].get<double>(), result["t"][1].get<double>(), result["t"][2].get<double>());
+    return pose;
+}
+
+TEST(Gap, FlatStateHasNoGap) {
+    const SegmentShape shape = test::builderFor(test::creaseA(), 81).build(FoldParameters{});
+    const GapMetrics gap = measureGap(shape, SegmentPose{}, 6, 100);
+    EXPECT_LT(gap.max, 1e-9);
+    EXPECT_EQ(gap.distance.size(), 100u);
+}
+
+struct GapCase {
+    const char* key;
+    double mean, meanTolerance, max, maxTolerance;
+};
+
+class ReferenceGaps : public ::testing::TestWithParam<GapCase> {};
+
+TEST_P(ReferenceGaps, ReproduceAtTheReferencePose) {
+    const GapCase& c = GetParam();
+    const auto& result = test::referenceExample()[c.key]["results"]["n81"];
+    const SegmentShape shape = test::builderFor(test::creaseA(), 81).build(referenceFold(c.key));
+    const GapMetrics gap = measureGap(shape, referencePose(c.key, 81), 6, 100);
+    EXPECT_NEAR(gap.mean, c.mean, c.meanTolerance);
+    EXPECT_NEAR(gap.max, c.max, c.maxTolerance);
+    // And to the prototype's own digits.
+    EXPECT_NEAR(gap.mean, result["gap_mean"].get<double>(), 1e-5);
+    EXPECT_NEAR(gap.rms, result["gap_rms"].get<double>(), 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Reference, ReferenceGaps,
+                         ::testing::Values(GapCase{"closed", 0.0377, 0.0005, 0.1735, 0.002},
+                                           GapCase{"dome", 0.4378, 0.002, 1.666, 0.01}),
+                         [](const auto& paramInfo) { return std::string(paramInfo.param.key); });
+
+TEST(Gap, InvariantUnderGaugeMotions) {
+    const SegmentShape shape = test::builderFor(test::creaseA(), 81).build(referenceFold("dome"));
+    const SegmentPose pose = referencePose("dome", 81);
+    const double base = measureGap(shape, pose, 6, 100).mean;
+    SegmentPose moved = pose;
+    const Eigen::Matrix3d spin = rotationAboutZ(0.7);
+    moved.rotation = Eigen::Quaterniond(spin * pose.rotation.toRotationMatrix());
+    moved.translation = spin * pose.translation + Eigen::Vector3d(0, 0, 12.5);
+    EXPECT_NEAR(measureGap(shape, moved, 6, 100).mean, base, 1e-12);
+}
+
+TEST(Pose, GaugeOfFlatIsIdentityAndReferencePosesAreGaugeFixed) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    const SegmentShape flat = builder.build(FoldParameters{});
+    const SegmentPose fixed = fixGauge(SegmentPose{}, flat, builder.pattern());
+    EXPECT_LT((fixed.rotation.toRotationMatrix() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_LT(fixed.translation.norm(), 1e-12);
+    for (const char* key : {"dome", "closed"}) {
+        const SegmentShape shape = builder.build(referenceFold(key));
+        const SegmentPose pose = referencePose(key, 81);
+        const SegmentPose again = fixGauge(pose, shape, builder.pattern());
+        EXPECT_LT((again.rotation.toRotationMatrix() - pose.rotation.toRotationMatrix()).norm(), 1e-6)
+            << key;
+        EXPECT_LT((again.translation - pose.translation).norm(), 1e-5) << key;
+    }
+}
+
+TEST(Pose, ReducedParametersRoundTrip) {
+    for (const char* key : {"dome", "closed"}) {
+        const auto& abtt = test::referenceExample()[key]["results"]["n81"]["pose_abtt"];
+        const ReducedPose reduced = reducedFromPose(referencePose(key, 81));
+        EXPECT_NEAR(reduced.a, abtt[0].get<double>(), 1e-9) << key;
+        EXPECT_NEAR(reduced.b, abtt[1].get<double>(), 1e-9) << key;
+        EXPECT_NEAR(reduced.tx, abtt[2].get<double>(), 1e-9) << key;
+        EXPECT_NEAR(reduced.ty, abtt[3].get<double>(), 1e-9) << key;
+        double psi = 0.0, tz = 0.0;
+        const SegmentPose original = poseFromReduced({0.1, -0.2, 3.0, 4.0}, 0.5, -2.0);
+        const ReducedPose back = reducedFromPose(original, &psi, &tz);
+        EXPECT_NEAR(back.a, 0.1, 1e-12);
+        EXPECT_NEAR(back.b, -0.2, 1e-12);
+        EXPECT_NEAR(back.tx, 3.0, 1e-12);
+        EXPECT_NEAR(back.ty, 4.0, 1e-12);
+        EXPECT_NEAR(psi, 0.5, 1e-12);
+        EXPECT_NEAR(tz, -2.0, 1e-12);
+    }
+}
+
+TEST(Pose, SlerpBetweenDomeAndClosed) {
+    const Eigen::Quaterniond dome = referencePose("dome", 161).rotation;
+    const Eigen::Quaterniond closed = referencePose("closed", 161).rotation;
+    EXPECT_LT(slerpShortest(dome, closed, 0.0).angularDistance(dome), 1e-12);
+    EXPECT_LT(slerpShortest(dome, closed, 1.0).angularDistance(closed), 1e-12);
+    EXPECT_NEAR(dome.angularDistance(closed) / kDeg, 109.312233, 1e-5);
+    const Eigen::Quaterniond half = slerpShortest(dome, closed, 0.5);
+    EXPECT_NEAR(half.angularDistance(dome) / kDeg, 0.5 * dome.angularDistance(closed) / kDeg, 1e-9);
+    EXPECT_NEAR(half.angularDistance(closed) / kDeg, 0.5 * dome.angularDistance(closed) / kDeg, 1e-9);
+}
+
+}  // namespace
+}  // namespace rotafold

@@ -1,0 +1,220 @@
+// The forward mode on the verification segments: math.md §7 tests 3–8 and the reference states.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/test_support.h"
+#include "rotafold/metrics.h"
+
+namespace rotafold {
+namespace {
+
+using test::kDeg;
+
+double maxFlatDeviation(const SegmentShape& shape) {
+    double worst = 0.0;
+    for (std::size_t v = 0; v < shape.vertices2d.size(); ++v) {
+        const Eigen::Vector3d flat(shape.vertices2d[v].x(), shape.vertices2d[v].y(), 0.0);
+        worst = std::max(worst, (shape.vertices3d[v] - flat).norm());
+    }
+    return worst;
+}
+
+TEST(SegmentBuilder, FlatStateEqualsThePattern) {  // test 3
+    for (int n : {41, 81}) {
+        const SegmentShape shape = test::builderFor(test::creaseB(), n).build(FoldParameters{});
+        EXPECT_LT(maxFlatDeviation(shape), 1e-8) << "n = " << n;
+    }
+}
+
+TEST(SegmentBuilder, ConesAreExactlyPlanar) {  // test 4, case A
+    const SegmentShape shape = test::builderFor(test::creaseA(), 81).build(test::constantFold(90, 0));
+    EXPECT_LT(maxFlatness(shape), 1e-10);
+    EXPECT_LT(maxAngleSumError(shape), 1e-10);
+    const double h = CreasePattern(test::creaseA()).creaseLength() / 80.0;
+    const double k2d = 1.0 / 380.0;
+    const double kappa = k2d / std::cos(45 * kDeg);
+    EXPECT_LE(maxIsometryError(shape), 1.05 * h * h * h * (kappa * kappa - k2d * k2d) / 24.0);
+}
+
+TEST(SegmentBuilder, RulingSignIsTheDevelopableOne) {  // test 5, case C
+    const SegmentBuilder at81 = test::builderFor(test::creaseB(), 81);
+    const SegmentBuilder at41 = test::builderFor(test::creaseB(), 41);
+    const double flat81 = maxFlatness(at81.build(test::foldC()));
+    const double flat41 = maxFlatness(at41.build(test::foldC()));
+    EXPECT_LT(flat81, 2.0e-4);
+    EXPECT_GE(flat41 / flat81, 6.0);
+    EXPECT_LE(flat41 / flat81, 8.5);
+    BuildOptions flipped;
+    flipped.rulingFormula = RulingFormula::TorsionSignFlipped;
+    EXPECT_GT(maxFlatness(at81.build(test::foldC(), flipped)), 5e-2);
+    flipped.rulingFormula = RulingFormula::FoldRateSignFlipped;
+    EXPECT_GT(maxFlatness(at81.build(test::foldC(), flipped)), 5e-2);
+}
+
+TEST(SegmentBuilder, CaseCMatchesReferenceValues) {  // test 6
+    const auto& ref = test::referenceValues()["caseC_n81"];
+    const SegmentShape shape = test::builderFor(test::creaseB(), 81).build(test::foldC());
+    const Eigen::Vector3d& end = shape.vertices3d[80];
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(end[c], ref["X_end"][c].get<double>(), 1e-8);
+        EXPECT_NEAR(shape.frames[80](c, 0), ref["T_end"][c].get<double>(), 1e-8);
+    }
+    EXPECT_NEAR(shape.rulingsLeft[40].angle / kDeg, 71.25767294572218, 1e-8);
+    EXPECT_NEAR(shape.rulingsRight[40].angle / kDeg, 97.93054687613134, 1e-8);
+    for (int j = 0; j < 5; ++j) {
+        EXPECT_NEAR(shape.rulingsLeft[20 * j].angle / kDeg, ref["beta_L_deg"][j].get<double>(), 1e-8);
+        EXPECT_NEAR(shape.rulingsRight[20 * j].angle / kDeg, ref["beta_R_deg"][j].get<double>(),
+                    1e-8);
+        EXPECT_NEAR(shape.rulingsLeft[20 * j].length, ref["ell_L"][j].get<double>(), 1e-7);
+        EXPECT_NEAR(shape.rulingsRight[20 * j].length, ref["ell_R"][j].get<double>(), 1e-7);
+    }
+    EXPECT_NEAR(shape.rulingsLeft[40].length, 68.20190493094152, 1e-7);
+    EXPECT_NEAR(shape.rulingsRight[40].length, 43.456809528576116, 1e-7);
+    EXPECT_EQ(shape.rulingsLeft[40].endLabel, LoopLabel::LeftBoundary);
+    EXPECT_EQ(shape.rulingsRight[40].endLabel, LoopLabel::RightBoundary);
+    const Eigen::Vector3d& endLeft = shape.vertices3d[shape.rulingsLeft[40].endVertex];
+    const Eigen::Vector3d& endRight = shape.vertices3d[shape.rulingsRight[40].endVertex];
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(endLeft[c], ref["E_L40"][c].get<double>(), 1e-7);
+        EXPECT_NEAR(endRight[c], ref["E_R40"][c].get<double>(), 1e-7);
+    }
+    const SegmentMetrics metrics = measureSegment(shape);
+    EXPECT_NEAR(metrics.flatnessMax, ref["flat_vp_max"].get<double>(), 2e-6);
+    EXPECT_LT(metrics.angleSumErrorMax, 6e-6);
+    EXPECT_LT(metrics.isometryMax, 1e-5);
+    EXPECT_LT(metrics.foldErrorMax, 2e-3);
+    EXPECT_TRUE(metrics.valid());
+    int sizes[6] = {0, 0, 0, 0, 0, 0};
+    for (const Face& face : shape.faces) {
+        ++sizes[std::min<std::size_t>(face.vertices.size(), 5)];
+    }
+    EXPECT_EQ(shape.faces.size(), 161u);
+    EXPECT_EQ(sizes[3], 4);
+    EXPECT_EQ(sizes[4], 156);
+    EXPECT_EQ(sizes[5], 1);
+}
+
+TEST(SegmentBuilder, RulingLengthsAreExactIn3D) {  // test 7
+    const SegmentShape shape = test::builderFor(test::creaseB(), 81).build(test::foldC());
+    for (Side side : {Side::Left, Side::Right}) {
+        for (int i = 0; i < 81; ++i) {
+            const Ruling& ruling = shape.rulings(side)[i];
+            const double length = (shape.vertices3d[ruling.endVertex] - shape.vertices3d[i]).norm();
+            EXPECT_LT(std::abs(length - ruling.length), 1e-9);
+        }
+    }
+}
+
+TEST(SegmentBuilder, ConvergesAtThirdOrder) {  // test 8
+    const SegmentMetrics m81 = measureSegment(test::builderFor(test::creaseB(), 81).build(test::foldC()));
+    const SegmentMetrics m161 =
+        measureSegment(test::builderFor(test::creaseB(), 161).build(test::foldC()));
+    for (auto [coarse, fine] : {std::pair{m81.flatnessMax, m161.flatnessMax},
+                                std::pair{m81.angleSumErrorMax, m161.angleSumErrorMax},
+                                std::pair{m81.isometryMax, m161.isometryMax}}) {
+        EXPECT_GE(coarse / fine, 6.0);
+        EXPECT_LE(coarse / fine, 9.0);
+    }
+    EXPECT_GE(m81.foldErrorMax / m161.foldErrorMax, 3.5);
+    EXPECT_LE(m81.foldErrorMax / m161.foldErrorMax, 4.5);
+}
+
+struct ReferenceState {
+    const char* key;
+    int n;
+};
+
+class ReferenceStates : public ::testing::TestWithParam<ReferenceState> {};
+
+FoldParameters referenceFold(const nlohmann::json& key) {
+    FoldParameters fold;
+    fold.foldAngle.clear();
+    for (double rho : key["rho_deg"]) {
+        fold.foldAngle.push_back(rho * kDeg);
+    }
+    fold.torsion = key["tau"].get<std::vector<double>>();
+    return fold;
+}
+
+TEST_P(ReferenceStates, RulingEndsAndDevelopabilityMatchThePrototype) {
+    const auto& [key, n] = GetParam();
+    const auto& state = test::referenceExample()[key];
+    const auto& result = state["results"]["n" + std::to_string(n)];
+    BuildOptions options;
+    if (std::string(key) == "flat") {
+        options.flatLimitDirection = referenceFold(test::referenceExample()["dome"]["key"]);
+    }
+    const SegmentShape shape =
+        test::builderFor(test::creaseA(), n).build(referenceFold(state["key"]), options);
+    int endsLeft[3] = {0, 0, 0}, endsRight[3] = {0, 0, 0};  // boundary, rim, none
+    for (int i = 0; i < n; ++i) {
+        for (auto [ruling, ends] : {std::pair{&shape.rulingsLeft[i], endsLeft},
+                                    std::pair{&shape.rulingsRight[i], endsRight}}) {
+            if (!ruling->endLabel) {
+                ++ends[2];
+            } else {
+                ++ends[*ruling->endLabel == LoopLabel::Edge ? 1 : 0];
+            }
+        }
+    }
+    EXPECT_EQ(endsLeft[0], result["ends_L"]["B+"].get<int>());
+    EXPECT_EQ(endsLeft[1], result["ends_L"]["rim"].get<int>());
+    EXPECT_EQ(endsLeft[2], result["ends_L"]["null"].get<int>());
+    EXPECT_EQ(endsRight[0], result["ends_R"]["B-"].get<int>());
+    EXPECT_EQ(endsRight[1], result["ends_R"]["rim"].get<int>());
+    EXPECT_EQ(endsRight[2], result["ends_R"]["null"].get<int>());
+    // The prototype reports [min, max] of the ruling angles over the samples.
+    for (Side side : {Side::Left, Side::Right}) {
+        double low = 180.0, high = 0.0;
+        for (const Ruling& ruling : shape.rulings(side)) {
+            low = std::min(low, ruling.angle / kDeg);
+            high = std::max(high, ruling.angle / kDeg);
+        }
+        const auto& range = result[side == Side::Left ? "beta_L_deg" : "beta_R_deg"];
+        EXPECT_NEAR(low, range[0].get<double>(), 1e-8);
+        EXPECT_NEAR(high, range[1].get<double>(), 1e-8);
+    }
+    const SegmentMetrics metrics = measureSegment(shape);
+    const double flat = result["flat_vp"];
+    EXPECT_NEAR(metrics.flatnessMax, flat, 0.05 * flat + 1e-12);
+    EXPECT_LT(metrics.angleSumErrorMax, 1.1 * result["angsum_deg"].get<double>() + 1e-11);
+    EXPECT_NEAR(metrics.isometryMax, result["iso"].get<double>(),
+                0.05 * result["iso"].get<double>() + 1e-11);
+    EXPECT_EQ(metrics.rulingCrossingCount(), 0);
+    EXPECT_EQ(metrics.focal.violations, 0);
+    EXPECT_TRUE(metrics.valid());
+}
+
+INSTANTIATE_TEST_SUITE_P(Reference, ReferenceStates,
+                         ::testing::Values(ReferenceState{"flat", 41}, ReferenceState{"flat", 81},
+                                           ReferenceState{"dome", 41}, ReferenceState{"dome", 81},
+                                           ReferenceState{"dome", 161},
+                                           ReferenceState{"closed", 41},
+                                           ReferenceState{"closed", 81},
+                                           ReferenceState{"closed", 161}),
+                         [](const auto& paramInfo) {
+                             return std::string(paramInfo.param.key) + std::to_string(paramInfo.param.n);
+                         });
+
+TEST(SegmentBuilder, CrossingRulingsAreDetected) {  // test 11
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    const auto crossing = findRulingCrossings(builder.build(test::constantFold(60, 3e-3)));
+    EXPECT_GT(crossing.size(), 0u);
+    for (const RulingCrossing& c : crossing) {
+        EXPECT_TRUE(CreasePattern(test::creaseA()).contains(c.location));
+    }
+    EXPECT_EQ(findRulingCrossings(builder.build(test::constantFold(60, 2e-3))).size(), 0u);
+}
+
+TEST(SegmentBuilder, FocalMarginOfTheFlatLimitMatchesAppendix) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    BuildOptions options;
+    options.flatLimitDirection = test::constantFold(90, 3.5e-3);
+    const FocalCheck focal = checkFocalDistances(builder.build(FoldParameters{}, options));
+    EXPECT_NEAR(focal.margin, 0.065, 0.0015);
+    EXPECT_EQ(focal.violations, 0);
+}
+
+}  // namespace
+}  // namespace rotafold

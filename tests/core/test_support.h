@@ -1,0 +1,34 @@
+#pragma once
+// Shared fixtures for the core tests: the verification patterns of math.md §4.2 and the
+// reference data files.
+
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+
+#include "rotafold/crease_pattern.h"
+#include "rotafold/fold_parameters.h"
+#include "rotafold/sampling.h"
+#include "rotafold/segment_builder.h"
+
+namespace rotafold::test {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Crease A: a circular arc κ2D = 1/380 to the rim midpoint (also the reference project's crease).
+CreasePatternSpec creaseA();
+// Crease B: κ2D = [0.0045, 0.0030, 0.0020, 0.0028, 0.0040], θ0 = −12°.
+CreasePatternSpec creaseB();
+// Case C's fold: ρ = [84, 87, 90, 92, 94]°, τ = [2, −1, 2, 1, −1]·1e-4 /mm.
+FoldParameters foldC();
+FoldParameters constantFold(double rhoDegrees, double torsion);
+
+Sampling samplingWith(int creaseSamples);
+SegmentBuilder builderFor(const CreasePatternSpec& spec, int creaseSamples);
+
+const nlohmann::json& referenceValues();   // math.md reference_values.json
+const nlohmann::json& referenceExample();  // math.md reference_example.json
+std::string dataPath(const std::string& relative);
+std::string examplePath(const std::string& name);
+
+}  // namespace rotafold::test
