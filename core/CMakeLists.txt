@@ -4,7 +4,12 @@ add_library(rotafold_core STATIC
     src/error.cpp
     src/fold_parameters.cpp
     src/frenet.cpp
+    src/boundary_fold.cpp
+    src/evaluation.cpp
     src/gap.cpp
+    src/mesh_export.cpp
+    src/project.cpp
+    src/project_file.cpp
     src/metrics.cpp
     src/pchip.cpp
     src/sampling.cpp

@@ -350,6 +350,23 @@ bool CreasePattern::contains(const Eigen::Vector2d& point) const {
     return inside;
 }
 
+LoopLabel CreasePattern::nearestOutlinePart(const Eigen::Vector2d& point) const {
+    double best = std::numeric_limits<double>::infinity();
+    LoopLabel label = LoopLabel::Edge;
+    const auto count = m_loop.points.size();
+    for (std::size_t k = 0; k < count; ++k) {
+        const Eigen::Vector2d& a = m_loop.points[k];
+        const Eigen::Vector2d e = m_loop.points[(k + 1) % count] - a;
+        const double t = std::clamp((point - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+        const double distance = (a + t * e - point).squaredNorm();
+        if (distance < best) {
+            best = distance;
+            label = m_loop.edgeLabels[k];
+        }
+    }
+    return label;
+}
+
 void CreasePattern::cornersBetween(double sigmaFrom, double sigmaTo,
                                    std::vector<int>& corners) const {
     corners.clear();

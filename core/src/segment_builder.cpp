@@ -248,7 +248,7 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
         state.position << m_flat.position[0], 0.0;
         state.frame << t0.x(), n0.x(), 0.0, t0.y(), n0.y(), 0.0, 0.0, 0.0, 1.0;
     }
-    std::vector<double> vertexSigma;
+    std::vector<double>& vertexSigma = shape.vertexSigma;
     vertexSigma.reserve(3 * n + 8);
     for (int i = 0; i < n; ++i) {
         if (i > 0) {

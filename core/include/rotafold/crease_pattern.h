@@ -82,6 +82,8 @@ public:
     std::optional<RayHit> castRay(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction,
                                   double minDistance = 1e-7) const;
     bool contains(const Eigen::Vector2d& point) const;
+    // The outline part nearest to a point (for points on the outline: the part they lie on).
+    LoopLabel nearestOutlinePart(const Eigen::Vector2d& point) const;
     // Loop edges' corner points strictly inside (sigmaFrom, sigmaTo), in increasing σ.
     void cornersBetween(double sigmaFrom, double sigmaTo, std::vector<int>& corners) const;
     // Area-weighted centroid of the flat segment.

@@ -56,6 +56,9 @@ struct SegmentShape {
     std::vector<Eigen::Vector2d> vertices2d;
     std::vector<Eigen::Vector3d> vertices3d;
     std::vector<VertexKind> vertexKinds;
+    // Loop position σ of vertices on the segment outline, NaN for interior vertices; the apex
+    // (vertex 0) has σ = 0 on B− and σ = P on B+.
+    std::vector<double> vertexSigma;
     std::vector<Face> faces;
 
     // Per crease sample i.

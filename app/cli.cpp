@@ -1,0 +1,325 @@
+#include "cli.h"
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include "rotafold/error.h"
+#include "rotafold/evaluation.h"
+#include "rotafold/mesh_export.h"
+#include "rotafold/project_file.h"
+
+namespace rotafold::cli {
+
+namespace {
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+const char* const kUsageText =
+    "Usage: rotafold-cli COMMAND FILE [OPTIONS]\n"
+    "\n"
+    "Commands:\n"
+    "  info FILE                      pattern, sampling and key frames of a project\n"
+    "  evaluate FILE [--frame K] [--json] [--samples N]\n"
+    "                                 developability, ruling crossings and gaps of key frame K\n"
+    "                                 (index or name; default: every key frame)\n"
+    "  export FILE --format fold|obj [--frame K] [--samples N] -o OUT\n"
+    "                                 FOLD 1.2 (every key frame unless --frame) or OBJ (one file\n"
+    "                                 per key frame: OUT-<index>-<name>.obj without --frame)\n"
+    "\n"
+    "Options:\n"
+    "  --samples N    crease samples (default: the project's export sampling)\n"
+    "  -h, --help     this text;  --version  the version\n"
+    "\n"
+    "Exit codes: 0 success, 1 bad input (the message says why), 2 usage error.\n";
+
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct Options {
+    std::string command;
+    std::string file;
+    std::optional<std::string> frame;
+    std::optional<std::string> format;
+    std::optional<std::string> output;
+    std::optional<int> samples;
+    bool json = false;
+};
+
+int parsePositiveInt(const std::string& text, const std::string& option) {
+    try {
+        std::size_t used = 0;
+        const int value = std::stoi(text, &used);
+        if (used == text.size() && value > 0) {
+            return value;
+        }
+    } catch (const std::exception&) {
+    }
+    throw UsageError(option + " needs a positive whole number (got '" + text + "')");
+}
+
+Options parse(const std::vector<std::string>& arguments) {
+    Options options;
+    std::vector<std::string> positional;
+    for (std::size_t k = 0; k < arguments.size(); ++k) {
+        const std::string& a = arguments[k];
+        auto value = [&]() -> std::string {
+            if (k + 1 >= arguments.size()) {
+                throw UsageError(a + " needs a value");
+            }
+            return arguments[++k];
+        };
+        if (a == "--frame") {
+            options.frame = value();
+        } else if (a == "--format") {
+            options.format = value();
+        } else if (a == "-o" || a == "--output") {
+            options.output = value();
+        } else if (a == "--samples") {
+            options.samples = parsePositiveInt(value(), a);
+        } else if (a == "--json") {
+            options.json = true;
+        } else if (!a.empty() && a[0] == '-') {
+            throw UsageError("unknown option '" + a + "'");
+        } else {
+            positional.push_back(a);
+        }
+    }
+    if (positional.empty()) {
+        throw UsageError("no command given");
+    }
+    options.command = positional[0];
+    if (positional.size() < 2) {
+        throw UsageError("'" + options.command + "' needs a project FILE");
+    }
+    if (positional.size() > 2) {
+        throw UsageError("unexpected argument '" + positional[2] + "'");
+    }
+    options.file = positional[1];
+    return options;
+}
+
+// Key frame by index or by name.
+int findKeyFrame(const Project& project, const std::string& which) {
+    const auto count = static_cast<int>(project.keyFrames.size());
+    for (int k = 0; k < count; ++k) {
+        if (project.keyFrames[k].name == which) {
+            return k;
+        }
+    }
+    try {
+        std::size_t used = 0;
+        const int index = std::stoi(which, &used);
+        if (used == which.size() && index >= 0 && index < count) {
+            return index;
+        }
+    } catch (const std::exception&) {
+    }
+    throw InvalidInputError("there is no key frame '" + which + "': give an index from 0 to " +
+                            std::to_string(count - 1) + " or one of the key frame names");
+}
+
+std::vector<int> selectedFrames(const Project& project, const Options& options) {
+    if (options.frame) {
+        return {findKeyFrame(project, *options.frame)};
+    }
+    std::vector<int> all(project.keyFrames.size());
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        all[k] = static_cast<int>(k);
+    }
+    return all;
+}
+
+Sampling samplingFor(const Project& project, const Options& options) {
+    Sampling sampling = project.exportSampling;
+    if (options.samples) {
+        sampling.creaseSamples = *options.samples;
+    }
+    sampling.validate();
+    return sampling;
+}
+
+int info(const Options& options, std::ostream& out) {
+    const Project project = readProjectFile(options.file);
+    const CreasePattern pattern(project.pattern, project.exportSampling.curveSegments);
+    const CreasePatternSpec& spec = project.pattern;
+    out << "Project      " << (project.title.empty() ? "(untitled)" : project.title) << '\n';
+    out << "Segments     N = " << spec.segmentCount << " (" << 360.0 / spec.segmentCount
+        << " degrees each)\n";
+    out << "Boundary     length " << spec.boundaryLength << " mm, curvature k2D "
+        << spec.boundaryCurvature << " /mm\n";
+    out << "Rim          " << (spec.rim == RimShape::Arc ? "circular arc (disk sheet)" : "straight (polygon sheet)")
+        << '\n';
+    out << "Crease       start angle " << spec.creaseStartAngle * kDegrees << " deg, "
+        << spec.creaseCurvature.size() << " curvature control value(s), length L = "
+        << std::setprecision(10) << pattern.creaseLength() << std::setprecision(6) << " mm\n";
+    auto sampling = [&](const char* what, const Sampling& s) {
+        out << what << "n = " << s.creaseSamples << " crease samples, " << s.integratorSubsteps
+            << " integrator sub-steps, K = " << s.gapSamples << " gap samples\n";
+    };
+    sampling("Editing      ", project.editSampling);
+    sampling("Export       ", project.exportSampling);
+    out << "Key frames   " << project.keyFrames.size() << '\n';
+    for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
+        const KeyFrame& key = project.keyFrames[k];
+        double low = 1e9, high = -1e9;
+        for (double rho : key.fold.foldAngle) {
+            low = std::min(low, rho * kDegrees);
+            high = std::max(high, rho * kDegrees);
+        }
+        out << "  " << k << "  " << std::left << std::setw(10) << key.name << std::right
+            << " t = " << std::setw(5) << key.time << "  fold " << low << " .. " << high
+            << " deg  (" << key.fold.foldAngle.size() << " fold, " << key.fold.torsion.size()
+            << " torsion control values)\n";
+    }
+    return kOk;
+}
+
+int evaluate(const Options& options, std::ostream& out) {
+    const Project project = readProjectFile(options.file);
+    const Sampling sampling = samplingFor(project, options);
+    const SegmentBuilder builder = makeBuilder(project, sampling);
+    nlohmann::json results = nlohmann::json::array();
+    if (!options.json) {
+        out << "n = " << sampling.creaseSamples << " crease samples, K = " << sampling.gapSamples
+            << " gap samples\n";
+        out << std::left << std::setw(4) << "#" << std::setw(10) << "key frame" << std::right
+            << std::setw(13) << "flatness mm" << std::setw(14) << "angle sum deg"
+            << std::setw(13) << "isometry mm" << std::setw(10) << "crossings" << std::setw(12)
+            << "gap mean mm" << std::setw(11) << "gap max mm" << "  valid\n";
+    }
+    for (int index : selectedFrames(project, options)) {
+        const FrameEvaluation e = evaluateKeyFrame(builder, project, index);
+        const KeyFrame& key = project.keyFrames[index];
+        if (options.json) {
+            nlohmann::json crossings = nlohmann::json::array();
+            for (const RulingCrossing& c : e.metrics.crossings) {
+                crossings.push_back({{"side", c.side == Side::Left ? "left" : "right"},
+                                     {"ruling", c.first},
+                                     {c.withCrease ? "crease_interval" : "other_ruling", c.second},
+                                     {"x_mm", c.location.x()},
+                                     {"y_mm", c.location.y()}});
+            }
+            nlohmann::json frame{{"index", index},
+                                 {"name", key.name},
+                                 {"time", key.time},
+                                 {"crease_samples", sampling.creaseSamples},
+                                 {"flatness_mm", e.metrics.flatnessMax},
+                                 {"angle_sum_deg", e.metrics.angleSumErrorMax},
+                                 {"isometry_mm", e.metrics.isometryMax},
+                                 {"fold_error_deg", e.metrics.foldErrorMax},
+                                 {"ruling_crossings", e.metrics.rulingCrossingCount()},
+                                 {"crossings", crossings},
+                                 {"focal_violations", e.metrics.focal.violations},
+                                 {"tangent_rulings", e.metrics.tangentRulings},
+                                 {"valid", e.metrics.valid()},
+                                 {"gap_mean_mm", e.gap.mean},
+                                 {"gap_max_mm", e.gap.max},
+                                 {"gap_rms_mm", e.gap.rms}};
+            if (std::isfinite(e.metrics.focal.margin)) {
+                frame["focal_margin"] = e.metrics.focal.margin;
+            }
+            results.push_back(std::move(frame));
+        } else {
+            out << std::left << std::setw(4) << index << std::setw(10) << key.name << std::right
+                << std::scientific << std::setprecision(2) << std::setw(13)
+                << e.metrics.flatnessMax << std::setw(14) << e.metrics.angleSumErrorMax
+                << std::setw(13) << e.metrics.isometryMax << std::defaultfloat << std::setw(10)
+                << e.metrics.rulingCrossingCount() << std::fixed << std::setprecision(4)
+                << std::setw(12) << e.gap.mean << std::setw(11) << e.gap.max << std::defaultfloat
+                << std::setprecision(6) << "  " << (e.metrics.valid() ? "yes" : "NO") << '\n';
+        }
+    }
+    if (options.json) {
+        out << results.dump(2) << '\n';
+    }
+    return kOk;
+}
+
+std::string safeName(const std::string& name) {
+    std::string result;
+    for (char c : name) {
+        result += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+    }
+    return result.empty() ? "frame" : result;
+}
+
+int exportCommand(const Options& options, std::ostream& out) {
+    if (!options.format) {
+        throw UsageError("export needs --format fold or --format obj");
+    }
+    if (*options.format != "fold" && *options.format != "obj") {
+        throw UsageError("unknown export format '" + *options.format + "' (use fold or obj)");
+    }
+    if (!options.output) {
+        throw UsageError("export needs an output file: -o OUT");
+    }
+    const Project project = readProjectFile(options.file);
+    const Sampling sampling = samplingFor(project, options);
+    const std::vector<int> frames = selectedFrames(project, options);
+    if (*options.format == "fold") {
+        ExportOptions exportOptions;
+        exportOptions.keyFrames = frames;
+        exportOptions.sampling = sampling;
+        exportOptions.creator = "Rotafold " ROTAFOLD_VERSION;
+        writeTextFileAtomically(*options.output, exportFold(project, exportOptions));
+        out << "wrote " << *options.output << " (FOLD 1.2, " << frames.size() << " folded frame(s))\n";
+        return kOk;
+    }
+    const std::filesystem::path target(*options.output);
+    for (int index : frames) {
+        std::filesystem::path path = target;
+        if (!options.frame) {
+            path = target.parent_path() / (target.stem().string() + "-" + std::to_string(index) +
+                                           "-" + safeName(project.keyFrames[index].name) +
+                                           (target.has_extension() ? target.extension().string() : ".obj"));
+        }
+        writeTextFileAtomically(path, exportObj(project, index, sampling));
+        out << "wrote " << path.string() << '\n';
+    }
+    return kOk;
+}
+
+}  // namespace
+
+int run(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err) {
+    for (const std::string& a : arguments) {
+        if (a == "-h" || a == "--help") {
+            out << kUsageText;
+            return kOk;
+        }
+        if (a == "--version") {
+            out << "rotafold-cli " ROTAFOLD_VERSION "\n";
+            return kOk;
+        }
+    }
+    try {
+        const Options options = parse(arguments);
+        if (options.command == "info") {
+            return info(options, out);
+        }
+        if (options.command == "evaluate") {
+            return evaluate(options, out);
+        }
+        if (options.command == "export") {
+            return exportCommand(options, out);
+        }
+        throw UsageError("unknown command '" + options.command + "'");
+    } catch (const UsageError& error) {
+        err << "rotafold-cli: " << error.what() << "\n\n" << kUsageText;
+        return kUsage;
+    } catch (const Error& error) {
+        err << "rotafold-cli: " << error.what() << '\n';
+        return kBadInput;
+    } catch (const std::exception& error) {
+        err << "rotafold-cli: unexpected error: " << error.what() << '\n';
+        return kBadInput;
+    }
+}
+
+}  // namespace rotafold::cli

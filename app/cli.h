@@ -1,0 +1,16 @@
+#pragma once
+// rotafold-cli: the headless command-line tool (info, evaluate, export). Kept out of main() so
+// that the tests can run it in-process.
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace rotafold::cli {
+
+enum ExitCode { kOk = 0, kBadInput = 1, kUsage = 2 };
+
+// Runs the tool on `arguments` (without the program name); returns the exit code.
+int run(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err);
+
+}  // namespace rotafold::cli

@@ -1,0 +1,27 @@
+#pragma once
+// Exports of folded states: FOLD 1.2 (crease pattern plus folded forms) and Wavefront OBJ.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rotafold/project.h"
+#include "rotafold/sampling.h"
+
+namespace rotafold {
+
+struct ExportOptions {
+    std::vector<int> keyFrames;  // indices into project.keyFrames, in export order
+    Sampling sampling = exportSampling();
+    std::string creator = "Rotafold";
+};
+
+// FOLD 1.2 JSON text (docs/file-format.md, "FOLD export"). Throws Error for bad indices.
+std::string exportFold(const Project& project, const ExportOptions& options);
+// OBJ text of one key frame: all N segments posed, one group per segment, per-face normals.
+std::string exportObj(const Project& project, int keyFrame, const Sampling& sampling);
+
+// Writes text next to the target and renames it into place. Throws Error on failure.
+void writeTextFileAtomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace rotafold

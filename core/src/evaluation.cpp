@@ -1,0 +1,31 @@
+#include "rotafold/evaluation.h"
+
+#include "rotafold/error.h"
+
+namespace rotafold {
+
+SegmentBuilder makeBuilder(const Project& project, const Sampling& sampling) {
+    sampling.validate();
+    return SegmentBuilder(CreasePattern(project.pattern, sampling.curveSegments), sampling);
+}
+
+SegmentShape buildKeyFrame(const SegmentBuilder& builder, const Project& project, int index) {
+    if (index < 0 || index >= static_cast<int>(project.keyFrames.size())) {
+        throw InvalidInputError("there is no key frame " + std::to_string(index) + " (the project has " +
+                                std::to_string(project.keyFrames.size()) + ")");
+    }
+    BuildOptions options;
+    options.flatLimitDirection = project.flatLimitDirection(index);
+    return builder.build(project.keyFrames[index].fold, options);
+}
+
+FrameEvaluation evaluateKeyFrame(const SegmentBuilder& builder, const Project& project, int index) {
+    FrameEvaluation evaluation;
+    evaluation.shape = buildKeyFrame(builder, project, index);
+    evaluation.metrics = measureSegment(evaluation.shape);
+    evaluation.gap = measureGap(evaluation.shape, project.keyFrames[index].pose,
+                                project.pattern.segmentCount, builder.sampling().gapSamples);
+    return evaluation;
+}
+
+}  // namespace rotafold

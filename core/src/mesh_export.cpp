@@ -1,0 +1,323 @@
+#include "rotafold/mesh_export.h"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "rotafold/boundary_fold.h"
+#include "rotafold/error.h"
+#include "rotafold/evaluation.h"
+
+namespace rotafold {
+
+namespace {
+
+using nlohmann::json;
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+enum class EdgeKind { CentralCrease, BoundaryCrease, PaperEdge, Ruling };
+
+struct SegmentEdge {
+    int a = 0, b = 0;  // a→b runs counter-clockwise in its first face
+    EdgeKind kind = EdgeKind::Ruling;
+    double foldAngle = 0.0;  // [rad], this frame
+};
+
+// The edges of one segment's mesh with their kind and fold angle in this frame.
+std::vector<SegmentEdge> segmentEdges(const SegmentShape& shape, const CreasePattern& pattern,
+                                      const SegmentPose& pose) {
+    std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> faceOfEdge;  // face, forward
+    for (std::size_t f = 0; f < shape.faces.size(); ++f) {
+        const auto& v = shape.faces[f].vertices;
+        for (std::size_t j = 0; j < v.size(); ++j) {
+            const int a = v[j], b = v[(j + 1) % v.size()];
+            faceOfEdge[{std::min(a, b), std::max(a, b)}].emplace_back(static_cast<int>(f), a < b);
+        }
+    }
+    const int n = shape.creaseSampleCount;
+    const int segments = pattern.segmentCount();
+    std::vector<SegmentEdge> edges;
+    edges.reserve(faceOfEdge.size());
+    for (const auto& [key, faces] : faceOfEdge) {
+        SegmentEdge edge;
+        const bool forward = faces.front().second;
+        edge.a = forward ? key.first : key.second;
+        edge.b = forward ? key.second : key.first;
+        if (faces.size() == 1) {
+            const Eigen::Vector2d middle = 0.5 * (shape.vertices2d[edge.a] + shape.vertices2d[edge.b]);
+            const LoopLabel label = pattern.nearestOutlinePart(middle);
+            if (label == LoopLabel::Edge) {
+                edge.kind = EdgeKind::PaperEdge;
+            } else {
+                edge.kind = EdgeKind::BoundaryCrease;
+                const bool left = label == LoopLabel::LeftBoundary;
+                const double u = 0.5 * (pattern.boundaryArcLength(shape.vertexSigma[edge.a], left) +
+                                        pattern.boundaryArcLength(shape.vertexSigma[edge.b], left));
+                edge.foldAngle = boundaryFoldAngle(shape, pose, segments, std::max(u, 0.0));
+            }
+        } else if (key.first < n && key.second == key.first + 1) {
+            edge.kind = EdgeKind::CentralCrease;
+            // The face that runs a→b is on the left of the edge (math.md §1.6 sign).
+            const Face* leftFace = nullptr;
+            const Face* rightFace = nullptr;
+            for (const auto& [f, isForward] : faces) {
+                (isForward == forward ? leftFace : rightFace) = &shape.faces[f];
+            }
+            if (leftFace && rightFace) {
+                const Eigen::Vector3d nL = faceNormal(shape, *leftFace);
+                const Eigen::Vector3d nR = faceNormal(shape, *rightFace);
+                const Eigen::Vector3d e =
+                    (shape.vertices3d[edge.b] - shape.vertices3d[edge.a]).normalized();
+                edge.foldAngle = std::atan2(nR.cross(nL).dot(e), nL.dot(nR));
+            }
+        }
+        edges.push_back(edge);
+    }
+    return edges;
+}
+
+struct FrameMesh {
+    std::vector<std::vector<int>> faces;  // whole sheet, segment-major
+    std::vector<std::array<int, 2>> edges;
+    std::vector<EdgeKind> edgeKinds;
+    std::vector<double> edgeFoldAngles;  // [rad]
+    std::vector<Eigen::Vector2d> flat;
+    std::vector<Eigen::Vector3d> folded;
+    std::vector<int> vertexSegment;
+};
+
+FrameMesh sheetMesh(const SegmentShape& shape, const CreasePattern& pattern, const SegmentPose& pose) {
+    const int segments = pattern.segmentCount();
+    const auto perSegment = static_cast<int>(shape.vertices2d.size());
+    const std::vector<SegmentEdge> edges = segmentEdges(shape, pattern, pose);
+    FrameMesh mesh;
+    for (int k = 0; k < segments; ++k) {
+        const double angle = pattern.segmentAngle() * k;
+        const Eigen::Matrix2d spin = Eigen::Rotation2Dd(angle).toRotationMatrix();
+        const Eigen::Isometry3d transform = segmentCopyTransform(pose, k, segments);
+        for (int v = 0; v < perSegment; ++v) {
+            mesh.flat.push_back(spin * shape.vertices2d[v]);
+            mesh.folded.push_back(transform * shape.vertices3d[v]);
+            mesh.vertexSegment.push_back(k);
+        }
+        const int offset = k * perSegment;
+        for (const Face& face : shape.faces) {
+            std::vector<int> indices;
+            indices.reserve(face.vertices.size());
+            for (int v : face.vertices) {
+                indices.push_back(v + offset);
+            }
+            mesh.faces.push_back(std::move(indices));
+        }
+        for (const SegmentEdge& edge : edges) {
+            mesh.edges.push_back({edge.a + offset, edge.b + offset});
+            mesh.edgeKinds.push_back(edge.kind);
+            mesh.edgeFoldAngles.push_back(edge.foldAngle);
+        }
+    }
+    return mesh;
+}
+
+json coordinates2d(const std::vector<Eigen::Vector2d>& points) {
+    json array = json::array();
+    for (const Eigen::Vector2d& p : points) {
+        array.push_back({p.x(), p.y()});
+    }
+    return array;
+}
+
+json coordinates3d(const std::vector<Eigen::Vector3d>& points) {
+    json array = json::array();
+    for (const Eigen::Vector3d& p : points) {
+        array.push_back({p.x(), p.y(), p.z()});
+    }
+    return array;
+}
+
+// Assignments and fold angles [deg] with consistent signs: valley +, mountain −. `creaseSign`
+// gives each crease kind its assignment where the angle does not decide it (flat, or wrapped
+// past ±180° by a small penetration between segments).
+void assignEdges(const FrameMesh& mesh, double centralSign, double boundarySign, json& assignment,
+                 json& foldAngle) {
+    assignment = json::array();
+    foldAngle = json::array();
+    for (std::size_t e = 0; e < mesh.edges.size(); ++e) {
+        const EdgeKind kind = mesh.edgeKinds[e];
+        if (kind == EdgeKind::PaperEdge || kind == EdgeKind::Ruling) {
+            assignment.push_back(kind == EdgeKind::PaperEdge ? "B" : "F");
+            foldAngle.push_back(0.0);
+            continue;
+        }
+        const double expected = kind == EdgeKind::CentralCrease ? centralSign : boundarySign;
+        double degrees = mesh.edgeFoldAngles[e] * kDegrees;
+        if (degrees * expected < 0.0 && std::abs(degrees) > 90.0) {
+            degrees = 180.0 * expected;  // wrapped: the crease is folded flat (±180°)
+        }
+        const double sign = degrees != 0.0 ? (degrees > 0.0 ? 1.0 : -1.0) : expected;
+        assignment.push_back(sign > 0.0 ? "V" : "M");
+        foldAngle.push_back(degrees);
+    }
+}
+
+double signOf(double x, double fallback) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : fallback); }
+
+}  // namespace
+
+void writeTextFileAtomically(const std::filesystem::path& path, const std::string& text) {
+    const std::filesystem::path temporary = path.string() + ".rotafold-tmp";
+    {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        if (!out) {
+            throw Error("cannot write '" + path.string() + "': the folder does not exist or is not writable");
+        }
+        out << text;
+        out.flush();
+        if (!out) {
+            std::filesystem::remove(temporary);
+            throw Error("writing '" + path.string() + "' failed (disk full?); the old file is unchanged");
+        }
+    }
+    std::error_code error;
+    std::filesystem::rename(temporary, path, error);
+    if (error) {
+        std::filesystem::remove(temporary);
+        throw Error("cannot replace '" + path.string() + "': " + error.message());
+    }
+}
+
+std::string exportFold(const Project& project, const ExportOptions& options) {
+    project.validate();
+    if (options.keyFrames.empty()) {
+        throw InvalidInputError("nothing to export: no key frame selected");
+    }
+    const SegmentBuilder builder = makeBuilder(project, options.sampling);
+    const CreasePattern& pattern = builder.pattern();
+    const int last = static_cast<int>(project.keyFrames.size()) - 1;
+
+    // Mountain/valley of each crease from the motion: the central crease by the final fold, the
+    // boundary creases by the first key frame where they are clearly folded but not flat-folded.
+    double centralSign = 0.0;
+    for (double rho : project.keyFrames[last].fold.foldAngle) {
+        centralSign += rho;
+    }
+    centralSign = signOf(centralSign, 1.0);
+    double boundarySign = 0.0;
+    const double middle = 0.5 * project.pattern.boundaryLength;
+    for (int k = 0; k <= last && boundarySign == 0.0; ++k) {
+        const SegmentShape shape = buildKeyFrame(builder, project, k);
+        const double fold = std::abs(boundaryFoldAngle(shape, project.keyFrames[k].pose,
+                                                       pattern.segmentCount(), middle));
+        if (fold * kDegrees > 1.0 && fold * kDegrees < 150.0) {
+            boundarySign = signOf(boundaryFoldAngle(shape, project.keyFrames[k].pose,
+                                                    pattern.segmentCount(), middle),
+                                  -1.0);
+        }
+    }
+    if (boundarySign == 0.0) {
+        boundarySign = -centralSign;
+    }
+
+    std::vector<FrameMesh> meshes;
+    for (int index : options.keyFrames) {
+        const SegmentShape shape = buildKeyFrame(builder, project, index);
+        meshes.push_back(sheetMesh(shape, pattern, project.keyFrames[index].pose));
+    }
+    // The crease pattern is meshed as the last exported frame (the folded target).
+    const FrameMesh& top = meshes.back();
+    json root;
+    root["file_spec"] = 1.2;
+    root["file_creator"] = options.creator;
+    root["file_title"] = project.title;
+    root["file_classes"] = json::array({options.keyFrames.size() > 1 ? "animation" : "singleModel"});
+    root["frame_title"] = "crease pattern";
+    root["frame_classes"] = json::array({"creasePattern"});
+    root["frame_attributes"] = json::array({"2D"});
+    root["frame_unit"] = "mm";
+    root["vertices_coords"] = coordinates2d(top.flat);
+    root["faces_vertices"] = top.faces;
+    root["edges_vertices"] = top.edges;
+    json assignment, foldAngle;
+    assignEdges(top, centralSign, boundarySign, assignment, foldAngle);
+    root["edges_assignment"] = assignment;
+    root["edges_foldAngle"] = foldAngle;
+    root["rotafold:vertices_segment"] = top.vertexSegment;
+    root["rotafold:segments"] = project.pattern.segmentCount;
+
+    json frames = json::array();
+    for (std::size_t f = 0; f < meshes.size(); ++f) {
+        const FrameMesh& mesh = meshes[f];
+        const KeyFrame& key = project.keyFrames[options.keyFrames[f]];
+        json frame;
+        frame["frame_title"] = key.name;
+        frame["frame_inherit"] = true;
+        frame["frame_parent"] = 0;
+        frame["frame_classes"] = json::array({"foldedForm"});
+        frame["frame_attributes"] = json::array({"3D"});
+        frame["vertices_coords"] = coordinates3d(mesh.folded);
+        if (mesh.faces != top.faces || mesh.edges != top.edges) {
+            // Rulings end elsewhere in this frame, so its mesh has its own vertices and faces.
+            frame["faces_vertices"] = mesh.faces;
+            frame["edges_vertices"] = mesh.edges;
+            frame["rotafold:vertices_flatCoords"] = coordinates2d(mesh.flat);
+            frame["rotafold:vertices_segment"] = mesh.vertexSegment;
+        }
+        assignEdges(mesh, centralSign, boundarySign, assignment, foldAngle);
+        frame["edges_assignment"] = assignment;
+        frame["edges_foldAngle"] = foldAngle;
+        frame["rotafold:key_frame_index"] = options.keyFrames[f];
+        frame["rotafold:time"] = key.time;
+        const Eigen::Quaterniond& q = key.pose.rotation;
+        frame["rotafold:pose"] = json{
+            {"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+            {"translation_mm", {key.pose.translation.x(), key.pose.translation.y(),
+                                key.pose.translation.z()}}};
+        frame["rotafold:fold_angle_rad"] = key.fold.foldAngle;
+        frame["rotafold:torsion_per_mm"] = key.fold.torsion;
+        frames.push_back(std::move(frame));
+    }
+    root["file_frames"] = frames;
+    return root.dump(1) + "\n";
+}
+
+std::string exportObj(const Project& project, int keyFrame, const Sampling& sampling) {
+    project.validate();
+    const SegmentBuilder builder = makeBuilder(project, sampling);
+    const SegmentShape shape = buildKeyFrame(builder, project, keyFrame);
+    const KeyFrame& key = project.keyFrames[keyFrame];
+    const int segments = project.pattern.segmentCount;
+    std::ostringstream out;
+    out.precision(10);
+    out << "# Rotafold OBJ export: '" << project.title << "', key frame '" << key.name
+        << "', units mm\n";
+    out << "# " << segments << " segments, " << shape.vertices3d.size() << " vertices and "
+        << shape.faces.size() << " faces each\n";
+    const auto perSegment = static_cast<int>(shape.vertices3d.size());
+    for (int k = 0; k < segments; ++k) {
+        const Eigen::Isometry3d transform = segmentCopyTransform(key.pose, k, segments);
+        out << "g segment_" << k << "\n";
+        for (const Eigen::Vector3d& v : shape.vertices3d) {
+            const Eigen::Vector3d p = transform * v;
+            out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+        }
+        for (const Face& face : shape.faces) {
+            const Eigen::Vector3d normal = transform.linear() * faceNormal(shape, face);
+            out << "vn " << normal.x() << ' ' << normal.y() << ' ' << normal.z() << '\n';
+        }
+        for (std::size_t f = 0; f < shape.faces.size(); ++f) {
+            out << 'f';
+            const auto normalIndex = k * shape.faces.size() + f + 1;
+            for (int v : shape.faces[f].vertices) {
+                out << ' ' << (k * perSegment + v + 1) << "//" << normalIndex;
+            }
+            out << '\n';
+        }
+    }
+    return out.str();
+}
+
+}  // namespace rotafold

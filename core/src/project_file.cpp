@@ -1,0 +1,326 @@
+#include "rotafold/project_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "rotafold/error.h"
+#include "rotafold/mesh_export.h"
+
+namespace rotafold {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kFormatName = "rotafold-project";
+
+// Reads typed fields and names the offending one (as a JSON pointer) in every error.
+class FieldReader {
+public:
+    explicit FieldReader(std::string source) : m_source(std::move(source)) {}
+
+    [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+        throw FileFormatError(m_source, path, message);
+    }
+
+    const json& member(const json& object, const std::string& path, const char* key) const {
+        if (!object.is_object()) {
+            fail(path, "must be a JSON object");
+        }
+        const auto it = object.find(key);
+        if (it == object.end()) {
+            fail(path + "/" + key, "is missing");
+        }
+        return *it;
+    }
+
+    const json* optionalMember(const json& object, const char* key) const {
+        const auto it = object.find(key);
+        return it == object.end() ? nullptr : &*it;
+    }
+
+    double number(const json& value, const std::string& path) const {
+        if (!value.is_number()) {
+            fail(path, "must be a number (got " + std::string(value.type_name()) + ")");
+        }
+        const double x = value.get<double>();
+        if (!std::isfinite(x)) {
+            fail(path, "must be a finite number");
+        }
+        return x;
+    }
+
+    int integer(const json& value, const std::string& path) const {
+        if (!value.is_number_integer()) {
+            fail(path, "must be an integer (got " + std::string(value.type_name()) + ")");
+        }
+        const auto x = value.get<std::int64_t>();
+        if (x < -1000000000 || x > 1000000000) {
+            fail(path, "is out of range");
+        }
+        return static_cast<int>(x);
+    }
+
+    std::string string(const json& value, const std::string& path) const {
+        if (!value.is_string()) {
+            fail(path, "must be a string (got " + std::string(value.type_name()) + ")");
+        }
+        return value.get<std::string>();
+    }
+
+    std::vector<double> numbers(const json& value, const std::string& path, std::size_t minCount,
+                                std::size_t maxCount) const {
+        if (!value.is_array()) {
+            fail(path, "must be an array of numbers (got " + std::string(value.type_name()) + ")");
+        }
+        if (value.size() < minCount || value.size() > maxCount) {
+            fail(path, "must have between " + std::to_string(minCount) + " and " +
+                           std::to_string(maxCount) + " entries (got " +
+                           std::to_string(value.size()) + ")");
+        }
+        std::vector<double> result;
+        result.reserve(value.size());
+        for (std::size_t k = 0; k < value.size(); ++k) {
+            result.push_back(number(value[k], path + "/" + std::to_string(k)));
+        }
+        return result;
+    }
+
+    // Runs a validation and reports its message against `path`.
+    template <class F>
+    void check(const std::string& path, F&& validation) const {
+        try {
+            validation();
+        } catch (const InvalidInputError& error) {
+            fail(path, error.what());
+        }
+    }
+
+private:
+    std::string m_source;
+};
+
+Sampling readSampling(const FieldReader& reader, const json& object, const std::string& path,
+                      Sampling sampling) {
+    if (!object.is_object()) {
+        reader.fail(path, "must be a JSON object");
+    }
+    if (const json* v = reader.optionalMember(object, "crease_samples")) {
+        sampling.creaseSamples = reader.integer(*v, path + "/crease_samples");
+    }
+    if (const json* v = reader.optionalMember(object, "integrator_substeps")) {
+        sampling.integratorSubsteps = reader.integer(*v, path + "/integrator_substeps");
+    }
+    if (const json* v = reader.optionalMember(object, "gap_samples")) {
+        sampling.gapSamples = reader.integer(*v, path + "/gap_samples");
+    }
+    if (const json* v = reader.optionalMember(object, "curve_segments")) {
+        sampling.curveSegments = reader.integer(*v, path + "/curve_segments");
+    }
+    reader.check(path, [&] { sampling.validate(); });
+    return sampling;
+}
+
+json writeSampling(const Sampling& sampling) {
+    return json{{"crease_samples", sampling.creaseSamples},
+                {"integrator_substeps", sampling.integratorSubsteps},
+                {"gap_samples", sampling.gapSamples},
+                {"curve_segments", sampling.curveSegments}};
+}
+
+SegmentPose readPose(const FieldReader& reader, const json& object, const std::string& path) {
+    const std::vector<double> q =
+        reader.numbers(reader.member(object, path, "rotation_wxyz"), path + "/rotation_wxyz", 4, 4);
+    const std::vector<double> t = reader.numbers(reader.member(object, path, "translation_mm"),
+                                                 path + "/translation_mm", 3, 3);
+    SegmentPose pose;
+    pose.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+    const double norm2 = pose.rotation.squaredNorm();
+    if (std::abs(norm2 - 1.0) > 1e-3) {
+        reader.fail(path + "/rotation_wxyz", "must be a unit quaternion (its length is " +
+                                                 std::to_string(std::sqrt(norm2)) + ")");
+    }
+    // Normalise only what is visibly off, so that written files read back bit for bit.
+    if (std::abs(norm2 - 1.0) > 1e-12) {
+        pose.rotation.normalize();
+    }
+    pose.translation = Eigen::Vector3d(t[0], t[1], t[2]);
+    return pose;
+}
+
+Project readVersion1(const FieldReader& reader, const json& root) {
+    Project project;
+    if (const json* title = reader.optionalMember(root, "title")) {
+        project.title = reader.string(*title, "/title");
+    }
+    const json& pattern = reader.member(root, "", "pattern");
+    CreasePatternSpec& spec = project.pattern;
+    spec.segmentCount = reader.integer(reader.member(pattern, "/pattern", "segments"), "/pattern/segments");
+    spec.boundaryLength = reader.number(reader.member(pattern, "/pattern", "boundary_length_mm"),
+                                        "/pattern/boundary_length_mm");
+    spec.boundaryCurvature = reader.number(
+        reader.member(pattern, "/pattern", "boundary_curvature_per_mm"), "/pattern/boundary_curvature_per_mm");
+    const std::string rim = reader.string(reader.member(pattern, "/pattern", "rim"), "/pattern/rim");
+    if (rim == "straight") {
+        spec.rim = RimShape::Straight;
+    } else if (rim == "arc") {
+        spec.rim = RimShape::Arc;
+    } else {
+        reader.fail("/pattern/rim", "must be \"straight\" or \"arc\" (got \"" + rim + "\")");
+    }
+    const json& crease = reader.member(pattern, "/pattern", "crease");
+    spec.creaseStartAngle = reader.number(reader.member(crease, "/pattern/crease", "start_angle_rad"),
+                                          "/pattern/crease/start_angle_rad");
+    spec.creaseCurvature = reader.numbers(reader.member(crease, "/pattern/crease", "curvature_per_mm"),
+                                          "/pattern/crease/curvature_per_mm", 1, 1000);
+    reader.check("/pattern", [&] { spec.validate(); });
+
+    if (const json* sampling = reader.optionalMember(root, "sampling")) {
+        if (const json* edit = reader.optionalMember(*sampling, "edit")) {
+            project.editSampling = readSampling(reader, *edit, "/sampling/edit", Sampling{});
+        }
+        if (const json* out = reader.optionalMember(*sampling, "export")) {
+            project.exportSampling = readSampling(reader, *out, "/sampling/export", exportSampling());
+        }
+    }
+
+    const json& keys = reader.member(root, "", "key_frames");
+    if (!keys.is_array() || keys.empty()) {
+        reader.fail("/key_frames", "must be a non-empty array of key frames");
+    }
+    if (keys.size() > 100000) {
+        reader.fail("/key_frames", "has more than 100000 key frames");
+    }
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+        const std::string path = "/key_frames/" + std::to_string(k);
+        const json& key = keys[k];
+        KeyFrame frame;
+        if (const json* name = reader.optionalMember(key, "name")) {
+            frame.name = reader.string(*name, path + "/name");
+        }
+        frame.time = reader.number(reader.member(key, path, "time"), path + "/time");
+        if (k > 0 && !(frame.time > project.keyFrames.back().time)) {
+            reader.fail(path + "/time", "key frame times must increase strictly");
+        }
+        frame.fold.foldAngle = reader.numbers(reader.member(key, path, "fold_angle_rad"),
+                                              path + "/fold_angle_rad", 1, 1000);
+        frame.fold.torsion = reader.numbers(reader.member(key, path, "torsion_per_mm"),
+                                            path + "/torsion_per_mm", 1, 1000);
+        reader.check(path, [&] { frame.fold.validate(); });
+        frame.pose = readPose(reader, reader.member(key, path, "pose"), path + "/pose");
+        project.keyFrames.push_back(std::move(frame));
+    }
+    return project;
+}
+
+// 1-based line and column of a byte offset, for parse errors.
+std::string lineAndColumn(std::string_view text, std::size_t offset) {
+    std::size_t line = 1, column = 1;
+    for (std::size_t k = 0; k < offset && k < text.size(); ++k) {
+        if (text[k] == '\n') {
+            ++line;
+            column = 1;
+        } else {
+            ++column;
+        }
+    }
+    return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+}  // namespace
+
+Project parseProject(std::string_view text, const std::string& sourceName) {
+    const FieldReader reader(sourceName);
+    if (text.size() > kMaxProjectFileBytes) {
+        reader.fail("", "the file is larger than 64 MiB; it is not a Rotafold project");
+    }
+    json root;
+    try {
+        root = json::parse(text.begin(), text.end());
+    } catch (const json::parse_error& error) {
+        std::string message = error.what();
+        const auto colon = message.rfind(": ");
+        if (colon != std::string::npos) {
+            message = message.substr(colon + 2);
+        }
+        reader.fail("", "not valid JSON at " + lineAndColumn(text, error.byte > 0 ? error.byte - 1 : 0) +
+                            " (" + message + ")");
+    }
+    if (!root.is_object()) {
+        reader.fail("", "the top level must be a JSON object");
+    }
+    const std::string format = reader.string(reader.member(root, "", "format"), "/format");
+    if (format != kFormatName) {
+        reader.fail("/format", "must be \"" + std::string(kFormatName) + "\" (got \"" + format +
+                                   "\"); this is not a Rotafold project");
+    }
+    const int version = reader.integer(reader.member(root, "", "version"), "/version");
+    if (version < 1 || version > kProjectFormatVersion) {
+        reader.fail("/version", "format version " + std::to_string(version) +
+                                    " is not supported; this build of Rotafold reads versions 1 to " +
+                                    std::to_string(kProjectFormatVersion) +
+                                    (version > kProjectFormatVersion ? " (the file is from a newer Rotafold)"
+                                                                     : ""));
+    }
+    return readVersion1(reader, root);
+}
+
+std::string serializeProject(const Project& project) {
+    json keys = json::array();
+    for (const KeyFrame& key : project.keyFrames) {
+        const Eigen::Quaterniond& q = key.pose.rotation;
+        keys.push_back(json{
+            {"name", key.name},
+            {"time", key.time},
+            {"fold_angle_rad", key.fold.foldAngle},
+            {"torsion_per_mm", key.fold.torsion},
+            {"pose",
+             json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                  {"translation_mm",
+                   {key.pose.translation.x(), key.pose.translation.y(), key.pose.translation.z()}}}}});
+    }
+    const CreasePatternSpec& spec = project.pattern;
+    const json root{
+        {"format", kFormatName},
+        {"version", kProjectFormatVersion},
+        {"title", project.title},
+        {"pattern",
+         json{{"segments", spec.segmentCount},
+              {"boundary_length_mm", spec.boundaryLength},
+              {"boundary_curvature_per_mm", spec.boundaryCurvature},
+              {"rim", spec.rim == RimShape::Arc ? "arc" : "straight"},
+              {"crease", json{{"start_angle_rad", spec.creaseStartAngle},
+                              {"curvature_per_mm", spec.creaseCurvature}}}}},
+        {"sampling", json{{"edit", writeSampling(project.editSampling)},
+                          {"export", writeSampling(project.exportSampling)}}},
+        {"key_frames", keys}};
+    return root.dump(2) + "\n";
+}
+
+Project readProjectFile(const std::filesystem::path& path) {
+    const std::string source = path.string();
+    std::error_code error;
+    const auto size = std::filesystem::file_size(path, error);
+    if (error) {
+        throw FileFormatError(source, "", "cannot open the file (" + error.message() + ")");
+    }
+    if (size > kMaxProjectFileBytes) {
+        throw FileFormatError(source, "", "the file is larger than 64 MiB; it is not a Rotafold project");
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        throw FileFormatError(source, "", "cannot open the file for reading");
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parseProject(text.str(), source);
+}
+
+void writeProjectFile(const std::filesystem::path& path, const Project& project) {
+    project.validate();
+    writeTextFileAtomically(path, serializeProject(project));
+}
+
+}  // namespace rotafold
