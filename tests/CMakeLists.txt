@@ -4,12 +4,14 @@ set(ROTAFOLD_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(ROTAFOLD_EXAMPLES_DIR ${PROJECT_SOURCE_DIR}/resources/examples)
 
 add_library(rotafold_test_support STATIC core/test_support.cpp)
+set_target_properties(rotafold_test_support PROPERTIES AUTOMOC OFF)
 target_include_directories(rotafold_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rotafold_test_support PUBLIC rotafold::core GTest::gtest
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(rotafold_test_support PUBLIC
     ROTAFOLD_TEST_DATA_DIR="${ROTAFOLD_TEST_DATA_DIR}"
-    ROTAFOLD_EXAMPLES_DIR="${ROTAFOLD_EXAMPLES_DIR}")
+    ROTAFOLD_EXAMPLES_DIR="${ROTAFOLD_EXAMPLES_DIR}"
+    ROTAFOLD_EXAMPLE_FILE="${ROTAFOLD_EXAMPLES_DIR}/origami-sphere-6.rfold")
 
 add_executable(rotafold_core_tests
     core/pchip_test.cpp
@@ -19,7 +21,37 @@ add_executable(rotafold_core_tests
     core/inverse_test.cpp
     core/degenerate_test.cpp
     core/gap_pose_test.cpp
+    core/project_file_test.cpp
 )
+set_target_properties(rotafold_core_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_core_tests PRIVATE rotafold_test_support GTest::gtest_main
                       rotafold_warnings)
 gtest_discover_tests(rotafold_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
+add_executable(rotafold_cli_tests cli/cli_test.cpp)
+set_target_properties(rotafold_cli_tests PROPERTIES AUTOMOC OFF)
+target_link_libraries(rotafold_cli_tests PRIVATE rotafold_test_support rotafold_cli_lib
+                      GTest::gtest_main rotafold_warnings)
+gtest_discover_tests(rotafold_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+
+# The real executable: exit codes as a user's script sees them.
+add_test(NAME cli.binary.info COMMAND rotafold-cli info ${ROTAFOLD_EXAMPLES_DIR}/origami-sphere-6.rfold)
+add_test(NAME cli.binary.usage COMMAND rotafold-cli)
+add_test(NAME cli.binary.bad_input COMMAND rotafold-cli info ${ROTAFOLD_TEST_DATA_DIR}/bad/binary.rfold)
+set_tests_properties(cli.binary.info PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "Key frames   3")
+set_tests_properties(cli.binary.usage cli.binary.bad_input PROPERTIES LABELS cli WILL_FAIL TRUE)
+
+find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+add_executable(rotafold_model_tests model/document_test.cpp)
+target_link_libraries(rotafold_model_tests PRIVATE rotafold_test_support rotafold::model Qt6::Test
+                      GTest::gtest_main rotafold_warnings)
+gtest_discover_tests(rotafold_model_tests PROPERTIES LABELS model DISCOVERY_TIMEOUT 60)
+
+if(ROTAFOLD_BUILD_GUI)
+  add_executable(rotafold_ui_tests ui/ui_test_main.cpp ui/viewport_test.cpp)
+  target_link_libraries(rotafold_ui_tests PRIVATE rotafold_test_support rotafold::ui Qt6::Test
+                        GTest::gtest rotafold_warnings)
+  # PRE_TEST: discovery at build time would start a QApplication where there is no display.
+  gtest_discover_tests(rotafold_ui_tests DISCOVERY_MODE PRE_TEST
+                       PROPERTIES LABELS ui DISCOVERY_TIMEOUT 60)
+endif()

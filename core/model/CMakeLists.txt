@@ -1,0 +1,10 @@
+# rotafold::model — the document the GUI drives: QObject signals, undo and autosave.
+# Links Qt6::Core and Qt6::Gui only, never Widgets or VTK.
+add_library(rotafold_model STATIC
+    include/rotafold/model/document.h
+    src/document.cpp
+)
+add_library(rotafold::model ALIAS rotafold_model)
+target_include_directories(rotafold_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rotafold_model PUBLIC rotafold::core Qt6::Core Qt6::Gui
+                      PRIVATE rotafold_warnings)

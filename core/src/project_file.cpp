@@ -247,6 +247,12 @@ Project parseProject(std::string_view text, const std::string& sourceName) {
         }
         reader.fail("", "not valid JSON at " + lineAndColumn(text, error.byte > 0 ? error.byte - 1 : 0) +
                             " (" + message + ")");
+    } catch (const json::exception& error) {
+        // e.g. out_of_range 406: a number too large for a double ("1e999").
+        std::string message = error.what();
+        const auto bracket = message.find("] ");
+        reader.fail("", "not a usable JSON file (" +
+                            (bracket == std::string::npos ? message : message.substr(bracket + 2)) + ")");
     }
     if (!root.is_object()) {
         reader.fail("", "the top level must be a JSON object");

@@ -29,6 +29,8 @@ SegmentBuilder builderFor(const CreasePatternSpec& spec, int creaseSamples);
 const nlohmann::json& referenceValues();   // math.md reference_values.json
 const nlohmann::json& referenceExample();  // math.md reference_example.json
 std::string dataPath(const std::string& relative);
+// Parses a JSON file under tests/data.
+nlohmann::json readJson(const std::string& relative);
 std::string examplePath(const std::string& name);
 
 }  // namespace rotafold::test

@@ -1,0 +1,215 @@
+// rotafold-cli in-process: output, JSON, FOLD and OBJ exports read back, exit codes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "cli.h"
+#include "core/test_support.h"
+
+namespace rotafold {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+    int code = 0;
+    std::string out, err;
+};
+
+Result run(std::vector<std::string> arguments) {
+    std::ostringstream out, err;
+    Result result;
+    result.code = cli::run(arguments, out, err);
+    result.out = out.str();
+    result.err = err.str();
+    return result;
+}
+
+const std::string kExample = test::examplePath("origami-sphere-6.rfold");
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("rotafold-cli-test-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    return dir / name;
+}
+
+nlohmann::json readJsonFile(const fs::path& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+}
+
+TEST(Cli, InfoDescribesTheProject) {
+    const Result r = run({"info", kExample});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("N = 6"), std::string::npos);
+    EXPECT_NE(r.out.find("Key frames   3"), std::string::npos);
+    EXPECT_NE(r.out.find("closed"), std::string::npos);
+    EXPECT_NE(r.out.find("174.7405992"), std::string::npos);
+}
+
+TEST(Cli, EvaluateJsonHasOneObjectPerKeyFrame) {
+    const Result r = run({"evaluate", kExample, "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto frames = nlohmann::json::parse(r.out);
+    ASSERT_EQ(frames.size(), 3u);
+    for (const auto& frame : frames) {
+        for (const char* key : {"flatness_mm", "angle_sum_deg", "isometry_mm", "ruling_crossings",
+                                "gap_mean_mm", "gap_max_mm"}) {
+            EXPECT_TRUE(frame.contains(key)) << key;
+        }
+        EXPECT_LE(frame["flatness_mm"].get<double>(), 1e-4);
+        EXPECT_EQ(frame["ruling_crossings"].get<int>(), 0);
+    }
+    EXPECT_NEAR(frames[1]["gap_mean_mm"].get<double>(), 0.438, 0.0005);
+    EXPECT_NEAR(frames[2]["gap_mean_mm"].get<double>(), 0.0377, 0.0002);
+    EXPECT_NEAR(frames[1]["gap_max_mm"].get<double>(), 1.666, 0.01);
+}
+
+TEST(Cli, EvaluateOneFrameByNameOrIndex) {
+    const Result byName = run({"evaluate", kExample, "--frame", "dome", "--json"});
+    const Result byIndex = run({"evaluate", kExample, "--frame", "1", "--json"});
+    ASSERT_EQ(byName.code, 0);
+    EXPECT_EQ(byName.out, byIndex.out);
+    EXPECT_EQ(nlohmann::json::parse(byName.out).size(), 1u);
+    const Result text = run({"evaluate", kExample, "--samples", "81"});
+    EXPECT_EQ(text.code, 0);
+    EXPECT_NE(text.out.find("n = 81"), std::string::npos);
+}
+
+// The FOLD spec's structural rules, checked on one frame's arrays.
+void checkFoldArrays(const nlohmann::json& frame, std::size_t vertexCount, int dimensions) {
+    const auto& coords = frame["vertices_coords"];
+    ASSERT_EQ(coords.size(), vertexCount);
+    for (const auto& c : coords) {
+        ASSERT_EQ(c.size(), static_cast<std::size_t>(dimensions));
+    }
+    const auto& edges = frame["edges_vertices"];
+    const auto& assignment = frame["edges_assignment"];
+    const auto& angle = frame["edges_foldAngle"];
+    ASSERT_EQ(edges.size(), assignment.size());
+    ASSERT_EQ(edges.size(), angle.size());
+    std::set<std::pair<int, int>> seen;
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+        const int a = edges[e][0], b = edges[e][1];
+        ASSERT_GE(a, 0);
+        ASSERT_LT(static_cast<std::size_t>(b), vertexCount);
+        ASSERT_NE(a, b);
+        EXPECT_TRUE(seen.insert({std::min(a, b), std::max(a, b)}).second) << "duplicate edge";
+        const std::string kind = assignment[e];
+        const double fold = angle[e];
+        EXPECT_GE(fold, -180.0);
+        EXPECT_LE(fold, 180.0);
+        if (kind == "M") {
+            EXPECT_LE(fold, 0.0);
+        } else if (kind == "V") {
+            EXPECT_GE(fold, 0.0);
+        } else {
+            EXPECT_TRUE(kind == "B" || kind == "F") << kind;
+            EXPECT_EQ(fold, 0.0);
+        }
+    }
+    for (const auto& face : frame["faces_vertices"]) {
+        ASSERT_GE(face.size(), 3u);
+        for (const auto& v : face) {
+            ASSERT_LT(v.get<std::size_t>(), vertexCount);
+        }
+    }
+}
+
+TEST(Cli, ExportFoldFollowsTheSpec) {
+    const fs::path out = scratch("sphere.fold");
+    const Result r = run({"export", kExample, "--format", "fold", "-o", out.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto fold = readJsonFile(out);
+    EXPECT_EQ(fold["file_spec"].get<double>(), 1.2);
+    EXPECT_EQ(fold["frame_unit"], "mm");
+    EXPECT_NE(fold["file_creator"].get<std::string>().find("Rotafold"), std::string::npos);
+    const std::size_t vertices = fold["vertices_coords"].size();
+    checkFoldArrays(fold, vertices, 2);
+    // Faces are counter-clockwise on the flat pattern.
+    for (const auto& face : fold["faces_vertices"]) {
+        double area = 0.0;
+        for (std::size_t k = 0; k < face.size(); ++k) {
+            const auto& p = fold["vertices_coords"][face[k].get<int>()];
+            const auto& q = fold["vertices_coords"][face[(k + 1) % face.size()].get<int>()];
+            area += p[0].get<double>() * q[1].get<double>() - q[0].get<double>() * p[1].get<double>();
+        }
+        EXPECT_GT(area, 0.0);
+    }
+    // Every kind of edge is there: creases both ways, the paper edge, rulings.
+    std::set<std::string> kinds(fold["edges_assignment"].begin(), fold["edges_assignment"].end());
+    EXPECT_EQ(kinds, (std::set<std::string>{"B", "F", "M", "V"}));
+    const auto& frames = fold["file_frames"];
+    ASSERT_EQ(frames.size(), 3u);
+    for (const auto& frame : frames) {
+        EXPECT_TRUE(frame["frame_inherit"].get<bool>());
+        EXPECT_EQ(frame["frame_classes"], nlohmann::json::array({"foldedForm"}));
+        nlohmann::json merged = fold;
+        merged.erase("file_frames");
+        for (const auto& [key, value] : frame.items()) {
+            merged[key] = value;
+        }
+        checkFoldArrays(merged, merged["vertices_coords"].size(), 3);
+        // Custom data stays under the namespace.
+        for (const auto& [key, value] : frame.items()) {
+            EXPECT_TRUE(key.rfind("frame_", 0) == 0 || key.rfind("vertices_", 0) == 0 ||
+                        key.rfind("edges_", 0) == 0 || key.rfind("faces_", 0) == 0 ||
+                        key.rfind("rotafold:", 0) == 0)
+                << key;
+        }
+    }
+    // The closed frame shares the crease pattern's vertices; mountains on the boundary creases.
+    EXPECT_EQ(frames[2]["vertices_coords"].size(), vertices);
+    EXPECT_EQ(frames[2].count("faces_vertices"), 0u);
+}
+
+TEST(Cli, ExportObjWritesOneFilePerKeyFrame) {
+    const fs::path out = scratch("sphere.obj");
+    const Result r = run({"export", kExample, "--format", "obj", "-o", out.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* name : {"sphere-0-flat.obj", "sphere-1-dome.obj", "sphere-2-closed.obj"}) {
+        std::ifstream in(out.parent_path() / name);
+        ASSERT_TRUE(in) << name;
+        int vertices = 0, normals = 0, faces = 0, groups = 0;
+        std::string line;
+        while (std::getline(in, line)) {
+            vertices += line.rfind("v ", 0) == 0;
+            normals += line.rfind("vn ", 0) == 0;
+            faces += line.rfind("f ", 0) == 0;
+            groups += line.rfind("g ", 0) == 0;
+        }
+        EXPECT_EQ(groups, 6);
+        EXPECT_GT(vertices, 6 * 161);
+        EXPECT_EQ(normals, faces);
+    }
+    const fs::path single = scratch("closed-only.obj");
+    EXPECT_EQ(run({"export", kExample, "--format", "obj", "--frame", "closed", "-o", single.string()}).code, 0);
+    EXPECT_TRUE(fs::exists(single));
+}
+
+TEST(Cli, ExitCodes) {
+    EXPECT_EQ(run({}).code, 2);
+    EXPECT_EQ(run({"--help"}).code, 0);
+    EXPECT_EQ(run({"frobnicate", kExample}).code, 2);
+    EXPECT_EQ(run({"info"}).code, 2);
+    EXPECT_EQ(run({"evaluate", kExample, "--bogus"}).code, 2);
+    EXPECT_EQ(run({"evaluate", kExample, "--samples", "zero"}).code, 2);
+    EXPECT_EQ(run({"export", kExample, "--format", "stl", "-o", "x"}).code, 2);
+    const Result missing = run({"info", "/nonexistent/file.rfold"});
+    EXPECT_EQ(missing.code, 1);
+    EXPECT_NE(missing.err.find("cannot open"), std::string::npos);
+    const Result bad = run({"evaluate", test::dataPath("bad/unknown-version.rfold")});
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.err.find("/version"), std::string::npos);
+    const Result noFrame = run({"evaluate", kExample, "--frame", "sideways"});
+    EXPECT_EQ(noFrame.code, 1);
+    EXPECT_NE(noFrame.err.find("no key frame 'sideways'"), std::string::npos);
+    EXPECT_EQ(run({"evaluate", kExample, "--samples", "2"}).code, 1);
+}
+
+}  // namespace
+}  // namespace rotafold

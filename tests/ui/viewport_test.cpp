@@ -1,0 +1,141 @@
+// The 3D view of the bundled example under Xvfb: not blank, both paper colours, picking.
+#include <gtest/gtest.h>
+
+#include <QComboBox>
+#include <QDockWidget>
+#include <QImage>
+#include <QTest>
+#include <QTimer>
+#include <QApplication>
+
+#include "rotafold/model/document.h"
+#include "rotafold/ui/main_window.h"
+#include "rotafold/ui/viewport_3d.h"
+
+namespace rotafold::ui {
+namespace {
+
+struct ColourCounts {
+    double front = 0.0, back = 0.0;  // fractions of the image
+    int distinct = 0;
+};
+
+// Classifies pixels by chroma: the front paper is warm (red > blue), the back paper blue;
+// the grey-blue background and grey lines are neither.
+ColourCounts countColours(const QImage& image) {
+    ColourCounts counts;
+    QSet<QRgb> seen;
+    const double total = static_cast<double>(image.width()) * image.height();
+    for (int y = 0; y < image.height(); ++y) {
+        for (int x = 0; x < image.width(); ++x) {
+            const QRgb p = image.pixel(x, y);
+            seen.insert(p);
+            const int r = qRed(p), b = qBlue(p);
+            if (r - b > 20 && r > 60) {
+                counts.front += 1.0;
+            } else if (b - r > 40) {
+                counts.back += 1.0;
+            }
+        }
+    }
+    counts.front /= total;
+    counts.back /= total;
+    counts.distinct = static_cast<int>(seen.size());
+    return counts;
+}
+
+class ViewportTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        window = std::make_unique<MainWindow>(&document);
+        ASSERT_TRUE(window->openFile(ROTAFOLD_EXAMPLE_FILE));
+        window->resize(1000, 750);
+        window->show();
+        ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+        QTest::qWait(50);
+    }
+
+    QImage render() { return window->viewport()->grabFramebuffer(); }
+
+    void showKeyFrame(const char* name) {
+        for (int k = 0; k < document.keyFrameCount(); ++k) {
+            if (document.project().keyFrames[k].name == name) {
+                window->keyFrameSelector()->setCurrentIndex(k);
+            }
+        }
+        ASSERT_EQ(document.project().keyFrames[document.currentKeyFrame()].name, name);
+    }
+
+    model::Document document;
+    std::unique_ptr<MainWindow> window;
+};
+
+TEST_F(ViewportTest, FinalKeyFrameIsShownFirstWithBothPaperColours) {
+    EXPECT_EQ(document.currentKeyFrame(), document.keyFrameCount() - 1);
+    EXPECT_EQ(window->keyFrameSelector()->count(), 3);
+    const QImage image = render();
+    ASSERT_FALSE(image.isNull());
+    const ColourCounts counts = countColours(image);
+    EXPECT_GT(counts.distinct, 200) << "the view is blank";
+    EXPECT_GT(counts.front, 0.01);
+    EXPECT_GT(counts.back, 0.01);
+}
+
+TEST_F(ViewportTest, FlatSheetShowsFrontFromAboveAndBackFromBelow) {
+    showKeyFrame("flat");
+    window->viewport()->setViewDirection(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
+    const ColourCounts above = countColours(render());
+    EXPECT_GT(above.front, 0.15);
+    EXPECT_LT(above.back, 0.005);
+    window->viewport()->setViewDirection(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
+    const ColourCounts below = countColours(render());
+    EXPECT_GT(below.back, 0.15);
+    EXPECT_LT(below.front, 0.005);
+}
+
+TEST_F(ViewportTest, PickAtTheCentreOfASegmentReturnsThatSegment) {
+    for (const char* name : {"flat", "dome"}) {
+        showKeyFrame(name);
+        window->viewport()->setViewDirection(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
+        render();
+        const FrameEvaluation& frame = document.currentEvaluation();
+        const KeyFrame& key = document.project().keyFrames[document.currentKeyFrame()];
+        const int segments = document.project().pattern.segmentCount;
+        for (int k = 0; k < segments; ++k) {
+            // The middle of the crease: inside the segment whatever the fold.
+            const int middle = frame.shape.creaseSampleCount / 2;
+            const Eigen::Vector3d point = segmentCopyTransform(key.pose, k, segments) *
+                                          frame.shape.vertices3d[frame.shape.rulingsLeft[middle].endVertex];
+            const Eigen::Vector3d crease = segmentCopyTransform(key.pose, k, segments) *
+                                           frame.shape.vertices3d[middle];
+            const QPointF position = window->viewport()->projectToWidget(0.5 * (point + crease));
+            EXPECT_EQ(window->viewport()->pickSegment(position.toPoint()), k) << name << " segment " << k;
+        }
+        EXPECT_EQ(window->viewport()->pickSegment(QPoint(2, 2)), -1);
+    }
+}
+
+TEST_F(ViewportTest, FloatingTheDockKeepsRendering) {
+    window->viewportDock()->setFloating(true);
+    QTest::qWait(100);
+    const ColourCounts counts = countColours(render());
+    EXPECT_GT(counts.distinct, 200);
+    window->viewportDock()->setFloating(false);
+    QTest::qWait(100);
+    EXPECT_GT(countColours(render()).distinct, 200);
+}
+
+TEST_F(ViewportTest, OpeningABadFileKeepsTheProject) {
+    const Project before = document.project();
+    // openFile shows a message box; close it as soon as it appears.
+    QTimer::singleShot(200, [] {
+        if (QWidget* box = QApplication::activeModalWidget()) {
+            box->close();
+        }
+    });
+    EXPECT_FALSE(window->openFile(ROTAFOLD_TEST_DATA_DIR "/bad/not-json.rfold"));
+    EXPECT_EQ(document.project(), before);
+}
+
+}  // namespace
+}  // namespace rotafold::ui

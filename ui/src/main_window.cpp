@@ -1,0 +1,189 @@
+#include "rotafold/ui/main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QFile>
+#include <QFileDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSignalBlocker>
+#include <QStatusBar>
+#include <QToolBar>
+
+#include "rotafold/error.h"
+#include "rotafold/model/document.h"
+#include "rotafold/project_file.h"
+#include "rotafold/ui/viewport_3d.h"
+
+namespace rotafold::ui {
+
+namespace {
+const char* const kExampleResource = ":/examples/origami-sphere-6.rfold";
+}  // namespace
+
+MainWindow::MainWindow(model::Document* document, QWidget* parent)
+    : QMainWindow(parent), m_document(document) {
+    setObjectName("MainWindow");
+    setDockNestingEnabled(true);
+    resize(1200, 800);
+
+    m_viewport = new Viewport3D;
+    m_viewport->setObjectName("Viewport3D");
+    m_viewportDock = new QDockWidget(tr("3D view"), this);
+    m_viewportDock->setObjectName("Viewport3DDock");
+    m_viewportDock->setWidget(m_viewport);
+    m_viewportDock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
+                                QDockWidget::DockWidgetClosable);
+    // The 3D view is the main pane until the other panes arrive: it spans the window.
+    setCentralWidget(nullptr);
+    addDockWidget(Qt::LeftDockWidgetArea, m_viewportDock);
+
+    m_metrics = new QLabel;
+    statusBar()->addPermanentWidget(m_metrics, 1);
+
+    createActions();
+
+    connect(m_document, &model::Document::projectReplaced, this, [this] {
+        refreshKeyFrames();
+        updateTitle();
+    });
+    connect(m_document, &model::Document::currentKeyFrameChanged, this, [this](int index) {
+        const QSignalBlocker block(m_keyFrameSelector);
+        m_keyFrameSelector->setCurrentIndex(index);
+        showCurrentFrame();
+    });
+    updateTitle();
+}
+
+void MainWindow::createActions() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* example = file->addAction(tr("&New from Example"), this, [this] { newFromExample(); });
+    example->setShortcut(QKeySequence::New);
+    example->setStatusTip(tr("Start from the bundled origami sphere (6 segments)"));
+    QAction* open = file->addAction(tr("&Open…"), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Open Rotafold project"), QString(),
+            tr("Rotafold projects (*.rfold);;All files (*)"));
+        if (!path.isEmpty()) {
+            openFile(path);
+        }
+    });
+    open->setShortcut(QKeySequence::Open);
+    file->addSeparator();
+    QAction* quit = file->addAction(tr("&Quit"), qApp, &QApplication::closeAllWindows);
+    quit->setShortcut(QKeySequence::Quit);
+    quit->setMenuRole(QAction::QuitRole);
+
+    QMenu* view = menuBar()->addMenu(tr("&View"));
+    QAction* toggle = m_viewportDock->toggleViewAction();
+    toggle->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_1));
+    view->addAction(toggle);
+    QAction* reset = view->addAction(tr("&Reset Camera"), m_viewport, &Viewport3D::resetCamera);
+    reset->setShortcut(QKeySequence(Qt::Key_Home));
+
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&About Rotafold"), this, [this] {
+        QMessageBox::about(this, tr("About Rotafold"),
+                           tr("<b>Rotafold</b> %1<br>Folding motion of rotationally symmetric "
+                              "curved-crease origami.<br>After Watanabe &amp; Mitani, "
+                              "<i>Visualization of Folding Motion of Rotationally Symmetric "
+                              "Curved Folding</i>.")
+                               .arg(QApplication::applicationVersion()));
+    });
+
+    QToolBar* toolbar = addToolBar(tr("Key frames"));
+    toolbar->setObjectName("KeyFrameToolBar");
+    toolbar->addAction(open);
+    toolbar->addSeparator();
+    toolbar->addWidget(new QLabel(tr(" Key frame: ")));
+    m_keyFrameSelector = new QComboBox;
+    m_keyFrameSelector->setObjectName("KeyFrameSelector");
+    m_keyFrameSelector->setMinimumContentsLength(14);
+    m_keyFrameSelector->setToolTip(tr("The key frame shown in the 3D view"));
+    toolbar->addWidget(m_keyFrameSelector);
+    connect(m_keyFrameSelector, &QComboBox::currentIndexChanged, this, [this](int index) {
+        if (index >= 0) {
+            try {
+                m_document->setCurrentKeyFrame(index);
+            } catch (const Error& error) {
+                showError(tr("Cannot show this key frame."), QString::fromStdString(error.what()));
+            }
+        }
+    });
+}
+
+bool MainWindow::openFile(const QString& path) {
+    try {
+        m_document->open(path);
+        return true;
+    } catch (const Error& error) {
+        showError(tr("Cannot open %1.").arg(path), QString::fromStdString(error.what()));
+        return false;
+    }
+}
+
+bool MainWindow::newFromExample() {
+    QFile file(kExampleResource);
+    if (!file.open(QIODevice::ReadOnly)) {
+        showError(tr("The bundled example is missing from this build."), file.errorString());
+        return false;
+    }
+    try {
+        const QByteArray bytes = file.readAll();
+        m_document->setProject(
+            parseProject(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())),
+                         "origami-sphere-6.rfold"),
+            QString());
+        return true;
+    } catch (const Error& error) {
+        showError(tr("The bundled example cannot be read."), QString::fromStdString(error.what()));
+        return false;
+    }
+}
+
+void MainWindow::refreshKeyFrames() {
+    const QSignalBlocker block(m_keyFrameSelector);
+    m_keyFrameSelector->clear();
+    const Project& project = m_document->project();
+    for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
+        const KeyFrame& key = project.keyFrames[k];
+        m_keyFrameSelector->addItem(
+            tr("%1  (t = %2)").arg(QString::fromStdString(key.name)).arg(key.time));
+    }
+    m_keyFrameSelector->setCurrentIndex(m_document->currentKeyFrame());
+}
+
+void MainWindow::showCurrentFrame() {
+    if (m_document->keyFrameCount() == 0) {
+        return;
+    }
+    const FrameEvaluation& frame = m_document->currentEvaluation();
+    const KeyFrame& key = m_document->project().keyFrames[m_document->currentKeyFrame()];
+    m_viewport->showSegments(m_document->editBuilder().pattern(), frame.shape, key.pose, 0);
+    const SegmentMetrics& m = frame.metrics;
+    m_metrics->setText(
+        tr("%1 — flatness %2 mm · angle sum %3° · isometry %4 mm · gap mean %5 mm, max %6 mm · %7")
+            .arg(QString::fromStdString(key.name))
+            .arg(m.flatnessMax, 0, 'g', 2)
+            .arg(m.angleSumErrorMax, 0, 'g', 2)
+            .arg(m.isometryMax, 0, 'g', 2)
+            .arg(frame.gap.mean, 0, 'f', 4)
+            .arg(frame.gap.max, 0, 'f', 3)
+            .arg(m.valid() ? tr("valid")
+                           : tr("INVALID: %n ruling crossing(s)", nullptr, m.rulingCrossingCount())));
+}
+
+void MainWindow::updateTitle() {
+    setWindowTitle(tr("%1 — Rotafold").arg(m_document->displayName()));
+}
+
+void MainWindow::showError(const QString& what, const QString& detail) {
+    QMessageBox box(QMessageBox::Warning, tr("Rotafold"), what, QMessageBox::Ok, this);
+    box.setInformativeText(detail);
+    box.exec();
+}
+
+}  // namespace rotafold::ui
