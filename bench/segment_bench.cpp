@@ -1,0 +1,78 @@
+// Speed targets of the geometry core (reported in the issue notes, not asserted in tests):
+// segment rebuild <= 50 us at 1000 crease samples.
+#include <benchmark/benchmark.h>
+
+#include "rotafold/evaluation.h"
+#include "rotafold/project_file.h"
+
+namespace {
+
+using namespace rotafold;
+
+const Project& example() {
+    static const Project project = readProjectFile(ROTAFOLD_EXAMPLE_FILE);
+    return project;
+}
+
+Sampling samplingWith(int samples) {
+    Sampling sampling = example().exportSampling;
+    sampling.creaseSamples = samples;
+    return sampling;
+}
+
+// Rebuild of the closed key frame (fold and torsion vary along the crease): Frenet integration,
+// rulings, clipping and faces. The flat 2D crease is cached by the builder.
+void segmentRebuild(benchmark::State& state) {
+    const SegmentBuilder builder = makeBuilder(example(), samplingWith(static_cast<int>(state.range(0))));
+    const FoldParameters& fold = example().keyFrames[2].fold;
+    for (auto _ : state) {
+        SegmentShape shape = builder.build(fold);
+        benchmark::DoNotOptimize(shape.vertices3d.data());
+    }
+    state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(segmentRebuild)->Arg(250)->Arg(1000)->Arg(4000)->Unit(benchmark::kMicrosecond);
+
+// The same with a fresh builder: pattern root finding and the flat crease included.
+void segmentRebuildCold(benchmark::State& state) {
+    const Sampling sampling = samplingWith(static_cast<int>(state.range(0)));
+    for (auto _ : state) {
+        const SegmentBuilder builder = makeBuilder(example(), sampling);
+        SegmentShape shape = builder.build(example().keyFrames[2].fold);
+        benchmark::DoNotOptimize(shape.vertices3d.data());
+    }
+}
+BENCHMARK(segmentRebuildCold)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+void segmentMetrics(benchmark::State& state) {
+    const SegmentBuilder builder = makeBuilder(example(), samplingWith(static_cast<int>(state.range(0))));
+    const SegmentShape shape = builder.build(example().keyFrames[2].fold);
+    for (auto _ : state) {
+        SegmentMetrics metrics = measureSegment(shape);
+        benchmark::DoNotOptimize(metrics.flatnessMax);
+    }
+}
+BENCHMARK(segmentMetrics)->Arg(161)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+void gapMetric(benchmark::State& state) {
+    const SegmentBuilder builder = makeBuilder(example(), samplingWith(161));
+    const SegmentShape shape = builder.build(example().keyFrames[2].fold);
+    for (auto _ : state) {
+        GapMetrics gap = measureGap(shape, example().keyFrames[2].pose, 6, 100);
+        benchmark::DoNotOptimize(gap.mean);
+    }
+}
+BENCHMARK(gapMetric)->Unit(benchmark::kMicrosecond);
+
+void projectLoad(benchmark::State& state) {
+    const std::string text = serializeProject(example());
+    for (auto _ : state) {
+        Project project = parseProject(text);
+        benchmark::DoNotOptimize(project.keyFrames.data());
+    }
+}
+BENCHMARK(projectLoad)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
