@@ -1,5 +1,7 @@
 // rotafold: the desktop application. Checks for a display before Qt tries to open one.
 #include <QApplication>
+#include <QCommandLineParser>
+#include <QComboBox>
 #include <QSurfaceFormat>
 #include <cstdio>
 #include <cstdlib>
@@ -55,12 +57,32 @@ int main(int argc, char** argv) {
     QApplication::setOrganizationName("Rotafold");
     QApplication::setApplicationVersion(ROTAFOLD_VERSION);
 
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        "Folding motion of rotationally symmetric curved-crease origami.");
+    parser.addHelpOption();
+    parser.addVersionOption();
+    parser.addPositionalArgument("file", "A Rotafold project (.rfold); default: the bundled example.");
+    const QCommandLineOption keyFrame({"k", "key-frame"}, "Show this key frame (index or name) first.",
+                                      "key frame");
+    parser.addOption(keyFrame);
+    parser.process(app);
+
     rotafold::model::Document document;
     rotafold::ui::MainWindow window(&document);
-    const QStringList arguments = QApplication::arguments();
-    const bool opened = arguments.size() > 1 ? window.openFile(arguments.at(1)) : false;
+    const QStringList files = parser.positionalArguments();
+    const bool opened = !files.isEmpty() && window.openFile(files.first());
     if (!opened && !window.newFromExample()) {
         return 1;
+    }
+    if (parser.isSet(keyFrame)) {
+        const QString wanted = parser.value(keyFrame);
+        for (int k = 0; k < document.keyFrameCount(); ++k) {
+            if (QString::number(k) == wanted ||
+                QString::fromStdString(document.project().keyFrames[k].name) == wanted) {
+                window.keyFrameSelector()->setCurrentIndex(k);
+            }
+        }
     }
     window.show();
     return QApplication::exec();

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "core/test_support.h"
+#include "rotafold/boundary_fold.h"
 #include "rotafold/gap.h"
 #include "rotafold/segment_pose.h"
 
@@ -123,6 +124,31 @@ TEST(Pose, SlerpBetweenDomeAndClosed) {
     EXPECT_NEAR(half.angularDistance(dome) / kDeg, 0.5 * dome.angularDistance(closed) / kDeg, 1e-9);
     EXPECT_NEAR(half.angularDistance(closed) / kDeg, 0.5 * dome.angularDistance(closed) / kDeg, 1e-9);
 }
+
+}  // namespace
+}  // namespace rotafold
+
+namespace rotafold {
+namespace {
+
+class BoundaryFolds : public ::testing::TestWithParam<const char*> {};
+
+// The fold across the boundary crease at u = 20 … 180 mm matches the prototype's ρ_b (§5.7).
+TEST_P(BoundaryFolds, MatchTheReferenceStates) {
+    const char* key = GetParam();
+    const auto& reference = test::referenceExample()[key]["results"]["n81"]["boundary_fold_deg"];
+    const SegmentShape shape = test::builderFor(test::creaseA(), 81).build(referenceFold(key));
+    const SegmentPose pose = referencePose(key, 81);
+    for (int j = 0; j < 5; ++j) {
+        const double u = 20.0 + 40.0 * j;
+        const double fold = boundaryFoldAngle(shape, pose, 6, u) / kDeg;
+        // Near ±180° the sign is a matter of a tiny over-fold: compare on the circle.
+        const double difference = std::remainder(fold - reference[j].get<double>(), 360.0);
+        EXPECT_LT(std::abs(difference), 0.5) << key << " u = " << u << ": " << fold;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Reference, BoundaryFolds, ::testing::Values("dome", "closed"));
 
 }  // namespace
 }  // namespace rotafold

@@ -14,6 +14,7 @@
 #include <QToolBar>
 
 #include "rotafold/error.h"
+#include "rotafold/evaluation.h"
 #include "rotafold/model/document.h"
 #include "rotafold/project_file.h"
 #include "rotafold/ui/viewport_3d.h"
@@ -49,6 +50,7 @@ MainWindow::MainWindow(model::Document* document, QWidget* parent)
     connect(m_document, &model::Document::projectReplaced, this, [this] {
         refreshKeyFrames();
         updateTitle();
+        frameWholeMotion();
     });
     connect(m_document, &model::Document::currentKeyFrameChanged, this, [this](int index) {
         const QSignalBlocker block(m_keyFrameSelector);
@@ -174,6 +176,26 @@ void MainWindow::showCurrentFrame() {
             .arg(frame.gap.max, 0, 'f', 3)
             .arg(m.valid() ? tr("valid")
                            : tr("INVALID: %n ruling crossing(s)", nullptr, m.rulingCrossingCount())));
+}
+
+void MainWindow::frameWholeMotion() {
+    // The camera frames every key frame, so that switching between them keeps the model in view.
+    const Project& project = m_document->project();
+    const SegmentBuilder& builder = m_document->editBuilder();
+    const int segments = project.pattern.segmentCount;
+    Eigen::AlignedBox3d bounds;
+    for (int k = 0; k < m_document->keyFrameCount(); ++k) {
+        const SegmentShape shape = buildKeyFrame(builder, project, k);
+        for (int copy = 0; copy < segments; ++copy) {
+            const Eigen::Isometry3d transform =
+                segmentCopyTransform(project.keyFrames[k].pose, copy, segments);
+            for (const Eigen::Vector3d& v : shape.vertices3d) {
+                bounds.extend(transform * v);
+            }
+        }
+    }
+    m_viewport->setSceneBounds(bounds);
+    m_viewport->resetCamera();
 }
 
 void MainWindow::updateTitle() {

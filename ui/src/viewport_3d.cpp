@@ -10,6 +10,7 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkLightKit.h>
 #include <vtkLine.h>
 #include <vtkMapper.h>
 #include <vtkNew.h>
@@ -82,10 +83,11 @@ struct Viewport3D::Impl {
     vtkNew<vtkGenericRenderWindowInteractor> interactor;
     vtkNew<vtkInteractorStyleTrackballCamera> style;
     vtkNew<vtkCellPicker> picker;
+    vtkNew<vtkLightKit> lights;  // key, fill and back lights: paper reads well from any side
     std::vector<vtkSmartPointer<vtkActor>> paperActors;  // one per segment
     std::vector<vtkSmartPointer<vtkActor>> lineActors;
     bool painting = false;
-    bool cameraPlaced = false;
+    Eigen::AlignedBox3d sceneBounds;  // empty: frame the actors
     QMetaObject::Connection contextCleanup;
 
     void makeCurrent(vtkObject*, unsigned long, void*) {
@@ -143,6 +145,7 @@ Viewport3D::Viewport3D(QWidget* parent) : QOpenGLWidget(parent), d(std::make_uni
     d->renderer->SetBackground(0.20, 0.22, 0.26);
     d->renderer->SetBackground2(0.42, 0.45, 0.50);
     d->renderer->TwoSidedLightingOn();
+    d->lights->AddLightsToRenderer(d->renderer);
 
     d->interactor->SetRenderWindow(d->renderWindow);
     d->interactor->SetInteractorStyle(d->style);
@@ -263,12 +266,10 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
         d->renderer->AddActor(actor);
         d->lineActors.push_back(actor);
     }
-    if (!d->cameraPlaced) {
-        resetCamera();
-        d->cameraPlaced = true;
-    }
     update();
 }
+
+void Viewport3D::setSceneBounds(const Eigen::AlignedBox3d& bounds) { d->sceneBounds = bounds; }
 
 void Viewport3D::resetCamera() {
     setViewDirection(Eigen::Vector3d(0.55, -0.75, 0.45).normalized(), Eigen::Vector3d::UnitZ());
@@ -279,7 +280,15 @@ void Viewport3D::setViewDirection(const Eigen::Vector3d& towardsViewer, const Ei
     camera->SetFocalPoint(0.0, 0.0, 0.0);
     camera->SetPosition(towardsViewer.x(), towardsViewer.y(), towardsViewer.z());
     camera->SetViewUp(up.x(), up.y(), up.z());
-    d->renderer->ResetCamera();
+    if (d->sceneBounds.isEmpty()) {
+        d->renderer->ResetCamera();
+    } else {
+        const Eigen::Vector3d& lo = d->sceneBounds.min();
+        const Eigen::Vector3d& hi = d->sceneBounds.max();
+        d->renderer->ResetCamera(lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
+        // ResetCamera fits the bounding sphere of the box; the model itself is smaller.
+        camera->Zoom(1.4);
+    }
     d->renderer->ResetCameraClippingRange();
     update();
 }

@@ -35,6 +35,7 @@ private:
     void createActions();
     void refreshKeyFrames();
     void showCurrentFrame();
+    void frameWholeMotion();
     void updateTitle();
     void showError(const QString& what, const QString& detail);
 

@@ -3,6 +3,7 @@
 // (docs/dev/ARCHITECTURE.md, "The VTK bridge"). No VTK type appears in this header.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <QColor>
 #include <QOpenGLWidget>
 #include <memory>
@@ -28,7 +29,10 @@ public:
     // Shows the N posed copies of a segment; `highlighted` gets its rulings drawn.
     void showSegments(const CreasePattern& pattern, const SegmentShape& shape,
                       const SegmentPose& pose, int highlighted);
-    // Fits the camera to the model, looking along -towardsViewer with `up` upwards.
+    // The region the camera frames: the whole motion, so that switching frames keeps the view.
+    // Without it the camera frames the segments shown.
+    void setSceneBounds(const Eigen::AlignedBox3d& bounds);
+    // Fits the camera to the scene, looking from the default direction.
     void resetCamera();
     void setViewDirection(const Eigen::Vector3d& towardsViewer, const Eigen::Vector3d& up);
 
