@@ -22,6 +22,8 @@ add_executable(rotafold_core_tests
     core/degenerate_test.cpp
     core/gap_pose_test.cpp
     core/project_file_test.cpp
+    core/curved_pattern_test.cpp
+    core/keyframe_validity_test.cpp
 )
 set_target_properties(rotafold_core_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_core_tests PRIVATE rotafold_test_support GTest::gtest_main

@@ -119,7 +119,8 @@ TEST(Pose, SlerpBetweenDomeAndClosed) {
     const Eigen::Quaterniond closed = referencePose("closed", 161).rotation;
     EXPECT_LT(slerpShortest(dome, closed, 0.0).angularDistance(dome), 1e-12);
     EXPECT_LT(slerpShortest(dome, closed, 1.0).angularDistance(closed), 1e-12);
-    EXPECT_NEAR(dome.angularDistance(closed) / kDeg, 109.312233, 1e-5);
+    // 109.312233° in the design notes (6 decimals); 109.31223293° from the stored poses.
+    EXPECT_NEAR(dome.angularDistance(closed) / kDeg, 109.312233, 1e-6);
     const Eigen::Quaterniond half = slerpShortest(dome, closed, 0.5);
     EXPECT_NEAR(half.angularDistance(dome) / kDeg, 0.5 * dome.angularDistance(closed) / kDeg, 1e-9);
     EXPECT_NEAR(half.angularDistance(closed) / kDeg, 0.5 * dome.angularDistance(closed) / kDeg, 1e-9);
@@ -142,9 +143,10 @@ TEST_P(BoundaryFolds, MatchTheReferenceStates) {
     for (int j = 0; j < 5; ++j) {
         const double u = 20.0 + 40.0 * j;
         const double fold = boundaryFoldAngle(shape, pose, 6, u) / kDeg;
-        // Near ±180° the sign is a matter of a tiny over-fold: compare on the circle.
+        // Near ±180° the sign is a matter of a tiny over-fold: compare on the circle. The
+        // prototype agrees to 6e-4°.
         const double difference = std::remainder(fold - reference[j].get<double>(), 360.0);
-        EXPECT_LT(std::abs(difference), 0.5) << key << " u = " << u << ": " << fold;
+        EXPECT_LT(std::abs(difference), 2e-3) << key << " u = " << u << ": " << fold;
     }
 }
 
