@@ -153,11 +153,13 @@ int info(const Options& options, std::ostream& out) {
         << " degrees each)\n";
     out << "Boundary     length " << spec.boundaryLength << " mm, curvature k2D "
         << spec.boundaryCurvature << " /mm\n";
-    out << "Rim          " << (spec.rim == RimShape::Arc ? "circular arc (disk sheet)" : "straight (polygon sheet)")
+    out << "Rim          "
+        << (spec.rim == RimShape::Arc ? "circular arc (disk sheet)" : "straight (polygon sheet)")
         << '\n';
     out << "Crease       start angle " << spec.creaseStartAngle * kDegrees << " deg, "
-        << spec.creaseCurvature.size() << " curvature control value(s), length L = "
-        << std::setprecision(10) << pattern.creaseLength() << std::setprecision(6) << " mm\n";
+        << spec.creaseCurvature.size()
+        << " curvature control value(s), length L = " << std::setprecision(10)
+        << pattern.creaseLength() << std::setprecision(6) << " mm\n";
     auto sampling = [&](const char* what, const Sampling& s) {
         out << what << "n = " << s.creaseSamples << " crease samples, " << s.integratorSubsteps
             << " integrator sub-steps, K = " << s.gapSamples << " gap samples\n";
@@ -189,9 +191,10 @@ int evaluate(const Options& options, std::ostream& out) {
         out << "n = " << sampling.creaseSamples << " crease samples, K = " << sampling.gapSamples
             << " gap samples\n";
         out << std::left << std::setw(4) << "#" << std::setw(10) << "key frame" << std::right
-            << std::setw(13) << "flatness mm" << std::setw(14) << "angle sum deg"
-            << std::setw(13) << "isometry mm" << std::setw(10) << "crossings" << std::setw(12)
-            << "gap mean mm" << std::setw(11) << "gap max mm" << "  valid\n";
+            << std::setw(13) << "flatness mm" << std::setw(14) << "angle sum deg" << std::setw(13)
+            << "isometry mm" << std::setw(10) << "crossings" << std::setw(12) << "gap mean mm"
+            << std::setw(11) << "gap max mm"
+            << "  valid\n";
     }
     for (int index : selectedFrames(project, options)) {
         const FrameEvaluation e = evaluateKeyFrame(builder, project, index);
@@ -227,9 +230,9 @@ int evaluate(const Options& options, std::ostream& out) {
             results.push_back(std::move(frame));
         } else {
             out << std::left << std::setw(4) << index << std::setw(10) << key.name << std::right
-                << std::scientific << std::setprecision(2) << std::setw(13)
-                << e.metrics.flatnessMax << std::setw(14) << e.metrics.angleSumErrorMax
-                << std::setw(13) << e.metrics.isometryMax << std::defaultfloat << std::setw(10)
+                << std::scientific << std::setprecision(2) << std::setw(13) << e.metrics.flatnessMax
+                << std::setw(14) << e.metrics.angleSumErrorMax << std::setw(13)
+                << e.metrics.isometryMax << std::defaultfloat << std::setw(10)
                 << e.metrics.rulingCrossingCount() << std::fixed << std::setprecision(4)
                 << std::setw(12) << e.gap.mean << std::setw(11) << e.gap.max << std::defaultfloat
                 << std::setprecision(6) << "  " << (e.metrics.valid() ? "yes" : "NO") << '\n';
@@ -268,16 +271,18 @@ int exportCommand(const Options& options, std::ostream& out) {
         exportOptions.sampling = sampling;
         exportOptions.creator = "Rotafold " ROTAFOLD_VERSION;
         writeTextFileAtomically(*options.output, exportFold(project, exportOptions));
-        out << "wrote " << *options.output << " (FOLD 1.2, " << frames.size() << " folded frame(s))\n";
+        out << "wrote " << *options.output << " (FOLD 1.2, " << frames.size()
+            << " folded frame(s))\n";
         return kOk;
     }
     const std::filesystem::path target(*options.output);
     for (int index : frames) {
         std::filesystem::path path = target;
         if (!options.frame) {
-            path = target.parent_path() / (target.stem().string() + "-" + std::to_string(index) +
-                                           "-" + safeName(project.keyFrames[index].name) +
-                                           (target.has_extension() ? target.extension().string() : ".obj"));
+            path = target.parent_path() /
+                   (target.stem().string() + "-" + std::to_string(index) + "-" +
+                    safeName(project.keyFrames[index].name) +
+                    (target.has_extension() ? target.extension().string() : ".obj"));
         }
         writeTextFileAtomically(path, exportObj(project, index, sampling));
         out << "wrote " << path.string() << '\n';

@@ -1,7 +1,7 @@
 // rotafold: the desktop application. Checks for a display before Qt tries to open one.
 #include <QApplication>
-#include <QCommandLineParser>
 #include <QComboBox>
+#include <QCommandLineParser>
 #include <QSurfaceFormat>
 #include <cstdio>
 #include <cstdlib>
@@ -62,9 +62,10 @@ int main(int argc, char** argv) {
         "Folding motion of rotationally symmetric curved-crease origami.");
     parser.addHelpOption();
     parser.addVersionOption();
-    parser.addPositionalArgument("file", "A Rotafold project (.rfold); default: the bundled example.");
-    const QCommandLineOption keyFrame({"k", "key-frame"}, "Show this key frame (index or name) first.",
-                                      "key frame");
+    parser.addPositionalArgument("file",
+                                 "A Rotafold project (.rfold); default: the bundled example.");
+    const QCommandLineOption keyFrame({"k", "key-frame"},
+                                      "Show this key frame (index or name) first.", "key frame");
     parser.addOption(keyFrame);
     parser.process(app);
 

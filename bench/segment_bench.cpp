@@ -23,7 +23,9 @@ Sampling samplingWith(int samples) {
 // Rebuild of the closed key frame (fold and torsion vary along the crease): Frenet integration,
 // rulings, clipping and faces. The flat 2D crease is cached by the builder.
 void segmentRebuild(benchmark::State& state) {
-    const SegmentBuilder builder = makeBuilder(example(), samplingWith(static_cast<int>(state.range(0))));
+    Sampling sampling = samplingWith(static_cast<int>(state.range(0)));
+    sampling.integratorSubsteps = static_cast<int>(state.range(1));
+    const SegmentBuilder builder = makeBuilder(example(), sampling);
     const FoldParameters& fold = example().keyFrames[2].fold;
     for (auto _ : state) {
         SegmentShape shape = builder.build(fold);
@@ -31,7 +33,15 @@ void segmentRebuild(benchmark::State& state) {
     }
     state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(segmentRebuild)->Arg(250)->Arg(1000)->Arg(4000)->Unit(benchmark::kMicrosecond);
+// Arguments: crease samples n, integrator sub-steps per interval (4 is the default; at n = 1000
+// one sub-step is 0.17 mm and already accurate to 1e-12 mm).
+BENCHMARK(segmentRebuild)
+    ->ArgNames({"n", "substeps"})
+    ->Args({250, 4})
+    ->Args({1000, 4})
+    ->Args({4000, 4})
+    ->Args({1000, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 // The same with a fresh builder: pattern root finding and the flat crease included.
 void segmentRebuildCold(benchmark::State& state) {
@@ -45,7 +55,8 @@ void segmentRebuildCold(benchmark::State& state) {
 BENCHMARK(segmentRebuildCold)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 void segmentMetrics(benchmark::State& state) {
-    const SegmentBuilder builder = makeBuilder(example(), samplingWith(static_cast<int>(state.range(0))));
+    const SegmentBuilder builder =
+        makeBuilder(example(), samplingWith(static_cast<int>(state.range(0))));
     const SegmentShape shape = builder.build(example().keyFrames[2].fold);
     for (auto _ : state) {
         SegmentMetrics metrics = measureSegment(shape);

@@ -14,8 +14,9 @@ const Face* faceAlong(const SegmentShape& shape, const BoundaryCrease& crease, d
         return nullptr;
     }
     const auto it = std::upper_bound(crease.arcLength.begin(), crease.arcLength.end(), u);
-    const auto k = std::clamp<std::ptrdiff_t>(it - crease.arcLength.begin() - 1, 0,
-                                              static_cast<std::ptrdiff_t>(crease.vertices.size()) - 2);
+    const auto k =
+        std::clamp<std::ptrdiff_t>(it - crease.arcLength.begin() - 1, 0,
+                                   static_cast<std::ptrdiff_t>(crease.vertices.size()) - 2);
     from = crease.vertices[k];
     to = crease.vertices[k + 1];
     for (const Face& face : shape.faces) {

@@ -44,12 +44,11 @@ FrenetFrame flatStartFrame(double startAngle) {
 // evenly over [0, length].
 Eigen::Vector2d creaseEndPoint(const CreasePatternSpec& spec, double length, int steps) {
     const Pchip curvature(spec.creaseCurvature, length);
-    const FrenetFrame end =
-        integrateFrenet(flatStartFrame(spec.creaseStartAngle), 0.0, length, steps,
-                        [&](double s, double& kappa, double& tau) {
-                            kappa = curvature.value(s);
-                            tau = 0.0;
-                        });
+    const FrenetFrame end = integrateFrenet(flatStartFrame(spec.creaseStartAngle), 0.0, length,
+                                            steps, [&](double s, double& kappa, double& tau) {
+                                                kappa = curvature.value(s);
+                                                tau = 0.0;
+                                            });
     return end.position.head<2>();
 }
 
@@ -150,8 +149,9 @@ void CreasePatternSpec::validate() const {
             " (got " + number(creaseStartAngle * 180.0 / kPi) + " degrees)");
     }
     if (creaseCurvature.empty() || creaseCurvature.size() > 1000) {
-        throw InvalidInputError("the crease needs between 1 and 1000 curvature control values (got " +
-                                std::to_string(creaseCurvature.size()) + ")");
+        throw InvalidInputError(
+            "the crease needs between 1 and 1000 curvature control values (got " +
+            std::to_string(creaseCurvature.size()) + ")");
     }
     for (std::size_t j = 0; j < creaseCurvature.size(); ++j) {
         if (!std::isfinite(creaseCurvature[j]) || std::abs(creaseCurvature[j]) > 1.0) {
@@ -173,7 +173,9 @@ CreasePattern::CreasePattern(CreasePatternSpec spec, int curveSegments)
     findCreaseLength();
 }
 
-double CreasePattern::segmentAngle() const { return 2.0 * kPi / m_spec.segmentCount; }
+double CreasePattern::segmentAngle() const {
+    return 2.0 * kPi / m_spec.segmentCount;
+}
 
 Eigen::Vector2d CreasePattern::boundaryPoint(double u, bool left) const {
     const double phi0 = -kPi / m_spec.segmentCount;
@@ -283,11 +285,12 @@ void CreasePattern::findCreaseLength() {
     for (int j = 0; j < kChecks - 1; ++j) {
         magnus4Step(state, j * h, h, curvature);
         if (!contains(state.position.head<2>())) {
-            throw GeometryError("the central crease leaves the segment through a boundary crease "
-                                "at s = " +
-                                number((j + 1) * h) +
-                                " mm before it reaches the rim; reduce its curvature or change "
-                                "its start angle");
+            throw GeometryError(
+                "the central crease leaves the segment through a boundary crease "
+                "at s = " +
+                number((j + 1) * h) +
+                " mm before it reaches the rim; reduce its curvature or change "
+                "its start angle");
         }
     }
     // σ of the crease end on the rim: the nearest rim edge.

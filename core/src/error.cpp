@@ -16,7 +16,9 @@ std::string describe(const std::string& source, const std::string& field,
 }  // namespace
 
 FileFormatError::FileFormatError(std::string source, std::string field, const std::string& message)
-    : Error(describe(source, field, message)), m_source(std::move(source)), m_field(std::move(field)) {}
+    : Error(describe(source, field, message)),
+      m_source(std::move(source)),
+      m_field(std::move(field)) {}
 
 namespace detail {
 void assertionFailed(const char* condition, const char* file, int line,

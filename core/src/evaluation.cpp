@@ -11,8 +11,9 @@ SegmentBuilder makeBuilder(const Project& project, const Sampling& sampling) {
 
 SegmentShape buildKeyFrame(const SegmentBuilder& builder, const Project& project, int index) {
     if (index < 0 || index >= static_cast<int>(project.keyFrames.size())) {
-        throw InvalidInputError("there is no key frame " + std::to_string(index) + " (the project has " +
-                                std::to_string(project.keyFrames.size()) + ")");
+        throw InvalidInputError("there is no key frame " + std::to_string(index) +
+                                " (the project has " + std::to_string(project.keyFrames.size()) +
+                                ")");
     }
     BuildOptions options;
     options.flatLimitDirection = project.flatLimitDirection(index);

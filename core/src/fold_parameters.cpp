@@ -11,7 +11,8 @@ namespace rotafold {
 namespace {
 void requireList(const char* what, const std::vector<double>& values) {
     if (values.empty() || values.size() > 1000) {
-        throw InvalidInputError(std::string(what) + " needs between 1 and 1000 control values (got " +
+        throw InvalidInputError(std::string(what) +
+                                " needs between 1 and 1000 control values (got " +
                                 std::to_string(values.size()) + ")");
     }
     for (std::size_t j = 0; j < values.size(); ++j) {

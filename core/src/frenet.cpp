@@ -9,12 +9,15 @@ void expSe3(const Eigen::Vector3d& w, const Eigen::Vector3d& v, Eigen::Matrix3d&
     const double theta2 = w.squaredNorm();
     const double theta = std::sqrt(theta2);
     double a = 0.0, b = 0.0, c = 0.0;
-    if (theta < 1e-4) {
-        // Taylor series: the closed forms lose all digits to cancellation near 0.
+    if (theta < 0.05) {
+        // Taylor series to θ⁶: near 0 the closed forms lose digits to cancellation, and for the
+        // small steps of the crease integration this avoids sin and cos. The first omitted term
+        // is below 1.3e-16 relative at θ = 0.05.
         const double theta4 = theta2 * theta2;
-        a = 1.0 - theta2 / 6.0 + theta4 / 120.0;
-        b = 0.5 - theta2 / 24.0 + theta4 / 720.0;
-        c = 1.0 / 6.0 - theta2 / 120.0 + theta4 / 5040.0;
+        const double theta6 = theta4 * theta2;
+        a = 1.0 - theta2 / 6.0 + theta4 / 120.0 - theta6 / 5040.0;
+        b = 0.5 - theta2 / 24.0 + theta4 / 720.0 - theta6 / 40320.0;
+        c = 1.0 / 6.0 - theta2 / 120.0 + theta4 / 5040.0 - theta6 / 362880.0;
     } else {
         const double sinTheta = std::sin(theta);
         const double cosTheta = std::cos(theta);

@@ -49,7 +49,8 @@ std::vector<SegmentEdge> segmentEdges(const SegmentShape& shape, const CreasePat
         edge.a = forward ? key.first : key.second;
         edge.b = forward ? key.second : key.first;
         if (faces.size() == 1) {
-            const Eigen::Vector2d middle = 0.5 * (shape.vertices2d[edge.a] + shape.vertices2d[edge.b]);
+            const Eigen::Vector2d middle =
+                0.5 * (shape.vertices2d[edge.a] + shape.vertices2d[edge.b]);
             const LoopLabel label = pattern.nearestOutlinePart(middle);
             if (label == LoopLabel::Edge) {
                 edge.kind = EdgeKind::PaperEdge;
@@ -91,7 +92,8 @@ struct FrameMesh {
     std::vector<int> vertexSegment;
 };
 
-FrameMesh sheetMesh(const SegmentShape& shape, const CreasePattern& pattern, const SegmentPose& pose) {
+FrameMesh sheetMesh(const SegmentShape& shape, const CreasePattern& pattern,
+                    const SegmentPose& pose) {
     const int segments = pattern.segmentCount();
     const auto perSegment = static_cast<int>(shape.vertices2d.size());
     const std::vector<SegmentEdge> edges = segmentEdges(shape, pattern, pose);
@@ -164,7 +166,9 @@ void assignEdges(const FrameMesh& mesh, double centralSign, double boundarySign,
     }
 }
 
-double signOf(double x, double fallback) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : fallback); }
+double signOf(double x, double fallback) {
+    return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : fallback);
+}
 
 }  // namespace
 
@@ -173,13 +177,15 @@ void writeTextFileAtomically(const std::filesystem::path& path, const std::strin
     {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
         if (!out) {
-            throw Error("cannot write '" + path.string() + "': the folder does not exist or is not writable");
+            throw Error("cannot write '" + path.string() +
+                        "': the folder does not exist or is not writable");
         }
         out << text;
         out.flush();
         if (!out) {
             std::filesystem::remove(temporary);
-            throw Error("writing '" + path.string() + "' failed (disk full?); the old file is unchanged");
+            throw Error("writing '" + path.string() +
+                        "' failed (disk full?); the old file is unchanged");
         }
     }
     std::error_code error;
@@ -210,12 +216,12 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
     const double middle = 0.5 * project.pattern.boundaryLength;
     for (int k = 0; k <= last && boundarySign == 0.0; ++k) {
         const SegmentShape shape = buildKeyFrame(builder, project, k);
-        const double fold = std::abs(boundaryFoldAngle(shape, project.keyFrames[k].pose,
-                                                       pattern.segmentCount(), middle));
+        const double fold = std::abs(
+            boundaryFoldAngle(shape, project.keyFrames[k].pose, pattern.segmentCount(), middle));
         if (fold * kDegrees > 1.0 && fold * kDegrees < 150.0) {
-            boundarySign = signOf(boundaryFoldAngle(shape, project.keyFrames[k].pose,
-                                                    pattern.segmentCount(), middle),
-                                  -1.0);
+            boundarySign = signOf(
+                boundaryFoldAngle(shape, project.keyFrames[k].pose, pattern.segmentCount(), middle),
+                -1.0);
         }
     }
     if (boundarySign == 0.0) {
@@ -233,7 +239,8 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
     root["file_spec"] = 1.2;
     root["file_creator"] = options.creator;
     root["file_title"] = project.title;
-    root["file_classes"] = json::array({options.keyFrames.size() > 1 ? "animation" : "singleModel"});
+    root["file_classes"] =
+        json::array({options.keyFrames.size() > 1 ? "animation" : "singleModel"});
     root["frame_title"] = "crease pattern";
     root["frame_classes"] = json::array({"creasePattern"});
     root["frame_attributes"] = json::array({"2D"});
@@ -272,10 +279,10 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
         frame["rotafold:key_frame_index"] = options.keyFrames[f];
         frame["rotafold:time"] = key.time;
         const Eigen::Quaterniond& q = key.pose.rotation;
-        frame["rotafold:pose"] = json{
-            {"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-            {"translation_mm", {key.pose.translation.x(), key.pose.translation.y(),
-                                key.pose.translation.z()}}};
+        frame["rotafold:pose"] =
+            json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                 {"translation_mm",
+                  {key.pose.translation.x(), key.pose.translation.y(), key.pose.translation.z()}}};
         frame["rotafold:fold_angle_rad"] = key.fold.foldAngle;
         frame["rotafold:torsion_per_mm"] = key.fold.torsion;
         frames.push_back(std::move(frame));

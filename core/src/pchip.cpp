@@ -9,7 +9,9 @@
 namespace rotafold {
 
 namespace {
-int signOf(double x) { return (x > 0.0) - (x < 0.0); }
+int signOf(double x) {
+    return (x > 0.0) - (x < 0.0);
+}
 
 // SciPy's end-slope rule: the three-point estimate, set to 0 if its sign differs from the
 // first secant, limited to 3 secants where the secants change sign (math.md §1.2).

@@ -157,12 +157,15 @@ Project readVersion1(const FieldReader& reader, const json& root) {
     }
     const json& pattern = reader.member(root, "", "pattern");
     CreasePatternSpec& spec = project.pattern;
-    spec.segmentCount = reader.integer(reader.member(pattern, "/pattern", "segments"), "/pattern/segments");
+    spec.segmentCount =
+        reader.integer(reader.member(pattern, "/pattern", "segments"), "/pattern/segments");
     spec.boundaryLength = reader.number(reader.member(pattern, "/pattern", "boundary_length_mm"),
                                         "/pattern/boundary_length_mm");
-    spec.boundaryCurvature = reader.number(
-        reader.member(pattern, "/pattern", "boundary_curvature_per_mm"), "/pattern/boundary_curvature_per_mm");
-    const std::string rim = reader.string(reader.member(pattern, "/pattern", "rim"), "/pattern/rim");
+    spec.boundaryCurvature =
+        reader.number(reader.member(pattern, "/pattern", "boundary_curvature_per_mm"),
+                      "/pattern/boundary_curvature_per_mm");
+    const std::string rim =
+        reader.string(reader.member(pattern, "/pattern", "rim"), "/pattern/rim");
     if (rim == "straight") {
         spec.rim = RimShape::Straight;
     } else if (rim == "arc") {
@@ -171,10 +174,12 @@ Project readVersion1(const FieldReader& reader, const json& root) {
         reader.fail("/pattern/rim", "must be \"straight\" or \"arc\" (got \"" + rim + "\")");
     }
     const json& crease = reader.member(pattern, "/pattern", "crease");
-    spec.creaseStartAngle = reader.number(reader.member(crease, "/pattern/crease", "start_angle_rad"),
-                                          "/pattern/crease/start_angle_rad");
-    spec.creaseCurvature = reader.numbers(reader.member(crease, "/pattern/crease", "curvature_per_mm"),
-                                          "/pattern/crease/curvature_per_mm", 1, 1000);
+    spec.creaseStartAngle =
+        reader.number(reader.member(crease, "/pattern/crease", "start_angle_rad"),
+                      "/pattern/crease/start_angle_rad");
+    spec.creaseCurvature =
+        reader.numbers(reader.member(crease, "/pattern/crease", "curvature_per_mm"),
+                       "/pattern/crease/curvature_per_mm", 1, 1000);
     reader.check("/pattern", [&] { spec.validate(); });
 
     if (const json* sampling = reader.optionalMember(root, "sampling")) {
@@ -182,7 +187,8 @@ Project readVersion1(const FieldReader& reader, const json& root) {
             project.editSampling = readSampling(reader, *edit, "/sampling/edit", Sampling{});
         }
         if (const json* out = reader.optionalMember(*sampling, "export")) {
-            project.exportSampling = readSampling(reader, *out, "/sampling/export", exportSampling());
+            project.exportSampling =
+                readSampling(reader, *out, "/sampling/export", exportSampling());
         }
     }
 
@@ -245,14 +251,16 @@ Project parseProject(std::string_view text, const std::string& sourceName) {
         if (colon != std::string::npos) {
             message = message.substr(colon + 2);
         }
-        reader.fail("", "not valid JSON at " + lineAndColumn(text, error.byte > 0 ? error.byte - 1 : 0) +
-                            " (" + message + ")");
+        reader.fail("", "not valid JSON at " +
+                            lineAndColumn(text, error.byte > 0 ? error.byte - 1 : 0) + " (" +
+                            message + ")");
     } catch (const json::exception& error) {
         // e.g. out_of_range 406: a number too large for a double ("1e999").
         std::string message = error.what();
         const auto bracket = message.find("] ");
         reader.fail("", "not a usable JSON file (" +
-                            (bracket == std::string::npos ? message : message.substr(bracket + 2)) + ")");
+                            (bracket == std::string::npos ? message : message.substr(bracket + 2)) +
+                            ")");
     }
     if (!root.is_object()) {
         reader.fail("", "the top level must be a JSON object");
@@ -264,11 +272,12 @@ Project parseProject(std::string_view text, const std::string& sourceName) {
     }
     const int version = reader.integer(reader.member(root, "", "version"), "/version");
     if (version < 1 || version > kProjectFormatVersion) {
-        reader.fail("/version", "format version " + std::to_string(version) +
-                                    " is not supported; this build of Rotafold reads versions 1 to " +
-                                    std::to_string(kProjectFormatVersion) +
-                                    (version > kProjectFormatVersion ? " (the file is from a newer Rotafold)"
-                                                                     : ""));
+        reader.fail(
+            "/version",
+            "format version " + std::to_string(version) +
+                " is not supported; this build of Rotafold reads versions 1 to " +
+                std::to_string(kProjectFormatVersion) +
+                (version > kProjectFormatVersion ? " (the file is from a newer Rotafold)" : ""));
     }
     return readVersion1(reader, root);
 }
@@ -277,31 +286,28 @@ std::string serializeProject(const Project& project) {
     json keys = json::array();
     for (const KeyFrame& key : project.keyFrames) {
         const Eigen::Quaterniond& q = key.pose.rotation;
-        keys.push_back(json{
-            {"name", key.name},
-            {"time", key.time},
-            {"fold_angle_rad", key.fold.foldAngle},
-            {"torsion_per_mm", key.fold.torsion},
-            {"pose",
-             json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                  {"translation_mm",
-                   {key.pose.translation.x(), key.pose.translation.y(), key.pose.translation.z()}}}}});
+        keys.push_back(json{{"name", key.name},
+                            {"time", key.time},
+                            {"fold_angle_rad", key.fold.foldAngle},
+                            {"torsion_per_mm", key.fold.torsion},
+                            {"pose", json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                                          {"translation_mm",
+                                           {key.pose.translation.x(), key.pose.translation.y(),
+                                            key.pose.translation.z()}}}}});
     }
     const CreasePatternSpec& spec = project.pattern;
-    const json root{
-        {"format", kFormatName},
-        {"version", kProjectFormatVersion},
-        {"title", project.title},
-        {"pattern",
-         json{{"segments", spec.segmentCount},
-              {"boundary_length_mm", spec.boundaryLength},
-              {"boundary_curvature_per_mm", spec.boundaryCurvature},
-              {"rim", spec.rim == RimShape::Arc ? "arc" : "straight"},
-              {"crease", json{{"start_angle_rad", spec.creaseStartAngle},
-                              {"curvature_per_mm", spec.creaseCurvature}}}}},
-        {"sampling", json{{"edit", writeSampling(project.editSampling)},
-                          {"export", writeSampling(project.exportSampling)}}},
-        {"key_frames", keys}};
+    const json root{{"format", kFormatName},
+                    {"version", kProjectFormatVersion},
+                    {"title", project.title},
+                    {"pattern", json{{"segments", spec.segmentCount},
+                                     {"boundary_length_mm", spec.boundaryLength},
+                                     {"boundary_curvature_per_mm", spec.boundaryCurvature},
+                                     {"rim", spec.rim == RimShape::Arc ? "arc" : "straight"},
+                                     {"crease", json{{"start_angle_rad", spec.creaseStartAngle},
+                                                     {"curvature_per_mm", spec.creaseCurvature}}}}},
+                    {"sampling", json{{"edit", writeSampling(project.editSampling)},
+                                      {"export", writeSampling(project.exportSampling)}}},
+                    {"key_frames", keys}};
     return root.dump(2) + "\n";
 }
 
@@ -313,7 +319,8 @@ Project readProjectFile(const std::filesystem::path& path) {
         throw FileFormatError(source, "", "cannot open the file (" + error.message() + ")");
     }
     if (size > kMaxProjectFileBytes) {
-        throw FileFormatError(source, "", "the file is larger than 64 MiB; it is not a Rotafold project");
+        throw FileFormatError(source, "",
+                              "the file is larger than 64 MiB; it is not a Rotafold project");
     }
     std::ifstream in(path, std::ios::binary);
     if (!in) {

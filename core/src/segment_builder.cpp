@@ -284,8 +284,8 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
             ruling.angle = left ? angles.betaLeft : angles.betaRight;
             const double c = std::cos(ruling.angle), sn = std::sin(ruling.angle);
             ruling.tangent = sn < kTangentSin;
-            ruling.direction2d = left ? Eigen::Vector2d(c * t2 + sn * n2)
-                                      : Eigen::Vector2d(c * t2 - sn * n2);
+            ruling.direction2d =
+                left ? Eigen::Vector2d(c * t2 + sn * n2) : Eigen::Vector2d(c * t2 - sn * n2);
             ruling.direction3d = c * tangent + sn * (left ? dLeft : dRight);
             const Eigen::Vector2d& origin = m_flat.position[i];
             const std::optional<RayHit> hit = m_pattern.castRay(origin, ruling.direction2d);
@@ -314,7 +314,8 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
                     ruling.endSigma = m_pattern.creaseEndSigma();
                 } else {
                     // An interior crease point always sees the outline; keep the order intact.
-                    const auto& previous = left ? shape.rulingsLeft[i - 1] : shape.rulingsRight[i - 1];
+                    const auto& previous =
+                        left ? shape.rulingsLeft[i - 1] : shape.rulingsRight[i - 1];
                     ruling.endSigma = previous.endSigma;
                 }
             }
@@ -327,10 +328,9 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
         const Eigen::Matrix3d& frame = shape.frames[j];
         const double alpha = 0.5 * shape.foldAngle[j];
         const Eigen::Vector3d bAxis =
-            side == Side::Left ? Eigen::Vector3d(std::cos(alpha) * frame.col(1) +
-                                                 std::sin(alpha) * frame.col(2))
-                               : Eigen::Vector3d(std::cos(alpha) * frame.col(1) -
-                                                 std::sin(alpha) * frame.col(2));
+            side == Side::Left
+                ? Eigen::Vector3d(std::cos(alpha) * frame.col(1) + std::sin(alpha) * frame.col(2))
+                : Eigen::Vector3d(std::cos(alpha) * frame.col(1) - std::sin(alpha) * frame.col(2));
         // C = X_j + a T_j + b d_L (left) or X_j + a T_j − b d_R (right), a, b in the (t, n2) frame.
         Eigen::Matrix<double, 3, 2> linear;
         linear.col(0) = frame.col(0);
@@ -349,10 +349,10 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
     std::vector<int> cornerVertex(loop.points.size(), -1);
     std::vector<int> corners;
     std::vector<int> polygon;
+    std::vector<int> unique;  // reused by every face
     auto addFace = [&](Side side, FaceKind kind, int interval, const DevelopmentMap* fillMap) {
         // Drop repeated consecutive vertices (a zero-length ruling's end is its crease vertex).
-        std::vector<int> unique;
-        unique.reserve(polygon.size());
+        unique.clear();
         for (int v : polygon) {
             if (v < 0) {
                 unique.push_back(v);  // a corner placeholder: loop point -(v + 1)

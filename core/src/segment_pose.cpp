@@ -12,12 +12,12 @@ Eigen::Matrix3d rotationAboutZ(double angle) {
 
 SegmentPose poseFromReduced(const ReducedPose& reduced, double psi, double tz) {
     const Eigen::Matrix3d rz = rotationAboutZ(psi);
-    const Eigen::Matrix3d rotation = rz *
-                                     Eigen::AngleAxisd(reduced.a, Eigen::Vector3d::UnitX()) *
+    const Eigen::Matrix3d rotation = rz * Eigen::AngleAxisd(reduced.a, Eigen::Vector3d::UnitX()) *
                                      Eigen::AngleAxisd(reduced.b, Eigen::Vector3d::UnitY());
     SegmentPose pose;
     pose.rotation = Eigen::Quaterniond(rotation).normalized();
-    pose.translation = rz * Eigen::Vector3d(reduced.tx, reduced.ty, 0.0) + Eigen::Vector3d(0, 0, tz);
+    pose.translation =
+        rz * Eigen::Vector3d(reduced.tx, reduced.ty, 0.0) + Eigen::Vector3d(0, 0, tz);
     return pose;
 }
 

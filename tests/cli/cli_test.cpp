@@ -32,7 +32,8 @@ Result run(std::vector<std::string> arguments) {
 const std::string kExample = test::examplePath("origami-sphere-6.rfold");
 
 fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("rotafold-cli-test-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("rotafold-cli-test-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     return dir / name;
 }
@@ -136,7 +137,8 @@ TEST(Cli, ExportFoldFollowsTheSpec) {
         for (std::size_t k = 0; k < face.size(); ++k) {
             const auto& p = fold["vertices_coords"][face[k].get<int>()];
             const auto& q = fold["vertices_coords"][face[(k + 1) % face.size()].get<int>()];
-            area += p[0].get<double>() * q[1].get<double>() - q[0].get<double>() * p[1].get<double>();
+            area +=
+                p[0].get<double>() * q[1].get<double>() - q[0].get<double>() * p[1].get<double>();
         }
         EXPECT_GT(area, 0.0);
     }
@@ -187,7 +189,10 @@ TEST(Cli, ExportObjWritesOneFilePerKeyFrame) {
         EXPECT_EQ(normals, faces);
     }
     const fs::path single = scratch("closed-only.obj");
-    EXPECT_EQ(run({"export", kExample, "--format", "obj", "--frame", "closed", "-o", single.string()}).code, 0);
+    EXPECT_EQ(
+        run({"export", kExample, "--format", "obj", "--frame", "closed", "-o", single.string()})
+            .code,
+        0);
     EXPECT_TRUE(fs::exists(single));
 }
 

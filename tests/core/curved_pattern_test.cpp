@@ -23,9 +23,10 @@ CreasePatternSpec lampShade() {
 double maxFlatDeviation(const SegmentShape& shape) {
     double worst = 0.0;
     for (std::size_t v = 0; v < shape.vertices2d.size(); ++v) {
-        worst = std::max(worst, (shape.vertices3d[v] - Eigen::Vector3d(shape.vertices2d[v].x(),
-                                                                       shape.vertices2d[v].y(), 0.0))
-                                    .norm());
+        worst =
+            std::max(worst, (shape.vertices3d[v] -
+                             Eigen::Vector3d(shape.vertices2d[v].x(), shape.vertices2d[v].y(), 0.0))
+                                .norm());
     }
     return worst;
 }
@@ -46,7 +47,8 @@ TEST(CurvedPattern, FlatStateTilesTheDisk) {
     for (const Face& face : flat.faces) {
         for (std::size_t k = 0; k < face.vertices.size(); ++k) {
             const Eigen::Vector2d& a = flat.vertices2d[face.vertices[k]];
-            const Eigen::Vector2d& b = flat.vertices2d[face.vertices[(k + 1) % face.vertices.size()]];
+            const Eigen::Vector2d& b =
+                flat.vertices2d[face.vertices[(k + 1) % face.vertices.size()]];
             area += 0.5 * (a.x() * b.y() - a.y() * b.x());
         }
     }
@@ -61,7 +63,8 @@ TEST(CurvedPattern, FlatStateTilesTheDisk) {
 }
 
 TEST(CurvedPattern, FoldedStateIsDevelopable) {
-    const SegmentShape folded = test::builderFor(lampShade(), 81).build(test::constantFold(70, 0.0));
+    const SegmentShape folded =
+        test::builderFor(lampShade(), 81).build(test::constantFold(70, 0.0));
     const SegmentMetrics metrics = measureSegment(folded);
     EXPECT_TRUE(metrics.valid());
     EXPECT_LT(metrics.flatnessMax, 1e-10);  // τ = α' = 0: both sides are cones

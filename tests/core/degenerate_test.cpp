@@ -35,7 +35,8 @@ TEST(Degenerate, FlatLimitIsTheLimitOfSmallFolds) {
     double worst = 0.0;
     for (int i = 0; i < 81; ++i) {
         worst = std::max(worst, std::abs(limit.rulingsLeft[i].angle - small.rulingsLeft[i].angle));
-        worst = std::max(worst, std::abs(limit.rulingsRight[i].angle - small.rulingsRight[i].angle));
+        worst =
+            std::max(worst, std::abs(limit.rulingsRight[i].angle - small.rulingsRight[i].angle));
     }
     EXPECT_LT(worst / kDeg, 1e-5);
     EXPECT_NEAR(limit.rulingsLeft[0].angle / kDeg, 30.56291005237255, 1e-8);
@@ -55,7 +56,8 @@ CreasePatternSpec straightPiece() {
 TEST(Degenerate, StraightPieceWithTorsionIsInvalid) {
     const SegmentBuilder builder = test::builderFor(straightPiece(), 81);
     const SegmentShape good = builder.build(test::constantFold(90, 0.0));
-    EXPECT_NEAR(good.rulingsLeft[40].angle / kDeg, 90.0, 1e-9);  // s = L/2 lies on the straight piece
+    EXPECT_NEAR(good.rulingsLeft[40].angle / kDeg, 90.0,
+                1e-9);  // s = L/2 lies on the straight piece
     const SegmentMetrics goodMetrics = measureSegment(good);
     EXPECT_TRUE(goodMetrics.valid());
     EXPECT_LT(goodMetrics.flatnessMax, 1e-3);
@@ -109,7 +111,8 @@ TEST(Degenerate, BadInputGivesClearErrors) {
 
 TEST(Degenerate, NearlyFullFoldStaysFinite) {
     for (double rho : {-179.9, -120.0, -1e-7, 1e-7, 179.9}) {
-        const SegmentShape shape = test::builderFor(test::creaseB(), 41).build(test::constantFold(rho, 0.0));
+        const SegmentShape shape =
+            test::builderFor(test::creaseB(), 41).build(test::constantFold(rho, 0.0));
         EXPECT_TRUE(allFinite(shape)) << rho;
     }
 }

@@ -32,7 +32,8 @@ SegmentPose referencePose(const char* key, int n) {
     }
     SegmentPose pose;
     pose.rotation = Eigen::Quaterniond(rotation).normalized();
-    pose.translation = Eigen::Vector3d(result["t"][0].get<double>(), result["t"][1].get<double>(), result["t"][2].get<double>());
+    pose.translation = Eigen::Vector3d(result["t"][0].get<double>(), result["t"][1].get<double>(),
+                                       result["t"][2].get<double>());
     return pose;
 }
 
@@ -88,7 +89,8 @@ TEST(Pose, GaugeOfFlatIsIdentityAndReferencePosesAreGaugeFixed) {
         const SegmentShape shape = builder.build(referenceFold(key));
         const SegmentPose pose = referencePose(key, 81);
         const SegmentPose again = fixGauge(pose, shape, builder.pattern());
-        EXPECT_LT((again.rotation.toRotationMatrix() - pose.rotation.toRotationMatrix()).norm(), 1e-6)
+        EXPECT_LT((again.rotation.toRotationMatrix() - pose.rotation.toRotationMatrix()).norm(),
+                  1e-6)
             << key;
         EXPECT_LT((again.translation - pose.translation).norm(), 1e-5) << key;
     }
@@ -123,7 +125,8 @@ TEST(Pose, SlerpBetweenDomeAndClosed) {
     EXPECT_NEAR(dome.angularDistance(closed) / kDeg, 109.312233, 1e-6);
     const Eigen::Quaterniond half = slerpShortest(dome, closed, 0.5);
     EXPECT_NEAR(half.angularDistance(dome) / kDeg, 0.5 * dome.angularDistance(closed) / kDeg, 1e-9);
-    EXPECT_NEAR(half.angularDistance(closed) / kDeg, 0.5 * dome.angularDistance(closed) / kDeg, 1e-9);
+    EXPECT_NEAR(half.angularDistance(closed) / kDeg, 0.5 * dome.angularDistance(closed) / kDeg,
+                1e-9);
 }
 
 }  // namespace

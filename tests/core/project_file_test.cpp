@@ -16,7 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratchDirectory() {
-    const fs::path dir = fs::temp_directory_path() / ("rotafold-test-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("rotafold-test-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     return dir;
 }
@@ -76,7 +77,8 @@ TEST(ProjectFile, WriteIsAtomicAndReadable) {
 
 TEST(ProjectFile, OlderVersionFieldsAreOptional) {
     // Sampling may be omitted: the defaults apply.
-    std::string text = serializeProject(readProjectFile(test::examplePath("origami-sphere-6.rfold")));
+    std::string text =
+        serializeProject(readProjectFile(test::examplePath("origami-sphere-6.rfold")));
     auto json = nlohmann::json::parse(text);
     json.erase("sampling");
     json.erase("title");
@@ -119,7 +121,8 @@ std::vector<std::string> badFileNames() {
 
 INSTANTIATE_TEST_SUITE_P(Data, BadFiles, ::testing::ValuesIn(badFileNames()),
                          [](const auto& paramInfo) {
-                             std::string name = paramInfo.param.substr(0, paramInfo.param.size() - 6);
+                             std::string name =
+                                 paramInfo.param.substr(0, paramInfo.param.size() - 6);
                              for (char& c : name) {
                                  c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                              }
@@ -128,7 +131,8 @@ INSTANTIATE_TEST_SUITE_P(Data, BadFiles, ::testing::ValuesIn(badFileNames()),
 
 TEST(ProjectFile, RandomBytesNeverCrash) {
     std::mt19937 random(12345);
-    const std::string valid = serializeProject(readProjectFile(test::examplePath("origami-sphere-6.rfold")));
+    const std::string valid =
+        serializeProject(readProjectFile(test::examplePath("origami-sphere-6.rfold")));
     for (int trial = 0; trial < 300; ++trial) {
         std::string text = valid;
         const int flips = 1 + static_cast<int>(random() % 8);

@@ -28,7 +28,8 @@ TEST(SegmentBuilder, FlatStateEqualsThePattern) {  // test 3
 }
 
 TEST(SegmentBuilder, ConesAreExactlyPlanar) {  // test 4, case A
-    const SegmentShape shape = test::builderFor(test::creaseA(), 81).build(test::constantFold(90, 0));
+    const SegmentShape shape =
+        test::builderFor(test::creaseA(), 81).build(test::constantFold(90, 0));
     EXPECT_LT(maxFlatness(shape), 1e-10);
     EXPECT_LT(maxAngleSumError(shape), 1e-10);
     const double h = CreasePattern(test::creaseA()).creaseLength() / 80.0;
@@ -63,7 +64,8 @@ TEST(SegmentBuilder, CaseCMatchesReferenceValues) {  // test 6
     EXPECT_NEAR(shape.rulingsLeft[40].angle / kDeg, 71.25767294572218, 1e-8);
     EXPECT_NEAR(shape.rulingsRight[40].angle / kDeg, 97.93054687613134, 1e-8);
     for (int j = 0; j < 5; ++j) {
-        EXPECT_NEAR(shape.rulingsLeft[20 * j].angle / kDeg, ref["beta_L_deg"][j].get<double>(), 1e-8);
+        EXPECT_NEAR(shape.rulingsLeft[20 * j].angle / kDeg, ref["beta_L_deg"][j].get<double>(),
+                    1e-8);
         EXPECT_NEAR(shape.rulingsRight[20 * j].angle / kDeg, ref["beta_R_deg"][j].get<double>(),
                     1e-8);
         EXPECT_NEAR(shape.rulingsLeft[20 * j].length, ref["ell_L"][j].get<double>(), 1e-7);
@@ -107,7 +109,8 @@ TEST(SegmentBuilder, RulingLengthsAreExactIn3D) {  // test 7
 }
 
 TEST(SegmentBuilder, ConvergesAtThirdOrder) {  // test 8
-    const SegmentMetrics m81 = measureSegment(test::builderFor(test::creaseB(), 81).build(test::foldC()));
+    const SegmentMetrics m81 =
+        measureSegment(test::builderFor(test::creaseB(), 81).build(test::foldC()));
     const SegmentMetrics m161 =
         measureSegment(test::builderFor(test::creaseB(), 161).build(test::foldC()));
     for (auto [coarse, fine] : {std::pair{m81.flatnessMax, m161.flatnessMax},
@@ -186,16 +189,15 @@ TEST_P(ReferenceStates, RulingEndsAndDevelopabilityMatchThePrototype) {
     EXPECT_TRUE(metrics.valid());
 }
 
-INSTANTIATE_TEST_SUITE_P(Reference, ReferenceStates,
-                         ::testing::Values(ReferenceState{"flat", 41}, ReferenceState{"flat", 81},
-                                           ReferenceState{"dome", 41}, ReferenceState{"dome", 81},
-                                           ReferenceState{"dome", 161},
-                                           ReferenceState{"closed", 41},
-                                           ReferenceState{"closed", 81},
-                                           ReferenceState{"closed", 161}),
-                         [](const auto& paramInfo) {
-                             return std::string(paramInfo.param.key) + std::to_string(paramInfo.param.n);
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Reference, ReferenceStates,
+    ::testing::Values(ReferenceState{"flat", 41}, ReferenceState{"flat", 81},
+                      ReferenceState{"dome", 41}, ReferenceState{"dome", 81},
+                      ReferenceState{"dome", 161}, ReferenceState{"closed", 41},
+                      ReferenceState{"closed", 81}, ReferenceState{"closed", 161}),
+    [](const auto& paramInfo) {
+        return std::string(paramInfo.param.key) + std::to_string(paramInfo.param.n);
+    });
 
 TEST(SegmentBuilder, CrossingRulingsAreDetected) {  // test 11
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);

@@ -63,7 +63,9 @@ nlohmann::json load(const std::string& path) {
 }
 }  // namespace
 
-nlohmann::json readJson(const std::string& relative) { return load(dataPath(relative)); }
+nlohmann::json readJson(const std::string& relative) {
+    return load(dataPath(relative));
+}
 
 const nlohmann::json& referenceValues() {
     static const nlohmann::json values = load(dataPath("reference/reference_values.json"));

@@ -32,7 +32,8 @@ TEST(Document, ABadFileLeavesTheOpenProjectAlone) {
     document.open(ROTAFOLD_EXAMPLE_FILE);
     const Project before = document.project();
     QSignalSpy replaced(&document, &Document::projectReplaced);
-    EXPECT_THROW(document.open(ROTAFOLD_TEST_DATA_DIR "/bad/unknown-version.rfold"), FileFormatError);
+    EXPECT_THROW(document.open(ROTAFOLD_TEST_DATA_DIR "/bad/unknown-version.rfold"),
+                 FileFormatError);
     EXPECT_THROW(document.open(ROTAFOLD_TEST_DATA_DIR "/no-such-file.rfold"), FileFormatError);
     EXPECT_EQ(replaced.count(), 0);
     EXPECT_EQ(document.project(), before);

@@ -1,12 +1,12 @@
 // The 3D view of the bundled example under Xvfb: not blank, both paper colours, picking.
 #include <gtest/gtest.h>
 
+#include <QApplication>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QImage>
 #include <QTest>
 #include <QTimer>
-#include <QApplication>
 
 #include "rotafold/model/document.h"
 #include "rotafold/ui/main_window.h"
@@ -104,12 +104,14 @@ TEST_F(ViewportTest, PickAtTheCentreOfASegmentReturnsThatSegment) {
         for (int k = 0; k < segments; ++k) {
             // The middle of the crease: inside the segment whatever the fold.
             const int middle = frame.shape.creaseSampleCount / 2;
-            const Eigen::Vector3d point = segmentCopyTransform(key.pose, k, segments) *
-                                          frame.shape.vertices3d[frame.shape.rulingsLeft[middle].endVertex];
-            const Eigen::Vector3d crease = segmentCopyTransform(key.pose, k, segments) *
-                                           frame.shape.vertices3d[middle];
+            const Eigen::Vector3d point =
+                segmentCopyTransform(key.pose, k, segments) *
+                frame.shape.vertices3d[frame.shape.rulingsLeft[middle].endVertex];
+            const Eigen::Vector3d crease =
+                segmentCopyTransform(key.pose, k, segments) * frame.shape.vertices3d[middle];
             const QPointF position = window->viewport()->projectToWidget(0.5 * (point + crease));
-            EXPECT_EQ(window->viewport()->pickSegment(position.toPoint()), k) << name << " segment " << k;
+            EXPECT_EQ(window->viewport()->pickSegment(position.toPoint()), k)
+                << name << " segment " << k;
         }
         EXPECT_EQ(window->viewport()->pickSegment(QPoint(2, 2)), -1);
     }

@@ -66,9 +66,9 @@ void MainWindow::createActions() {
     example->setShortcut(QKeySequence::New);
     example->setStatusTip(tr("Start from the bundled origami sphere (6 segments)"));
     QAction* open = file->addAction(tr("&Open…"), this, [this] {
-        const QString path = QFileDialog::getOpenFileName(
-            this, tr("Open Rotafold project"), QString(),
-            tr("Rotafold projects (*.rfold);;All files (*)"));
+        const QString path =
+            QFileDialog::getOpenFileName(this, tr("Open Rotafold project"), QString(),
+                                         tr("Rotafold projects (*.rfold);;All files (*)"));
         if (!path.isEmpty()) {
             openFile(path);
         }
@@ -136,8 +136,9 @@ bool MainWindow::newFromExample() {
     try {
         const QByteArray bytes = file.readAll();
         m_document->setProject(
-            parseProject(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())),
-                         "origami-sphere-6.rfold"),
+            parseProject(
+                std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())),
+                "origami-sphere-6.rfold"),
             QString());
         return true;
     } catch (const Error& error) {
@@ -174,8 +175,9 @@ void MainWindow::showCurrentFrame() {
             .arg(m.isometryMax, 0, 'g', 2)
             .arg(frame.gap.mean, 0, 'f', 4)
             .arg(frame.gap.max, 0, 'f', 3)
-            .arg(m.valid() ? tr("valid")
-                           : tr("INVALID: %n ruling crossing(s)", nullptr, m.rulingCrossingCount())));
+            .arg(m.valid()
+                     ? tr("valid")
+                     : tr("INVALID: %n ruling crossing(s)", nullptr, m.rulingCrossingCount())));
 }
 
 void MainWindow::frameWholeMotion() {

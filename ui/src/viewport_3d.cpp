@@ -43,7 +43,9 @@ void setColour(vtkProperty* property, const QColor& colour) {
     property->SetColor(colour.redF(), colour.greenF(), colour.blueF());
 }
 
-void addPoint(vtkPoints* points, const Eigen::Vector3d& p) { points->InsertNextPoint(p.data()); }
+void addPoint(vtkPoints* points, const Eigen::Vector3d& p) {
+    points->InsertNextPoint(p.data());
+}
 
 // A line-set polydata with one RGB colour per line.
 struct LineSet {
@@ -52,7 +54,8 @@ struct LineSet {
     vtkNew<vtkUnsignedCharArray> colours;
     LineSet() { colours->SetNumberOfComponents(3); }
     void add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const QColor& colour) {
-        const vtkIdType ids[2] = {points->InsertNextPoint(a.data()), points->InsertNextPoint(b.data())};
+        const vtkIdType ids[2] = {points->InsertNextPoint(a.data()),
+                                  points->InsertNextPoint(b.data())};
         lines->InsertNextCell(2, ids);
         const unsigned char rgb[3] = {static_cast<unsigned char>(colour.red()),
                                       static_cast<unsigned char>(colour.green()),
@@ -119,10 +122,9 @@ struct Viewport3D::Impl {
 
     void eventPosition(const QPointF& position, Qt::KeyboardModifiers modifiers) {
         const double ratio = widget->devicePixelRatioF();
-        interactor->SetEventInformationFlipY(static_cast<int>(position.x() * ratio),
-                                             static_cast<int>(position.y() * ratio),
-                                             (modifiers & Qt::ControlModifier) ? 1 : 0,
-                                             (modifiers & Qt::ShiftModifier) ? 1 : 0);
+        interactor->SetEventInformationFlipY(
+            static_cast<int>(position.x() * ratio), static_cast<int>(position.y() * ratio),
+            (modifiers & Qt::ControlModifier) ? 1 : 0, (modifiers & Qt::ShiftModifier) ? 1 : 0);
         interactor->SetAltKey((modifiers & Qt::AltModifier) ? 1 : 0);
     }
 };
@@ -168,10 +170,18 @@ Viewport3D::~Viewport3D() {
     doneCurrent();
 }
 
-QColor Viewport3D::frontPaperColour() { return {242, 226, 186}; }
-QColor Viewport3D::backPaperColour() { return {112, 160, 214}; }
-QColor Viewport3D::mountainColour() { return {200, 30, 30}; }
-QColor Viewport3D::valleyColour() { return {20, 60, 200}; }
+QColor Viewport3D::frontPaperColour() {
+    return {242, 226, 186};
+}
+QColor Viewport3D::backPaperColour() {
+    return {112, 160, 214};
+}
+QColor Viewport3D::mountainColour() {
+    return {200, 30, 30};
+}
+QColor Viewport3D::valleyColour() {
+    return {20, 60, 200};
+}
 
 void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& shape,
                               const SegmentPose& pose, int highlighted) {
@@ -232,17 +242,19 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
         // The central crease coloured mountain/valley by its fold.
         for (int i = 0; i + 1 < n; ++i) {
             const double rho = shape.foldAngleMidpoint[i];
-            const QColor colour = rho > 1e-9 ? valleyColour()
-                                             : (rho < -1e-9 ? mountainColour() : QColor(60, 60, 60));
-            creases.add(transform * shape.vertices3d[i], transform * shape.vertices3d[i + 1], colour);
+            const QColor colour =
+                rho > 1e-9 ? valleyColour() : (rho < -1e-9 ? mountainColour() : QColor(60, 60, 60));
+            creases.add(transform * shape.vertices3d[i], transform * shape.vertices3d[i + 1],
+                        colour);
         }
         // Each boundary crease B+ once (it is B− of the next segment), coloured by its fold.
         const auto& left = shape.leftBoundary;
         for (std::size_t j = 0; j + 1 < left.points.size(); ++j) {
             const double u = 0.5 * (left.arcLength[j] + left.arcLength[j + 1]);
             const double fold = boundaryFoldAngle(shape, pose, segmentCount, u);
-            const QColor colour = fold > 1e-6 ? valleyColour()
-                                              : (fold < -1e-6 ? mountainColour() : QColor(60, 60, 60));
+            const QColor colour = fold > 1e-6
+                                      ? valleyColour()
+                                      : (fold < -1e-6 ? mountainColour() : QColor(60, 60, 60));
             creases.add(transform * left.points[j], transform * left.points[j + 1], colour);
         }
         // The paper edge (rim), thin and dark.
@@ -256,7 +268,8 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
                     const Ruling& ruling = shape.rulings(side)[i];
                     if (ruling.length > 0.0) {
                         rulings.add(transform * shape.vertices3d[i],
-                                    transform * shape.vertices3d[ruling.endVertex], QColor(70, 70, 70));
+                                    transform * shape.vertices3d[ruling.endVertex],
+                                    QColor(70, 70, 70));
                     }
                 }
             }
@@ -269,7 +282,9 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
     update();
 }
 
-void Viewport3D::setSceneBounds(const Eigen::AlignedBox3d& bounds) { d->sceneBounds = bounds; }
+void Viewport3D::setSceneBounds(const Eigen::AlignedBox3d& bounds) {
+    d->sceneBounds = bounds;
+}
 
 void Viewport3D::resetCamera() {
     setViewDirection(Eigen::Vector3d(0.55, -0.75, 0.45).normalized(), Eigen::Vector3d::UnitZ());
@@ -296,7 +311,8 @@ void Viewport3D::setViewDirection(const Eigen::Vector3d& towardsViewer, const Ei
 int Viewport3D::pickSegment(const QPoint& position) const {
     const double ratio = devicePixelRatioF();
     const int height = static_cast<int>(this->height() * ratio);
-    if (!d->picker->Pick(position.x() * ratio, height - 1 - position.y() * ratio, 0.0, d->renderer)) {
+    if (!d->picker->Pick(position.x() * ratio, height - 1 - position.y() * ratio, 0.0,
+                         d->renderer)) {
         return -1;
     }
     vtkActor* actor = d->picker->GetActor();

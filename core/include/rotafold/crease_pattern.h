@@ -17,11 +17,11 @@ enum class RimShape {
 
 // What the user edits and the project file stores.
 struct CreasePatternSpec {
-    int segmentCount = 6;             // N
-    double boundaryLength = 200.0;    // Lb, arc length of each boundary crease [mm]
-    double boundaryCurvature = 0.0;   // k2D of the boundary creases [1/mm]
+    int segmentCount = 6;            // N
+    double boundaryLength = 200.0;   // Lb, arc length of each boundary crease [mm]
+    double boundaryCurvature = 0.0;  // k2D of the boundary creases [1/mm]
     RimShape rim = RimShape::Straight;
-    double creaseStartAngle = 0.0;    // θ0, direction of the crease at the apex [rad]
+    double creaseStartAngle = 0.0;             // θ0, direction of the crease at the apex [rad]
     std::vector<double> creaseCurvature{0.0};  // κ2D at evenly spaced control points [1/mm]
 
     bool operator==(const CreasePatternSpec&) const = default;
@@ -65,7 +65,7 @@ public:
 
     const CreasePatternSpec& spec() const { return m_spec; }
     int segmentCount() const { return m_spec.segmentCount; }
-    double segmentAngle() const;       // 2π/N
+    double segmentAngle() const;                            // 2π/N
     double creaseLength() const { return m_creaseLength; }  // L [mm]
     const Pchip& creaseCurvature() const { return m_creaseCurvature; }
     const BoundaryLoop& loop() const { return m_loop; }

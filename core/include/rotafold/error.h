@@ -45,9 +45,9 @@ namespace detail {
 }  // namespace rotafold
 
 // Checks an internal invariant; throws rotafold::Error with file:line when it does not hold.
-#define ROTAFOLD_ASSERT(condition, message)                                               \
-    do {                                                                                  \
-        if (!(condition)) {                                                               \
+#define ROTAFOLD_ASSERT(condition, message)                                                 \
+    do {                                                                                    \
+        if (!(condition)) {                                                                 \
             ::rotafold::detail::assertionFailed(#condition, __FILE__, __LINE__, (message)); \
-        }                                                                                 \
+        }                                                                                   \
     } while (false)

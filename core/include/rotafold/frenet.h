@@ -36,7 +36,8 @@ void magnus4Step(FrenetFrame& state, double s, double h, CurvatureTorsion&& curv
                                      omega1.x() * omega2.y() - omega1.y() * omega2.x());
     const Eigen::Vector3d difference = omega1 - omega2;
     const Eigen::Vector3d w = 0.5 * h * (omega1 + omega2) + commutatorWeight * omegaCross;
-    const Eigen::Vector3d v(h, commutatorWeight * difference.z(), -commutatorWeight * difference.y());
+    const Eigen::Vector3d v(h, commutatorWeight * difference.z(),
+                            -commutatorWeight * difference.y());
     Eigen::Matrix3d rotation;
     Eigen::Vector3d translation;
     expSe3(w, v, rotation, translation);

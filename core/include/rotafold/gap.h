@@ -17,7 +17,8 @@ struct GapMetrics {
 };
 
 // Distance from p to the polyline through `points` (projection clamped to each segment).
-double pointToPolylineDistance(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& points);
+double pointToPolylineDistance(const Eigen::Vector3d& p,
+                               const std::vector<Eigen::Vector3d>& points);
 
 // The paper's metric, with K = `samples` points uniform in flat arc length, both ends included.
 GapMetrics measureGap(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,

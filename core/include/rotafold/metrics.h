@@ -27,10 +27,10 @@ struct FocalCheck {
 };
 
 struct SegmentMetrics {
-    double flatnessMax = 0.0;        // flat_vp [mm]
-    double angleSumErrorMax = 0.0;   // |Σ corner angles − 360°| at interior crease vertices [deg]
-    double isometryMax = 0.0;        // max |3D − 2D| over all vertex pairs of every face [mm]
-    double foldErrorMax = 0.0;       // mesh dihedral vs requested ρ [deg]
+    double flatnessMax = 0.0;       // flat_vp [mm]
+    double angleSumErrorMax = 0.0;  // |Σ corner angles − 360°| at interior crease vertices [deg]
+    double isometryMax = 0.0;       // max |3D − 2D| over all vertex pairs of every face [mm]
+    double foldErrorMax = 0.0;      // mesh dihedral vs requested ρ [deg]
     std::vector<RulingCrossing> crossings;
     FocalCheck focal;
     int tangentRulings = 0;

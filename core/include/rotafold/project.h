@@ -24,7 +24,7 @@ struct KeyFrame {
 struct Project {
     std::string title;
     CreasePatternSpec pattern;
-    Sampling editSampling;                     // while editing (interactive)
+    Sampling editSampling;                                 // while editing (interactive)
     Sampling exportSampling = rotafold::exportSampling();  // evaluation and export
     std::vector<KeyFrame> keyFrames;
 

@@ -44,9 +44,9 @@ struct Face {
 
 // A boundary crease in 3D: mesh vertices on it, sorted by flat arc length u from the apex.
 struct BoundaryCrease {
-    std::vector<double> arcLength;       // u [mm]
-    std::vector<int> vertices;           // mesh vertex indices
-    std::vector<Eigen::Vector3d> points; // their 3D positions (segment coordinates)
+    std::vector<double> arcLength;        // u [mm]
+    std::vector<int> vertices;            // mesh vertex indices
+    std::vector<Eigen::Vector3d> points;  // their 3D positions (segment coordinates)
     // Point at flat arc length u by linear interpolation between the vertices.
     Eigen::Vector3d pointAt(double u) const;
 };
@@ -62,11 +62,11 @@ struct SegmentShape {
     std::vector<Face> faces;
 
     // Per crease sample i.
-    std::vector<double> arcLength;           // s_i
-    std::vector<double> foldAngle;           // ρ(s_i)
-    std::vector<double> torsion;             // τ(s_i)
-    std::vector<double> curvature2d;         // κ2D(s_i)
-    std::vector<Eigen::Matrix3d> frames;     // [T N B] at X_i
+    std::vector<double> arcLength;        // s_i
+    std::vector<double> foldAngle;        // ρ(s_i)
+    std::vector<double> torsion;          // τ(s_i)
+    std::vector<double> curvature2d;      // κ2D(s_i)
+    std::vector<Eigen::Matrix3d> frames;  // [T N B] at X_i
     std::vector<Ruling> rulingsLeft;
     std::vector<Ruling> rulingsRight;
     // ρ at the midpoint of each crease interval, for the fold-reproduction metric.
