@@ -2,12 +2,12 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QCommandLineParser>
-#include <QSurfaceFormat>
 #include <cstdio>
 #include <cstdlib>
 
 #include "rotafold/model/document.h"
 #include "rotafold/ui/main_window.h"
+#include "rotafold/ui/viewport_3d.h"
 
 namespace {
 
@@ -39,18 +39,7 @@ int main(int argc, char** argv) {
         return 1;
     }
     // VTK's OpenGL2 backend needs a 3.2 core context; set it before the application exists.
-    QSurfaceFormat format;
-    format.setRenderableType(QSurfaceFormat::OpenGL);
-    format.setVersion(3, 2);
-    format.setProfile(QSurfaceFormat::CoreProfile);
-    format.setSwapBehavior(QSurfaceFormat::DoubleBuffer);
-    format.setRedBufferSize(8);
-    format.setGreenBufferSize(8);
-    format.setBlueBufferSize(8);
-    format.setAlphaBufferSize(8);
-    format.setDepthBufferSize(24);
-    format.setSamples(0);
-    QSurfaceFormat::setDefaultFormat(format);
+    rotafold::ui::setDefaultSurfaceFormat();
 
     QApplication app(argc, argv);
     QApplication::setApplicationName("Rotafold");

@@ -11,32 +11,6 @@ namespace {
 
 using test::kDeg;
 
-FoldParameters referenceFold(const char* key) {
-    const auto& k = test::referenceExample()[key]["key"];
-    FoldParameters fold;
-    fold.foldAngle.clear();
-    for (double rho : k["rho_deg"]) {
-        fold.foldAngle.push_back(rho * kDeg);
-    }
-    fold.torsion = k["tau"].get<std::vector<double>>();
-    return fold;
-}
-
-SegmentPose referencePose(const char* key, int n) {
-    const auto& result = test::referenceExample()[key]["results"]["n" + std::to_string(n)];
-    Eigen::Matrix3d rotation;
-    for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) {
-            rotation(r, c) = result["R"][r][c];
-        }
-    }
-    SegmentPose pose;
-    pose.rotation = Eigen::Quaterniond(rotation).normalized();
-    pose.translation = Eigen::Vector3d(result["t"][0].get<double>(), result["t"][1].get<double>(),
-                                       result["t"][2].get<double>());
-    return pose;
-}
-
 TEST(Gap, FlatStateHasNoGap) {
     const SegmentShape shape = test::builderFor(test::creaseA(), 81).build(FoldParameters{});
     const GapMetrics gap = measureGap(shape, SegmentPose{}, 6, 100);
@@ -54,8 +28,9 @@ class ReferenceGaps : public ::testing::TestWithParam<GapCase> {};
 TEST_P(ReferenceGaps, ReproduceAtTheReferencePose) {
     const GapCase& c = GetParam();
     const auto& result = test::referenceExample()[c.key]["results"]["n81"];
-    const SegmentShape shape = test::builderFor(test::creaseA(), 81).build(referenceFold(c.key));
-    const GapMetrics gap = measureGap(shape, referencePose(c.key, 81), 6, 100);
+    const SegmentShape shape =
+        test::builderFor(test::creaseA(), 81).build(test::referenceFold(c.key));
+    const GapMetrics gap = measureGap(shape, test::referencePose(c.key, 81), 6, 100);
     EXPECT_NEAR(gap.mean, c.mean, c.meanTolerance);
     EXPECT_NEAR(gap.max, c.max, c.maxTolerance);
     // And to the prototype's own digits.
@@ -69,8 +44,9 @@ INSTANTIATE_TEST_SUITE_P(Reference, ReferenceGaps,
                          [](const auto& paramInfo) { return std::string(paramInfo.param.key); });
 
 TEST(Gap, InvariantUnderGaugeMotions) {
-    const SegmentShape shape = test::builderFor(test::creaseA(), 81).build(referenceFold("dome"));
-    const SegmentPose pose = referencePose("dome", 81);
+    const SegmentShape shape =
+        test::builderFor(test::creaseA(), 81).build(test::referenceFold("dome"));
+    const SegmentPose pose = test::referencePose("dome", 81);
     const double base = measureGap(shape, pose, 6, 100).mean;
     SegmentPose moved = pose;
     const Eigen::Matrix3d spin = rotationAboutZ(0.7);
@@ -86,8 +62,8 @@ TEST(Pose, GaugeOfFlatIsIdentityAndReferencePosesAreGaugeFixed) {
     EXPECT_LT((fixed.rotation.toRotationMatrix() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
     EXPECT_LT(fixed.translation.norm(), 1e-12);
     for (const char* key : {"dome", "closed"}) {
-        const SegmentShape shape = builder.build(referenceFold(key));
-        const SegmentPose pose = referencePose(key, 81);
+        const SegmentShape shape = builder.build(test::referenceFold(key));
+        const SegmentPose pose = test::referencePose(key, 81);
         const SegmentPose again = fixGauge(pose, shape, builder.pattern());
         EXPECT_LT((again.rotation.toRotationMatrix() - pose.rotation.toRotationMatrix()).norm(),
                   1e-6)
@@ -99,7 +75,7 @@ TEST(Pose, GaugeOfFlatIsIdentityAndReferencePosesAreGaugeFixed) {
 TEST(Pose, ReducedParametersRoundTrip) {
     for (const char* key : {"dome", "closed"}) {
         const auto& abtt = test::referenceExample()[key]["results"]["n81"]["pose_abtt"];
-        const ReducedPose reduced = reducedFromPose(referencePose(key, 81));
+        const ReducedPose reduced = reducedFromPose(test::referencePose(key, 81));
         EXPECT_NEAR(reduced.a, abtt[0].get<double>(), 1e-9) << key;
         EXPECT_NEAR(reduced.b, abtt[1].get<double>(), 1e-9) << key;
         EXPECT_NEAR(reduced.tx, abtt[2].get<double>(), 1e-9) << key;
@@ -117,8 +93,8 @@ TEST(Pose, ReducedParametersRoundTrip) {
 }
 
 TEST(Pose, SlerpBetweenDomeAndClosed) {
-    const Eigen::Quaterniond dome = referencePose("dome", 161).rotation;
-    const Eigen::Quaterniond closed = referencePose("closed", 161).rotation;
+    const Eigen::Quaterniond dome = test::referencePose("dome", 161).rotation;
+    const Eigen::Quaterniond closed = test::referencePose("closed", 161).rotation;
     EXPECT_LT(slerpShortest(dome, closed, 0.0).angularDistance(dome), 1e-12);
     EXPECT_LT(slerpShortest(dome, closed, 1.0).angularDistance(closed), 1e-12);
     // 109.312233° in the design notes (6 decimals); 109.31223293° from the stored poses.
@@ -141,8 +117,9 @@ class BoundaryFolds : public ::testing::TestWithParam<const char*> {};
 TEST_P(BoundaryFolds, MatchTheReferenceStates) {
     const char* key = GetParam();
     const auto& reference = test::referenceExample()[key]["results"]["n81"]["boundary_fold_deg"];
-    const SegmentShape shape = test::builderFor(test::creaseA(), 81).build(referenceFold(key));
-    const SegmentPose pose = referencePose(key, 81);
+    const SegmentShape shape =
+        test::builderFor(test::creaseA(), 81).build(test::referenceFold(key));
+    const SegmentPose pose = test::referencePose(key, 81);
     for (int j = 0; j < 5; ++j) {
         const double u = 20.0 + 40.0 * j;
         const double fold = boundaryFoldAngle(shape, pose, 6, u) / kDeg;

@@ -130,26 +130,16 @@ struct ReferenceState {
 
 class ReferenceStates : public ::testing::TestWithParam<ReferenceState> {};
 
-FoldParameters referenceFold(const nlohmann::json& key) {
-    FoldParameters fold;
-    fold.foldAngle.clear();
-    for (double rho : key["rho_deg"]) {
-        fold.foldAngle.push_back(rho * kDeg);
-    }
-    fold.torsion = key["tau"].get<std::vector<double>>();
-    return fold;
-}
-
 TEST_P(ReferenceStates, RulingEndsAndDevelopabilityMatchThePrototype) {
     const auto& [key, n] = GetParam();
     const auto& state = test::referenceExample()[key];
     const auto& result = state["results"]["n" + std::to_string(n)];
     BuildOptions options;
     if (std::string(key) == "flat") {
-        options.flatLimitDirection = referenceFold(test::referenceExample()["dome"]["key"]);
+        options.flatLimitDirection = test::referenceFold("dome");
     }
     const SegmentShape shape =
-        test::builderFor(test::creaseA(), n).build(referenceFold(state["key"]), options);
+        test::builderFor(test::creaseA(), n).build(test::referenceFold(key), options);
     int endsLeft[3] = {0, 0, 0}, endsRight[3] = {0, 0, 0};  // boundary, rim, none
     for (int i = 0; i < n; ++i) {
         for (auto [ruling, ends] : {std::pair{&shape.rulingsLeft[i], endsLeft},

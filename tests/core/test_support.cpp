@@ -77,4 +77,30 @@ const nlohmann::json& referenceExample() {
     return values;
 }
 
+FoldParameters referenceFold(const std::string& state) {
+    const auto& key = referenceExample()[state]["key"];
+    FoldParameters fold;
+    fold.foldAngle.clear();
+    for (double rho : key["rho_deg"]) {
+        fold.foldAngle.push_back(rho * kDeg);
+    }
+    fold.torsion = key["tau"].get<std::vector<double>>();
+    return fold;
+}
+
+SegmentPose referencePose(const std::string& state, int creaseSamples) {
+    const auto& result = referenceExample()[state]["results"]["n" + std::to_string(creaseSamples)];
+    Eigen::Matrix3d rotation;
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            rotation(r, c) = result["R"][r][c];
+        }
+    }
+    SegmentPose pose;
+    pose.rotation = Eigen::Quaterniond(rotation).normalized();
+    pose.translation = Eigen::Vector3d(result["t"][0].get<double>(), result["t"][1].get<double>(),
+                                       result["t"][2].get<double>());
+    return pose;
+}
+
 }  // namespace rotafold::test

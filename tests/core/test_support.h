@@ -10,6 +10,7 @@
 #include "rotafold/fold_parameters.h"
 #include "rotafold/sampling.h"
 #include "rotafold/segment_builder.h"
+#include "rotafold/segment_pose.h"
 
 namespace rotafold::test {
 
@@ -25,6 +26,11 @@ FoldParameters constantFold(double rhoDegrees, double torsion);
 
 Sampling samplingWith(int creaseSamples);
 SegmentBuilder builderFor(const CreasePatternSpec& spec, int creaseSamples);
+
+// The fold (ρ in degrees → radians, τ) and the stored world pose of a reference state
+// ("flat", "dome", "closed") of reference_example.json.
+FoldParameters referenceFold(const std::string& state);
+SegmentPose referencePose(const std::string& state, int creaseSamples);
 
 const nlohmann::json& referenceValues();   // math.md reference_values.json
 const nlohmann::json& referenceExample();  // math.md reference_example.json

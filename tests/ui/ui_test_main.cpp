@@ -2,8 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
-#include <QSurfaceFormat>
 #include <cstdlib>
+
+#include "rotafold/ui/viewport_3d.h"
 
 int main(int argc, char** argv) {
     ::testing::InitGoogleTest(&argc, argv);
@@ -15,15 +16,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "the GUI tests need a display: run them under xvfb-run\n");
         return 1;
     }
-    QSurfaceFormat format;
-    format.setRenderableType(QSurfaceFormat::OpenGL);
-    format.setVersion(3, 2);
-    format.setProfile(QSurfaceFormat::CoreProfile);
-    format.setSwapBehavior(QSurfaceFormat::DoubleBuffer);
-    format.setAlphaBufferSize(8);
-    format.setDepthBufferSize(24);
-    format.setSamples(0);
-    QSurfaceFormat::setDefaultFormat(format);
+    rotafold::ui::setDefaultSurfaceFormat();
     QApplication app(argc, argv);
     return RUN_ALL_TESTS();
 }

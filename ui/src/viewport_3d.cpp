@@ -28,6 +28,7 @@
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLExtraFunctions>
+#include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <cmath>
 #include <map>
@@ -120,6 +121,28 @@ struct Viewport3D::Impl {
         lineActors.clear();
     }
 
+    // A Qt mouse button as VTK's press/release event.
+    void forwardButton(QMouseEvent* event, bool press) {
+        eventPosition(event->position(), event->modifiers());
+        unsigned long id = 0;
+        switch (event->button()) {
+            case Qt::LeftButton:
+                id = press ? vtkCommand::LeftButtonPressEvent : vtkCommand::LeftButtonReleaseEvent;
+                break;
+            case Qt::MiddleButton:
+                id = press ? vtkCommand::MiddleButtonPressEvent
+                           : vtkCommand::MiddleButtonReleaseEvent;
+                break;
+            case Qt::RightButton:
+                id =
+                    press ? vtkCommand::RightButtonPressEvent : vtkCommand::RightButtonReleaseEvent;
+                break;
+            default:
+                return;
+        }
+        interactor->InvokeEvent(id);
+    }
+
     void eventPosition(const QPointF& position, Qt::KeyboardModifiers modifiers) {
         const double ratio = widget->devicePixelRatioF();
         interactor->SetEventInformationFlipY(
@@ -128,6 +151,21 @@ struct Viewport3D::Impl {
         interactor->SetAltKey((modifiers & Qt::AltModifier) ? 1 : 0);
     }
 };
+
+void setDefaultSurfaceFormat() {
+    QSurfaceFormat format;
+    format.setRenderableType(QSurfaceFormat::OpenGL);
+    format.setVersion(3, 2);
+    format.setProfile(QSurfaceFormat::CoreProfile);
+    format.setSwapBehavior(QSurfaceFormat::DoubleBuffer);
+    format.setRedBufferSize(8);
+    format.setGreenBufferSize(8);
+    format.setBlueBufferSize(8);
+    format.setAlphaBufferSize(8);
+    format.setDepthBufferSize(24);
+    format.setSamples(0);
+    QSurfaceFormat::setDefaultFormat(format);
+}
 
 Viewport3D::Viewport3D(QWidget* parent) : QOpenGLWidget(parent), d(std::make_unique<Impl>()) {
     d->widget = this;
@@ -392,37 +430,11 @@ void Viewport3D::paintGL() {
 }
 
 void Viewport3D::mousePressEvent(QMouseEvent* event) {
-    d->eventPosition(event->position(), event->modifiers());
-    switch (event->button()) {
-        case Qt::LeftButton:
-            d->interactor->InvokeEvent(vtkCommand::LeftButtonPressEvent);
-            break;
-        case Qt::MiddleButton:
-            d->interactor->InvokeEvent(vtkCommand::MiddleButtonPressEvent);
-            break;
-        case Qt::RightButton:
-            d->interactor->InvokeEvent(vtkCommand::RightButtonPressEvent);
-            break;
-        default:
-            break;
-    }
+    d->forwardButton(event, true);
 }
 
 void Viewport3D::mouseReleaseEvent(QMouseEvent* event) {
-    d->eventPosition(event->position(), event->modifiers());
-    switch (event->button()) {
-        case Qt::LeftButton:
-            d->interactor->InvokeEvent(vtkCommand::LeftButtonReleaseEvent);
-            break;
-        case Qt::MiddleButton:
-            d->interactor->InvokeEvent(vtkCommand::MiddleButtonReleaseEvent);
-            break;
-        case Qt::RightButton:
-            d->interactor->InvokeEvent(vtkCommand::RightButtonReleaseEvent);
-            break;
-        default:
-            break;
-    }
+    d->forwardButton(event, false);
 }
 
 void Viewport3D::mouseMoveEvent(QMouseEvent* event) {

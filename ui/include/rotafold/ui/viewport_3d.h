@@ -14,6 +14,10 @@
 
 namespace rotafold::ui {
 
+// Sets the default OpenGL surface format VTK's OpenGL2 backend needs (3.2 core, double
+// buffered, RGBA8, depth 24, no multisampling). Call before the QApplication is created.
+void setDefaultSurfaceFormat();
+
 class Viewport3D : public QOpenGLWidget {
     Q_OBJECT
 
