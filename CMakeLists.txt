@@ -25,7 +25,9 @@ if(ROTAFOLD_STRICT_BUILD)
   target_compile_options(rotafold_warnings INTERFACE -Werror)
 endif()
 if(NOT ROTAFOLD_SANITIZER STREQUAL "none")
-  add_compile_options(-fsanitize=${ROTAFOLD_SANITIZER} -fno-omit-frame-pointer)
+  # Any finding fails the test: UBSan would otherwise only print and carry on.
+  add_compile_options(-fsanitize=${ROTAFOLD_SANITIZER} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${ROTAFOLD_SANITIZER})
 endif()
 

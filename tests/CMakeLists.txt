@@ -55,5 +55,11 @@ if(ROTAFOLD_BUILD_GUI)
                         GTest::gtest rotafold_warnings)
   # PRE_TEST: discovery at build time would start a QApplication where there is no display.
   gtest_discover_tests(rotafold_ui_tests DISCOVERY_MODE PRE_TEST
-                       PROPERTIES LABELS ui DISCOVERY_TIMEOUT 60)
+                       PROPERTIES LABELS ui DISCOVERY_TIMEOUT 60 TIMEOUT 120)
+  # Without a display the application says so and what to do, instead of Qt's abort.
+  add_test(NAME ui.no_display
+           COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
+                   $<TARGET_FILE:rotafold> ${ROTAFOLD_EXAMPLES_DIR}/origami-sphere-6.rfold)
+  set_tests_properties(ui.no_display PROPERTIES LABELS ui
+                       PASS_REGULAR_EXPRESSION "no display found.*xvfb-run")
 endif()

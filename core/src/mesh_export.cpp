@@ -40,7 +40,7 @@ std::vector<SegmentEdge> segmentEdges(const SegmentShape& shape, const CreasePat
         }
     }
     const int n = shape.creaseSampleCount;
-    const int segments = pattern.segmentCount();
+    const BoundaryFoldAngles boundaryFold(shape, pose, pattern.segmentCount());
     std::vector<SegmentEdge> edges;
     edges.reserve(faceOfEdge.size());
     for (const auto& [key, faces] : faceOfEdge) {
@@ -59,7 +59,7 @@ std::vector<SegmentEdge> segmentEdges(const SegmentShape& shape, const CreasePat
                 const bool left = label == LoopLabel::LeftBoundary;
                 const double u = 0.5 * (pattern.boundaryArcLength(shape.vertexSigma[edge.a], left) +
                                         pattern.boundaryArcLength(shape.vertexSigma[edge.b], left));
-                edge.foldAngle = boundaryFoldAngle(shape, pose, segments, std::max(u, 0.0));
+                edge.foldAngle = boundaryFold.at(std::max(u, 0.0));
             }
         } else if (key.first < n && key.second == key.first + 1) {
             edge.kind = EdgeKind::CentralCrease;
@@ -141,8 +141,8 @@ json coordinates3d(const std::vector<Eigen::Vector3d>& points) {
     return array;
 }
 
-// Assignments and fold angles [deg] with consistent signs: valley +, mountain −. `creaseSign`
-// gives each crease kind its assignment where the angle does not decide it (flat, or wrapped
+// Assignments and fold angles [deg] with consistent signs: valley +, mountain −. The two signs
+// give each crease kind its assignment where the angle does not decide it (flat, or wrapped
 // past ±180° by a small penetration between segments).
 void assignEdges(const FrameMesh& mesh, double centralSign, double boundarySign, json& assignment,
                  json& foldAngle) {
@@ -216,12 +216,10 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
     const double middle = 0.5 * project.pattern.boundaryLength;
     for (int k = 0; k <= last && boundarySign == 0.0; ++k) {
         const SegmentShape shape = buildKeyFrame(builder, project, k);
-        const double fold = std::abs(
-            boundaryFoldAngle(shape, project.keyFrames[k].pose, pattern.segmentCount(), middle));
-        if (fold * kDegrees > 1.0 && fold * kDegrees < 150.0) {
-            boundarySign = signOf(
-                boundaryFoldAngle(shape, project.keyFrames[k].pose, pattern.segmentCount(), middle),
-                -1.0);
+        const double fold =
+            boundaryFoldAngle(shape, project.keyFrames[k].pose, pattern.segmentCount(), middle);
+        if (std::abs(fold) * kDegrees > 1.0 && std::abs(fold) * kDegrees < 150.0) {
+            boundarySign = signOf(fold, -1.0);
         }
     }
     if (boundarySign == 0.0) {

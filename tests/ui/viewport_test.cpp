@@ -5,6 +5,7 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QImage>
+#include <QMessageBox>
 #include <QTest>
 #include <QTimer>
 
@@ -129,13 +130,21 @@ TEST_F(ViewportTest, FloatingTheDockKeepsRendering) {
 
 TEST_F(ViewportTest, OpeningABadFileKeepsTheProject) {
     const Project before = document.project();
-    // openFile shows a message box; close it as soon as it appears.
-    QTimer::singleShot(200, [] {
-        if (QWidget* box = QApplication::activeModalWidget()) {
-            box->close();
+    // openFile shows a modal message box: close it whenever it is up.
+    QString shown;
+    QTimer closer;
+    QObject::connect(&closer, &QTimer::timeout, [&shown] {
+        if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+            shown = box->text() + "\n" + box->informativeText();
+            box->done(QMessageBox::Ok);
         }
     });
+    closer.start(20);
     EXPECT_FALSE(window->openFile(ROTAFOLD_TEST_DATA_DIR "/bad/not-json.rfold"));
+    closer.stop();
+    // The message names the file and says what is wrong.
+    EXPECT_TRUE(shown.contains("not-json.rfold")) << shown.toStdString();
+    EXPECT_TRUE(shown.contains("not valid JSON at line 1")) << shown.toStdString();
     EXPECT_EQ(document.project(), before);
 }
 

@@ -238,6 +238,15 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
             ++edgeUse[{std::min(a, b), std::max(a, b)}];
         }
     }
+    // The fold of each piece of B+ (the same for every copy).
+    const auto& left = shape.leftBoundary;
+    std::vector<double> boundaryFolds;
+    {
+        const BoundaryFoldAngles folds(shape, pose, segmentCount);
+        for (std::size_t j = 0; j + 1 < left.points.size(); ++j) {
+            boundaryFolds.push_back(folds.at(0.5 * (left.arcLength[j] + left.arcLength[j + 1])));
+        }
+    }
     std::vector<std::pair<int, int>> rimEdges;
     for (const auto& [edge, uses] : edgeUse) {
         const Eigen::Vector2d middle =
@@ -286,10 +295,8 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
                         colour);
         }
         // Each boundary crease B+ once (it is B− of the next segment), coloured by its fold.
-        const auto& left = shape.leftBoundary;
         for (std::size_t j = 0; j + 1 < left.points.size(); ++j) {
-            const double u = 0.5 * (left.arcLength[j] + left.arcLength[j + 1]);
-            const double fold = boundaryFoldAngle(shape, pose, segmentCount, u);
+            const double fold = boundaryFolds[j];
             const QColor colour = fold > 1e-6
                                       ? valleyColour()
                                       : (fold < -1e-6 ? mountainColour() : QColor(60, 60, 60));
