@@ -228,6 +228,8 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
     shape.foldAngle.resize(n);
     shape.torsion.resize(n);
     shape.frames.resize(n);
+    shape.surfaceNormalLeft.resize(n);
+    shape.surfaceNormalRight.resize(n);
     shape.rulingsLeft.resize(n);
     shape.rulingsRight.resize(n);
     shape.foldAngleMidpoint.resize(n - 1);
@@ -276,6 +278,8 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
         const double cosAlpha = std::cos(angles.alpha), sinAlpha = std::sin(angles.alpha);
         const Eigen::Vector3d dLeft = cosAlpha * frame.col(1) + sinAlpha * frame.col(2);
         const Eigen::Vector3d dRight = -cosAlpha * frame.col(1) + sinAlpha * frame.col(2);
+        shape.surfaceNormalLeft[i] = cosAlpha * frame.col(2) - sinAlpha * frame.col(1);
+        shape.surfaceNormalRight[i] = cosAlpha * frame.col(2) + sinAlpha * frame.col(1);
         const Eigen::Vector2d& t2 = m_flat.tangent[i];
         const Eigen::Vector2d& n2 = m_flat.normal[i];
         for (Side side : {Side::Left, Side::Right}) {

@@ -97,6 +97,21 @@ TEST(SegmentBuilder, CaseCMatchesReferenceValues) {  // test 6
     EXPECT_EQ(sizes[5], 1);
 }
 
+TEST(SegmentBuilder, SurfaceNormalsEncloseTheFoldAngle) {  // §1.6
+    const SegmentShape shape = test::builderFor(test::creaseB(), 81).build(test::foldC());
+    for (int i = 0; i < 81; ++i) {
+        const Eigen::Vector3d& nL = shape.surfaceNormalLeft[i];
+        const Eigen::Vector3d& nR = shape.surfaceNormalRight[i];
+        const Eigen::Vector3d tangent = shape.frames[i].col(0);
+        EXPECT_NEAR(nL.dot(nR), std::cos(shape.foldAngle[i]), 1e-12);
+        EXPECT_NEAR(nR.cross(nL).dot(tangent), std::sin(shape.foldAngle[i]), 1e-12);
+        // Each normal is perpendicular to its surface's ruling and to the crease.
+        EXPECT_NEAR(nL.dot(shape.rulingsLeft[i].direction3d), 0.0, 1e-12);
+        EXPECT_NEAR(nR.dot(shape.rulingsRight[i].direction3d), 0.0, 1e-12);
+        EXPECT_NEAR(nL.dot(tangent), 0.0, 1e-12);
+    }
+}
+
 TEST(SegmentBuilder, RulingLengthsAreExactIn3D) {  // test 7
     const SegmentShape shape = test::builderFor(test::creaseB(), 81).build(test::foldC());
     for (Side side : {Side::Left, Side::Right}) {
