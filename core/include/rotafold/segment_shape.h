@@ -67,6 +67,10 @@ struct SegmentShape {
     std::vector<double> torsion;          // τ(s_i)
     std::vector<double> curvature2d;      // κ2D(s_i)
     std::vector<Eigen::Matrix3d> frames;  // [T N B] at X_i
+    // Front-face normals of the left and right surfaces at X_i (math.md §1.6):
+    // n_L = cos α B − sin α N, n_R = cos α B + sin α N; n_L·n_R = cos ρ.
+    std::vector<Eigen::Vector3d> surfaceNormalLeft;
+    std::vector<Eigen::Vector3d> surfaceNormalRight;
     std::vector<Ruling> rulingsLeft;
     std::vector<Ruling> rulingsRight;
     // ρ at the midpoint of each crease interval, for the fold-reproduction metric.
