@@ -11,7 +11,7 @@ BoundaryFoldAngles::BoundaryFoldAngles(const SegmentShape& shape, const SegmentP
       m_self(segmentCopyTransform(pose, 0, segmentCount)),
       m_neighbour(segmentCopyTransform(pose, 1, segmentCount)) {
     for (const Face& face : shape.faces) {
-        const auto& v = face.vertices;
+        const auto v = shape.vertices(face);
         for (std::size_t j = 0; j < v.size(); ++j) {
             const int a = v[j], b = v[(j + 1) % v.size()];
             m_faceOfEdge.emplace(std::pair{std::min(a, b), std::max(a, b)}, &face);

@@ -33,7 +33,7 @@ std::vector<SegmentEdge> segmentEdges(const SegmentShape& shape, const CreasePat
                                       const SegmentPose& pose) {
     std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> faceOfEdge;  // face, forward
     for (std::size_t f = 0; f < shape.faces.size(); ++f) {
-        const auto& v = shape.faces[f].vertices;
+        const auto v = shape.vertices(shape.faces[f]);
         for (std::size_t j = 0; j < v.size(); ++j) {
             const int a = v[j], b = v[(j + 1) % v.size()];
             faceOfEdge[{std::min(a, b), std::max(a, b)}].emplace_back(static_cast<int>(f), a < b);
@@ -110,8 +110,8 @@ FrameMesh sheetMesh(const SegmentShape& shape, const CreasePattern& pattern,
         const int offset = k * perSegment;
         for (const Face& face : shape.faces) {
             std::vector<int> indices;
-            indices.reserve(face.vertices.size());
-            for (int v : face.vertices) {
+            indices.reserve(face.vertexCount);
+            for (int v : shape.vertices(face)) {
                 indices.push_back(v + offset);
             }
             mesh.faces.push_back(std::move(indices));
@@ -316,7 +316,7 @@ std::string exportObj(const Project& project, int keyFrame, const Sampling& samp
         for (std::size_t f = 0; f < shape.faces.size(); ++f) {
             out << 'f';
             const auto normalIndex = k * shape.faces.size() + f + 1;
-            for (int v : shape.faces[f].vertices) {
+            for (int v : shape.vertices(shape.faces[f])) {
                 out << ' ' << (k * perSegment + v + 1) << "//" << normalIndex;
             }
             out << '\n';

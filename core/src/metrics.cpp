@@ -42,7 +42,7 @@ bool SegmentMetrics::valid() const {
 double maxFlatness(const SegmentShape& shape) {
     double worst = 0.0;
     for (const Face& face : shape.faces) {
-        const auto& v = face.vertices;
+        const auto v = shape.vertices(face);
         if (v.size() < 4) {
             continue;
         }
@@ -85,7 +85,7 @@ double maxAngleSumError(const SegmentShape& shape) {
     const int n = shape.creaseSampleCount;
     std::vector<double> sum(n, 0.0);
     for (const Face& face : shape.faces) {
-        const auto& v = face.vertices;
+        const auto v = shape.vertices(face);
         const auto count = v.size();
         for (std::size_t k = 0; k < count; ++k) {
             if (v[k] >= n) {
@@ -109,7 +109,7 @@ double maxAngleSumError(const SegmentShape& shape) {
 double maxIsometryError(const SegmentShape& shape) {
     double worst = 0.0;
     for (const Face& face : shape.faces) {
-        const auto& v = face.vertices;
+        const auto v = shape.vertices(face);
         for (std::size_t a = 0; a < v.size(); ++a) {
             for (std::size_t b = a + 1; b < v.size(); ++b) {
                 const double flat = (shape.vertices2d[v[a]] - shape.vertices2d[v[b]]).norm();

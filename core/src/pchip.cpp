@@ -45,9 +45,11 @@ Pchip::Pchip(std::vector<double> values, double length) : m_values(std::move(val
     m_slopes.assign(m_values.size(), 0.0);
     if (count == 1) {
         m_step = length;
+        m_inverseStep = 1.0 / length;
         return;
     }
     m_step = length / (count - 1);
+    m_inverseStep = (count - 1) / length;
     const double h = m_step;
     std::vector<double> secants(count - 1);
     for (int k = 0; k + 1 < count; ++k) {
@@ -81,9 +83,9 @@ void Pchip::evaluate(double s, double& value, double& derivative) const {
         return;
     }
     s = std::clamp(s, 0.0, m_length);
-    const int k = std::min(static_cast<int>(s / m_step), count - 2);
+    const int k = std::min(static_cast<int>(s * m_inverseStep), count - 2);
     const double h = m_step;
-    const double t = (s - k * h) / h;
+    const double t = s * m_inverseStep - k;
     const double y0 = m_values[k], y1 = m_values[k + 1];
     const double d0 = m_slopes[k] * h, d1 = m_slopes[k + 1] * h;
     const double t2 = t * t, t3 = t2 * t;

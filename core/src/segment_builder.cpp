@@ -236,6 +236,8 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
     shape.vertices2d.reserve(3 * n + 8);
     shape.vertices3d.reserve(3 * n + 8);
     shape.vertexKinds.reserve(3 * n + 8);
+    shape.faces.reserve(2 * n + 4);
+    shape.faceVertexIndices.reserve(8 * n + 4 * m_pattern.loop().points.size());
 
     // --- 3D crease: κ = κ2D / cos α with the torsion τ (§1.4, §3.2), same s-samples as 2D.
     auto curvatureTorsion = [&](double s, double& kappa, double& tau) {
@@ -405,7 +407,8 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
         face.side = side;
         face.kind = kind;
         face.interval = interval;
-        face.vertices.reserve(unique.size());
+        face.firstIndex = static_cast<int>(shape.faceVertexIndices.size());
+        face.vertexCount = static_cast<int>(unique.size());
         for (int v : unique) {
             if (v < 0) {
                 const int corner = -(v + 1);
@@ -418,7 +421,7 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
                 }
                 v = cornerVertex[corner];
             }
-            face.vertices.push_back(v);
+            shape.faceVertexIndices.push_back(v);
         }
         shape.faces.push_back(std::move(face));
     };
@@ -486,7 +489,10 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
         }
     }
     auto finish = [&](std::vector<std::pair<double, int>>& entries, BoundaryCrease& crease) {
-        std::sort(entries.begin(), entries.end());
+        // Valid rulings on straight boundaries arrive in order already.
+        if (!std::is_sorted(entries.begin(), entries.end())) {
+            std::sort(entries.begin(), entries.end());
+        }
         for (const auto& [u, v] : entries) {
             if (!crease.arcLength.empty() && u - crease.arcLength.back() < kOnBoundary) {
                 continue;  // the same outline point reached twice (coincident ends)
@@ -529,10 +535,11 @@ Eigen::Vector3d BoundaryCrease::pointAt(double u) const {
 
 Eigen::Vector3d faceNormal(const SegmentShape& shape, const Face& face) {
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-    const auto count = face.vertices.size();
+    const auto vertices = shape.vertices(face);
+    const auto count = vertices.size();
     for (std::size_t k = 0; k < count; ++k) {
-        const Eigen::Vector3d& a = shape.vertices3d[face.vertices[k]];
-        const Eigen::Vector3d& b = shape.vertices3d[face.vertices[(k + 1) % count]];
+        const Eigen::Vector3d& a = shape.vertices3d[vertices[k]];
+        const Eigen::Vector3d& b = shape.vertices3d[vertices[(k + 1) % count]];
         normal += a.cross(b);
     }
     const double norm = normal.norm();
@@ -544,7 +551,7 @@ Triangulation triangulate(const SegmentShape& shape) {
     result.triangles.reserve(shape.faces.size() * 2);
     result.faceOfTriangle.reserve(shape.faces.size() * 2);
     for (std::size_t f = 0; f < shape.faces.size(); ++f) {
-        const auto& v = shape.faces[f].vertices;
+        const auto v = shape.vertices(shape.faces[f]);
         const auto face = static_cast<int>(f);
         if (v.size() == 4) {
             const double d02 = (shape.vertices3d[v[0]] - shape.vertices3d[v[2]]).squaredNorm();

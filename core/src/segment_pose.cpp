@@ -52,10 +52,10 @@ SegmentPose fixGauge(const SegmentPose& pose, const SegmentShape& shape,
     Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
     double area = 0.0;
     for (const Face& face : shape.faces) {
-        const Eigen::Vector3d a = pose.apply(shape.vertices3d[face.vertices[0]]);
-        for (std::size_t k = 1; k + 1 < face.vertices.size(); ++k) {
-            const Eigen::Vector3d b = pose.apply(shape.vertices3d[face.vertices[k]]);
-            const Eigen::Vector3d c = pose.apply(shape.vertices3d[face.vertices[k + 1]]);
+        const Eigen::Vector3d a = pose.apply(shape.vertices3d[shape.vertices(face)[0]]);
+        for (std::size_t k = 1; k + 1 < shape.vertices(face).size(); ++k) {
+            const Eigen::Vector3d b = pose.apply(shape.vertices3d[shape.vertices(face)[k]]);
+            const Eigen::Vector3d c = pose.apply(shape.vertices3d[shape.vertices(face)[k + 1]]);
             const double triangleArea = 0.5 * (b - a).cross(c - a).norm();
             weighted += triangleArea * (a + b + c) / 3.0;
             area += triangleArea;

@@ -45,10 +45,10 @@ TEST(CurvedPattern, FlatStateTilesTheDisk) {
     // The faces cover the segment: their flat areas add up to the outline's.
     double area = 0.0;
     for (const Face& face : flat.faces) {
-        for (std::size_t k = 0; k < face.vertices.size(); ++k) {
-            const Eigen::Vector2d& a = flat.vertices2d[face.vertices[k]];
-            const Eigen::Vector2d& b =
-                flat.vertices2d[face.vertices[(k + 1) % face.vertices.size()]];
+        for (std::size_t k = 0; k < static_cast<std::size_t>(face.vertexCount); ++k) {
+            const Eigen::Vector2d& a = flat.vertices2d[flat.vertices(face)[k]];
+            const Eigen::Vector2d& b = flat.vertices2d[flat.vertices(
+                face)[(k + 1) % static_cast<std::size_t>(face.vertexCount)]];
             area += 0.5 * (a.x() * b.y() - a.y() * b.x());
         }
     }

@@ -89,7 +89,7 @@ TEST(SegmentBuilder, CaseCMatchesReferenceValues) {  // test 6
     EXPECT_TRUE(metrics.valid());
     int sizes[6] = {0, 0, 0, 0, 0, 0};
     for (const Face& face : shape.faces) {
-        ++sizes[std::min<std::size_t>(face.vertices.size(), 5)];
+        ++sizes[std::min<std::size_t>(static_cast<std::size_t>(face.vertexCount), 5)];
     }
     EXPECT_EQ(shape.faces.size(), 161u);
     EXPECT_EQ(sizes[3], 4);

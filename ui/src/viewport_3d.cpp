@@ -232,9 +232,10 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
     // Rim edges: face edges with a single face whose midpoint lies on the paper edge.
     std::map<std::pair<int, int>, int> edgeUse;
     for (const Face& face : shape.faces) {
-        const auto count = face.vertices.size();
+        const auto vertices = shape.vertices(face);
+        const auto count = vertices.size();
         for (std::size_t j = 0; j < count; ++j) {
-            const int a = face.vertices[j], b = face.vertices[(j + 1) % count];
+            const int a = vertices[j], b = vertices[(j + 1) % count];
             ++edgeUse[{std::min(a, b), std::max(a, b)}];
         }
     }

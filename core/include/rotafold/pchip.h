@@ -28,6 +28,7 @@ private:
     std::vector<double> m_slopes{0.0};
     double m_length = 1.0;
     double m_step = 1.0;
+    double m_inverseStep = 1.0;
 };
 
 }  // namespace rotafold

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "rotafold/crease_pattern.h"
@@ -35,8 +36,11 @@ struct Ruling {
     bool tangent = false;  // sin β < sin 2°: the ruling is (nearly) tangent to the crease
 };
 
+// Its vertex indices are a slice of SegmentShape::faceVertexIndices (SegmentShape::vertices):
+// one allocation for all faces instead of one per face.
 struct Face {
-    std::vector<int> vertices;  // counter-clockwise seen from the front in the flat pattern
+    int firstIndex = 0;   // into SegmentShape::faceVertexIndices
+    int vertexCount = 0;  // counter-clockwise seen from the front in the flat pattern
     Side side = Side::Left;
     FaceKind kind = FaceKind::Ruling;
     int interval = 0;  // crease interval i (Ruling), or the adjacent ruling (fills)
@@ -60,6 +64,7 @@ struct SegmentShape {
     // (vertex 0) has σ = 0 on B− and σ = P on B+.
     std::vector<double> vertexSigma;
     std::vector<Face> faces;
+    std::vector<int> faceVertexIndices;
 
     // Per crease sample i.
     std::vector<double> arcLength;        // s_i
@@ -84,6 +89,11 @@ struct SegmentShape {
         return side == Side::Left ? rulingsLeft : rulingsRight;
     }
     int tangentRulingCount() const;
+    // The vertex indices of a face, counter-clockwise on the flat pattern.
+    std::span<const int> vertices(const Face& face) const {
+        return {faceVertexIndices.data() + face.firstIndex,
+                static_cast<std::size_t>(face.vertexCount)};
+    }
 };
 
 // Triangles for rendering: quads split along the shorter 3D diagonal, other polygons fanned.
