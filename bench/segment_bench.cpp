@@ -21,14 +21,16 @@ Sampling samplingWith(int samples) {
 }
 
 // Rebuild of the closed key frame (fold and torsion vary along the crease): Frenet integration,
-// rulings, clipping and faces. The flat 2D crease is cached by the builder.
+// rulings, clipping and faces. The flat 2D crease is cached by the builder, the shape's memory
+// reused.
 void segmentRebuild(benchmark::State& state) {
     Sampling sampling = samplingWith(static_cast<int>(state.range(0)));
     sampling.integratorSubsteps = static_cast<int>(state.range(1));
     const SegmentBuilder builder = makeBuilder(example(), sampling);
     const FoldParameters& fold = example().keyFrames[2].fold;
+    SegmentShape shape;  // reused, as an interactive drag or a motion evaluation does
     for (auto _ : state) {
-        SegmentShape shape = builder.build(fold);
+        builder.build(fold, BuildOptions{}, shape);
         benchmark::DoNotOptimize(shape.vertices3d.data());
     }
     state.SetItemsProcessed(state.iterations() * state.range(0));

@@ -136,6 +136,13 @@ SegmentBuilder::SegmentBuilder(CreasePattern pattern, Sampling sampling)
 }
 
 SegmentShape SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& options) const {
+    SegmentShape shape;
+    build(fold, options, shape);
+    return shape;
+}
+
+void SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& options,
+                           SegmentShape& shape) const {
     fold.validate();
     const double length = m_pattern.creaseLength();
     const Pchip rho(fold.foldAngle, length);
@@ -182,12 +189,11 @@ SegmentShape SegmentBuilder::build(const FoldParameters& fold, const BuildOption
         angles.betaLeft = rulingAngleFrom(k, rate + torsion);
         angles.betaRight = rulingAngleFrom(k, torsion - rate);
     };
-    SegmentShape shape = assemble(foldAt, anglesAt);
+    assemble(foldAt, anglesAt, shape);
     const double h = length / (m_sampling.creaseSamples - 1);
     for (int i = 0; i + 1 < m_sampling.creaseSamples; ++i) {
         shape.foldAngleMidpoint[i] = rho.value((i + 0.5) * h);
     }
-    return shape;
 }
 
 SegmentShape SegmentBuilder::buildFromRulings(const RulingParameters& rulings) const {
@@ -201,7 +207,8 @@ SegmentShape SegmentBuilder::buildFromRulings(const RulingParameters& rulings) c
         angles.betaLeft = inverse.rulingAngle(s, Side::Left);
         angles.betaRight = inverse.rulingAngle(s, Side::Right);
     };
-    SegmentShape shape = assemble(foldAt, anglesAt);
+    SegmentShape shape;
+    assemble(foldAt, anglesAt, shape);
     shape.foldInfeasible = inverse.infeasible();
     const double h = m_pattern.creaseLength() / (m_sampling.creaseSamples - 1);
     for (int i = 0; i + 1 < m_sampling.creaseSamples; ++i) {
@@ -213,7 +220,7 @@ SegmentShape SegmentBuilder::buildFromRulings(const RulingParameters& rulings) c
 }
 
 template <class FoldAt, class AnglesAt>
-SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) const {
+void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape) const {
     const int n = m_sampling.creaseSamples;
     const int substeps = m_sampling.integratorSubsteps;
     const double length = m_pattern.creaseLength();
@@ -221,7 +228,7 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
     const Pchip& curvature = m_pattern.creaseCurvature();
     const BoundaryLoop& loop = m_pattern.loop();
 
-    SegmentShape shape;
+    shape.clear();
     shape.creaseSampleCount = n;
     shape.arcLength = m_flat.arcLength;
     shape.curvature2d = m_flat.curvature;
@@ -504,10 +511,33 @@ SegmentShape SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) cons
     };
     finish(onLeft, shape.leftBoundary);
     finish(onRight, shape.rightBoundary);
-    return shape;
 }
 
 // ============================================================ shape helpers
+
+void SegmentShape::clear() {
+    creaseSampleCount = 0;
+    for (auto* list :
+         {&vertexSigma, &arcLength, &foldAngle, &torsion, &curvature2d, &foldAngleMidpoint}) {
+        list->clear();
+    }
+    vertices2d.clear();
+    vertices3d.clear();
+    vertexKinds.clear();
+    faces.clear();
+    faceVertexIndices.clear();
+    frames.clear();
+    surfaceNormalLeft.clear();
+    surfaceNormalRight.clear();
+    rulingsLeft.clear();
+    rulingsRight.clear();
+    for (BoundaryCrease* crease : {&leftBoundary, &rightBoundary}) {
+        crease->arcLength.clear();
+        crease->vertices.clear();
+        crease->points.clear();
+    }
+    foldInfeasible = false;
+}
 
 int SegmentShape::tangentRulingCount() const {
     int count = 0;

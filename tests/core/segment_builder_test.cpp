@@ -112,6 +112,30 @@ TEST(SegmentBuilder, SurfaceNormalsEncloseTheFoldAngle) {  // §1.6
     }
 }
 
+TEST(SegmentBuilder, RebuildingIntoAReusedShapeEqualsAFreshBuild) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    BuildOptions towardsDome;
+    towardsDome.flatLimitDirection = test::referenceFold("dome");
+    SegmentShape reused;
+    // Different topologies one after the other: rulings end on other edges in each.
+    for (const char* key : {"closed", "dome", "flat", "closed"}) {
+        const BuildOptions options = std::string(key) == "flat" ? towardsDome : BuildOptions{};
+        builder.build(test::referenceFold(key), options, reused);
+        const SegmentShape fresh = builder.build(test::referenceFold(key), options);
+        ASSERT_EQ(reused.vertices3d, fresh.vertices3d) << key;
+        ASSERT_EQ(reused.vertices2d, fresh.vertices2d) << key;
+        ASSERT_EQ(reused.faceVertexIndices, fresh.faceVertexIndices) << key;
+        ASSERT_EQ(reused.faces.size(), fresh.faces.size()) << key;
+        ASSERT_EQ(reused.leftBoundary.vertices, fresh.leftBoundary.vertices) << key;
+        ASSERT_EQ(reused.rightBoundary.arcLength, fresh.rightBoundary.arcLength) << key;
+        for (int i = 0; i < 81; ++i) {
+            ASSERT_EQ(reused.rulingsLeft[i].endLabel, fresh.rulingsLeft[i].endLabel) << key << i;
+            ASSERT_EQ(reused.rulingsRight[i].endVertex, fresh.rulingsRight[i].endVertex)
+                << key << i;
+        }
+    }
+}
+
 TEST(SegmentBuilder, RulingLengthsAreExactIn3D) {  // test 7
     const SegmentShape shape = test::builderFor(test::creaseB(), 81).build(test::foldC());
     for (Side side : {Side::Left, Side::Right}) {

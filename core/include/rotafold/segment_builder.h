@@ -60,6 +60,9 @@ public:
 
     // Forward mode. Throws InvalidInputError for invalid fold parameters.
     SegmentShape build(const FoldParameters& fold, const BuildOptions& options = {}) const;
+    // The same into an existing shape, reusing its memory: for repeated rebuilds (dragging,
+    // motion evaluation) this avoids reallocating and faulting in fresh pages every time.
+    void build(const FoldParameters& fold, const BuildOptions& options, SegmentShape& shape) const;
     // Inverse mode: rulings given on the flat pattern. The shape's foldInfeasible flag is set
     // (and the fold clamped just below 180°) when the rulings demand |ρ| >= 180°.
     SegmentShape buildFromRulings(const RulingParameters& rulings) const;
@@ -68,7 +71,7 @@ private:
     struct SampleAngles;
     // The mode-independent construction: Frenet integration, rulings, clipping, faces.
     template <class FoldAt, class AnglesAt>
-    SegmentShape assemble(FoldAt&& foldAt, AnglesAt&& anglesAt) const;
+    void assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape) const;
 
     CreasePattern m_pattern;
     Sampling m_sampling;

@@ -89,6 +89,8 @@ struct SegmentShape {
         return side == Side::Left ? rulingsLeft : rulingsRight;
     }
     int tangentRulingCount() const;
+    // Empties every array but keeps its memory, for rebuilding into the same shape.
+    void clear();
     // The vertex indices of a face, counter-clockwise on the flat pattern.
     std::span<const int> vertices(const Face& face) const {
         return {faceVertexIndices.data() + face.firstIndex,
