@@ -4,6 +4,7 @@
 #include <QCommandLineParser>
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
 
 #include "rotafold/model/document.h"
 #include "rotafold/ui/main_window.h"
@@ -32,9 +33,48 @@ bool haveDisplay() {
     return false;
 }
 
+// --help and --version must work without a display.
+bool asksForHelpOrVersion(int argc, char** argv) {
+    for (int k = 1; k < argc; ++k) {
+        const std::string_view a = argv[k];
+        if (a == "-h" || a == "--help" || a == "--help-all" || a == "-v" || a == "--version") {
+            return true;
+        }
+    }
+    return false;
+}
+
+void describeApplication() {
+    QCoreApplication::setApplicationName("Rotafold");
+    QCoreApplication::setOrganizationName("Rotafold");
+    QCoreApplication::setApplicationVersion(ROTAFOLD_VERSION);
+}
+
+struct Arguments {
+    QCommandLineParser parser;
+    QCommandLineOption keyFrame{
+        {"k", "key-frame"}, "Show this key frame (index or name) first.", "key frame"};
+    Arguments() {
+        parser.setApplicationDescription(
+            "Folding motion of rotationally symmetric curved-crease origami.");
+        parser.addHelpOption();
+        parser.addVersionOption();
+        parser.addPositionalArgument("file",
+                                     "A Rotafold project (.rfold); default: the bundled example.");
+        parser.addOption(keyFrame);
+    }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (asksForHelpOrVersion(argc, argv)) {
+        QCoreApplication app(argc, argv);
+        describeApplication();
+        Arguments arguments;
+        arguments.parser.process(app);  // prints and exits
+        return 0;
+    }
     if (!haveDisplay()) {
         return 1;
     }
@@ -42,31 +82,19 @@ int main(int argc, char** argv) {
     rotafold::ui::setDefaultSurfaceFormat();
 
     QApplication app(argc, argv);
-    QApplication::setApplicationName("Rotafold");
-    QApplication::setOrganizationName("Rotafold");
-    QApplication::setApplicationVersion(ROTAFOLD_VERSION);
-
-    QCommandLineParser parser;
-    parser.setApplicationDescription(
-        "Folding motion of rotationally symmetric curved-crease origami.");
-    parser.addHelpOption();
-    parser.addVersionOption();
-    parser.addPositionalArgument("file",
-                                 "A Rotafold project (.rfold); default: the bundled example.");
-    const QCommandLineOption keyFrame({"k", "key-frame"},
-                                      "Show this key frame (index or name) first.", "key frame");
-    parser.addOption(keyFrame);
-    parser.process(app);
+    describeApplication();
+    Arguments arguments;
+    arguments.parser.process(app);
 
     rotafold::model::Document document;
     rotafold::ui::MainWindow window(&document);
-    const QStringList files = parser.positionalArguments();
+    const QStringList files = arguments.parser.positionalArguments();
     const bool opened = !files.isEmpty() && window.openFile(files.first());
     if (!opened && !window.newFromExample()) {
         return 1;
     }
-    if (parser.isSet(keyFrame)) {
-        const QString wanted = parser.value(keyFrame);
+    if (arguments.parser.isSet(arguments.keyFrame)) {
+        const QString wanted = arguments.parser.value(arguments.keyFrame);
         for (int k = 0; k < document.keyFrameCount(); ++k) {
             if (QString::number(k) == wanted ||
                 QString::fromStdString(document.project().keyFrames[k].name) == wanted) {

@@ -118,6 +118,34 @@ TEST_F(ViewportTest, PickAtTheCentreOfASegmentReturnsThatSegment) {
     }
 }
 
+double differingFraction(const QImage& a, const QImage& b) {
+    if (a.size() != b.size()) {
+        return 1.0;
+    }
+    int differing = 0;
+    for (int y = 0; y < a.height(); ++y) {
+        for (int x = 0; x < a.width(); ++x) {
+            differing += a.pixel(x, y) != b.pixel(x, y) ? 1 : 0;
+        }
+    }
+    return static_cast<double>(differing) / (a.width() * a.height());
+}
+
+TEST_F(ViewportTest, DraggingRotatesTheCameraAndResetRestoresIt) {
+    Viewport3D* view = window->viewport();
+    const QImage before = render();
+    const QPoint centre = view->rect().center();
+    QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, centre);
+    for (int step = 1; step <= 10; ++step) {
+        QTest::mouseMove(view, centre + QPoint(12 * step, -4 * step));
+    }
+    QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, centre + QPoint(120, -40));
+    const QImage rotated = render();
+    EXPECT_GT(differingFraction(before, rotated), 0.02) << "the drag did not move the camera";
+    view->resetCamera();
+    EXPECT_LT(differingFraction(before, render()), 0.001);
+}
+
 TEST_F(ViewportTest, FloatingTheDockKeepsRendering) {
     window->viewportDock()->setFloating(true);
     QTest::qWait(100);
