@@ -17,7 +17,8 @@ namespace rotafold {
 
 namespace {
 
-using nlohmann::json;
+// ordered_json keeps FOLD's keys in a readable order: file_ first, then frame_, then arrays.
+using json = nlohmann::ordered_json;
 constexpr double kDegrees = 180.0 / std::numbers::pi;
 
 enum class EdgeKind { CentralCrease, BoundaryCrease, PaperEdge, Ruling };

@@ -123,11 +123,12 @@ Sampling readSampling(const FieldReader& reader, const json& object, const std::
     return sampling;
 }
 
-json writeSampling(const Sampling& sampling) {
-    return json{{"crease_samples", sampling.creaseSamples},
-                {"integrator_substeps", sampling.integratorSubsteps},
-                {"gap_samples", sampling.gapSamples},
-                {"curve_segments", sampling.curveSegments}};
+// Written with ordered_json: fields stay in the documented order, format and version first.
+nlohmann::ordered_json writeSampling(const Sampling& sampling) {
+    return nlohmann::ordered_json{{"crease_samples", sampling.creaseSamples},
+                                  {"integrator_substeps", sampling.integratorSubsteps},
+                                  {"gap_samples", sampling.gapSamples},
+                                  {"curve_segments", sampling.curveSegments}};
 }
 
 SegmentPose readPose(const FieldReader& reader, const json& object, const std::string& path) {
@@ -283,31 +284,35 @@ Project parseProject(std::string_view text, const std::string& sourceName) {
 }
 
 std::string serializeProject(const Project& project) {
-    json keys = json::array();
+    nlohmann::ordered_json keys = nlohmann::ordered_json::array();
     for (const KeyFrame& key : project.keyFrames) {
         const Eigen::Quaterniond& q = key.pose.rotation;
-        keys.push_back(json{{"name", key.name},
-                            {"time", key.time},
-                            {"fold_angle_rad", key.fold.foldAngle},
-                            {"torsion_per_mm", key.fold.torsion},
-                            {"pose", json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                                          {"translation_mm",
-                                           {key.pose.translation.x(), key.pose.translation.y(),
-                                            key.pose.translation.z()}}}}});
+        keys.push_back(nlohmann::ordered_json{
+            {"name", key.name},
+            {"time", key.time},
+            {"fold_angle_rad", key.fold.foldAngle},
+            {"torsion_per_mm", key.fold.torsion},
+            {"pose", nlohmann::ordered_json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                                            {"translation_mm",
+                                             {key.pose.translation.x(), key.pose.translation.y(),
+                                              key.pose.translation.z()}}}}});
     }
     const CreasePatternSpec& spec = project.pattern;
-    const json root{{"format", kFormatName},
-                    {"version", kProjectFormatVersion},
-                    {"title", project.title},
-                    {"pattern", json{{"segments", spec.segmentCount},
-                                     {"boundary_length_mm", spec.boundaryLength},
-                                     {"boundary_curvature_per_mm", spec.boundaryCurvature},
-                                     {"rim", spec.rim == RimShape::Arc ? "arc" : "straight"},
-                                     {"crease", json{{"start_angle_rad", spec.creaseStartAngle},
-                                                     {"curvature_per_mm", spec.creaseCurvature}}}}},
-                    {"sampling", json{{"edit", writeSampling(project.editSampling)},
-                                      {"export", writeSampling(project.exportSampling)}}},
-                    {"key_frames", keys}};
+    const nlohmann::ordered_json root{
+        {"format", kFormatName},
+        {"version", kProjectFormatVersion},
+        {"title", project.title},
+        {"pattern",
+         nlohmann::ordered_json{
+             {"segments", spec.segmentCount},
+             {"boundary_length_mm", spec.boundaryLength},
+             {"boundary_curvature_per_mm", spec.boundaryCurvature},
+             {"rim", spec.rim == RimShape::Arc ? "arc" : "straight"},
+             {"crease", nlohmann::ordered_json{{"start_angle_rad", spec.creaseStartAngle},
+                                               {"curvature_per_mm", spec.creaseCurvature}}}}},
+        {"sampling", nlohmann::ordered_json{{"edit", writeSampling(project.editSampling)},
+                                            {"export", writeSampling(project.exportSampling)}}},
+        {"key_frames", keys}};
     return root.dump(2) + "\n";
 }
 

@@ -65,6 +65,16 @@ TEST(ProjectFile, RoundTripIsExact) {
     EXPECT_EQ(parseProject(serializeProject(odd)), odd);
 }
 
+TEST(ProjectFile, BundledExampleIsWrittenByteForByte) {
+    // The example is a golden file: saving it again reproduces it exactly.
+    const std::string path = test::examplePath("origami-sphere-6.rfold");
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(serializeProject(readProjectFile(path)), bytes);
+    // Format and version come first, for people and tools that peek at the file.
+    EXPECT_EQ(bytes.rfind("{\n  \"format\": \"rotafold-project\",\n  \"version\": 1,", 0), 0u);
+}
+
 TEST(ProjectFile, WriteIsAtomicAndReadable) {
     const fs::path path = scratchDirectory() / "round-trip.rfold";
     const Project project = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
