@@ -287,7 +287,8 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
         frames.push_back(std::move(frame));
     }
     root["file_frames"] = frames;
-    return root.dump(1) + "\n";
+    // Compact: a pretty-printed file puts every coordinate on a line of its own.
+    return root.dump() + "\n";
 }
 
 std::string exportObj(const Project& project, int keyFrame, const Sampling& sampling) {
