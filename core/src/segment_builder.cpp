@@ -368,7 +368,7 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
         unique.clear();
         for (int v : polygon) {
             if (v < 0) {
-                unique.push_back(v);  // a corner placeholder: loop point -(v + 1)
+                unique.push_back(v);  // an outline corner to insert, encoded as -(loop index + 1)
             } else if (unique.empty() || unique.back() != v) {
                 unique.push_back(v);
             }

@@ -259,7 +259,7 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
     for (int k = 0; k < segmentCount; ++k) {
         const Eigen::Isometry3d transform = segmentCopyTransform(pose, k, segmentCount);
         vtkNew<vtkPoints> points;
-        points->SetDataTypeToDouble();
+        points->SetDataType(VTK_DOUBLE);
         for (const Eigen::Vector3d& v : shape.vertices3d) {
             addPoint(points, transform * v);
         }
