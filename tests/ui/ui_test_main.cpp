@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QStandardPaths>
 #include <cstdlib>
 
 #include "rotafold/ui/viewport_3d.h"
@@ -18,5 +19,8 @@ int main(int argc, char** argv) {
     }
     rotafold::ui::setDefaultSurfaceFormat();
     QApplication app(argc, argv);
+    // Settings (window layout) go to a test location, not the user's.
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName("RotafoldTests");
     return RUN_ALL_TESTS();
 }

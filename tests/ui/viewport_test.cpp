@@ -6,6 +6,7 @@
 #include <QDockWidget>
 #include <QImage>
 #include <QMessageBox>
+#include <QSettings>
 #include <QTest>
 #include <QTimer>
 
@@ -48,6 +49,7 @@ ColourCounts countColours(const QImage& image) {
 class ViewportTest : public ::testing::Test {
 protected:
     void SetUp() override {
+        QSettings().clear();  // every test starts from the default layout
         window = std::make_unique<MainWindow>(&document);
         ASSERT_TRUE(window->openFile(ROTAFOLD_EXAMPLE_FILE));
         window->resize(1000, 750);
@@ -144,6 +146,16 @@ TEST_F(ViewportTest, DraggingRotatesTheCameraAndResetRestoresIt) {
     EXPECT_GT(differingFraction(before, rotated), 0.02) << "the drag did not move the camera";
     view->resetCamera();
     EXPECT_LT(differingFraction(before, render()), 0.001);
+}
+
+TEST_F(ViewportTest, TheDockLayoutIsRestoredInTheNextSession) {
+    window->viewportDock()->setFloating(true);
+    QTest::qWait(50);
+    window->close();
+    window = std::make_unique<MainWindow>(&document);
+    EXPECT_TRUE(window->viewportDock()->isFloating());
+    window->viewportDock()->setFloating(false);
+    window->close();
 }
 
 TEST_F(ViewportTest, FloatingTheDockKeepsRendering) {

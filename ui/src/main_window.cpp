@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCloseEvent>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QFile>
@@ -9,6 +10,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QSettings>
 #include <QSignalBlocker>
 #include <QStatusBar>
 #include <QToolBar>
@@ -46,6 +48,11 @@ MainWindow::MainWindow(model::Document* document, QWidget* parent)
     statusBar()->addPermanentWidget(m_metrics, 1);
 
     createActions();
+
+    // The user's layout of the last session (QMainWindow needs objectNames on docks and bars).
+    const QSettings settings;
+    restoreGeometry(settings.value("mainWindow/geometry").toByteArray());
+    restoreState(settings.value("mainWindow/state").toByteArray());
 
     connect(m_document, &model::Document::projectReplaced, this, [this] {
         refreshKeyFrames();
@@ -198,6 +205,13 @@ void MainWindow::frameWholeMotion() {
     }
     m_viewport->setSceneBounds(bounds);
     m_viewport->resetCamera();
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+    QSettings settings;
+    settings.setValue("mainWindow/geometry", saveGeometry());
+    settings.setValue("mainWindow/state", saveState());
+    QMainWindow::closeEvent(event);
 }
 
 void MainWindow::updateTitle() {

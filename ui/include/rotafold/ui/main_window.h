@@ -31,6 +31,10 @@ public:
     // Loads the bundled origami-sphere example as a new, untitled project.
     bool newFromExample();
 
+protected:
+    // Saves the window geometry and the dock layout for the next session.
+    void closeEvent(QCloseEvent* event) override;
+
 private:
     void createActions();
     void refreshKeyFrames();
