@@ -14,6 +14,7 @@ add_library(rotafold_core STATIC
     src/pchip.cpp
     src/sampling.cpp
     src/segment_builder.cpp
+    src/segment_edges.cpp
     src/segment_pose.cpp
 )
 add_library(rotafold::core ALIAS rotafold_core)

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include "rotafold/boundary_fold.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
+#include "rotafold/segment_edges.h"
 
 namespace rotafold {
 
@@ -20,68 +20,6 @@ namespace {
 // ordered_json keeps FOLD's keys in a readable order: file_ first, then frame_, then arrays.
 using json = nlohmann::ordered_json;
 constexpr double kDegrees = 180.0 / std::numbers::pi;
-
-enum class EdgeKind { CentralCrease, BoundaryCrease, PaperEdge, Ruling };
-
-struct SegmentEdge {
-    int a = 0, b = 0;  // a→b runs counter-clockwise in its first face
-    EdgeKind kind = EdgeKind::Ruling;
-    double foldAngle = 0.0;  // [rad], this frame
-};
-
-// The edges of one segment's mesh with their kind and fold angle in this frame.
-std::vector<SegmentEdge> segmentEdges(const SegmentShape& shape, const CreasePattern& pattern,
-                                      const SegmentPose& pose) {
-    std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> faceOfEdge;  // face, forward
-    for (std::size_t f = 0; f < shape.faces.size(); ++f) {
-        const auto v = shape.vertices(shape.faces[f]);
-        for (std::size_t j = 0; j < v.size(); ++j) {
-            const int a = v[j], b = v[(j + 1) % v.size()];
-            faceOfEdge[{std::min(a, b), std::max(a, b)}].emplace_back(static_cast<int>(f), a < b);
-        }
-    }
-    const int n = shape.creaseSampleCount;
-    const BoundaryFoldAngles boundaryFold(shape, pose, pattern.segmentCount());
-    std::vector<SegmentEdge> edges;
-    edges.reserve(faceOfEdge.size());
-    for (const auto& [key, faces] : faceOfEdge) {
-        SegmentEdge edge;
-        const bool forward = faces.front().second;
-        edge.a = forward ? key.first : key.second;
-        edge.b = forward ? key.second : key.first;
-        if (faces.size() == 1) {
-            const Eigen::Vector2d middle =
-                0.5 * (shape.vertices2d[edge.a] + shape.vertices2d[edge.b]);
-            const LoopLabel label = pattern.nearestOutlinePart(middle);
-            if (label == LoopLabel::Edge) {
-                edge.kind = EdgeKind::PaperEdge;
-            } else {
-                edge.kind = EdgeKind::BoundaryCrease;
-                const bool left = label == LoopLabel::LeftBoundary;
-                const double u = 0.5 * (pattern.boundaryArcLength(shape.vertexSigma[edge.a], left) +
-                                        pattern.boundaryArcLength(shape.vertexSigma[edge.b], left));
-                edge.foldAngle = boundaryFold.at(std::max(u, 0.0));
-            }
-        } else if (key.first < n && key.second == key.first + 1) {
-            edge.kind = EdgeKind::CentralCrease;
-            // The face that runs a→b is on the left of the edge (math.md §1.6 sign).
-            const Face* leftFace = nullptr;
-            const Face* rightFace = nullptr;
-            for (const auto& [f, isForward] : faces) {
-                (isForward == forward ? leftFace : rightFace) = &shape.faces[f];
-            }
-            if (leftFace && rightFace) {
-                const Eigen::Vector3d nL = faceNormal(shape, *leftFace);
-                const Eigen::Vector3d nR = faceNormal(shape, *rightFace);
-                const Eigen::Vector3d e =
-                    (shape.vertices3d[edge.b] - shape.vertices3d[edge.a]).normalized();
-                edge.foldAngle = std::atan2(nR.cross(nL).dot(e), nL.dot(nR));
-            }
-        }
-        edges.push_back(edge);
-    }
-    return edges;
-}
 
 struct FrameMesh {
     std::vector<std::vector<int>> faces;  // whole sheet, segment-major

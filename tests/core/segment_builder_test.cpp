@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "core/test_support.h"
 #include "rotafold/metrics.h"
+#include "rotafold/segment_edges.h"
 
 namespace rotafold {
 namespace {
@@ -245,6 +247,39 @@ TEST(SegmentBuilder, FocalMarginOfTheFlatLimitMatchesAppendix) {
     const FocalCheck focal = checkFocalDistances(builder.build(FoldParameters{}, options));
     EXPECT_NEAR(focal.margin, 0.065, 0.0015);
     EXPECT_EQ(focal.violations, 0);
+}
+
+}  // namespace
+}  // namespace rotafold
+
+namespace rotafold {
+namespace {
+
+TEST(SegmentEdges, ClassifyEveryEdgeOnce) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    const SegmentShape shape = builder.build(test::referenceFold("closed"));
+    const std::vector<SegmentEdge> edges =
+        segmentEdges(shape, builder.pattern(), test::referencePose("closed", 81));
+    std::set<std::pair<int, int>> seen;
+    int central = 0, boundary = 0, paper = 0;
+    for (const SegmentEdge& edge : edges) {
+        EXPECT_TRUE(seen.insert({std::min(edge.a, edge.b), std::max(edge.a, edge.b)}).second);
+        central += edge.kind == EdgeKind::CentralCrease ? 1 : 0;
+        boundary += edge.kind == EdgeKind::BoundaryCrease ? 1 : 0;
+        paper += edge.kind == EdgeKind::PaperEdge ? 1 : 0;
+        if (edge.kind == EdgeKind::CentralCrease) {
+            EXPECT_GT(edge.foldAngle, 119.0 * kDeg);  // valley, ρ ≈ 120…126°
+            EXPECT_LT(edge.foldAngle, 127.0 * kDeg);
+        }
+        if (edge.kind == EdgeKind::BoundaryCrease) {
+            EXPECT_GT(std::abs(edge.foldAngle), 170.0 * kDeg);  // folded flat
+        }
+    }
+    EXPECT_EQ(central, 80);
+    EXPECT_EQ(boundary, static_cast<int>(shape.leftBoundary.vertices.size() +
+                                         shape.rightBoundary.vertices.size()) -
+                            2);
+    EXPECT_GE(paper, 2);  // the rim, split where the crease ends on it
 }
 
 }  // namespace

@@ -31,10 +31,10 @@
 #include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <cmath>
-#include <map>
 #include <vector>
 
 #include "rotafold/boundary_fold.h"
+#include "rotafold/segment_edges.h"
 
 namespace rotafold::ui {
 
@@ -208,6 +208,17 @@ Viewport3D::~Viewport3D() {
     doneCurrent();
 }
 
+namespace {
+// Valley blue, mountain red, unfolded grey.
+QColor creaseColour(double foldAngle) {
+    constexpr double kUnfolded = 1e-6;  // [rad]
+    if (foldAngle > kUnfolded) {
+        return Viewport3D::valleyColour();
+    }
+    return foldAngle < -kUnfolded ? Viewport3D::mountainColour() : QColor(60, 60, 60);
+}
+}  // namespace
+
 QColor Viewport3D::frontPaperColour() {
     return {242, 226, 186};
 }
@@ -229,16 +240,6 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
     const Triangulation triangles = triangulate(shape);
     LineSet creases, rulings, outline;
     const int n = shape.creaseSampleCount;
-    // Rim edges: face edges with a single face whose midpoint lies on the paper edge.
-    std::map<std::pair<int, int>, int> edgeUse;
-    for (const Face& face : shape.faces) {
-        const auto vertices = shape.vertices(face);
-        const auto count = vertices.size();
-        for (std::size_t j = 0; j < count; ++j) {
-            const int a = vertices[j], b = vertices[(j + 1) % count];
-            ++edgeUse[{std::min(a, b), std::max(a, b)}];
-        }
-    }
     // The fold of each piece of B+ (the same for every copy).
     const auto& left = shape.leftBoundary;
     std::vector<double> boundaryFolds;
@@ -249,11 +250,9 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
         }
     }
     std::vector<std::pair<int, int>> rimEdges;
-    for (const auto& [edge, uses] : edgeUse) {
-        const Eigen::Vector2d middle =
-            0.5 * (shape.vertices2d[edge.first] + shape.vertices2d[edge.second]);
-        if (uses == 1 && pattern.nearestOutlinePart(middle) == LoopLabel::Edge) {
-            rimEdges.push_back(edge);
+    for (const SegmentEdge& edge : segmentEdges(shape, pattern, pose)) {
+        if (edge.kind == EdgeKind::PaperEdge) {
+            rimEdges.emplace_back(edge.a, edge.b);
         }
     }
     for (int k = 0; k < segmentCount; ++k) {
@@ -289,19 +288,13 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
 
         // The central crease coloured mountain/valley by its fold.
         for (int i = 0; i + 1 < n; ++i) {
-            const double rho = shape.foldAngleMidpoint[i];
-            const QColor colour =
-                rho > 1e-9 ? valleyColour() : (rho < -1e-9 ? mountainColour() : QColor(60, 60, 60));
             creases.add(transform * shape.vertices3d[i], transform * shape.vertices3d[i + 1],
-                        colour);
+                        creaseColour(shape.foldAngleMidpoint[i]));
         }
         // Each boundary crease B+ once (it is B− of the next segment), coloured by its fold.
         for (std::size_t j = 0; j + 1 < left.points.size(); ++j) {
-            const double fold = boundaryFolds[j];
-            const QColor colour = fold > 1e-6
-                                      ? valleyColour()
-                                      : (fold < -1e-6 ? mountainColour() : QColor(60, 60, 60));
-            creases.add(transform * left.points[j], transform * left.points[j + 1], colour);
+            creases.add(transform * left.points[j], transform * left.points[j + 1],
+                        creaseColour(boundaryFolds[j]));
         }
         // The paper edge (rim), thin and dark.
         for (const auto& [a, b] : rimEdges) {
