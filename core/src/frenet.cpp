@@ -25,11 +25,17 @@ void expSe3(const Eigen::Vector3d& w, const Eigen::Vector3d& v, Eigen::Matrix3d&
         b = (1.0 - cosTheta) / theta2;
         c = (theta - sinTheta) / (theta2 * theta);
     }
-    Eigen::Matrix3d wHat;
-    wHat << 0.0, -w.z(), w.y(), w.z(), 0.0, -w.x(), -w.y(), w.x(), 0.0;
-    const Eigen::Matrix3d wHat2 = wHat * wHat;
-    rotation = Eigen::Matrix3d::Identity() + a * wHat + b * wHat2;
-    translation = v + b * (wHat * v) + c * (wHat2 * v);
+    // R = I + a[w]× + b[w]×², V v = v + b (w × v) + c (w × (w × v)), with [w]×² = w wᵀ − θ² I
+    // written out (Eigen's cross() needs the Geometry module; this also avoids 3×3 products).
+    const double x = w.x(), y = w.y(), z = w.z();
+    const double bx = b * x, by = b * y, bz = b * z;
+    const double diagonal = 1.0 - b * theta2;
+    rotation << diagonal + bx * x, bx * y - a * z, bx * z + a * y,  //
+        by * x + a * z, diagonal + by * y, by * z - a * x,          //
+        bz * x - a * y, bz * y + a * x, diagonal + bz * z;
+    const Eigen::Vector3d wv(y * v.z() - z * v.y(), z * v.x() - x * v.z(), x * v.y() - y * v.x());
+    const double wDotV = x * v.x() + y * v.y() + z * v.z();
+    translation = v + b * wv + c * (wDotV * w - theta2 * v);
 }
 
 }  // namespace rotafold

@@ -1,6 +1,7 @@
 #include "rotafold/pchip.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -46,6 +47,7 @@ Pchip::Pchip(std::vector<double> values, double length) : m_values(std::move(val
     if (count == 1) {
         m_step = length;
         m_inverseStep = 1.0 / length;
+        buildCubics();
         return;
     }
     m_step = length / (count - 1);
@@ -57,6 +59,7 @@ Pchip::Pchip(std::vector<double> values, double length) : m_values(std::move(val
     }
     if (count == 2) {
         m_slopes[0] = m_slopes[1] = secants[0];
+        buildCubics();
         return;
     }
     for (int k = 1; k + 1 < count; ++k) {
@@ -73,33 +76,40 @@ Pchip::Pchip(std::vector<double> values, double length) : m_values(std::move(val
     }
     m_slopes[0] = endSlope(h, h, secants[0], secants[1]);
     m_slopes[count - 1] = endSlope(h, h, secants[count - 2], secants[count - 3]);
+    buildCubics();
+}
+
+void Pchip::buildCubics() {
+    // Per interval y(t) = c0 + t(c1 + t(c2 + t c3)), t ∈ [0, 1]: the Hermite form expanded once,
+    // so that an evaluation is a Horner scheme (the crease integration evaluates millions).
+    const auto count = static_cast<int>(m_values.size());
+    m_cubics.assign(count > 1 ? count - 1 : 1, {m_values[0], 0.0, 0.0, 0.0});
+    for (int k = 0; k + 1 < count; ++k) {
+        const double y0 = m_values[k], y1 = m_values[k + 1];
+        const double d0 = m_slopes[k] * m_step, d1 = m_slopes[k + 1] * m_step;
+        m_cubics[k] = {y0, d0, 3.0 * (y1 - y0) - 2.0 * d0 - d1, 2.0 * (y0 - y1) + d0 + d1};
+    }
+}
+
+int Pchip::locate(double s, double& t) const {
+    const auto intervals = static_cast<int>(m_cubics.size());
+    const double x = std::clamp(s, 0.0, m_length) * m_inverseStep;
+    const int k = std::min(static_cast<int>(x), intervals - 1);
+    t = x - k;
+    return k;
 }
 
 void Pchip::evaluate(double s, double& value, double& derivative) const {
-    const auto count = static_cast<int>(m_values.size());
-    if (count == 1) {
-        value = m_values[0];
-        derivative = 0.0;
-        return;
-    }
-    s = std::clamp(s, 0.0, m_length);
-    const int k = std::min(static_cast<int>(s * m_inverseStep), count - 2);
-    const double h = m_step;
-    const double t = s * m_inverseStep - k;
-    const double y0 = m_values[k], y1 = m_values[k + 1];
-    const double d0 = m_slopes[k] * h, d1 = m_slopes[k + 1] * h;
-    const double t2 = t * t, t3 = t2 * t;
-    value = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * d0 + (-2 * t3 + 3 * t2) * y1 +
-            (t3 - t2) * d1;
-    derivative = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * d0 + (-6 * t2 + 6 * t) * y1 +
-                  (3 * t2 - 2 * t) * d1) /
-                 h;
+    double t = 0.0;
+    const std::array<double, 4>& c = m_cubics[locate(s, t)];
+    value = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+    derivative = (c[1] + t * (2.0 * c[2] + t * 3.0 * c[3])) * m_inverseStep;
 }
 
 double Pchip::value(double s) const {
-    double v = 0.0, d = 0.0;
-    evaluate(s, v, d);
-    return v;
+    double t = 0.0;
+    const std::array<double, 4>& c = m_cubics[locate(s, t)];
+    return c[0] + t * (c[1] + t * (c[2] + t * c[3]));
 }
 
 double Pchip::derivative(double s) const {

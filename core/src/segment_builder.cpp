@@ -154,15 +154,17 @@ void SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& optio
         directionTau.emplace(options.flatLimitDirection->torsion, length);
     }
     const RulingFormula formula = options.rulingFormula;
-    auto foldAt = [&](double s, double& alpha, double& alphaRate, double& torsion) {
-        double value = 0.0, rate = 0.0;
-        rho.evaluate(s, value, rate);
-        alpha = 0.5 * value;
-        alphaRate = 0.5 * rate;
+    // α and τ for the Frenet integration (no derivative needed there).
+    auto foldAt = [&](double s, double& alpha, double& torsion) {
+        alpha = 0.5 * rho.value(s);
         torsion = tau.value(s);
     };
     auto anglesAt = [&](double s, double k2d, SampleAngles& angles) {
-        foldAt(s, angles.alpha, angles.alphaRate, angles.torsion);
+        double rhoValue = 0.0, rhoRate = 0.0;
+        rho.evaluate(s, rhoValue, rhoRate);
+        angles.alpha = 0.5 * rhoValue;
+        angles.alphaRate = 0.5 * rhoRate;
+        angles.torsion = tau.value(s);
         double k = 0.0, rate = 0.0, torsion = 0.0;
         if (std::abs(std::sin(angles.alpha)) < kFlatSinAlpha) {
             if (!directionRho) {
@@ -199,7 +201,8 @@ void SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& optio
 SegmentShape SegmentBuilder::buildFromRulings(const RulingParameters& rulings) const {
     const InverseFold inverse(m_pattern, rulings,
                               (m_sampling.creaseSamples - 1) * kInverseGridPerInterval);
-    auto foldAt = [&](double s, double& alpha, double& alphaRate, double& torsion) {
+    auto foldAt = [&](double s, double& alpha, double& torsion) {
+        double alphaRate = 0.0;
         inverse.evaluate(s, alpha, alphaRate, torsion);
     };
     auto anglesAt = [&](double s, double /*k2d*/, SampleAngles& angles) {
@@ -248,8 +251,8 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
 
     // --- 3D crease: κ = κ2D / cos α with the torsion τ (§1.4, §3.2), same s-samples as 2D.
     auto curvatureTorsion = [&](double s, double& kappa, double& tau) {
-        double alpha = 0.0, alphaRate = 0.0;
-        foldAt(s, alpha, alphaRate, tau);
+        double alpha = 0.0;
+        foldAt(s, alpha, tau);
         kappa = curvature.value(s) / std::cos(alpha);
     };
     FrenetFrame state;

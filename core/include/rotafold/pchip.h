@@ -3,6 +3,7 @@
 // values at evenly spaced positions over [0, length]; identical to SciPy's PchipInterpolator
 // (math.md §1.2). One control value means a constant, two mean a straight line.
 
+#include <array>
 #include <vector>
 
 namespace rotafold {
@@ -24,11 +25,16 @@ public:
     double length() const { return m_length; }
 
 private:
+    void buildCubics();
+    // The interval containing s (clamped to [0, length]) and the local parameter t ∈ [0, 1].
+    int locate(double s, double& t) const;
+
     std::vector<double> m_values{0.0};
     std::vector<double> m_slopes{0.0};
     double m_length = 1.0;
     double m_step = 1.0;
     double m_inverseStep = 1.0;
+    std::vector<std::array<double, 4>> m_cubics{{0.0, 0.0, 0.0, 0.0}};
 };
 
 }  // namespace rotafold
