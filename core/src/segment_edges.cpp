@@ -36,6 +36,7 @@ std::vector<SegmentEdge> segmentEdges(const SegmentShape& shape, const CreasePat
                 edge.kind = EdgeKind::PaperEdge;
             } else {
                 edge.kind = EdgeKind::BoundaryCrease;
+                edge.outlinePart = label;
                 const bool left = label == LoopLabel::LeftBoundary;
                 const double u = 0.5 * (pattern.boundaryArcLength(shape.vertexSigma[edge.a], left) +
                                         pattern.boundaryArcLength(shape.vertexSigma[edge.b], left));

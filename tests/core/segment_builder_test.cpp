@@ -261,7 +261,7 @@ TEST(SegmentEdges, ClassifyEveryEdgeOnce) {
     const std::vector<SegmentEdge> edges =
         segmentEdges(shape, builder.pattern(), test::referencePose("closed", 81));
     std::set<std::pair<int, int>> seen;
-    int central = 0, boundary = 0, paper = 0;
+    int central = 0, boundary = 0, paper = 0, leftBoundary = 0;
     for (const SegmentEdge& edge : edges) {
         EXPECT_TRUE(seen.insert({std::min(edge.a, edge.b), std::max(edge.a, edge.b)}).second);
         central += edge.kind == EdgeKind::CentralCrease ? 1 : 0;
@@ -273,12 +273,15 @@ TEST(SegmentEdges, ClassifyEveryEdgeOnce) {
         }
         if (edge.kind == EdgeKind::BoundaryCrease) {
             EXPECT_GT(std::abs(edge.foldAngle), 170.0 * kDeg);  // folded flat
+            EXPECT_NE(edge.outlinePart, LoopLabel::Edge);
+            leftBoundary += edge.outlinePart == LoopLabel::LeftBoundary ? 1 : 0;
         }
     }
     EXPECT_EQ(central, 80);
     EXPECT_EQ(boundary, static_cast<int>(shape.leftBoundary.vertices.size() +
                                          shape.rightBoundary.vertices.size()) -
                             2);
+    EXPECT_EQ(leftBoundary, static_cast<int>(shape.leftBoundary.vertices.size()) - 1);
     EXPECT_GE(paper, 2);  // the rim, split where the crease ends on it
 }
 

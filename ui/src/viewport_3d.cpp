@@ -33,7 +33,6 @@
 #include <cmath>
 #include <vector>
 
-#include "rotafold/boundary_fold.h"
 #include "rotafold/segment_edges.h"
 
 namespace rotafold::ui {
@@ -240,19 +239,15 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
     const Triangulation triangles = triangulate(shape);
     LineSet creases, rulings, outline;
     const int n = shape.creaseSampleCount;
-    // The fold of each piece of B+ (the same for every copy).
-    const auto& left = shape.leftBoundary;
-    std::vector<double> boundaryFolds;
-    {
-        const BoundaryFoldAngles folds(shape, pose, segmentCount);
-        for (std::size_t j = 0; j + 1 < left.points.size(); ++j) {
-            boundaryFolds.push_back(folds.at(0.5 * (left.arcLength[j] + left.arcLength[j + 1])));
-        }
-    }
-    std::vector<std::pair<int, int>> rimEdges;
+    // Creases and paper edge with their fold angles, computed once for all copies. Each
+    // boundary crease is drawn as B+ of one segment (it is B− of the next).
+    std::vector<SegmentEdge> lines;
     for (const SegmentEdge& edge : segmentEdges(shape, pattern, pose)) {
-        if (edge.kind == EdgeKind::PaperEdge) {
-            rimEdges.emplace_back(edge.a, edge.b);
+        const bool leftBoundary =
+            edge.kind == EdgeKind::BoundaryCrease && edge.outlinePart == LoopLabel::LeftBoundary;
+        if (edge.kind == EdgeKind::CentralCrease || edge.kind == EdgeKind::PaperEdge ||
+            leftBoundary) {
+            lines.push_back(edge);
         }
     }
     for (int k = 0; k < segmentCount; ++k) {
@@ -286,20 +281,15 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
         d->picker->AddPickList(actor);
         d->paperActors.push_back(actor);
 
-        // The central crease coloured mountain/valley by its fold.
-        for (int i = 0; i + 1 < n; ++i) {
-            creases.add(transform * shape.vertices3d[i], transform * shape.vertices3d[i + 1],
-                        creaseColour(shape.foldAngleMidpoint[i]));
-        }
-        // Each boundary crease B+ once (it is B− of the next segment), coloured by its fold.
-        for (std::size_t j = 0; j + 1 < left.points.size(); ++j) {
-            creases.add(transform * left.points[j], transform * left.points[j + 1],
-                        creaseColour(boundaryFolds[j]));
-        }
-        // The paper edge (rim), thin and dark.
-        for (const auto& [a, b] : rimEdges) {
-            outline.add(transform * shape.vertices3d[a], transform * shape.vertices3d[b],
-                        QColor(40, 40, 40));
+        // Creases coloured mountain/valley by their fold; the paper edge thin and dark.
+        for (const SegmentEdge& edge : lines) {
+            const Eigen::Vector3d a = transform * shape.vertices3d[edge.a];
+            const Eigen::Vector3d b = transform * shape.vertices3d[edge.b];
+            if (edge.kind == EdgeKind::PaperEdge) {
+                outline.add(a, b, QColor(40, 40, 40));
+            } else {
+                creases.add(a, b, creaseColour(edge.foldAngle));
+            }
         }
         if (k == highlighted) {
             for (Side side : {Side::Left, Side::Right}) {

@@ -15,6 +15,8 @@ enum class EdgeKind { CentralCrease, BoundaryCrease, PaperEdge, Ruling };
 struct SegmentEdge {
     int a = 0, b = 0;  // a→b runs counter-clockwise in its first face
     EdgeKind kind = EdgeKind::Ruling;
+    // For a boundary crease: which one (B+ of this segment is B− of the next).
+    LoopLabel outlinePart = LoopLabel::Edge;
     // [rad] in this frame: the mesh dihedral for the central crease, the dihedral to the
     // neighbouring segment for boundary creases (math.md §1.6 sign: valley > 0), else 0.
     double foldAngle = 0.0;
