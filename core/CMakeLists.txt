@@ -12,6 +12,7 @@ add_library(rotafold_core STATIC
     src/project_file.cpp
     src/metrics.cpp
     src/pchip.cpp
+    src/pose_optimizer.cpp
     src/sampling.cpp
     src/segment_builder.cpp
     src/segment_edges.cpp

@@ -3,54 +3,230 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "rotafold/error.h"
 
 namespace rotafold {
 
+namespace {
+
+// Polyline segments per bounding sphere: small enough that a sphere rejects most of them,
+// large enough that there are few spheres to test (K = 100 samples against ~80 segments).
+constexpr int kChunkSegments = 8;
+
+// Squared distance from p to segment [a, a + e] and the clamped parameter of the nearest point.
+inline double segmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                     const Eigen::Vector3d& b, double& parameter) {
+    const Eigen::Vector3d e = b - a;
+    const double lengthSquared = e.squaredNorm();
+    parameter = lengthSquared > 0.0 ? std::clamp((p - a).dot(e) / lengthSquared, 0.0, 1.0) : 0.0;
+    return (a + parameter * e - p).squaredNorm();
+}
+
+}  // namespace
+
 double pointToPolylineDistance(const Eigen::Vector3d& p,
                                const std::vector<Eigen::Vector3d>& points) {
     ROTAFOLD_ASSERT(!points.empty(), "distance to an empty polyline");
     double best = (p - points.front()).squaredNorm();
+    double parameter = 0.0;
     for (std::size_t k = 0; k + 1 < points.size(); ++k) {
-        const Eigen::Vector3d& a = points[k];
-        const Eigen::Vector3d e = points[k + 1] - a;
-        const double lengthSquared = e.squaredNorm();
-        const double t =
-            lengthSquared > 0.0 ? std::clamp((p - a).dot(e) / lengthSquared, 0.0, 1.0) : 0.0;
-        best = std::min(best, (a + t * e - p).squaredNorm());
+        best = std::min(best, segmentDistanceSquared(p, points[k], points[k + 1], parameter));
     }
     return std::sqrt(best);
 }
 
 GapMetrics measureGap(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
-                      int samples) {
-    ROTAFOLD_ASSERT(samples >= 2, "the gap needs at least two samples");
-    ROTAFOLD_ASSERT(!shape.leftBoundary.points.empty() && !shape.rightBoundary.points.empty(),
-                    "a boundary crease of the segment is empty");
-    // B− of the neighbouring segment: Rz(2π/N)·P(B−).
-    const Eigen::Isometry3d neighbour = segmentCopyTransform(pose, 1, segmentCount);
-    std::vector<Eigen::Vector3d> target;
-    target.reserve(shape.rightBoundary.points.size());
-    for (const Eigen::Vector3d& p : shape.rightBoundary.points) {
-        target.push_back(neighbour * p);
+                      int samples, GapDefinition definition) {
+    GapEvaluator evaluator;
+    evaluator.reset(shape, segmentCount, samples, definition);
+    evaluator.evaluate(pose);
+    return evaluator.metrics();
+}
+
+void GapEvaluator::reset(const SegmentShape& shape, int segmentCount, int samples,
+                         GapDefinition definition) {
+    if (samples < 2) {
+        throw InvalidInputError("the gap needs at least two samples along the boundary crease (" +
+                                std::to_string(samples) + " requested)");
     }
-    GapMetrics gap;
-    gap.arcLength.resize(samples);
-    gap.distance.resize(samples);
+    if (segmentCount < 1) {
+        throw InvalidInputError("the gap needs at least one segment");
+    }
+    if (shape.leftBoundary.points.empty() || shape.rightBoundary.points.empty()) {
+        throw InvalidInputError("a boundary crease of the segment is empty; rebuild the segment");
+    }
+    m_segmentCount = segmentCount;
+    m_definition = definition;
     const double length = shape.leftBoundary.arcLength.back();
-    double sum = 0.0, sumSquares = 0.0;
+    m_arcLength.resize(samples);
+    m_left.resize(samples);
+    m_rightAtSamples.resize(samples);
     for (int k = 0; k < samples; ++k) {
         const double u = length * k / (samples - 1);
-        const double d = pointToPolylineDistance(pose.apply(shape.leftBoundary.pointAt(u)), target);
-        gap.arcLength[k] = u;
-        gap.distance[k] = d;
+        m_arcLength[k] = u;
+        m_left[k] = shape.leftBoundary.pointAt(u);
+        m_rightAtSamples[k] = shape.rightBoundary.pointAt(u);
+    }
+    m_rightPolyline = shape.rightBoundary.points;
+    const int pointCount = static_cast<int>(m_rightPolyline.size());
+    m_chunks.clear();
+    for (int first = 0; first == 0 || first < pointCount - 1; first += kChunkSegments) {
+        Chunk chunk;
+        chunk.first = first;
+        chunk.last = std::min(first + kChunkSegments, pointCount - 1);
+        Eigen::Vector3d lower = m_rightPolyline[first], upper = lower;
+        for (int k = first; k <= chunk.last; ++k) {
+            lower = lower.cwiseMin(m_rightPolyline[k]);
+            upper = upper.cwiseMax(m_rightPolyline[k]);
+        }
+        chunk.centre = 0.5 * (lower + upper);
+        for (int k = first; k <= chunk.last; ++k) {
+            chunk.radius = std::max(chunk.radius, (m_rightPolyline[k] - chunk.centre).norm());
+        }
+        m_chunks.push_back(chunk);
+    }
+    m_rightWorld.resize(pointCount);
+    m_chunkCentreWorld.resize(m_chunks.size());
+    m_nearestSegment.assign(samples, 0);
+    m_nearestParameter.assign(samples, 0.0);
+    m_distance.assign(samples, 0.0);
+    m_nearestLocal.resize(3, samples);
+}
+
+double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
+                                   const Eigen::Vector3d& translation,
+                                   Eigen::Matrix<double, 3, Eigen::Dynamic>* nearestLocal) {
+    ROTAFOLD_ASSERT(!m_arcLength.empty(), "GapEvaluator used before reset()");
+    // Neighbour W = Rz(2π/N)·P applied to B−; P applied to the samples of B+.
+    const Eigen::Matrix3d spin = rotationAboutZ(2.0 * std::numbers::pi / m_segmentCount);
+    const Eigen::Matrix3d neighbourRotation = spin * rotation;
+    const Eigen::Vector3d neighbourTranslation = spin * translation;
+    const int samples = sampleCount();
+    double sum = 0.0;
+    if (m_definition == GapDefinition::Material) {
+        for (int k = 0; k < samples; ++k) {
+            const Eigen::Vector3d p = rotation * m_left[k] + translation;
+            const Eigen::Vector3d q =
+                neighbourRotation * m_rightAtSamples[k] + neighbourTranslation;
+            m_distance[k] = (p - q).norm();
+            sum += m_distance[k];
+            if (nearestLocal) {
+                nearestLocal->col(k) = m_rightAtSamples[k];
+            }
+        }
+        return sum / samples;
+    }
+    for (std::size_t k = 0; k < m_rightPolyline.size(); ++k) {
+        m_rightWorld[k] = neighbourRotation * m_rightPolyline[k] + neighbourTranslation;
+    }
+    for (std::size_t c = 0; c < m_chunks.size(); ++c) {
+        m_chunkCentreWorld[c] = neighbourRotation * m_chunks[c].centre + neighbourTranslation;
+    }
+    const int lastSegment = std::max(0, static_cast<int>(m_rightPolyline.size()) - 2);
+    const bool singlePoint = m_rightPolyline.size() == 1;
+    for (int k = 0; k < samples; ++k) {
+        const Eigen::Vector3d p = rotation * m_left[k] + translation;
+        double parameter = 0.0;
+        int bestSegment = 0;
+        double bestParameter = 0.0;
+        double best = 0.0;
+        if (singlePoint) {
+            best = (p - m_rightWorld[0]).squaredNorm();
+        } else {
+            // Warm start: this sample's nearest segment of the previous call.
+            bestSegment = std::min(m_nearestSegment[k], lastSegment);
+            best = segmentDistanceSquared(p, m_rightWorld[bestSegment],
+                                          m_rightWorld[bestSegment + 1], bestParameter);
+            for (std::size_t c = 0; c < m_chunks.size(); ++c) {
+                const double toSphere = (p - m_chunkCentreWorld[c]).norm() - m_chunks[c].radius;
+                if (toSphere > 0.0 && toSphere * toSphere >= best) {
+                    continue;
+                }
+                for (int j = m_chunks[c].first; j < m_chunks[c].last; ++j) {
+                    const double d2 =
+                        segmentDistanceSquared(p, m_rightWorld[j], m_rightWorld[j + 1], parameter);
+                    if (d2 < best) {
+                        best = d2;
+                        bestSegment = j;
+                        bestParameter = parameter;
+                    }
+                }
+            }
+        }
+        m_nearestSegment[k] = bestSegment;
+        m_nearestParameter[k] = bestParameter;
+        m_distance[k] = std::sqrt(best);
+        sum += m_distance[k];
+        if (nearestLocal) {
+            nearestLocal->col(k) =
+                singlePoint ? m_rightPolyline[0]
+                            : Eigen::Vector3d((1.0 - bestParameter) * m_rightPolyline[bestSegment] +
+                                              bestParameter * m_rightPolyline[bestSegment + 1]);
+        }
+    }
+    return sum / samples;
+}
+
+double GapEvaluator::evaluate(const SegmentPose& pose) {
+    return evaluateWorld(pose.rotation.toRotationMatrix(), pose.translation, nullptr);
+}
+
+double GapEvaluator::evaluate(const ReducedPose& pose, Jacobian* jacobian) {
+    const Eigen::Matrix3d rx =
+        Eigen::AngleAxisd(pose.a, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d ry =
+        Eigen::AngleAxisd(pose.b, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Matrix3d rotation = rx * ry;
+    const Eigen::Vector3d translation(pose.tx, pose.ty, 0.0);
+    const double mean = evaluateWorld(rotation, translation, jacobian ? &m_nearestLocal : nullptr);
+    if (!jacobian) {
+        return mean;
+    }
+    // d_k = |e_k|, e_k = A x_k + t − Rz(A q_k + t), A = Rx(a)·Ry(b), q_k held at the nearest point
+    // (its movement along the polyline is second order: the envelope theorem).
+    Eigen::Matrix3d drx, dry;  // d/da Rx(a), d/db Ry(b)
+    const double ca = std::cos(pose.a), sa = std::sin(pose.a);
+    const double cb = std::cos(pose.b), sb = std::sin(pose.b);
+    drx << 0, 0, 0, 0, -sa, -ca, 0, ca, -sa;
+    dry << -sb, 0, cb, 0, 0, 0, -cb, 0, -sb;
+    const Eigen::Matrix3d dA = drx * ry, dB = rx * dry;
+    const Eigen::Matrix3d spin = rotationAboutZ(2.0 * std::numbers::pi / m_segmentCount);
+    const Eigen::Matrix3d shift = Eigen::Matrix3d::Identity() - spin;
+    const int samples = sampleCount();
+    jacobian->resize(samples, 4);
+    for (int k = 0; k < samples; ++k) {
+        const Eigen::Vector3d& x = m_left[k];
+        const Eigen::Vector3d q = m_nearestLocal.col(k);
+        const Eigen::Vector3d e = rotation * x + translation - spin * (rotation * q + translation);
+        const double d = e.norm();
+        if (d <= 0.0) {
+            jacobian->row(k).setZero();
+            continue;
+        }
+        const Eigen::Vector3d g = e / d;
+        (*jacobian)(k, 0) = g.dot(dA * x - spin * (dA * q));
+        (*jacobian)(k, 1) = g.dot(dB * x - spin * (dB * q));
+        (*jacobian)(k, 2) = g.dot(shift.col(0));
+        (*jacobian)(k, 3) = g.dot(shift.col(1));
+    }
+    return mean;
+}
+
+GapMetrics GapEvaluator::metrics() const {
+    GapMetrics gap;
+    gap.arcLength = m_arcLength;
+    gap.distance = m_distance;
+    double sum = 0.0, sumSquares = 0.0;
+    for (const double d : m_distance) {
         sum += d;
         sumSquares += d * d;
         gap.max = std::max(gap.max, d);
     }
-    gap.mean = sum / samples;
-    gap.rms = std::sqrt(sumSquares / samples);
+    const auto samples = static_cast<double>(m_distance.size());
+    gap.mean = samples > 0 ? sum / samples : 0.0;
+    gap.rms = samples > 0 ? std::sqrt(sumSquares / samples) : 0.0;
     return gap;
 }
 

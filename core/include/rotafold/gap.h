@@ -1,6 +1,6 @@
 #pragma once
 // The connectivity (gap) metric between neighbouring segments (math.md §5.2): samples on B+ of
-// segment 0, distance to B− of segment 1 as a polyline.
+// segment 0, distance to B− of segment 1.
 
 #include <Eigen/Core>
 #include <vector>
@@ -9,6 +9,14 @@
 #include "rotafold/segment_shape.h"
 
 namespace rotafold {
+
+enum class GapDefinition : unsigned char {
+    // The paper's metric: each sample of B+ to the nearest point of the neighbour's B− polyline.
+    PointToPolyline,
+    // Material correspondence: B+(u) of segment 0 and B−(u) of segment 1 are the same point of
+    // paper in the flat sheet; their 3D distance. Never smaller than the paper's metric.
+    Material,
+};
 
 struct GapMetrics {
     double mean = 0.0, max = 0.0, rms = 0.0;  // [mm]
@@ -20,8 +28,63 @@ struct GapMetrics {
 double pointToPolylineDistance(const Eigen::Vector3d& p,
                                const std::vector<Eigen::Vector3d>& points);
 
-// The paper's metric, with K = `samples` points uniform in flat arc length, both ends included.
+// K = `samples` points uniform in flat arc length, both ends included.
 GapMetrics measureGap(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
-                      int samples);
+                      int samples, GapDefinition definition = GapDefinition::PointToPolyline);
+
+// Repeated gap evaluation of one shape under many poses (the pose optimiser's inner loop). It
+// copies what it needs from the shape, keeps its buffers between calls, and finds the nearest
+// polyline segment with bounding spheres over chunks of the polyline, warm-started from the
+// previous call's nearest segment.
+class GapEvaluator {
+public:
+    using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
+
+    GapEvaluator() = default;
+    // Throws InvalidInputError for fewer than 2 samples or an empty boundary crease.
+    void reset(const SegmentShape& shape, int segmentCount, int samples,
+               GapDefinition definition = GapDefinition::PointToPolyline);
+
+    // Per-sample distances for the pose; returns the mean.
+    double evaluate(const SegmentPose& pose);
+    // The same for the reduced pose (ψ = tz = 0, the gap does not depend on them), and, when
+    // `jacobian` is given, ∂distance_k/∂(a, b, tx, ty) (exact for the current nearest points).
+    double evaluate(const ReducedPose& pose, Jacobian* jacobian);
+
+    const std::vector<double>& distances() const { return m_distance; }
+    const std::vector<double>& arcLengths() const { return m_arcLength; }
+    GapMetrics metrics() const;  // of the last evaluation
+    int sampleCount() const { return static_cast<int>(m_arcLength.size()); }
+    int segmentCount() const { return m_segmentCount; }
+    GapDefinition definition() const { return m_definition; }
+
+    // Boundary samples in segment coordinates: B+(u_k) and B−(u_k).
+    const std::vector<Eigen::Vector3d>& leftSamples() const { return m_left; }
+    const std::vector<Eigen::Vector3d>& rightSamples() const { return m_rightAtSamples; }
+
+private:
+    struct Chunk {
+        int first = 0, last = 0;  // polyline points first..last
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+        double radius = 0.0;
+    };
+    double evaluateWorld(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation,
+                         Eigen::Matrix<double, 3, Eigen::Dynamic>* nearestLocal);
+
+    int m_segmentCount = 0;
+    GapDefinition m_definition = GapDefinition::PointToPolyline;
+    std::vector<double> m_arcLength;
+    std::vector<Eigen::Vector3d> m_left;            // B+(u_k), segment coordinates
+    std::vector<Eigen::Vector3d> m_rightAtSamples;  // B−(u_k), segment coordinates
+    std::vector<Eigen::Vector3d> m_rightPolyline;   // the B− vertices, segment coordinates
+    std::vector<Chunk> m_chunks;
+    // Per-call buffers.
+    std::vector<Eigen::Vector3d> m_rightWorld;
+    std::vector<Eigen::Vector3d> m_chunkCentreWorld;
+    std::vector<int> m_nearestSegment;  // warm start of the next call
+    std::vector<double> m_nearestParameter;
+    std::vector<double> m_distance;
+    Eigen::Matrix<double, 3, Eigen::Dynamic> m_nearestLocal;
+};
 
 }  // namespace rotafold

@@ -1,0 +1,413 @@
+#include "rotafold/pose_optimizer.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <numbers>
+#include <vector>
+
+#include "rotafold/error.h"
+
+namespace rotafold {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsNow() {
+    return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+
+Eigen::Matrix3d tiltRotation(double a, double b) {
+    return (Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()) *
+            Eigen::AngleAxisd(b, Eigen::Vector3d::UnitY()))
+        .toRotationMatrix();
+}
+
+// Largest distance of the points from the line through the first and last point.
+double deviationFromChord(const std::vector<Eigen::Vector3d>& points) {
+    const Eigen::Vector3d a = points.front();
+    const Eigen::Vector3d chord = points.back() - a;
+    const double length = chord.norm();
+    double deviation = 0.0;
+    for (const Eigen::Vector3d& p : points) {
+        const Eigen::Vector3d v = p - a;
+        deviation = std::max(deviation, length > 0.0 ? v.cross(chord).norm() / length : v.norm());
+    }
+    return deviation;
+}
+
+}  // namespace
+
+void PoseOptimizerOptions::validate() const {
+    if (gapSamples < 2 || gapSamples > 100000) {
+        throw InvalidInputError("pose optimiser: gap samples must be between 2 and 100000 (got " +
+                                std::to_string(gapSamples) + ")");
+    }
+    if (maxIterations < 1) {
+        throw InvalidInputError("pose optimiser: the iteration limit must be at least 1");
+    }
+    if (!(maxSeconds > 0.0) || !std::isfinite(maxSeconds)) {
+        throw InvalidInputError("pose optimiser: the time limit must be a positive number");
+    }
+    if (!(stepTolerance >= 0.0) || !(gapTolerance >= 0.0) || !std::isfinite(stepTolerance) ||
+        !std::isfinite(gapTolerance)) {
+        throw InvalidInputError("pose optimiser: tolerances must be finite and not negative");
+    }
+    if (!(screwAngleGate >= 0.0) || !std::isfinite(screwAngleGate)) {
+        throw InvalidInputError("pose optimiser: the screw-axis gate must be a finite angle >= 0");
+    }
+}
+
+std::string toString(PoseStopReason reason) {
+    switch (reason) {
+        case PoseStopReason::Converged:
+            return "converged";
+        case PoseStopReason::IterationLimit:
+            return "iteration limit";
+        case PoseStopReason::TimeLimit:
+            return "time limit";
+        case PoseStopReason::NoImprovement:
+            return "no improvement on the given pose";
+        case PoseStopReason::AlreadyClosed:
+            return "gap already zero";
+    }
+    return "unknown";
+}
+
+std::string toString(PoseStart start) {
+    switch (start) {
+        case PoseStart::Given:
+            return "given pose";
+        case PoseStart::Identity:
+            return "identity";
+        case PoseStart::ScrewAxis:
+            return "screw axis";
+    }
+    return "unknown";
+}
+
+std::optional<SegmentPose> screwAxisGuess(const GapEvaluator& samples, double angleGate) {
+    const std::vector<Eigen::Vector3d>& target = samples.leftSamples();   // B+(u_k)
+    const std::vector<Eigen::Vector3d>& source = samples.rightSamples();  // B−(u_k)
+    if (target.size() < 3) {
+        return std::nullopt;
+    }
+    // Both boundary creases straight (the flat state): the axis is undetermined (§5.5).
+    const double scale = std::max((target.back() - target.front()).norm(), 1.0);
+    if (deviationFromChord(target) < 1e-9 * scale && deviationFromChord(source) < 1e-9 * scale) {
+        return std::nullopt;
+    }
+    // Kabsch: the rigid motion M with M(B−(u)) ≈ B+(u).
+    Eigen::Vector3d sourceMean = Eigen::Vector3d::Zero(), targetMean = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < source.size(); ++k) {
+        sourceMean += source[k];
+        targetMean += target[k];
+    }
+    sourceMean /= static_cast<double>(source.size());
+    targetMean /= static_cast<double>(target.size());
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    for (std::size_t k = 0; k < source.size(); ++k) {
+        covariance += (target[k] - targetMean) * (source[k] - sourceMean).transpose();
+    }
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
+                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d correction = Eigen::Matrix3d::Identity();
+    correction(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+    const Eigen::Matrix3d rotation = svd.matrixU() * correction * svd.matrixV().transpose();
+    const Eigen::Vector3d translation = targetMean - rotation * sourceMean;
+
+    const Eigen::AngleAxisd angleAxis(rotation);
+    const double wanted = 2.0 * std::numbers::pi / samples.segmentCount();
+    if (angleAxis.angle() < 1e-6 || std::abs(angleAxis.angle() - wanted) > angleGate) {
+        return std::nullopt;
+    }
+    // P must carry the screw axis (direction ω through c) onto the z axis, so that
+    // P⁻¹·Rz(2π/N)·P = M (the neighbour's B− onto our B+).
+    const Eigen::Vector3d axis = angleAxis.axis();
+    const Eigen::Vector3d along = translation - translation.dot(axis) * axis;
+    const Eigen::Vector3d centre =
+        (Eigen::Matrix3d::Identity() - rotation).completeOrthogonalDecomposition().solve(along);
+    SegmentPose pose;
+    pose.rotation = Eigen::Quaterniond::FromTwoVectors(axis, Eigen::Vector3d::UnitZ());
+    const Eigen::Vector3d posedCentre = pose.rotation * centre;
+    pose.translation = Eigen::Vector3d(-posedCentre.x(), -posedCentre.y(), 0.0);
+    return pose;
+}
+
+struct PoseOptimizer::Run {
+    Eigen::Vector4d reduced = Eigen::Vector4d::Zero();  // (a, b, tx, ty)
+    double initialMean = 0.0;
+    double mean = std::numeric_limits<double>::infinity();
+    int iterations = 0;
+    PoseStopReason stopReason = PoseStopReason::Converged;
+};
+
+PoseOptimizer::PoseOptimizer(PoseOptimizerOptions options) {
+    setOptions(options);
+}
+
+void PoseOptimizer::setOptions(const PoseOptimizerOptions& options) {
+    options.validate();
+    m_options = options;
+}
+
+// The reduced pose of the parameters: (a, b) and, when the apex is held on the axis, the
+// translation that puts it there.
+static Eigen::Vector4d fullParameters(const Eigen::VectorXd& x, bool apexOnAxis,
+                                      const Eigen::Vector3d& apex) {
+    if (!apexOnAxis) {
+        return Eigen::Vector4d(x[0], x[1], x[2], x[3]);
+    }
+    const Eigen::Vector3d posedApex = tiltRotation(x[0], x[1]) * apex;
+    return Eigen::Vector4d(x[0], x[1], -posedApex.x(), -posedApex.y());
+}
+
+PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadline) {
+    const bool apexOnAxis = m_options.constraint == PoseConstraint::ApexOnAxis;
+    const int dims = apexOnAxis ? 2 : 4;
+    const int samples = m_evaluator.sampleCount();
+
+    // Residuals r = distances and their Jacobian in the free parameters.
+    Eigen::MatrixXd jacobian(samples, dims);
+    Eigen::VectorXd residual(samples);
+    auto evaluate = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd& j) {
+        const Eigen::Vector4d full = fullParameters(x, apexOnAxis, m_apex);
+        const ReducedPose pose{full[0], full[1], full[2], full[3]};
+        const double mean = m_evaluator.evaluate(pose, &m_jacobian);
+        ++m_evaluations;
+        r = Eigen::Map<const Eigen::VectorXd>(m_evaluator.distances().data(), samples);
+        if (!apexOnAxis) {
+            j = m_jacobian;
+            return mean;
+        }
+        // Chain rule through t_xy = −(A(a, b) X_0)_xy.
+        const double ca = std::cos(x[0]), sa = std::sin(x[0]);
+        const double cb = std::cos(x[1]), sb = std::sin(x[1]);
+        Eigen::Matrix3d drx, dry;
+        drx << 0, 0, 0, 0, -sa, -ca, 0, ca, -sa;
+        dry << -sb, 0, cb, 0, 0, 0, -cb, 0, -sb;
+        const Eigen::Matrix3d rx =
+            Eigen::AngleAxisd(x[0], Eigen::Vector3d::UnitX()).toRotationMatrix();
+        const Eigen::Matrix3d ry =
+            Eigen::AngleAxisd(x[1], Eigen::Vector3d::UnitY()).toRotationMatrix();
+        const Eigen::Vector3d dtA = -(drx * ry * m_apex), dtB = -(rx * dry * m_apex);
+        j.col(0) = m_jacobian.col(0) + m_jacobian.col(2) * dtA.x() + m_jacobian.col(3) * dtA.y();
+        j.col(1) = m_jacobian.col(1) + m_jacobian.col(2) * dtB.x() + m_jacobian.col(3) * dtB.y();
+        return mean;
+    };
+
+    Run run;
+    Eigen::VectorXd x(dims);
+    x[0] = start.a;
+    x[1] = start.b;
+    if (!apexOnAxis) {
+        x[2] = start.tx;
+        x[3] = start.ty;
+    }
+    run.initialMean = evaluate(x, residual, jacobian);
+    double cost = residual.squaredNorm();
+    Eigen::VectorXd bestX = x;
+    double bestMean = run.initialMean;
+
+    // Levenberg–Marquardt with Marquardt's diagonal scaling (radians and millimetres mix). It
+    // finds the basin; its linear convergence on this large-residual problem is not worth
+    // following to the end when the polish minimises the mean anyway.
+    const double leastSquaresTolerance =
+        m_options.polishMean ? std::max(m_options.gapTolerance, 1e-5) : m_options.gapTolerance;
+    Eigen::MatrixXd trialJacobian(samples, dims);
+    Eigen::VectorXd trialResidual(samples);
+    double lambda = -1.0;
+    bool converged = false;
+    run.stopReason = PoseStopReason::IterationLimit;
+    for (int iteration = 0; iteration < m_options.maxIterations; ++iteration) {
+        if (secondsNow() > deadline) {
+            run.stopReason = PoseStopReason::TimeLimit;
+            break;
+        }
+        ++run.iterations;
+        const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
+        const Eigen::VectorXd gradient = jacobian.transpose() * residual;
+        const Eigen::VectorXd diagonal = normal.diagonal().cwiseMax(1e-12);
+        if (lambda < 0.0) {
+            lambda = 1e-3;
+        }
+        bool accepted = false;
+        while (!accepted) {
+            Eigen::MatrixXd damped = normal;
+            damped.diagonal() += lambda * diagonal;
+            const Eigen::VectorXd step = damped.ldlt().solve(-gradient);
+            if (!step.allFinite()) {
+                converged = true;
+                break;
+            }
+            const Eigen::VectorXd trial = x + step;
+            const double trialMean = evaluate(trial, trialResidual, trialJacobian);
+            const double trialCost = trialResidual.squaredNorm();
+            if (trialCost < cost) {
+                const double decrease = (cost - trialCost) / std::max(cost, 1e-300);
+                x = trial;
+                residual = trialResidual;
+                jacobian = trialJacobian;
+                cost = trialCost;
+                if (trialMean < bestMean) {
+                    bestMean = trialMean;
+                    bestX = x;
+                }
+                lambda = std::max(lambda / 3.0, 1e-12);
+                accepted = true;
+                if (step.norm() <= m_options.stepTolerance * (x.norm() + m_options.stepTolerance) ||
+                    decrease <= leastSquaresTolerance) {
+                    converged = true;
+                }
+            } else {
+                lambda *= 4.0;
+                if (lambda > 1e12 ||
+                    step.norm() <= m_options.stepTolerance * (x.norm() + m_options.stepTolerance)) {
+                    converged = true;  // no descent left at this resolution
+                    break;
+                }
+            }
+        }
+        if (converged) {
+            run.stopReason = PoseStopReason::Converged;
+            break;
+        }
+    }
+
+    // Polish the mean itself (the paper's metric; least squares weights the large gaps more).
+    if (m_options.polishMean && run.stopReason != PoseStopReason::TimeLimit) {
+        struct PolishData {
+            decltype(evaluate)* evaluateAt;
+            Eigen::VectorXd* residual;
+            Eigen::MatrixXd* jacobian;
+            Eigen::VectorXd* bestX;
+            double* bestMean;
+            Eigen::VectorXd scale;
+            int evaluations = 0;
+        } data{&evaluate, &residual, &jacobian, &bestX, &bestMean, Eigen::VectorXd::Ones(dims)};
+        // L-BFGS is not scale invariant: measure the angles by the arc they sweep at the size of
+        // the segment, so that all parameters move points by comparable millimetres.
+        data.scale.head(2).setConstant(m_lengthScale);
+        auto function = [](unsigned n, const double* values, double* grad, void* opaque) {
+            auto* d = static_cast<PolishData*>(opaque);
+            const Eigen::VectorXd point =
+                Eigen::Map<const Eigen::VectorXd>(values, n).cwiseQuotient(d->scale);
+            const double mean = (*d->evaluateAt)(point, *d->residual, *d->jacobian);
+            ++d->evaluations;
+            if (grad) {
+                Eigen::Map<Eigen::VectorXd>(grad, n) =
+                    d->jacobian->colwise().mean().transpose().cwiseQuotient(d->scale);
+            }
+            if (mean < *d->bestMean) {
+                *d->bestMean = mean;
+                *d->bestX = point;
+            }
+            return mean;
+        };
+        nlopt::opt polish(nlopt::LD_LBFGS, static_cast<unsigned>(dims));
+        polish.set_min_objective(function, &data);
+        polish.set_xtol_abs(m_options.stepTolerance);
+        polish.set_ftol_rel(m_options.gapTolerance);
+        polish.set_maxeval(m_options.maxIterations);
+        polish.set_maxtime(std::max(deadline - secondsNow(), 1e-4));
+        const Eigen::VectorXd scaledStart = bestX.cwiseProduct(data.scale);
+        std::vector<double> point(scaledStart.data(), scaledStart.data() + dims);
+        double value = 0.0;
+        nlopt::result result = nlopt::FAILURE;
+        try {
+            result = polish.optimize(point, value);
+        } catch (const nlopt::roundoff_limited&) {
+            result = nlopt::ROUNDOFF_LIMITED;  // the best point seen is kept
+        } catch (const std::runtime_error&) {
+            result = nlopt::FAILURE;  // nlopt's generic failure: the best point seen is kept
+        }
+        run.iterations += data.evaluations;
+        if (result == nlopt::MAXTIME_REACHED) {
+            run.stopReason = PoseStopReason::TimeLimit;
+        } else if (result == nlopt::MAXEVAL_REACHED) {
+            run.stopReason = PoseStopReason::IterationLimit;
+        }
+    }
+    run.mean = bestMean;
+    run.reduced = fullParameters(bestX, apexOnAxis, m_apex);
+    return run;
+}
+
+PoseOptimization PoseOptimizer::optimize(const SegmentShape& shape, const CreasePattern& pattern,
+                                         const SegmentPose& start) {
+    const double deadline = secondsNow() + m_options.maxSeconds;
+    m_evaluator.reset(shape, pattern.segmentCount(), m_options.gapSamples, m_options.definition);
+    m_apex = shape.vertices3d.empty() ? Eigen::Vector3d::Zero() : shape.vertices3d.front();
+    m_lengthScale = std::max(shape.leftBoundary.arcLength.back(), 1.0);
+    m_evaluations = 0;
+
+    PoseOptimization result;
+    result.gapBefore = m_evaluator.evaluate(start);
+    ++m_evaluations;
+    auto finish = [&](const SegmentPose& pose) {
+        result.pose = fixGauge(pose, shape, pattern);
+        result.reduced = reducedFromPose(result.pose);
+        result.gapAfter = m_evaluator.evaluate(result.pose);
+        result.maxGapAfter = m_evaluator.metrics().max;
+        const Eigen::Vector3d apex = result.pose.apply(m_apex);
+        result.apexAxisDistance = std::hypot(apex.x(), apex.y());
+        result.evaluations = m_evaluations + 1;
+        return result;
+    };
+    if (!std::isfinite(result.gapBefore)) {
+        throw InvalidInputError("the pose to optimise from is not finite");
+    }
+    if (result.gapBefore <= 1e-12 && m_options.constraint == PoseConstraint::Free) {
+        result.stopReason = PoseStopReason::AlreadyClosed;
+        return finish(start);
+    }
+
+    struct Candidate {
+        PoseStart label;
+        ReducedPose reduced;
+    };
+    std::vector<Candidate> candidates{{PoseStart::Given, reducedFromPose(start)}};
+    if (m_options.tryAllStarts) {
+        const ReducedPose& given = candidates.front().reduced;
+        if (std::abs(given.a) + std::abs(given.b) > 1e-9 ||
+            std::abs(given.tx) + std::abs(given.ty) > 1e-6) {
+            candidates.push_back({PoseStart::Identity, ReducedPose{}});
+        }
+        if (const auto guess = screwAxisGuess(m_evaluator, m_options.screwAngleGate)) {
+            candidates.push_back({PoseStart::ScrewAxis, reducedFromPose(*guess)});
+        }
+    }
+    std::optional<Run> best;
+    PoseStart bestStart = PoseStart::Given;
+    for (const Candidate& candidate : candidates) {
+        if (secondsNow() > deadline && best) {
+            break;
+        }
+        const Run run = runFrom(candidate.reduced, deadline);
+        result.iterations += run.iterations;
+        if (!best || run.mean < best->mean) {
+            best = run;
+            bestStart = candidate.label;
+        }
+    }
+    // A run never ends above where it started, so with the apex held on the axis the result is
+    // never worse than the given pose projected onto that constraint. Free: compare directly.
+    if (m_options.constraint == PoseConstraint::Free && best->mean >= result.gapBefore) {
+        result.stopReason = best->stopReason == PoseStopReason::TimeLimit
+                                ? PoseStopReason::TimeLimit
+                                : PoseStopReason::NoImprovement;
+        return finish(start);
+    }
+    result.start = bestStart;
+    result.stopReason = best->stopReason;
+    const Eigen::Vector4d& r = best->reduced;
+    return finish(poseFromReduced(ReducedPose{r[0], r[1], r[2], r[3]}));
+}
+
+}  // namespace rotafold

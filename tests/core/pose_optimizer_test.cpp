@@ -1,0 +1,349 @@
+// Pose optimisation and the two gap definitions (math.md §5.2–§5.7, §7 tests 12, 13, 15).
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+
+#include "core/test_support.h"
+#include "rotafold/error.h"
+#include "rotafold/evaluation.h"
+#include "rotafold/gap.h"
+#include "rotafold/pose_optimizer.h"
+#include "rotafold/project_file.h"
+
+namespace rotafold {
+namespace {
+
+using test::kDeg;
+
+// A shape that has nothing but its two boundary creases (all the gap metric reads): B− along x at
+// height `lift`, B+ along the 60° direction in the plane z = 0, both of length 200 mm.
+SegmentShape twoBoundaries(double lift, int points) {
+    SegmentShape shape;
+    shape.vertices3d.push_back(Eigen::Vector3d::Zero());
+    const Eigen::Vector3d plus(std::cos(std::numbers::pi / 3), std::sin(std::numbers::pi / 3), 0);
+    for (int k = 0; k < points; ++k) {
+        const double u = 200.0 * k / (points - 1);
+        shape.leftBoundary.arcLength.push_back(u);
+        shape.leftBoundary.points.push_back(u * plus);
+        shape.rightBoundary.arcLength.push_back(u);
+        shape.rightBoundary.points.push_back(Eigen::Vector3d(u, 0.0, lift));
+    }
+    return shape;
+}
+
+TEST(GapDefinitions, KnownOffsetBetweenHandBuiltSegments) {
+    // Rz(60°) carries B− onto B+ lifted by 2.5 mm: every sample is 2.5 mm away in both metrics.
+    const SegmentShape shape = twoBoundaries(2.5, 7);
+    for (const GapDefinition definition :
+         {GapDefinition::PointToPolyline, GapDefinition::Material}) {
+        const GapMetrics gap = measureGap(shape, SegmentPose{}, 6, 100, definition);
+        EXPECT_NEAR(gap.mean, 2.5, 1e-12);
+        EXPECT_NEAR(gap.max, 2.5, 1e-12);
+        EXPECT_NEAR(gap.rms, 2.5, 1e-12);
+    }
+    // Slide B− along itself by 3 mm: the paper's metric sees the lift only (except at the far end,
+    // where the polyline stops), the material one the full sqrt(2.5² + 3²).
+    SegmentShape slid = shape;
+    for (Eigen::Vector3d& p : slid.rightBoundary.points) {
+        p.x() += 3.0;
+    }
+    const GapMetrics paper = measureGap(slid, SegmentPose{}, 6, 100);
+    const GapMetrics material = measureGap(slid, SegmentPose{}, 6, 100, GapDefinition::Material);
+    EXPECT_NEAR(paper.distance[50], 2.5, 1e-12);
+    EXPECT_NEAR(paper.distance[0], std::hypot(2.5, 3.0), 1e-12);  // the apex sample
+    for (const double d : material.distance) {
+        EXPECT_NEAR(d, std::hypot(2.5, 3.0), 1e-12);
+    }
+}
+
+TEST(GapDefinitions, MaterialIsNeverBelowThePaperMetric) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    for (const char* key : {"dome", "closed"}) {
+        const SegmentShape shape = builder.build(test::referenceFold(key));
+        const SegmentPose pose = test::referencePose(key, 81);
+        const GapMetrics paper = measureGap(shape, pose, 6, 100);
+        const GapMetrics material = measureGap(shape, pose, 6, 100, GapDefinition::Material);
+        for (std::size_t k = 0; k < paper.distance.size(); ++k) {
+            EXPECT_GE(material.distance[k], paper.distance[k] - 1e-12) << key << " sample " << k;
+        }
+        EXPECT_GT(material.mean, paper.mean) << key;
+    }
+}
+
+TEST(GapEvaluator, AcceleratedSearchEqualsBruteForceAndJacobianEqualsDifferences) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 161);
+    const SegmentShape shape = builder.build(test::referenceFold("dome"));
+    GapEvaluator evaluator;
+    evaluator.reset(shape, 6, 100);
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> angle(-0.6, 0.6), shift(-20.0, 20.0);
+    for (int trial = 0; trial < 20; ++trial) {
+        const ReducedPose pose{angle(random), angle(random), shift(random), shift(random)};
+        GapEvaluator::Jacobian jacobian;
+        evaluator.evaluate(pose, &jacobian);
+        const SegmentPose world = poseFromReduced(pose);
+        const Eigen::Isometry3d neighbour = segmentCopyTransform(world, 1, 6);
+        std::vector<Eigen::Vector3d> target;
+        for (const Eigen::Vector3d& p : shape.rightBoundary.points) {
+            target.push_back(neighbour * p);
+        }
+        for (int k = 0; k < evaluator.sampleCount(); ++k) {
+            const double brute =
+                pointToPolylineDistance(world.apply(evaluator.leftSamples()[k]), target);
+            ASSERT_NEAR(evaluator.distances()[k], brute, 1e-12) << "trial " << trial;
+        }
+        // Central differences of the whole distance vector.
+        const std::vector<double> base = evaluator.distances();
+        for (int p = 0; p < 4; ++p) {
+            const double h = 1e-6;
+            ReducedPose up = pose, down = pose;
+            double* upValue[] = {&up.a, &up.b, &up.tx, &up.ty};
+            double* downValue[] = {&down.a, &down.b, &down.tx, &down.ty};
+            *upValue[p] += h;
+            *downValue[p] -= h;
+            evaluator.evaluate(up, nullptr);
+            const std::vector<double> plus = evaluator.distances();
+            evaluator.evaluate(down, nullptr);
+            const std::vector<double> minus = evaluator.distances();
+            for (int k = 0; k < evaluator.sampleCount(); ++k) {
+                const double difference = (plus[k] - minus[k]) / (2 * h);
+                // A sample whose nearest segment switches inside ±h has a kink; skip those.
+                if (std::abs(plus[k] + minus[k] - 2 * base[k]) > 1e-6) {
+                    continue;
+                }
+                EXPECT_NEAR(jacobian(k, p), difference, 1e-5) << "trial " << trial << " k " << k;
+            }
+        }
+    }
+}
+
+struct OptimumCase {
+    const char* key;
+    double mean, meanTolerance, max, maxTolerance;
+};
+
+class ReferenceOptimum : public ::testing::TestWithParam<OptimumCase> {};
+
+// math.md §7 test 12: the optimised gaps of the reference states at n = 81, K = 100, reached from
+// the identity and the screw-axis guess alone (no hint of the answer).
+TEST_P(ReferenceOptimum, FoundFromScratch) {
+    const OptimumCase& c = GetParam();
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    const SegmentShape shape = builder.build(test::referenceFold(c.key));
+    PoseOptimizer optimizer;
+    const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
+    EXPECT_NEAR(result.gapAfter, c.mean, c.meanTolerance) << toString(result.stopReason);
+    EXPECT_NEAR(result.maxGapAfter, c.max, c.maxTolerance);
+    EXPECT_LT(result.gapAfter, result.gapBefore);
+    // The gauge of §5.3 is applied: the apex at z = 0, and the same pose as the prototype's.
+    EXPECT_NEAR(result.pose.apply(shape.vertices3d[0]).z(), 0.0, 1e-9);
+    const SegmentPose reference = test::referencePose(c.key, 81);
+    EXPECT_LT(result.pose.rotation.angularDistance(reference.rotation), 1e-3) << c.key;
+    EXPECT_LT((result.pose.translation - reference.translation).norm(), 0.05) << c.key;
+}
+
+INSTANTIATE_TEST_SUITE_P(Reference, ReferenceOptimum,
+                         ::testing::Values(OptimumCase{"closed", 0.0377, 0.0005, 0.1735, 0.002},
+                                           OptimumCase{"dome", 0.4378, 0.002, 1.666, 0.01}),
+                         [](const auto& paramInfo) { return std::string(paramInfo.param.key); });
+
+// The bundled example's key frames, starting from its stored pose perturbed by up to 10° and
+// 10 mm, with only the perturbed pose to start from.
+TEST(PoseOptimizer, ReturnsToTheReferenceGapsFromPerturbedPoses) {
+    const Project project = readProjectFile(ROTAFOLD_EXAMPLE_FILE);
+    const SegmentBuilder builder = makeBuilder(project, project.exportSampling);
+    PoseOptimizerOptions options;
+    options.tryAllStarts = false;
+    PoseOptimizer optimizer(options);
+    std::mt19937 random(2026);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    struct Expected {
+        const char* name;
+        double mean, tolerance;
+    };
+    for (const Expected& expected :
+         {Expected{"closed", 0.0377, 0.0005}, Expected{"dome", 0.4378, 0.002}}) {
+        int index = 0;
+        while (project.keyFrames[index].name != expected.name) {
+            ++index;
+        }
+        const SegmentShape shape = buildKeyFrame(builder, project, index);
+        const SegmentPose reference = project.keyFrames[index].pose;
+        for (int trial = 0; trial < 8; ++trial) {
+            const Eigen::Vector3d axis =
+                Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
+            const double angle = 10.0 * kDeg * std::abs(unit(random));
+            const Eigen::Vector3d offset =
+                10.0 * std::abs(unit(random)) *
+                Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
+            SegmentPose start = reference;
+            start.rotation = Eigen::AngleAxisd(angle, axis) * reference.rotation;
+            start.translation += offset;
+            const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), start);
+            EXPECT_NEAR(result.gapAfter, expected.mean, expected.tolerance)
+                << expected.name << " trial " << trial << ": " << angle / kDeg << "°, "
+                << offset.norm() << " mm, " << toString(result.stopReason);
+            EXPECT_LE(result.gapAfter, result.gapBefore);
+        }
+    }
+}
+
+// math.md §7 test 15: the sheet centre held on the symmetry axis.
+TEST(PoseOptimizer, ApexOnAxisReferenceGaps) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    PoseOptimizerOptions options;
+    options.constraint = PoseConstraint::ApexOnAxis;
+    PoseOptimizer optimizer(options);
+    for (const auto& [key, mean, tolerance] :
+         {std::tuple{"dome", 0.777, 0.005}, std::tuple{"closed", 0.0783, 0.001}}) {
+        const SegmentShape shape = builder.build(test::referenceFold(key));
+        const PoseOptimization result =
+            optimizer.optimize(shape, builder.pattern(), test::referencePose(key, 81));
+        EXPECT_NEAR(result.gapAfter, mean, tolerance) << key;
+        EXPECT_LT(result.apexAxisDistance, 1e-9) << key;
+    }
+    // Free, the apex is off the axis by 2.19 mm (dome) and 0.17 mm (closed) (§5.7).
+    PoseOptimizer free;
+    for (const auto& [key, distance] : {std::pair{"dome", 2.19}, std::pair{"closed", 0.17}}) {
+        const SegmentShape shape = builder.build(test::referenceFold(key));
+        const PoseOptimization result =
+            free.optimize(shape, builder.pattern(), test::referencePose(key, 81));
+        EXPECT_NEAR(result.apexAxisDistance, distance, 0.01) << key;
+    }
+}
+
+TEST(PoseOptimizer, FlatStateIsAlreadyClosed) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 41);
+    const SegmentShape flat = builder.build(FoldParameters{});
+    PoseOptimizer optimizer;
+    const PoseOptimization result = optimizer.optimize(flat, builder.pattern(), SegmentPose{});
+    EXPECT_EQ(result.stopReason, PoseStopReason::AlreadyClosed);
+    EXPECT_LT(result.gapAfter, 1e-9);
+    EXPECT_LT((result.pose.rotation.toRotationMatrix() - Eigen::Matrix3d::Identity()).norm(),
+              1e-12);
+    // The flat state has straight boundary creases: no screw axis.
+    GapEvaluator evaluator;
+    evaluator.reset(flat, 6, 100);
+    EXPECT_FALSE(screwAxisGuess(evaluator, 20 * kDeg).has_value());
+}
+
+// §5.5: for constant fold the Kabsch angle is ≈ 180° − ρ; at ρ = 30° (150°) it is a wrong branch
+// and must be gated out, at ρ = 120° (60° = 2π/6) it is used.
+TEST(PoseOptimizer, ScrewAxisGuessIsGated) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 41);
+    GapEvaluator evaluator;
+    evaluator.reset(builder.build(test::constantFold(30, 0.0)), 6, 100);
+    EXPECT_FALSE(screwAxisGuess(evaluator, 20 * kDeg).has_value());
+    EXPECT_TRUE(screwAxisGuess(evaluator, 180 * kDeg).has_value());
+    const SegmentShape shape = builder.build(test::constantFold(120, 0.0));
+    evaluator.reset(shape, 6, 100);
+    const auto guess = screwAxisGuess(evaluator, 20 * kDeg);
+    ASSERT_TRUE(guess.has_value());
+    // It is a good start: the closed branch's gap (1.175 mm after optimisation) is near.
+    EXPECT_LT(evaluator.evaluate(*guess), 5.0);
+}
+
+// §5.5's constant-fold family: the branch follows from the starts tried; trying all of them finds
+// the table's optima (crease A, τ = 0, n = 41).
+TEST(PoseOptimizer, ConstantFoldFamilyBothBranches) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 41);
+    PoseOptimizer optimizer;
+    for (const auto& [rho, mean] :
+         {std::pair{60.0, 3.058}, std::pair{90.0, 4.699}, std::pair{100.0, 5.364},
+          std::pair{110.0, 1.298}, std::pair{120.0, 1.175}, std::pair{130.0, 1.905}}) {
+        const SegmentShape shape = builder.build(test::constantFold(rho, 0.0));
+        const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
+        EXPECT_NEAR(result.gapAfter, mean, 0.01) << "rho = " << rho;
+    }
+}
+
+TEST(PoseOptimizer, NeverWorseThanItsStartAndRepeatable) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 41);
+    const SegmentShape shape = builder.build(test::referenceFold("dome"));
+    PoseOptimizerOptions options;
+    options.maxIterations = 1;
+    options.tryAllStarts = false;
+    PoseOptimizer cramped(options);
+    std::mt19937 random(11);
+    std::uniform_real_distribution<double> angle(-1.0, 1.0), shift(-50.0, 50.0);
+    for (int trial = 0; trial < 30; ++trial) {
+        const SegmentPose start =
+            poseFromReduced({angle(random), angle(random), shift(random), shift(random)});
+        const PoseOptimization result = cramped.optimize(shape, builder.pattern(), start);
+        EXPECT_LE(result.gapAfter, result.gapBefore + 1e-12) << "trial " << trial;
+    }
+    // Reusing the optimiser (its buffers) does not change the answer.
+    PoseOptimizer optimizer;
+    const PoseOptimization first = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
+    optimizer.optimize(builder.build(test::referenceFold("closed")), builder.pattern(),
+                       SegmentPose{});
+    const PoseOptimization again = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
+    EXPECT_DOUBLE_EQ(first.gapAfter, again.gapAfter);
+    EXPECT_EQ(first.start, again.start);
+}
+
+TEST(PoseOptimizer, StopsOnItsTimeLimit) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    const SegmentShape shape = builder.build(test::referenceFold("dome"));
+    PoseOptimizerOptions options;
+    options.maxSeconds = 1e-6;
+    PoseOptimizer optimizer(options);
+    const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
+    EXPECT_EQ(result.stopReason, PoseStopReason::TimeLimit);
+    EXPECT_LE(result.gapAfter, result.gapBefore);
+}
+
+TEST(PoseOptimizer, RejectsBadOptions) {
+    PoseOptimizerOptions options;
+    options.gapSamples = 1;
+    EXPECT_THROW(PoseOptimizer{options}, InvalidInputError);
+    options = {};
+    options.maxSeconds = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(PoseOptimizer{options}, InvalidInputError);
+    options = {};
+    options.maxIterations = 0;
+    EXPECT_THROW(PoseOptimizer{options}, InvalidInputError);
+}
+
+// Degenerate inputs terminate with a finite answer or a typed error.
+TEST(PoseOptimizer, DegenerateInputs) {
+    PoseOptimizer optimizer;
+    // Every vertex in one point: every copy coincides.
+    {
+        SegmentShape point = twoBoundaries(0.0, 5);
+        for (auto* boundary : {&point.leftBoundary, &point.rightBoundary}) {
+            for (Eigen::Vector3d& p : boundary->points) {
+                p = Eigen::Vector3d(1, 2, 3);
+            }
+        }
+        point.vertices3d.assign(1, Eigen::Vector3d(1, 2, 3));
+        const CreasePattern pattern(test::creaseA(), 32);
+        const PoseOptimization result = optimizer.optimize(point, pattern, SegmentPose{});
+        EXPECT_TRUE(std::isfinite(result.gapAfter));
+        EXPECT_LE(result.gapAfter, result.gapBefore + 1e-12);
+    }
+    // N = 3 folds and optimises.
+    {
+        CreasePatternSpec spec = test::creaseA();
+        spec.segmentCount = 3;
+        const SegmentBuilder builder(CreasePattern(spec, 64), test::samplingWith(41));
+        const SegmentShape shape = builder.build(test::constantFold(60, 0.0));
+        const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
+        EXPECT_TRUE(std::isfinite(result.gapAfter));
+        EXPECT_LT(result.gapAfter, result.gapBefore);
+    }
+    // A boundary crease without length is refused when the pattern is made.
+    {
+        CreasePatternSpec spec = test::creaseA();
+        spec.boundaryLength = 0.0;
+        EXPECT_THROW(CreasePattern(spec, 64), InvalidInputError);
+    }
+    // A shape that was never built.
+    EXPECT_THROW(
+        optimizer.optimize(SegmentShape{}, CreasePattern(test::creaseA(), 32), SegmentPose{}),
+        InvalidInputError);
+}
+
+}  // namespace
+}  // namespace rotafold
