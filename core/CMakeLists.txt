@@ -1,5 +1,6 @@
 # rotafold::core — Qt-free geometry, motion and file formats (Eigen, nlopt, nlohmann-json).
 add_library(rotafold_core STATIC
+    src/collision.cpp
     src/crease_pattern.cpp
     src/error.cpp
     src/fold_parameters.cpp

@@ -22,6 +22,7 @@ add_executable(rotafold_core_tests
     core/degenerate_test.cpp
     core/gap_pose_test.cpp
     core/pose_optimizer_test.cpp
+    core/collision_test.cpp
     core/project_file_test.cpp
     core/curved_pattern_test.cpp
     core/keyframe_validity_test.cpp

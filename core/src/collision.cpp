@@ -1,0 +1,412 @@
+#include "rotafold/collision.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <tuple>
+
+#include "rotafold/error.h"
+
+namespace rotafold {
+
+namespace {
+
+using Triangle3 = Eigen::Vector3d[3];
+using Triangle2 = std::array<Eigen::Vector2d, 3>;
+
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+}
+
+double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                            const Eigen::Vector2d& b) {
+    const Eigen::Vector2d e = b - a;
+    const double lengthSquared = e.squaredNorm();
+    const double t =
+        lengthSquared > 0.0 ? std::clamp((p - a).dot(e) / lengthSquared, 0.0, 1.0) : 0.0;
+    return (a + t * e - p).norm();
+}
+
+double segmentSegmentDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                              const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
+    const double d1 = cross2(b - a, c - a), d2 = cross2(b - a, d - a);
+    const double d3 = cross2(d - c, a - c), d4 = cross2(d - c, b - c);
+    if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) {
+        return 0.0;  // proper crossing
+    }
+    return std::min({pointSegmentDistance(a, c, d), pointSegmentDistance(b, c, d),
+                     pointSegmentDistance(c, a, b), pointSegmentDistance(d, a, b)});
+}
+
+bool pointInTriangle(const Eigen::Vector2d& p, const Triangle2& t) {
+    const double s0 = cross2(t[1] - t[0], p - t[0]);
+    const double s1 = cross2(t[2] - t[1], p - t[1]);
+    const double s2 = cross2(t[0] - t[2], p - t[2]);
+    return (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
+}
+
+bool touches(const Triangle2& a, const Triangle2& b, double tolerance) {
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            if (segmentSegmentDistance(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3]) <= tolerance) {
+                return true;
+            }
+        }
+    }
+    return pointInTriangle(a[0], b) || pointInTriangle(b[0], a);
+}
+
+// 2D overlap of the interiors of two coplanar triangles, by separating axes.
+bool coplanarInteriorsOverlap(const Triangle3& a, const Triangle3& b, const Eigen::Vector3d& normal,
+                              double epsilon) {
+    int drop = 0;
+    normal.cwiseAbs().maxCoeff(&drop);
+    const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+    Triangle2 a2, b2;
+    for (int k = 0; k < 3; ++k) {
+        a2[k] = Eigen::Vector2d(a[k][u], a[k][v]);
+        b2[k] = Eigen::Vector2d(b[k][u], b[k][v]);
+    }
+    for (const Triangle2* t : {&a2, &b2}) {
+        for (int k = 0; k < 3; ++k) {
+            const Eigen::Vector2d edge = (*t)[(k + 1) % 3] - (*t)[k];
+            const Eigen::Vector2d axis(-edge.y(), edge.x());
+            double minA = std::numeric_limits<double>::infinity(), maxA = -minA;
+            double minB = minA, maxB = -minA;
+            for (int m = 0; m < 3; ++m) {
+                minA = std::min(minA, axis.dot(a2[m]));
+                maxA = std::max(maxA, axis.dot(a2[m]));
+                minB = std::min(minB, axis.dot(b2[m]));
+                maxB = std::max(maxB, axis.dot(b2[m]));
+            }
+            if (std::min(maxA, maxB) - std::max(minA, minB) <= epsilon * axis.norm()) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+// The stretch of the line p0 + t·D where triangle `t` crosses the plane with signed vertex
+// distances `distance`: the crossing points' parameters.
+void crossingInterval(const Triangle3& t, const double (&distance)[3], double epsilon,
+                      const Eigen::Vector3d& direction, double& low, double& high,
+                      Eigen::Vector3d& lowPoint) {
+    low = std::numeric_limits<double>::infinity();
+    high = -low;
+    auto add = [&](const Eigen::Vector3d& p) {
+        const double s = p.dot(direction);
+        if (s < low) {
+            low = s;
+            lowPoint = p;
+        }
+        high = std::max(high, s);
+    };
+    for (int k = 0; k < 3; ++k) {
+        const int next = (k + 1) % 3;
+        if (std::abs(distance[k]) <= epsilon) {
+            add(t[k]);
+        }
+        if ((distance[k] > epsilon && distance[next] < -epsilon) ||
+            (distance[k] < -epsilon && distance[next] > epsilon)) {
+            const double s = distance[k] / (distance[k] - distance[next]);
+            add(t[k] + s * (t[next] - t[k]));
+        }
+    }
+}
+
+struct Box {
+    Eigen::Vector3d lower = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d upper = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+    void add(const Eigen::Vector3d& p) {
+        lower = lower.cwiseMin(p);
+        upper = upper.cwiseMax(p);
+    }
+    void add(const Box& other) {
+        lower = lower.cwiseMin(other.lower);
+        upper = upper.cwiseMax(other.upper);
+    }
+    bool overlaps(const Box& other, double margin) const {
+        return (lower.array() <= other.upper.array() + margin).all() &&
+               (other.lower.array() <= upper.array() + margin).all();
+    }
+};
+
+// A bounding-volume hierarchy (axis-aligned boxes, median split) over triangles.
+class BoxTree {
+public:
+    explicit BoxTree(const std::vector<Box>& boxes) : m_boxes(boxes) {
+        m_order.resize(boxes.size());
+        for (std::size_t k = 0; k < boxes.size(); ++k) {
+            m_order[k] = static_cast<int>(k);
+        }
+        if (!boxes.empty()) {
+            build(0, static_cast<int>(boxes.size()));
+        }
+    }
+
+    template <typename Visit>
+    void query(const Box& box, double margin, Visit&& visit) const {
+        if (m_nodes.empty()) {
+            return;
+        }
+        int stack[64];
+        int top = 0;
+        stack[top++] = 0;
+        while (top > 0) {
+            const Node& node = m_nodes[stack[--top]];
+            if (!node.box.overlaps(box, margin)) {
+                continue;
+            }
+            if (node.left < 0) {
+                for (int k = node.first; k < node.last; ++k) {
+                    if (m_boxes[m_order[k]].overlaps(box, margin)) {
+                        visit(m_order[k]);
+                    }
+                }
+            } else {
+                stack[top++] = node.left;
+                stack[top++] = node.right;
+            }
+        }
+    }
+
+private:
+    struct Node {
+        Box box;
+        int left = -1, right = -1;  // children, or -1 for a leaf
+        int first = 0, last = 0;    // the leaf's range of m_order
+    };
+    static constexpr int kLeafSize = 4;
+
+    int build(int first, int last) {
+        const int index = static_cast<int>(m_nodes.size());
+        m_nodes.emplace_back();
+        Box box, centres;
+        for (int k = first; k < last; ++k) {
+            box.add(m_boxes[m_order[k]]);
+            centres.add(0.5 * (m_boxes[m_order[k]].lower + m_boxes[m_order[k]].upper));
+        }
+        m_nodes[index].box = box;
+        // The depth stays below 64 (the query stack) for any count: the split is the median.
+        if (last - first <= kLeafSize) {
+            m_nodes[index].first = first;
+            m_nodes[index].last = last;
+            return index;
+        }
+        int axis = 0;
+        (centres.upper - centres.lower).maxCoeff(&axis);
+        const int middle = (first + last) / 2;
+        std::nth_element(m_order.begin() + first, m_order.begin() + middle, m_order.begin() + last,
+                         [&](int a, int b) {
+                             return m_boxes[a].lower[axis] + m_boxes[a].upper[axis] <
+                                    m_boxes[b].lower[axis] + m_boxes[b].upper[axis];
+                         });
+        const int left = build(first, middle);
+        const int right = build(middle, last);
+        m_nodes[index].left = left;
+        m_nodes[index].right = right;
+        return index;
+    }
+
+    const std::vector<Box>& m_boxes;
+    std::vector<int> m_order;
+    std::vector<Node> m_nodes;
+};
+
+}  // namespace
+
+bool flatTrianglesTouch(const std::array<Eigen::Vector2d, 3>& first,
+                        const std::array<Eigen::Vector2d, 3>& second, double tolerance) {
+    return touches(first, second, tolerance);
+}
+
+void CollisionOptions::validate() const {
+    if (!(contactTolerance >= 0.0) || !std::isfinite(contactTolerance) ||
+        !(touchTolerance >= 0.0) || !std::isfinite(touchTolerance)) {
+        throw InvalidInputError("collision tolerances must be finite and not negative");
+    }
+}
+
+bool trianglesIntersect(const Eigen::Vector3d (&first)[3], const Eigen::Vector3d (&second)[3],
+                        double* depth, Eigen::Vector3d* point, bool* coplanarOut) {
+    if (coplanarOut) {
+        *coplanarOut = false;
+    }
+    // Möller's interval test: each triangle must straddle the other's plane, and the two
+    // stretches where they cross the common line must overlap.
+    const Eigen::Vector3d normalFirst = (first[1] - first[0]).cross(first[2] - first[0]);
+    const Eigen::Vector3d normalSecond = (second[1] - second[0]).cross(second[2] - second[0]);
+    const double scale = std::max({(first[1] - first[0]).norm(), (first[2] - first[0]).norm(),
+                                   (second[1] - second[0]).norm(), (second[2] - second[0]).norm()});
+    const double epsilon = 1e-12 * std::max(scale, 1.0);
+    if (normalFirst.norm() <= epsilon * scale || normalSecond.norm() <= epsilon * scale) {
+        return false;  // a degenerate (zero-area) triangle pierces nothing
+    }
+    const Eigen::Vector3d unitFirst = normalFirst.normalized();
+    const Eigen::Vector3d unitSecond = normalSecond.normalized();
+    double toSecond[3], toFirst[3];  // first's vertices to second's plane, and vice versa
+    for (int k = 0; k < 3; ++k) {
+        toSecond[k] = unitSecond.dot(first[k] - second[0]);
+        toFirst[k] = unitFirst.dot(second[k] - first[0]);
+    }
+    auto oneSide = [&](const double(&d)[3]) {
+        return (d[0] > epsilon && d[1] > epsilon && d[2] > epsilon) ||
+               (d[0] < -epsilon && d[1] < -epsilon && d[2] < -epsilon);
+    };
+    if (oneSide(toSecond) || oneSide(toFirst)) {
+        return false;
+    }
+    const bool coplanar = std::abs(toSecond[0]) <= epsilon && std::abs(toSecond[1]) <= epsilon &&
+                          std::abs(toSecond[2]) <= epsilon;
+    if (coplanar) {
+        if (!coplanarInteriorsOverlap(first, second, unitFirst, epsilon)) {
+            return false;
+        }
+        if (depth) {
+            *depth = 0.0;
+        }
+        if (point) {
+            *point = (first[0] + first[1] + first[2]) / 3.0;
+        }
+        if (coplanarOut) {
+            *coplanarOut = true;
+        }
+        return true;
+    }
+    const Eigen::Vector3d direction = unitFirst.cross(unitSecond).normalized();
+    double lowFirst = 0, highFirst = 0, lowSecond = 0, highSecond = 0;
+    Eigen::Vector3d lowPointFirst, lowPointSecond;
+    crossingInterval(first, toSecond, epsilon, direction, lowFirst, highFirst, lowPointFirst);
+    crossingInterval(second, toFirst, epsilon, direction, lowSecond, highSecond, lowPointSecond);
+    const double low = std::max(lowFirst, lowSecond), high = std::min(highFirst, highSecond);
+    if (!(high - low > epsilon)) {
+        return false;  // disjoint, or touching in a point
+    }
+    // How far each triangle reaches through the other's plane on its shorter side; the pair's
+    // penetration is the smaller of the two (pushing that triangle back separates them).
+    auto protrusion = [](const double(&d)[3]) {
+        double above = 0.0, below = 0.0;
+        for (const double v : d) {
+            above = std::max(above, v);
+            below = std::max(below, -v);
+        }
+        return std::min(above, below);
+    };
+    const double penetration = std::min(protrusion(toSecond), protrusion(toFirst));
+    if (penetration <= epsilon) {
+        return false;  // one lies on one side of the other's plane: they touch (a fold)
+    }
+    if (depth) {
+        *depth = penetration;
+    }
+    if (point) {
+        const Eigen::Vector3d& base = lowFirst >= lowSecond ? lowPointFirst : lowPointSecond;
+        *point = base + 0.5 * (high - low) * direction;
+    }
+    return true;
+}
+
+CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
+                               const CollisionOptions& options) {
+    options.validate();
+    if (segmentCount < 1) {
+        throw InvalidInputError("collision check: the model needs at least one segment");
+    }
+    CollisionReport report;
+    const Triangulation triangulation = triangulate(shape);
+    const auto& triangles = triangulation.triangles;
+    const int triangleCount = static_cast<int>(triangles.size());
+    if (triangleCount == 0) {
+        return report;
+    }
+    std::vector<Eigen::Vector3d> world(shape.vertices3d.size());
+    for (std::size_t k = 0; k < world.size(); ++k) {
+        world[k] = pose.apply(shape.vertices3d[k]);
+    }
+    std::vector<Box> boxes(triangleCount);
+    for (int t = 0; t < triangleCount; ++t) {
+        for (int k = 0; k < 3; ++k) {
+            boxes[t].add(world[triangles[t][k]]);
+        }
+    }
+    const BoxTree tree(boxes);
+    const double margin = options.contactTolerance;
+
+    // (faceA, copy, faceB) → the deepest collision of that face pair.
+    std::map<std::tuple<int, int, int>, FaceCollision> byFacePair;
+    const int lastCopy = segmentCount / 2;
+    for (int copy = 0; copy <= lastCopy; ++copy) {
+        const double angle = 2.0 * std::numbers::pi * copy / segmentCount;
+        const Eigen::Matrix3d spin = rotationAboutZ(angle);
+        const Eigen::Matrix2d spin2 = spin.topLeftCorner<2, 2>();
+        const bool halfTurn = copy > 0 && 2 * copy == segmentCount;
+        for (int t = 0; t < triangleCount; ++t) {
+            Eigen::Vector3d moved[3];
+            Box box;
+            for (int k = 0; k < 3; ++k) {
+                moved[k] = spin * world[triangles[t][k]];
+                box.add(moved[k]);
+            }
+            tree.query(box, margin, [&](int s) {
+                // Each unordered pair once: within the segment, and at the half turn, where
+                // (s, t) and (t, s) are rotations of each other.
+                if ((copy == 0 && s >= t) || (halfTurn && s > t)) {
+                    return;
+                }
+                ++report.triangleTests;
+                const Eigen::Vector3d fixed[3] = {world[triangles[s][0]], world[triangles[s][1]],
+                                                  world[triangles[s][2]]};
+                double depth = 0.0;
+                Eigen::Vector3d point;
+                bool coplanar = false;
+                if (!trianglesIntersect(fixed, moved, &depth, &point, &coplanar) ||
+                    (!coplanar && depth < options.contactTolerance)) {
+                    return;
+                }
+                // Only now (it is the rarer case and the dearer test): neighbours in the sheet
+                // meet at a fold, which is no collision.
+                Triangle2 flatA, flatB;
+                for (int k = 0; k < 3; ++k) {
+                    flatA[k] = shape.vertices2d[triangles[s][k]];
+                    flatB[k] = spin2 * shape.vertices2d[triangles[t][k]];
+                }
+                if (touches(flatA, flatB, options.touchTolerance)) {
+                    return;
+                }
+                const int faceA = triangulation.faceOfTriangle[s];
+                const int faceB = triangulation.faceOfTriangle[t];
+                const auto key = std::make_tuple(faceA, copy, faceB);
+                auto [it, inserted] = byFacePair.try_emplace(key);
+                if (inserted || depth > it->second.depth) {
+                    it->second = FaceCollision{faceA, copy, faceB, depth, point};
+                }
+            });
+        }
+    }
+    for (const auto& [key, collision] : byFacePair) {
+        report.collisions.push_back(collision);
+        report.maxDepth = std::max(report.maxDepth, collision.depth);
+        report.collidingFaces.push_back(collision.faceA);
+        report.collidingFaces.push_back(collision.faceB);
+        // Copies of this pair in the whole model (see the header: the symmetry classes).
+        const bool halfTurn = collision.copy > 0 && 2 * collision.copy == segmentCount;
+        if (halfTurn) {
+            report.modelPairCount +=
+                (collision.faceA == collision.faceB ? 1 : 2) * (segmentCount / 2);
+        } else {
+            report.modelPairCount += segmentCount;
+        }
+    }
+    std::sort(report.collidingFaces.begin(), report.collidingFaces.end());
+    report.collidingFaces.erase(
+        std::unique(report.collidingFaces.begin(), report.collidingFaces.end()),
+        report.collidingFaces.end());
+    return report;
+}
+
+}  // namespace rotafold
