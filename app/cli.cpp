@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
 #include "rotafold/mesh_export.h"
+#include "rotafold/pose_optimizer.h"
 #include "rotafold/project_file.h"
 
 namespace rotafold::cli {
@@ -24,9 +26,15 @@ const char* const kUsageText =
     "\n"
     "Commands:\n"
     "  info FILE                      pattern, sampling and key frames of a project\n"
-    "  evaluate FILE [--frame K] [--json] [--samples N]\n"
-    "                                 developability, ruling crossings and gaps of key frame K\n"
-    "                                 (index or name; default: every key frame)\n"
+    "  evaluate FILE [--frame K] [--json] [--detail] [--samples N]\n"
+    "                                 developability, ruling crossings, gaps and collisions of\n"
+    "                                 key frame K (index or name; default: every key frame);\n"
+    "                                 --detail adds the gap at every sample, each crossing and\n"
+    "                                 each colliding face pair\n"
+    "  optimize-pose FILE [--frame K] [--apex-on-axis] [--samples N] [-o OUT]\n"
+    "                                 optimise the segment pose of key frame K (default: every\n"
+    "                                 key frame) to close the gaps; writes the project back to\n"
+    "                                 FILE, or to OUT\n"
     "  export FILE --format fold|obj [--frame K] [--samples N] -o OUT\n"
     "                                 FOLD 1.2 (every key frame unless --frame) or OBJ (one file\n"
     "                                 per key frame: OUT-<index>-<name>.obj without --frame)\n"
@@ -49,6 +57,8 @@ struct Options {
     std::optional<std::string> output;
     std::optional<int> samples;
     bool json = false;
+    bool detail = false;
+    bool apexOnAxis = false;
 };
 
 int parsePositiveInt(const std::string& text, const std::string& option) {
@@ -84,6 +94,10 @@ Options parse(const std::vector<std::string>& arguments) {
             options.samples = parsePositiveInt(value(), a);
         } else if (a == "--json") {
             options.json = true;
+        } else if (a == "--detail") {
+            options.detail = true;
+        } else if (a == "--apex-on-axis") {
+            options.apexOnAxis = true;
         } else if (!a.empty() && a[0] == '-') {
             throw UsageError("unknown option '" + a + "'");
         } else {
@@ -182,6 +196,87 @@ int info(const Options& options, std::ostream& out) {
     return kOk;
 }
 
+nlohmann::json frameJson(const FrameEvaluation& e, const KeyFrame& key, int index,
+                         const Sampling& sampling, bool detail) {
+    nlohmann::json crossings = nlohmann::json::array();
+    for (const RulingCrossing& c : e.metrics.crossings) {
+        crossings.push_back({{"side", c.side == Side::Left ? "left" : "right"},
+                             {"ruling", c.first},
+                             {c.withCrease ? "crease_interval" : "other_ruling", c.second},
+                             {"x_mm", c.location.x()},
+                             {"y_mm", c.location.y()}});
+    }
+    nlohmann::json collisions{{"model_pairs", e.collisions.modelPairCount},
+                              {"max_depth_mm", e.collisions.maxDepth},
+                              {"faces", e.collisions.collidingFaces}};
+    if (detail) {
+        nlohmann::json pairs = nlohmann::json::array();
+        for (const FaceCollision& c : e.collisions.collisions) {
+            pairs.push_back({{"face", c.faceA},
+                             {"other_segment", c.copy},
+                             {"other_face", c.faceB},
+                             {"depth_mm", c.depth},
+                             {"point_mm", {c.point.x(), c.point.y(), c.point.z()}}});
+        }
+        collisions["pairs"] = std::move(pairs);
+    }
+    nlohmann::json frame{{"index", index},
+                         {"name", key.name},
+                         {"time", key.time},
+                         {"crease_samples", sampling.creaseSamples},
+                         {"flatness_mm", e.metrics.flatnessMax},
+                         {"angle_sum_deg", e.metrics.angleSumErrorMax},
+                         {"isometry_mm", e.metrics.isometryMax},
+                         {"fold_error_deg", e.metrics.foldErrorMax},
+                         {"ruling_crossings", e.metrics.rulingCrossingCount()},
+                         {"crossings", crossings},
+                         {"focal_violations", e.metrics.focal.violations},
+                         {"tangent_rulings", e.metrics.tangentRulings},
+                         {"valid", e.metrics.valid()},
+                         {"gap_samples", sampling.gapSamples},
+                         {"gap_mean_mm", e.gap.mean},
+                         {"gap_max_mm", e.gap.max},
+                         {"gap_rms_mm", e.gap.rms},
+                         {"material_gap_mean_mm", e.materialGap.mean},
+                         {"material_gap_max_mm", e.materialGap.max},
+                         {"collisions", collisions}};
+    if (std::isfinite(e.metrics.focal.margin)) {
+        frame["focal_margin"] = e.metrics.focal.margin;
+    }
+    if (detail) {
+        nlohmann::json samples = nlohmann::json::array();
+        for (std::size_t k = 0; k < e.gap.distance.size(); ++k) {
+            samples.push_back({{"u_mm", e.gap.arcLength[k]},
+                               {"gap_mm", e.gap.distance[k]},
+                               {"material_gap_mm", e.materialGap.distance[k]}});
+        }
+        frame["gap_per_sample"] = std::move(samples);
+    }
+    return frame;
+}
+
+void printDetail(const FrameEvaluation& e, std::ostream& out) {
+    out << "    gap per sample (u mm: paper metric / material mm)\n";
+    for (std::size_t k = 0; k < e.gap.distance.size(); ++k) {
+        out << "      " << std::fixed << std::setprecision(3) << std::setw(8) << e.gap.arcLength[k]
+            << ": " << std::setprecision(4) << std::setw(8) << e.gap.distance[k] << " / "
+            << std::setw(8) << e.materialGap.distance[k] << '\n';
+    }
+    for (const RulingCrossing& c : e.metrics.crossings) {
+        out << "    crossing: " << (c.side == Side::Left ? "left" : "right") << " ruling "
+            << c.first << (c.withCrease ? " hits crease interval " : " crosses ruling ") << c.second
+            << " at (" << std::setprecision(2) << c.location.x() << ", " << c.location.y()
+            << ") mm\n";
+    }
+    for (const FaceCollision& c : e.collisions.collisions) {
+        out << "    collision: face " << c.faceA << " with face " << c.faceB << " of segment "
+            << c.copy << ", depth " << std::setprecision(4) << c.depth << " mm at ("
+            << std::setprecision(1) << c.point.x() << ", " << c.point.y() << ", " << c.point.z()
+            << ") mm\n";
+    }
+    out << std::defaultfloat << std::setprecision(6);
+}
+
 int evaluate(const Options& options, std::ostream& out) {
     const Project project = readProjectFile(options.file);
     const Sampling sampling = samplingFor(project, options);
@@ -193,54 +288,71 @@ int evaluate(const Options& options, std::ostream& out) {
         out << std::left << std::setw(4) << "#" << std::setw(10) << "key frame" << std::right
             << std::setw(13) << "flatness mm" << std::setw(14) << "angle sum deg" << std::setw(13)
             << "isometry mm" << std::setw(10) << "crossings" << std::setw(12) << "gap mean mm"
-            << std::setw(11) << "gap max mm"
+            << std::setw(11) << "gap max mm" << std::setw(11) << "collisions" << std::setw(10)
+            << "depth mm"
             << "  valid\n";
     }
     for (int index : selectedFrames(project, options)) {
         const FrameEvaluation e = evaluateKeyFrame(builder, project, index);
         const KeyFrame& key = project.keyFrames[index];
         if (options.json) {
-            nlohmann::json crossings = nlohmann::json::array();
-            for (const RulingCrossing& c : e.metrics.crossings) {
-                crossings.push_back({{"side", c.side == Side::Left ? "left" : "right"},
-                                     {"ruling", c.first},
-                                     {c.withCrease ? "crease_interval" : "other_ruling", c.second},
-                                     {"x_mm", c.location.x()},
-                                     {"y_mm", c.location.y()}});
-            }
-            nlohmann::json frame{{"index", index},
-                                 {"name", key.name},
-                                 {"time", key.time},
-                                 {"crease_samples", sampling.creaseSamples},
-                                 {"flatness_mm", e.metrics.flatnessMax},
-                                 {"angle_sum_deg", e.metrics.angleSumErrorMax},
-                                 {"isometry_mm", e.metrics.isometryMax},
-                                 {"fold_error_deg", e.metrics.foldErrorMax},
-                                 {"ruling_crossings", e.metrics.rulingCrossingCount()},
-                                 {"crossings", crossings},
-                                 {"focal_violations", e.metrics.focal.violations},
-                                 {"tangent_rulings", e.metrics.tangentRulings},
-                                 {"valid", e.metrics.valid()},
-                                 {"gap_mean_mm", e.gap.mean},
-                                 {"gap_max_mm", e.gap.max},
-                                 {"gap_rms_mm", e.gap.rms}};
-            if (std::isfinite(e.metrics.focal.margin)) {
-                frame["focal_margin"] = e.metrics.focal.margin;
-            }
-            results.push_back(std::move(frame));
-        } else {
-            out << std::left << std::setw(4) << index << std::setw(10) << key.name << std::right
-                << std::scientific << std::setprecision(2) << std::setw(13) << e.metrics.flatnessMax
-                << std::setw(14) << e.metrics.angleSumErrorMax << std::setw(13)
-                << e.metrics.isometryMax << std::defaultfloat << std::setw(10)
-                << e.metrics.rulingCrossingCount() << std::fixed << std::setprecision(4)
-                << std::setw(12) << e.gap.mean << std::setw(11) << e.gap.max << std::defaultfloat
-                << std::setprecision(6) << "  " << (e.metrics.valid() ? "yes" : "NO") << '\n';
+            results.push_back(frameJson(e, key, index, sampling, options.detail));
+            continue;
+        }
+        out << std::left << std::setw(4) << index << std::setw(10) << key.name << std::right
+            << std::scientific << std::setprecision(2) << std::setw(13) << e.metrics.flatnessMax
+            << std::setw(14) << e.metrics.angleSumErrorMax << std::setw(13) << e.metrics.isometryMax
+            << std::defaultfloat << std::setw(10) << e.metrics.rulingCrossingCount() << std::fixed
+            << std::setprecision(4) << std::setw(12) << e.gap.mean << std::setw(11) << e.gap.max
+            << std::setw(11) << e.collisions.modelPairCount << std::setw(10)
+            << e.collisions.maxDepth << std::defaultfloat << std::setprecision(6) << "  "
+            << (e.metrics.valid() ? "yes" : "NO") << '\n';
+        if (options.detail) {
+            printDetail(e, out);
         }
     }
     if (options.json) {
         out << results.dump(2) << '\n';
     }
+    return kOk;
+}
+
+int optimizePose(const Options& options, std::ostream& out) {
+    Project project = readProjectFile(options.file);
+    const Sampling sampling = samplingFor(project, options);
+    const SegmentBuilder builder = makeBuilder(project, sampling);
+    PoseOptimizerOptions optimizerOptions;
+    optimizerOptions.gapSamples = sampling.gapSamples;
+    optimizerOptions.constraint =
+        options.apexOnAxis ? PoseConstraint::ApexOnAxis : PoseConstraint::Free;
+    PoseOptimizer optimizer(optimizerOptions);
+    out << "n = " << sampling.creaseSamples << " crease samples, K = " << sampling.gapSamples
+        << " gap samples" << (options.apexOnAxis ? ", apex held on the axis" : "") << '\n';
+    out << std::left << std::setw(4) << "#" << std::setw(10) << "key frame" << std::right
+        << std::setw(13) << "gap before" << std::setw(12) << "gap after" << std::setw(11)
+        << "max after" << std::setw(12) << "apex-axis" << std::setw(7) << "iter" << std::setw(9)
+        << "ms"
+        << "  start / stop\n";
+    for (int index : selectedFrames(project, options)) {
+        KeyFrame& key = project.keyFrames[index];
+        const SegmentShape shape = buildKeyFrame(builder, project, index);
+        const auto begin = std::chrono::steady_clock::now();
+        const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), key.pose);
+        const double milliseconds =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin)
+                .count();
+        key.pose = result.pose;
+        out << std::left << std::setw(4) << index << std::setw(10) << key.name << std::right
+            << std::fixed << std::setprecision(4) << std::setw(13) << result.gapBefore
+            << std::setw(12) << result.gapAfter << std::setw(11) << result.maxGapAfter
+            << std::setw(12) << result.apexAxisDistance << std::setw(7) << result.iterations
+            << std::setprecision(1) << std::setw(9) << milliseconds << "  "
+            << toString(result.start) << " / " << toString(result.stopReason) << '\n'
+            << std::defaultfloat << std::setprecision(6);
+    }
+    const std::string target = options.output.value_or(options.file);
+    writeProjectFile(target, project);
+    out << "wrote " << target << '\n';
     return kOk;
 }
 
@@ -313,6 +425,9 @@ int run(const std::vector<std::string>& arguments, std::ostream& out, std::ostre
         }
         if (options.command == "export") {
             return exportCommand(options, out);
+        }
+        if (options.command == "optimize-pose") {
+            return optimizePose(options, out);
         }
         throw UsageError("unknown command '" + options.command + "'");
     } catch (const UsageError& error) {

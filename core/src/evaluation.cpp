@@ -24,8 +24,13 @@ FrameEvaluation evaluateKeyFrame(const SegmentBuilder& builder, const Project& p
     FrameEvaluation evaluation;
     evaluation.shape = buildKeyFrame(builder, project, index);
     evaluation.metrics = measureSegment(evaluation.shape);
-    evaluation.gap = measureGap(evaluation.shape, project.keyFrames[index].pose,
-                                project.pattern.segmentCount, builder.sampling().gapSamples);
+    const SegmentPose& pose = project.keyFrames[index].pose;
+    const int segments = project.pattern.segmentCount;
+    const int samples = builder.sampling().gapSamples;
+    evaluation.gap = measureGap(evaluation.shape, pose, segments, samples);
+    evaluation.materialGap =
+        measureGap(evaluation.shape, pose, segments, samples, GapDefinition::Material);
+    evaluation.collisions = findCollisions(evaluation.shape, pose, segments);
     return evaluation;
 }
 

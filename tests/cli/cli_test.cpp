@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "core/test_support.h"
+#include "rotafold/project_file.h"
 
 namespace rotafold {
 namespace {
@@ -196,6 +197,57 @@ TEST(Cli, ExportObjWritesOneFilePerKeyFrame) {
     EXPECT_TRUE(fs::exists(single));
 }
 
+TEST(Cli, EvaluateDetailListsGapSamplesAndCollisions) {
+    const Result r = run({"evaluate", kExample, "--json", "--detail", "--samples", "41"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto frames = nlohmann::json::parse(r.out);
+    for (const auto& frame : frames) {
+        const auto& samples = frame["gap_per_sample"];
+        ASSERT_EQ(samples.size(), 100u);
+        double sum = 0.0;
+        for (const auto& s : samples) {
+            sum += s["gap_mm"].get<double>();
+            EXPECT_GE(s["material_gap_mm"].get<double>(), s["gap_mm"].get<double>() - 1e-12);
+        }
+        EXPECT_NEAR(sum / 100.0, frame["gap_mean_mm"].get<double>(), 1e-12);
+        const auto& collisions = frame["collisions"];
+        EXPECT_EQ(collisions["pairs"].empty(), collisions["model_pairs"].get<int>() == 0);
+    }
+    // The closed fan's neighbouring fins pass through each other (see the core tests).
+    EXPECT_EQ(frames[0]["collisions"]["model_pairs"], 0);
+    EXPECT_EQ(frames[1]["collisions"]["model_pairs"], 0);
+    EXPECT_GT(frames[2]["collisions"]["model_pairs"].get<int>(), 0);
+    const Result text = run({"evaluate", kExample, "--frame", "dome", "--detail"});
+    EXPECT_NE(text.out.find("gap per sample"), std::string::npos);
+}
+
+TEST(Cli, OptimizePoseRestoresAPerturbedProject) {
+    // Spoil the dome's pose (a 6° turn and 5 mm shift), then let optimize-pose repair it.
+    Project project = readProjectFile(kExample);
+    KeyFrame& dome = project.keyFrames[1];
+    ASSERT_EQ(dome.name, "dome");
+    dome.pose.rotation =
+        Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, 2, 0).normalized()) * dome.pose.rotation;
+    dome.pose.translation += Eigen::Vector3d(3, -4, 0);
+    const fs::path spoiled = scratch("spoiled.rfold");
+    writeProjectFile(spoiled, project);
+    const fs::path repaired = scratch("repaired.rfold");
+    const Result r =
+        run({"optimize-pose", spoiled.string(), "--frame", "dome", "-o", repaired.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("wrote"), std::string::npos);
+    // The input is untouched; the output has the reference gap again.
+    EXPECT_EQ(readProjectFile(spoiled).keyFrames[1].pose, dome.pose);
+    const auto frames = nlohmann::json::parse(
+        run({"evaluate", repaired.string(), "--frame", "dome", "--json"}).out);
+    EXPECT_NEAR(frames[0]["gap_mean_mm"].get<double>(), 0.4378, 0.002);
+    // Without -o the file itself is updated; the apex can be held on the axis.
+    ASSERT_EQ(run({"optimize-pose", spoiled.string(), "--apex-on-axis", "--frame", "1"}).code, 0);
+    const auto held =
+        nlohmann::json::parse(run({"evaluate", spoiled.string(), "--frame", "1", "--json"}).out);
+    EXPECT_NEAR(held[0]["gap_mean_mm"].get<double>(), 0.777, 0.005);
+}
+
 TEST(Cli, ExitCodes) {
     EXPECT_EQ(run({}).code, 2);
     EXPECT_EQ(run({"--help"}).code, 0);
@@ -214,6 +266,8 @@ TEST(Cli, ExitCodes) {
     EXPECT_EQ(noFrame.code, 1);
     EXPECT_NE(noFrame.err.find("no key frame 'sideways'"), std::string::npos);
     EXPECT_EQ(run({"evaluate", kExample, "--samples", "2"}).code, 1);
+    EXPECT_EQ(run({"optimize-pose"}).code, 2);
+    EXPECT_EQ(run({"optimize-pose", "/nonexistent/file.rfold"}).code, 1);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 // Builds and measures the frames of a project (one call for the CLI, the GUI and the tests).
 
+#include "rotafold/collision.h"
 #include "rotafold/gap.h"
 #include "rotafold/metrics.h"
 #include "rotafold/project.h"
@@ -11,7 +12,9 @@ namespace rotafold {
 struct FrameEvaluation {
     SegmentShape shape;
     SegmentMetrics metrics;
-    GapMetrics gap;  // paper's connectivity metric for the stored pose
+    GapMetrics gap;          // the paper's connectivity metric for the stored pose
+    GapMetrics materialGap;  // the same point of paper seen from both sides
+    CollisionReport collisions;
 };
 
 // Throws InvalidInputError / GeometryError when the pattern or sampling is unusable.
