@@ -1,6 +1,8 @@
 // The 3D view of the bundled example under Xvfb: not blank, both paper colours, picking.
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include <QApplication>
 #include <QComboBox>
 #include <QDockWidget>
@@ -166,6 +168,75 @@ TEST_F(ViewportTest, FloatingTheDockKeepsRendering) {
     window->viewportDock()->setFloating(false);
     QTest::qWait(100);
     EXPECT_GT(countColours(render()).distinct, 200);
+}
+
+// Pixels of one colour class: within `tolerance` of `colour` in every channel.
+double fractionNear(const QImage& image, const QColor& colour, int tolerance) {
+    double count = 0.0;
+    for (int y = 0; y < image.height(); ++y) {
+        for (int x = 0; x < image.width(); ++x) {
+            const QRgb p = image.pixel(x, y);
+            if (std::abs(qRed(p) - colour.red()) <= tolerance &&
+                std::abs(qGreen(p) - colour.green()) <= tolerance &&
+                std::abs(qBlue(p) - colour.blue()) <= tolerance) {
+                count += 1.0;
+            }
+        }
+    }
+    return count / (static_cast<double>(image.width()) * image.height());
+}
+
+// The closed fan passes through itself (see the core collision tests): its colliding faces are
+// drawn in the collision colour; the dome has none.
+TEST_F(ViewportTest, CollidingFacesAreShownInTheWarningColour) {
+    showKeyFrame("closed");
+    QTest::qWait(50);
+    ASSERT_FALSE(document.currentEvaluation().collisions.empty());
+    EXPECT_GT(fractionNear(render(), Viewport3D::collisionColour(), 60), 0.005);
+    showKeyFrame("dome");
+    QTest::qWait(50);
+    EXPECT_EQ(fractionNear(render(), Viewport3D::collisionColour(), 60), 0.0);
+}
+
+// Boundary creases coloured by the gap, with a legend whose range follows the frame's largest
+// gap; switched off, neither is drawn.
+TEST_F(ViewportTest, GapColoursAndLegend) {
+    showKeyFrame("dome");
+    QTest::qWait(50);
+    EXPECT_DOUBLE_EQ(window->viewport()->gapLegendMaximum(), 2.0);  // max gap 1.666 mm
+    const QColor green = Viewport3D::gapColour(0.0);
+    const double withLegend = fractionNear(render(), green, 30);
+    EXPECT_GT(withLegend, 0.0005);  // the legend's lower end and the well-closed crease ends
+    showKeyFrame("closed");
+    QTest::qWait(50);
+    EXPECT_DOUBLE_EQ(window->viewport()->gapLegendMaximum(), 0.2);  // max gap 0.173 mm
+    window->gapColoursAction()->setChecked(false);
+    QTest::qWait(50);
+    EXPECT_EQ(window->viewport()->gapLegendMaximum(), 0.0);
+    EXPECT_EQ(fractionNear(render(), green, 30), 0.0);
+    window->gapColoursAction()->setChecked(true);
+    // The flat sheet is closed everywhere: no legend.
+    showKeyFrame("flat");
+    QTest::qWait(50);
+    EXPECT_EQ(window->viewport()->gapLegendMaximum(), 0.0);
+}
+
+// Crease A folded at 60° with τ = 3e-3 has crossing rulings (math.md §7 test 11): they are drawn
+// in the warning colour on every copy.
+TEST_F(ViewportTest, CrossingRulingsAreDrawnInTheWarningColour) {
+    EXPECT_EQ(fractionNear(render(), Viewport3D::crossingColour(), 25), 0.0);
+    Project project = document.project();
+    KeyFrame& key = project.keyFrames.back();
+    for (double& rho : key.fold.foldAngle) {
+        rho = 60.0 * std::numbers::pi / 180.0;
+    }
+    for (double& tau : key.fold.torsion) {
+        tau = 3e-3;
+    }
+    document.setProject(project, QString());
+    QTest::qWait(50);
+    ASSERT_GT(document.currentEvaluation().metrics.rulingCrossingCount(), 0);
+    EXPECT_GT(fractionNear(render(), Viewport3D::crossingColour(), 25), 5e-5);
 }
 
 TEST_F(ViewportTest, OpeningABadFileKeepsTheProject) {

@@ -92,6 +92,16 @@ void MainWindow::createActions() {
     view->addAction(toggle);
     QAction* reset = view->addAction(tr("&Reset Camera"), m_viewport, &Viewport3D::resetCamera);
     reset->setShortcut(QKeySequence(Qt::Key_Home));
+    view->addSeparator();
+    m_gapColoursAction = view->addAction(tr("&Gap Colours"));
+    m_gapColoursAction->setObjectName("GapColoursAction");
+    m_gapColoursAction->setCheckable(true);
+    m_gapColoursAction->setChecked(true);
+    m_gapColoursAction->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_G));
+    m_gapColoursAction->setStatusTip(
+        tr("Colour the boundary creases by the gap to the neighbouring segment (legend in mm) "
+           "instead of mountain/valley"));
+    connect(m_gapColoursAction, &QAction::toggled, this, [this] { showCurrentFrame(); });
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("&About Rotafold"), this, [this] {
@@ -172,19 +182,32 @@ void MainWindow::showCurrentFrame() {
     }
     const FrameEvaluation& frame = m_document->currentEvaluation();
     const KeyFrame& key = m_document->project().keyFrames[m_document->currentKeyFrame()];
-    m_viewport->showSegments(m_document->editBuilder().pattern(), frame.shape, key.pose, 0);
+    FrameDiagnostics diagnostics;
+    diagnostics.crossings = frame.metrics.crossings;
+    diagnostics.collidingFaces = frame.collisions.collidingFaces;
+    diagnostics.gapArcLength = frame.gap.arcLength;
+    diagnostics.gapDistance = frame.gap.distance;
+    diagnostics.showGap = m_gapColoursAction->isChecked();
+    m_viewport->showSegments(m_document->editBuilder().pattern(), frame.shape, key.pose, 0,
+                             diagnostics);
     const SegmentMetrics& m = frame.metrics;
+    const QString collisions = frame.collisions.empty()
+                                   ? tr("no collisions")
+                                   : tr("%n colliding face pair(s), up to %1 mm deep", nullptr,
+                                        frame.collisions.modelPairCount)
+                                         .arg(frame.collisions.maxDepth, 0, 'f', 3);
     m_metrics->setText(
-        tr("%1 — flatness %2 mm · angle sum %3° · isometry %4 mm · gap mean %5 mm, max %6 mm · %7")
+        tr("%1 — flatness %2 mm · angle sum %3° · isometry %4 mm · gap mean %5 mm, max %6 mm · "
+           "%7 · %8")
             .arg(QString::fromStdString(key.name))
             .arg(m.flatnessMax, 0, 'g', 2)
             .arg(m.angleSumErrorMax, 0, 'g', 2)
             .arg(m.isometryMax, 0, 'g', 2)
             .arg(frame.gap.mean, 0, 'f', 4)
             .arg(frame.gap.max, 0, 'f', 3)
-            .arg(m.valid()
-                     ? tr("valid")
-                     : tr("INVALID: %n ruling crossing(s)", nullptr, m.rulingCrossingCount())));
+            .arg(m.valid() ? tr("valid")
+                           : tr("INVALID: %n ruling crossing(s)", nullptr, m.rulingCrossingCount()))
+            .arg(collisions));
 }
 
 void MainWindow::frameWholeMotion() {

@@ -7,21 +7,26 @@
 #include <vtkCellData.h>
 #include <vtkCellPicker.h>
 #include <vtkCommand.h>
+#include <vtkDoubleArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkLightKit.h>
 #include <vtkLine.h>
+#include <vtkLookupTable.h>
 #include <vtkMapper.h>
 #include <vtkNew.h>
 #include <vtkOpenGLFramebufferObject.h>
 #include <vtkOpenGLState.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
 #include <vtkSmartPointer.h>
+#include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
 
 #include <QKeyEvent>
@@ -30,7 +35,9 @@
 #include <QOpenGLExtraFunctions>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
+#include <algorithm>
 #include <cmath>
+#include <set>
 #include <vector>
 
 #include "rotafold/segment_edges.h"
@@ -89,6 +96,10 @@ struct Viewport3D::Impl {
     vtkNew<vtkLightKit> lights;  // key, fill and back lights: paper reads well from any side
     std::vector<vtkSmartPointer<vtkActor>> paperActors;  // one per segment
     std::vector<vtkSmartPointer<vtkActor>> lineActors;
+    std::vector<vtkSmartPointer<vtkActor>> collisionActors;  // per segment, may be empty
+    vtkNew<vtkScalarBarActor> gapLegend;
+    vtkNew<vtkLookupTable> gapTable;
+    double gapMaximum = 0.0;
     bool painting = false;
     Eigen::AlignedBox3d sceneBounds;  // empty: frame the actors
     QMetaObject::Connection contextCleanup;
@@ -116,8 +127,14 @@ struct Viewport3D::Impl {
         for (auto& actor : lineActors) {
             renderer->RemoveActor(actor);
         }
+        for (auto& actor : collisionActors) {
+            renderer->RemoveActor(actor);
+        }
+        renderer->RemoveViewProp(gapLegend);
         paperActors.clear();
         lineActors.clear();
+        collisionActors.clear();
+        gapMaximum = 0.0;
     }
 
     // A Qt mouse button as VTK's press/release event.
@@ -192,6 +209,29 @@ Viewport3D::Viewport3D(QWidget* parent) : QOpenGLWidget(parent), d(std::make_uni
     d->interactor->AddObserver(vtkCommand::RenderEvent, d.get(), &Impl::renderRequested);
     d->interactor->Initialize();
 
+    // Gap legend: green (closed) through yellow to red (the frame's largest gap).
+    d->gapTable->SetNumberOfTableValues(64);
+    for (int k = 0; k < 64; ++k) {
+        const QColor c = gapColour(k / 63.0);
+        d->gapTable->SetTableValue(k, c.redF(), c.greenF(), c.blueF(), 1.0);
+    }
+    d->gapLegend->SetLookupTable(d->gapTable);
+    d->gapLegend->SetTitle("gap [mm]");
+    d->gapLegend->SetNumberOfLabels(5);
+    d->gapLegend->SetLabelFormat("%.3g");
+    d->gapLegend->SetPosition(0.88, 0.08);
+    d->gapLegend->SetWidth(0.1);
+    d->gapLegend->SetHeight(0.45);
+    d->gapLegend->UnconstrainedFontSizeOn();
+    d->gapLegend->GetTitleTextProperty()->SetFontSize(14);
+    d->gapLegend->GetLabelTextProperty()->SetFontSize(12);
+    for (vtkTextProperty* text :
+         {d->gapLegend->GetTitleTextProperty(), d->gapLegend->GetLabelTextProperty()}) {
+        text->SetColor(0.95, 0.95, 0.95);
+        text->ShadowOff();
+        text->ItalicOff();
+    }
+
     d->picker->SetTolerance(0.0);
     d->picker->PickFromListOn();
     // Lines drawn on the paper must win the depth test against it.
@@ -230,14 +270,94 @@ QColor Viewport3D::mountainColour() {
 QColor Viewport3D::valleyColour() {
     return {20, 60, 200};
 }
+QColor Viewport3D::crossingColour() {
+    return {255, 140, 0};
+}
+QColor Viewport3D::collisionColour() {
+    return {220, 0, 200};
+}
+QColor Viewport3D::gapColour(double fraction) {
+    const double f = std::clamp(fraction, 0.0, 1.0);
+    // Green → yellow over the first half, yellow → red over the second.
+    const double red = f < 0.5 ? 2.0 * f : 1.0;
+    const double green = f < 0.5 ? 0.8 + 0.2 * 2.0 * f : 2.0 * (1.0 - f);
+    return QColor::fromRgbF(static_cast<float>(red), static_cast<float>(green), 0.1f);
+}
+
+double Viewport3D::gapLegendMaximum() const {
+    return d->gapMaximum;
+}
+
+namespace {
+// The legend's upper end: the largest gap rounded up to 1, 2 or 5 times a power of ten.
+double niceCeiling(double value) {
+    if (!(value > 0.0)) {
+        return 0.0;
+    }
+    const double power = std::pow(10.0, std::floor(std::log10(value)));
+    for (const double step : {1.0, 2.0, 5.0, 10.0}) {
+        if (value <= step * power * (1.0 + 1e-12)) {
+            return step * power;
+        }
+    }
+    return 10.0 * power;
+}
+
+// The gap at flat arc length u, linear between the samples.
+double gapAt(const FrameDiagnostics& diagnostics, double u) {
+    const auto& us = diagnostics.gapArcLength;
+    const auto& gaps = diagnostics.gapDistance;
+    if (us.empty()) {
+        return 0.0;
+    }
+    if (u <= us.front()) {
+        return gaps.front();
+    }
+    if (u >= us.back()) {
+        return gaps.back();
+    }
+    const auto k =
+        static_cast<std::size_t>(std::upper_bound(us.begin(), us.end(), u) - us.begin()) - 1;
+    const double t = (u - us[k]) / (us[k + 1] - us[k]);
+    return (1.0 - t) * gaps[k] + t * gaps[k + 1];
+}
+}  // namespace
 
 void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& shape,
-                              const SegmentPose& pose, int highlighted) {
+                              const SegmentPose& pose, int highlighted,
+                              const FrameDiagnostics& diagnostics) {
     const int segmentCount = pattern.segmentCount();
     d->clear();
     d->picker->InitializePickList();
     const Triangulation triangles = triangulate(shape);
-    LineSet creases, rulings, outline;
+    const std::set<int> colliding(diagnostics.collidingFaces.begin(),
+                                  diagnostics.collidingFaces.end());
+    // Rulings in a crossing, per side (a ruling that hits the crease is one of them too).
+    std::set<std::pair<Side, int>> crossingRulings;
+    for (const RulingCrossing& c : diagnostics.crossings) {
+        crossingRulings.insert({c.side, c.first});
+        if (!c.withCrease) {
+            crossingRulings.insert({c.side, c.second});
+        }
+    }
+    // A closed frame (the flat sheet) has nothing to show: its creases keep their fold colours.
+    constexpr double kClosedGap = 1e-6;  // [mm]
+    const bool gapColours = diagnostics.showGap && diagnostics.gapDistance.size() >= 2 &&
+                            diagnostics.gapDistance.size() == diagnostics.gapArcLength.size() &&
+                            *std::max_element(diagnostics.gapDistance.begin(),
+                                              diagnostics.gapDistance.end()) > kClosedGap;
+    if (gapColours) {
+        const double largest =
+            *std::max_element(diagnostics.gapDistance.begin(), diagnostics.gapDistance.end());
+        d->gapMaximum = niceCeiling(largest);
+        d->gapTable->SetTableRange(0.0, d->gapMaximum);
+        d->gapTable->Build();
+    }
+    // B+ of each copy, coloured by the gap at each of its vertices.
+    vtkNew<vtkPoints> gapPoints;
+    vtkNew<vtkCellArray> gapLines;
+    vtkNew<vtkDoubleArray> gapValues;
+    LineSet creases, rulings, outline, warnings;
     const int n = shape.creaseSampleCount;
     // Creases and paper edge with their fold angles, computed once for all copies. Each
     // boundary crease is drawn as B+ of one segment (it is B− of the next).
@@ -246,7 +366,7 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
         const bool leftBoundary =
             edge.kind == EdgeKind::BoundaryCrease && edge.outlinePart == LoopLabel::LeftBoundary;
         if (edge.kind == EdgeKind::CentralCrease || edge.kind == EdgeKind::PaperEdge ||
-            leftBoundary) {
+            (leftBoundary && !gapColours)) {
             lines.push_back(edge);
         }
     }
@@ -257,10 +377,12 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
         for (const Eigen::Vector3d& v : shape.vertices3d) {
             addPoint(points, transform * v);
         }
-        vtkNew<vtkCellArray> cells;
-        for (const Eigen::Vector3i& t : triangles.triangles) {
-            const vtkIdType ids[3] = {t[0], t[1], t[2]};
-            cells->InsertNextCell(3, ids);
+        vtkNew<vtkCellArray> cells, collidingCells;
+        for (std::size_t t = 0; t < triangles.triangles.size(); ++t) {
+            const Eigen::Vector3i& tri = triangles.triangles[t];
+            const vtkIdType ids[3] = {tri[0], tri[1], tri[2]};
+            (colliding.count(triangles.faceOfTriangle[t]) ? collidingCells : cells)
+                ->InsertNextCell(3, ids);
         }
         vtkNew<vtkPolyData> paper;
         paper->SetPoints(points);
@@ -280,6 +402,41 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
         d->renderer->AddActor(actor);
         d->picker->AddPickList(actor);
         d->paperActors.push_back(actor);
+        vtkSmartPointer<vtkActor> collisionActor;
+        if (collidingCells->GetNumberOfCells() > 0) {
+            vtkNew<vtkPolyData> faces;
+            faces->SetPoints(points);
+            faces->SetPolys(collidingCells);
+            vtkNew<vtkPolyDataMapper> facesMapper;
+            facesMapper->SetInputData(faces);
+            collisionActor = vtkSmartPointer<vtkActor>::New();
+            collisionActor->SetMapper(facesMapper);
+            setColour(collisionActor->GetProperty(), collisionColour());
+            collisionActor->GetProperty()->SetAmbient(0.4);
+            collisionActor->GetProperty()->SetDiffuse(0.6);
+            d->renderer->AddActor(collisionActor);
+            d->picker->AddPickList(collisionActor);
+        }
+        d->collisionActors.push_back(collisionActor);
+
+        // Both sides of each boundary crease carry its gap: B+ of this copy and B− of the next
+        // are the same crease of the sheet, and where they part one may hide under the paper.
+        for (const BoundaryCrease* boundary : {&shape.leftBoundary, &shape.rightBoundary}) {
+            if (!gapColours) {
+                break;
+            }
+            vtkIdType previous = -1;
+            for (std::size_t v = 0; v < boundary->points.size(); ++v) {
+                const vtkIdType id =
+                    gapPoints->InsertNextPoint((transform * boundary->points[v]).eval().data());
+                gapValues->InsertNextValue(gapAt(diagnostics, boundary->arcLength[v]));
+                if (previous >= 0) {
+                    const vtkIdType ids[2] = {previous, id};
+                    gapLines->InsertNextCell(2, ids);
+                }
+                previous = id;
+            }
+        }
 
         // Creases coloured mountain/valley by their fold; the paper edge thin and dark.
         for (const SegmentEdge& edge : lines) {
@@ -291,22 +448,42 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
                 creases.add(a, b, creaseColour(edge.foldAngle));
             }
         }
-        if (k == highlighted) {
-            for (Side side : {Side::Left, Side::Right}) {
-                for (int i = 0; i < n; ++i) {
-                    const Ruling& ruling = shape.rulings(side)[i];
-                    if (ruling.length > 0.0) {
-                        rulings.add(transform * shape.vertices3d[i],
-                                    transform * shape.vertices3d[ruling.endVertex],
-                                    QColor(70, 70, 70));
-                    }
+        // The highlighted segment's rulings; crossing rulings on every copy, as a warning.
+        for (Side side : {Side::Left, Side::Right}) {
+            for (int i = 0; i < n; ++i) {
+                const Ruling& ruling = shape.rulings(side)[i];
+                const bool crossing = crossingRulings.count({side, i}) > 0;
+                if (ruling.length > 0.0 && (k == highlighted || crossing)) {
+                    (crossing ? warnings : rulings)
+                        .add(transform * shape.vertices3d[i],
+                             transform * shape.vertices3d[ruling.endVertex],
+                             crossing ? crossingColour() : QColor(70, 70, 70));
                 }
             }
         }
     }
-    for (auto actor : {creases.actor(3.0), rulings.actor(1.0), outline.actor(1.5)}) {
+    for (auto actor :
+         {creases.actor(3.0), rulings.actor(1.0), outline.actor(1.5), warnings.actor(2.5)}) {
         d->renderer->AddActor(actor);
         d->lineActors.push_back(actor);
+    }
+    if (gapColours) {
+        vtkNew<vtkPolyData> gapData;
+        gapData->SetPoints(gapPoints);
+        gapData->SetLines(gapLines);
+        gapData->GetPointData()->SetScalars(gapValues);
+        vtkNew<vtkPolyDataMapper> gapMapper;
+        gapMapper->SetInputData(gapData);
+        gapMapper->SetLookupTable(d->gapTable);
+        gapMapper->UseLookupTableScalarRangeOn();
+        gapMapper->SetScalarModeToUsePointData();
+        auto gapActor = vtkSmartPointer<vtkActor>::New();
+        gapActor->SetMapper(gapMapper);
+        gapActor->GetProperty()->SetLineWidth(5.0f);
+        gapActor->GetProperty()->LightingOff();
+        d->renderer->AddActor(gapActor);
+        d->lineActors.push_back(gapActor);
+        d->renderer->AddViewProp(d->gapLegend);
     }
     update();
 }
@@ -346,7 +523,8 @@ int Viewport3D::pickSegment(const QPoint& position) const {
     }
     vtkActor* actor = d->picker->GetActor();
     for (std::size_t k = 0; k < d->paperActors.size(); ++k) {
-        if (d->paperActors[k] == actor) {
+        if (d->paperActors[k] == actor ||
+            (d->collisionActors[k] && d->collisionActors[k] == actor)) {
             return static_cast<int>(k);
         }
     }

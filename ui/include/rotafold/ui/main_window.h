@@ -4,6 +4,7 @@
 
 #include <QMainWindow>
 
+class QAction;
 class QComboBox;
 class QDockWidget;
 class QLabel;
@@ -25,6 +26,7 @@ public:
     Viewport3D* viewport() const { return m_viewport; }
     QDockWidget* viewportDock() const { return m_viewportDock; }
     QComboBox* keyFrameSelector() const { return m_keyFrameSelector; }
+    QAction* gapColoursAction() const { return m_gapColoursAction; }
 
     // Opens a project; on failure shows the error and keeps the current project. Returns success.
     bool openFile(const QString& path);
@@ -48,6 +50,7 @@ private:
     QDockWidget* m_viewportDock = nullptr;
     QComboBox* m_keyFrameSelector = nullptr;
     QLabel* m_metrics = nullptr;
+    QAction* m_gapColoursAction = nullptr;
 };
 
 }  // namespace rotafold::ui

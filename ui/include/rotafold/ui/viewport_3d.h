@@ -7,8 +7,10 @@
 #include <QColor>
 #include <QOpenGLWidget>
 #include <memory>
+#include <vector>
 
 #include "rotafold/crease_pattern.h"
+#include "rotafold/metrics.h"
 #include "rotafold/segment_pose.h"
 #include "rotafold/segment_shape.h"
 
@@ -17,6 +19,16 @@ namespace rotafold::ui {
 // Sets the default OpenGL surface format VTK's OpenGL2 backend needs (3.2 core, double
 // buffered, RGBA8, depth 24, no multisampling). Call before the QApplication is created.
 void setDefaultSurfaceFormat();
+
+// What is wrong with a frame, drawn over the paper: crossing rulings, colliding faces, and the
+// boundary creases coloured by the local gap to the neighbouring segment.
+struct FrameDiagnostics {
+    std::vector<RulingCrossing> crossings;
+    std::vector<int> collidingFaces;   // faces of the segment (every copy, by symmetry)
+    std::vector<double> gapArcLength;  // u of each gap sample along B+ [mm]
+    std::vector<double> gapDistance;   // the gap there [mm]
+    bool showGap = true;               // colour B+ by gap (with a legend) instead of by fold
+};
 
 class Viewport3D : public QOpenGLWidget {
     Q_OBJECT
@@ -29,10 +41,17 @@ public:
     static QColor backPaperColour();
     static QColor mountainColour();
     static QColor valleyColour();
+    static QColor crossingColour();   // rulings that cross inside the paper
+    static QColor collisionColour();  // faces that pass through another face
+    // The gap legend's colour at `fraction` ∈ [0, 1] of its range (green → yellow → red).
+    static QColor gapColour(double fraction);
 
     // Shows the N posed copies of a segment; `highlighted` gets its rulings drawn.
     void showSegments(const CreasePattern& pattern, const SegmentShape& shape,
-                      const SegmentPose& pose, int highlighted);
+                      const SegmentPose& pose, int highlighted,
+                      const FrameDiagnostics& diagnostics = {});
+    // The upper end of the gap legend after the last showSegments() [mm]; 0 without a legend.
+    double gapLegendMaximum() const;
     // The region the camera frames: the whole motion, so that switching frames keeps the view.
     // Without it the camera frames the segments shown.
     void setSceneBounds(const Eigen::AlignedBox3d& bounds);
