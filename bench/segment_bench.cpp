@@ -1,8 +1,11 @@
 // Speed targets of the geometry core (reported in the issue notes, not asserted in tests):
-// segment rebuild <= 50 us at 1000 crease samples.
+// segment rebuild <= 50 us at 1000 crease samples; pose optimisation <= 2 ms; collision check
+// <= 5 ms at the default (editing) sampling.
 #include <benchmark/benchmark.h>
 
+#include "rotafold/collision.h"
 #include "rotafold/evaluation.h"
+#include "rotafold/pose_optimizer.h"
 #include "rotafold/project_file.h"
 
 namespace {
@@ -76,6 +79,77 @@ void gapMetric(benchmark::State& state) {
     }
 }
 BENCHMARK(gapMetric)->Unit(benchmark::kMicrosecond);
+
+// Arguments of the pose and collision benchmarks: key frame (1 dome, 2 closed), crease samples.
+void frameArguments(benchmark::internal::Benchmark* b) {
+    b->ArgNames({"frame", "n"});
+    for (const int frame : {1, 2}) {
+        for (const int n : {41, 161}) {
+            b->Args({frame, n});
+        }
+    }
+    b->Unit(benchmark::kMicrosecond);
+}
+
+// DoNotOptimize() on a double corrupts it with this GCC and Google Benchmark 1.7 (its asm
+// constraint puts it in an integer register), so the counters are taken from the whole result.
+void reportPose(benchmark::State& state, const PoseOptimization& result) {
+    state.counters["gap_mm"] = result.gapAfter;
+    state.counters["iterations"] = result.iterations;
+}
+
+// Pose optimisation as a motion or a drag uses it: from the key frame's own (previous) pose,
+// perturbed by 3° and 2 mm so that there is work to do; only that start.
+void poseOptimisationWarm(benchmark::State& state) {
+    const int frame = static_cast<int>(state.range(0));
+    const SegmentBuilder builder =
+        makeBuilder(example(), samplingWith(static_cast<int>(state.range(1))));
+    const SegmentShape shape = buildKeyFrame(builder, example(), frame);
+    SegmentPose start = example().keyFrames[frame].pose;
+    start.rotation =
+        Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, 1, 1).normalized()) * start.rotation;
+    start.translation += Eigen::Vector3d(2, 0, 0);
+    PoseOptimizerOptions options;
+    options.tryAllStarts = false;
+    PoseOptimizer optimizer(options);
+    PoseOptimization result;
+    for (auto _ : state) {
+        result = optimizer.optimize(shape, builder.pattern(), start);
+        benchmark::DoNotOptimize(result.iterations);  // an int: see reportPose
+    }
+    reportPose(state, result);
+}
+BENCHMARK(poseOptimisationWarm)->Apply(frameArguments);
+
+// "Optimise pose" from nothing: the identity and the screw-axis guess as well (both branches).
+void poseOptimisationCold(benchmark::State& state) {
+    const int frame = static_cast<int>(state.range(0));
+    const SegmentBuilder builder =
+        makeBuilder(example(), samplingWith(static_cast<int>(state.range(1))));
+    const SegmentShape shape = buildKeyFrame(builder, example(), frame);
+    PoseOptimizer optimizer;
+    PoseOptimization result;
+    for (auto _ : state) {
+        result = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
+        benchmark::DoNotOptimize(result.iterations);
+    }
+    reportPose(state, result);
+}
+BENCHMARK(poseOptimisationCold)->Apply(frameArguments);
+
+void collisionCheck(benchmark::State& state) {
+    const int frame = static_cast<int>(state.range(0));
+    const SegmentBuilder builder =
+        makeBuilder(example(), samplingWith(static_cast<int>(state.range(1))));
+    const SegmentShape shape = buildKeyFrame(builder, example(), frame);
+    int pairs = 0;
+    for (auto _ : state) {
+        pairs = findCollisions(shape, example().keyFrames[frame].pose, 6).modelPairCount;
+        benchmark::DoNotOptimize(pairs);
+    }
+    state.counters["pairs"] = pairs;
+}
+BENCHMARK(collisionCheck)->Apply(frameArguments);
 
 void projectLoad(benchmark::State& state) {
     const std::string text = serializeProject(example());
