@@ -233,7 +233,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(SegmentBuilder, CrossingRulingsAreDetected) {  // test 11
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
     const auto crossing = findRulingCrossings(builder.build(test::constantFold(60, 3e-3)));
-    EXPECT_GT(crossing.size(), 0u);
+    EXPECT_EQ(crossing.size(), 12u);  // the prototype's 12 pairs
     for (const RulingCrossing& c : crossing) {
         EXPECT_TRUE(CreasePattern(test::creaseA()).contains(c.location));
     }
