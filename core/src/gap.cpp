@@ -174,11 +174,8 @@ double GapEvaluator::evaluate(const SegmentPose& pose) {
 }
 
 double GapEvaluator::evaluate(const ReducedPose& pose, Jacobian* jacobian) {
-    const Eigen::Matrix3d rx =
-        Eigen::AngleAxisd(pose.a, Eigen::Vector3d::UnitX()).toRotationMatrix();
-    const Eigen::Matrix3d ry =
-        Eigen::AngleAxisd(pose.b, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    const Eigen::Matrix3d rotation = rx * ry;
+    const Tilt tilt = tiltOf(pose.a, pose.b);
+    const Eigen::Matrix3d& rotation = tilt.rotation;
     const Eigen::Vector3d translation(pose.tx, pose.ty, 0.0);
     const double mean = evaluateWorld(rotation, translation, jacobian ? &m_nearestLocal : nullptr);
     if (!jacobian) {
@@ -186,12 +183,8 @@ double GapEvaluator::evaluate(const ReducedPose& pose, Jacobian* jacobian) {
     }
     // d_k = |e_k|, e_k = A x_k + t − Rz(A q_k + t), A = Rx(a)·Ry(b), q_k held at the nearest point
     // (its movement along the polyline is second order: the envelope theorem).
-    Eigen::Matrix3d drx, dry;  // d/da Rx(a), d/db Ry(b)
-    const double ca = std::cos(pose.a), sa = std::sin(pose.a);
-    const double cb = std::cos(pose.b), sb = std::sin(pose.b);
-    drx << 0, 0, 0, 0, -sa, -ca, 0, ca, -sa;
-    dry << -sb, 0, cb, 0, 0, 0, -cb, 0, -sb;
-    const Eigen::Matrix3d dA = drx * ry, dB = rx * dry;
+    const Eigen::Matrix3d& dA = tilt.byA;
+    const Eigen::Matrix3d& dB = tilt.byB;
     const Eigen::Matrix3d spin = rotationAboutZ(2.0 * std::numbers::pi / m_segmentCount);
     const Eigen::Matrix3d shift = Eigen::Matrix3d::Identity() - spin;
     const int samples = sampleCount();

@@ -23,12 +23,6 @@ double secondsNow() {
     return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
 }
 
-Eigen::Matrix3d tiltRotation(double a, double b) {
-    return (Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()) *
-            Eigen::AngleAxisd(b, Eigen::Vector3d::UnitY()))
-        .toRotationMatrix();
-}
-
 // Largest distance of the points from the line through the first and last point.
 double deviationFromChord(const std::vector<Eigen::Vector3d>& points) {
     const Eigen::Vector3d a = points.front();
@@ -164,7 +158,7 @@ static Eigen::Vector4d fullParameters(const Eigen::VectorXd& x, bool apexOnAxis,
     if (!apexOnAxis) {
         return Eigen::Vector4d(x[0], x[1], x[2], x[3]);
     }
-    const Eigen::Vector3d posedApex = tiltRotation(x[0], x[1]) * apex;
+    const Eigen::Vector3d posedApex = tiltOf(x[0], x[1]).rotation * apex;
     return Eigen::Vector4d(x[0], x[1], -posedApex.x(), -posedApex.y());
 }
 
@@ -187,16 +181,8 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
             return mean;
         }
         // Chain rule through t_xy = −(A(a, b) X_0)_xy.
-        const double ca = std::cos(x[0]), sa = std::sin(x[0]);
-        const double cb = std::cos(x[1]), sb = std::sin(x[1]);
-        Eigen::Matrix3d drx, dry;
-        drx << 0, 0, 0, 0, -sa, -ca, 0, ca, -sa;
-        dry << -sb, 0, cb, 0, 0, 0, -cb, 0, -sb;
-        const Eigen::Matrix3d rx =
-            Eigen::AngleAxisd(x[0], Eigen::Vector3d::UnitX()).toRotationMatrix();
-        const Eigen::Matrix3d ry =
-            Eigen::AngleAxisd(x[1], Eigen::Vector3d::UnitY()).toRotationMatrix();
-        const Eigen::Vector3d dtA = -(drx * ry * m_apex), dtB = -(rx * dry * m_apex);
+        const Tilt tilt = tiltOf(x[0], x[1]);
+        const Eigen::Vector3d dtA = -(tilt.byA * m_apex), dtB = -(tilt.byB * m_apex);
         j.col(0) = m_jacobian.col(0) + m_jacobian.col(2) * dtA.x() + m_jacobian.col(3) * dtA.y();
         j.col(1) = m_jacobian.col(1) + m_jacobian.col(2) * dtB.x() + m_jacobian.col(3) * dtB.y();
         return mean;

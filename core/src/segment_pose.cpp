@@ -10,6 +10,16 @@ Eigen::Matrix3d rotationAboutZ(double angle) {
     return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
+Tilt tiltOf(double a, double b) {
+    const double ca = std::cos(a), sa = std::sin(a), cb = std::cos(b), sb = std::sin(b);
+    Eigen::Matrix3d rx, ry, drx, dry;
+    rx << 1, 0, 0, 0, ca, -sa, 0, sa, ca;
+    ry << cb, 0, sb, 0, 1, 0, -sb, 0, cb;
+    drx << 0, 0, 0, 0, -sa, -ca, 0, ca, -sa;
+    dry << -sb, 0, cb, 0, 0, 0, -cb, 0, -sb;
+    return {rx * ry, drx * ry, rx * dry};
+}
+
 SegmentPose poseFromReduced(const ReducedPose& reduced, double psi, double tz) {
     const Eigen::Matrix3d rz = rotationAboutZ(psi);
     const Eigen::Matrix3d rotation = rz * Eigen::AngleAxisd(reduced.a, Eigen::Vector3d::UnitX()) *

@@ -28,6 +28,13 @@ struct ReducedPose {
 };
 
 Eigen::Matrix3d rotationAboutZ(double angle);
+
+// The tilt A = Rx(a)·Ry(b) of a reduced pose and its partial derivatives ∂A/∂a, ∂A/∂b (for the
+// pose optimiser's exact Jacobian).
+struct Tilt {
+    Eigen::Matrix3d rotation, byA, byB;
+};
+Tilt tiltOf(double a, double b);
 SegmentPose poseFromReduced(const ReducedPose& reduced, double psi = 0.0, double tz = 0.0);
 // The inverse map of §5.3; ψ and tz are returned through the optional pointers.
 ReducedPose reducedFromPose(const SegmentPose& pose, double* psi = nullptr, double* tz = nullptr);
