@@ -31,10 +31,11 @@ const char* const kUsageText =
     "                                 key frame K (index or name; default: every key frame);\n"
     "                                 --detail adds the gap at every sample, each crossing and\n"
     "                                 each colliding face pair\n"
-    "  optimize-pose FILE [--frame K] [--apex-on-axis] [--samples N] [-o OUT]\n"
-    "                                 optimise the segment pose of key frame K (default: every\n"
-    "                                 key frame) to close the gaps; writes the project back to\n"
-    "                                 FILE, or to OUT\n"
+    "  optimize-pose FILE [--frame K] [--apex-on-axis] [--material-gap] [--samples N]\n"
+    "                [-o OUT]         optimise the segment pose of key frame K (default: every\n"
+    "                                 key frame) to close the gaps (the paper's metric, or the\n"
+    "                                 distance of the same point of paper seen from both\n"
+    "                                 segments); writes the project back to FILE, or to OUT\n"
     "  export FILE --format fold|obj [--frame K] [--samples N] -o OUT\n"
     "                                 FOLD 1.2 (every key frame unless --frame) or OBJ (one file\n"
     "                                 per key frame: OUT-<index>-<name>.obj without --frame)\n"
@@ -59,6 +60,7 @@ struct Options {
     bool json = false;
     bool detail = false;
     bool apexOnAxis = false;
+    bool materialGap = false;
 };
 
 int parsePositiveInt(const std::string& text, const std::string& option) {
@@ -98,6 +100,8 @@ Options parse(const std::vector<std::string>& arguments) {
             options.detail = true;
         } else if (a == "--apex-on-axis") {
             options.apexOnAxis = true;
+        } else if (a == "--material-gap") {
+            options.materialGap = true;
         } else if (!a.empty() && a[0] == '-') {
             throw UsageError("unknown option '" + a + "'");
         } else {
@@ -325,9 +329,12 @@ int optimizePose(const Options& options, std::ostream& out) {
     optimizerOptions.gapSamples = sampling.gapSamples;
     optimizerOptions.constraint =
         options.apexOnAxis ? PoseConstraint::ApexOnAxis : PoseConstraint::Free;
+    optimizerOptions.definition =
+        options.materialGap ? GapDefinition::Material : GapDefinition::PointToPolyline;
     PoseOptimizer optimizer(optimizerOptions);
     out << "n = " << sampling.creaseSamples << " crease samples, K = " << sampling.gapSamples
-        << " gap samples" << (options.apexOnAxis ? ", apex held on the axis" : "") << '\n';
+        << (options.materialGap ? " material" : "") << " gap samples"
+        << (options.apexOnAxis ? ", apex held on the axis" : "") << '\n';
     out << std::left << std::setw(4) << "#" << std::setw(10) << "key frame" << std::right
         << std::setw(13) << "gap before" << std::setw(12) << "gap after" << std::setw(11)
         << "max after" << std::setw(12) << "apex-axis" << std::setw(7) << "iter" << std::setw(9)

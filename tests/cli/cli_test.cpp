@@ -246,6 +246,17 @@ TEST(Cli, OptimizePoseRestoresAPerturbedProject) {
     const auto held =
         nlohmann::json::parse(run({"evaluate", spoiled.string(), "--frame", "1", "--json"}).out);
     EXPECT_NEAR(held[0]["gap_mean_mm"].get<double>(), 0.777, 0.005);
+    // Optimised for the material gap, that gap is smaller than at the paper metric's optimum.
+    const double materialAtPaperOptimum = frames[0]["material_gap_mean_mm"].get<double>();
+    const fs::path material = scratch("material.rfold");
+    ASSERT_EQ(run({"optimize-pose", repaired.string(), "--material-gap", "--frame", "dome", "-o",
+                   material.string()})
+                  .code,
+              0);
+    const auto materialFrames =
+        nlohmann::json::parse(run({"evaluate", material.string(), "--frame", "1", "--json"}).out);
+    EXPECT_LT(materialFrames[0]["material_gap_mean_mm"].get<double>(),
+              materialAtPaperOptimum - 0.01);
 }
 
 TEST(Cli, ExitCodes) {

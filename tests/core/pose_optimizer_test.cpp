@@ -213,6 +213,58 @@ TEST(PoseOptimizer, ApexOnAxisReferenceGaps) {
     }
 }
 
+// math.md §5.5 on the verification segments of §4.2 (n = 81): optimised mean gaps 4.70 (A),
+// 4.46 (B), 4.07 mm (C), max 18.3–18.9 mm, 25–27 mm at the identity; C's optimum has the apex
+// 18.7 mm off the axis, and 6.45 mm with the axis forced through the apex.
+TEST(PoseOptimizer, VerificationSegments) {
+    struct Case {
+        const char* name;
+        CreasePatternSpec spec;
+        FoldParameters fold;
+        double mean;
+    };
+    const Case cases[] = {{"A", test::creaseA(), test::constantFold(90, 0.0), 4.70},
+                          {"B", test::creaseB(), test::constantFold(90, 0.0), 4.46},
+                          {"C", test::creaseB(), test::foldC(), 4.07}};
+    PoseOptimizer optimizer;
+    for (const Case& c : cases) {
+        const SegmentBuilder builder = test::builderFor(c.spec, 81);
+        const SegmentShape shape = builder.build(c.fold);
+        const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
+        // "25–27 mm" in the notes, to two digits: B's is 24.72.
+        EXPECT_GT(result.gapBefore, 24.5) << c.name;
+        EXPECT_LT(result.gapBefore, 27.5) << c.name;
+        EXPECT_NEAR(result.gapAfter, c.mean, 0.01) << c.name;
+        EXPECT_GT(result.maxGapAfter, 18.2) << c.name;
+        EXPECT_LT(result.maxGapAfter, 19.0) << c.name;
+        if (std::string(c.name) == "C") {
+            EXPECT_NEAR(result.apexAxisDistance, 18.7, 0.1);
+            PoseOptimizerOptions options;
+            options.constraint = PoseConstraint::ApexOnAxis;
+            PoseOptimizer held(options);
+            EXPECT_NEAR(held.optimize(shape, builder.pattern(), result.pose).gapAfter, 6.45, 0.01);
+        }
+    }
+}
+
+// math.md §5.6: gap versus torsion, crease A, n = 81, optimised pose (mean / max).
+TEST(PoseOptimizer, GapVersusTorsionTable) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    PoseOptimizer optimizer;
+    struct Row {
+        double rho, tau, mean, max;
+    };
+    for (const Row& row :
+         {Row{60, 1e-3, 1.035, 5.76}, Row{60, 2e-3, 0.265, 1.70}, Row{60, 3e-3, 0.089, 0.61},
+          Row{90, 2e-3, 1.310, 5.29}, Row{90, 3e-3, 0.575, 2.16}, Row{90, 4e-3, 0.328, 1.28},
+          Row{90, 5e-3, 0.170, 0.71}, Row{100, 5e-3, 0.345, 1.37}}) {
+        const SegmentShape shape = builder.build(test::constantFold(row.rho, row.tau));
+        const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
+        EXPECT_NEAR(result.gapAfter, row.mean, 0.002) << row.rho << "° " << row.tau;
+        EXPECT_NEAR(result.maxGapAfter, row.max, 0.015) << row.rho << "° " << row.tau;
+    }
+}
+
 TEST(PoseOptimizer, FlatStateIsAlreadyClosed) {
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 41);
     const SegmentShape flat = builder.build(FoldParameters{});
