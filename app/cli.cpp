@@ -26,11 +26,13 @@ const char* const kUsageText =
     "\n"
     "Commands:\n"
     "  info FILE                      pattern, sampling and key frames of a project\n"
-    "  evaluate FILE [--frame K] [--json] [--detail] [--samples N]\n"
+    "  evaluate FILE [--frame K] [--json] [--detail] [--samples N] [--contact-tolerance MM]\n"
     "                                 developability, ruling crossings, gaps and collisions of\n"
     "                                 key frame K (index or name; default: every key frame);\n"
     "                                 --detail adds the gap at every sample, each crossing and\n"
-    "                                 each colliding face pair\n"
+    "                                 each colliding face pair; faces piercing each other by\n"
+    "                                 less than --contact-tolerance (e.g. the paper's\n"
+    "                                 thickness; default 1e-6 mm) count as touching\n"
     "  optimize-pose FILE [--frame K] [--apex-on-axis] [--material-gap] [--samples N]\n"
     "                [-o OUT]         optimise the segment pose of key frame K (default: every\n"
     "                                 key frame) to close the gaps (the paper's metric, or the\n"
@@ -61,7 +63,20 @@ struct Options {
     bool detail = false;
     bool apexOnAxis = false;
     bool materialGap = false;
+    double contactTolerance = CollisionOptions{}.contactTolerance;
 };
+
+double parseLength(const std::string& text, const std::string& option) {
+    try {
+        std::size_t used = 0;
+        const double value = std::stod(text, &used);
+        if (used == text.size() && std::isfinite(value) && value >= 0.0) {
+            return value;
+        }
+    } catch (const std::exception&) {
+    }
+    throw UsageError(option + " needs a length in mm, 0 or more (got '" + text + "')");
+}
 
 int parsePositiveInt(const std::string& text, const std::string& option) {
     try {
@@ -100,6 +115,8 @@ Options parse(const std::vector<std::string>& arguments) {
             options.detail = true;
         } else if (a == "--apex-on-axis") {
             options.apexOnAxis = true;
+        } else if (a == "--contact-tolerance") {
+            options.contactTolerance = parseLength(value(), a);
         } else if (a == "--material-gap") {
             options.materialGap = true;
         } else if (!a.empty() && a[0] == '-') {
@@ -297,7 +314,9 @@ int evaluate(const Options& options, std::ostream& out) {
             << "  valid\n";
     }
     for (int index : selectedFrames(project, options)) {
-        const FrameEvaluation e = evaluateKeyFrame(builder, project, index);
+        CollisionOptions collisionOptions;
+        collisionOptions.contactTolerance = options.contactTolerance;
+        const FrameEvaluation e = evaluateKeyFrame(builder, project, index, collisionOptions);
         const KeyFrame& key = project.keyFrames[index];
         if (options.json) {
             results.push_back(frameJson(e, key, index, sampling, options.detail));

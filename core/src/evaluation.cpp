@@ -20,7 +20,8 @@ SegmentShape buildKeyFrame(const SegmentBuilder& builder, const Project& project
     return builder.build(project.keyFrames[index].fold, options);
 }
 
-FrameEvaluation evaluateKeyFrame(const SegmentBuilder& builder, const Project& project, int index) {
+FrameEvaluation evaluateKeyFrame(const SegmentBuilder& builder, const Project& project, int index,
+                                 const CollisionOptions& collisionOptions) {
     FrameEvaluation evaluation;
     evaluation.shape = buildKeyFrame(builder, project, index);
     evaluation.metrics = measureSegment(evaluation.shape);
@@ -30,7 +31,7 @@ FrameEvaluation evaluateKeyFrame(const SegmentBuilder& builder, const Project& p
     evaluation.gap = measureGap(evaluation.shape, pose, segments, samples);
     evaluation.materialGap =
         measureGap(evaluation.shape, pose, segments, samples, GapDefinition::Material);
-    evaluation.collisions = findCollisions(evaluation.shape, pose, segments);
+    evaluation.collisions = findCollisions(evaluation.shape, pose, segments, collisionOptions);
     return evaluation;
 }
 

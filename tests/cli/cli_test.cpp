@@ -219,6 +219,12 @@ TEST(Cli, EvaluateDetailListsGapSamplesAndCollisions) {
     EXPECT_GT(frames[2]["collisions"]["model_pairs"].get<int>(), 0);
     const Result text = run({"evaluate", kExample, "--frame", "dome", "--detail"});
     EXPECT_NE(text.out.find("gap per sample"), std::string::npos);
+    // Penetrations below a paper thickness of 0.5 mm count as touching.
+    const auto thick = nlohmann::json::parse(
+        run({"evaluate", kExample, "--frame", "closed", "--json", "--contact-tolerance", "0.5"})
+            .out);
+    EXPECT_EQ(thick[0]["collisions"]["model_pairs"], 0);
+    EXPECT_EQ(run({"evaluate", kExample, "--contact-tolerance", "-1"}).code, 2);
 }
 
 TEST(Cli, OptimizePoseRestoresAPerturbedProject) {

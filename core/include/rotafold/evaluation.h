@@ -22,6 +22,7 @@ SegmentBuilder makeBuilder(const Project& project, const Sampling& sampling);
 
 // The segment of key frame `index` at the builder's sampling, with its flat-limit direction.
 SegmentShape buildKeyFrame(const SegmentBuilder& builder, const Project& project, int index);
-FrameEvaluation evaluateKeyFrame(const SegmentBuilder& builder, const Project& project, int index);
+FrameEvaluation evaluateKeyFrame(const SegmentBuilder& builder, const Project& project, int index,
+                                 const CollisionOptions& collisionOptions = {});
 
 }  // namespace rotafold
