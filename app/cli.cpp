@@ -44,6 +44,8 @@ const char* const kUsageText =
     "\n"
     "Options:\n"
     "  --samples N    crease samples (default: the project's export sampling)\n"
+    "  --gap-samples K  samples along the boundary crease for the gap (default: the project's,\n"
+    "                 normally K = 100; compare gaps at the same K)\n"
     "  -h, --help     this text;  --version  the version\n"
     "\n"
     "Exit codes: 0 success, 1 bad input (the message says why), 2 usage error.\n";
@@ -59,6 +61,7 @@ struct Options {
     std::optional<std::string> format;
     std::optional<std::string> output;
     std::optional<int> samples;
+    std::optional<int> gapSamples;
     bool json = false;
     bool detail = false;
     bool apexOnAxis = false;
@@ -109,6 +112,8 @@ Options parse(const std::vector<std::string>& arguments) {
             options.output = value();
         } else if (a == "--samples") {
             options.samples = parsePositiveInt(value(), a);
+        } else if (a == "--gap-samples") {
+            options.gapSamples = parsePositiveInt(value(), a);
         } else if (a == "--json") {
             options.json = true;
         } else if (a == "--detail") {
@@ -174,6 +179,9 @@ Sampling samplingFor(const Project& project, const Options& options) {
     Sampling sampling = project.exportSampling;
     if (options.samples) {
         sampling.creaseSamples = *options.samples;
+    }
+    if (options.gapSamples) {
+        sampling.gapSamples = *options.gapSamples;
     }
     sampling.validate();
     return sampling;

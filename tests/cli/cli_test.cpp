@@ -225,6 +225,13 @@ TEST(Cli, EvaluateDetailListsGapSamplesAndCollisions) {
             .out);
     EXPECT_EQ(thick[0]["collisions"]["model_pairs"], 0);
     EXPECT_EQ(run({"evaluate", kExample, "--contact-tolerance", "-1"}).code, 2);
+    // The gap's sample count is a setting; the mean depends on it slightly (math.md §5.2).
+    const auto coarse = nlohmann::json::parse(
+        run({"evaluate", kExample, "--frame", "dome", "--json", "--detail", "--gap-samples", "25"})
+            .out);
+    EXPECT_EQ(coarse[0]["gap_per_sample"].size(), 25u);
+    EXPECT_GT(coarse[0]["gap_mean_mm"].get<double>(), frames[1]["gap_mean_mm"].get<double>());
+    EXPECT_EQ(run({"evaluate", kExample, "--gap-samples", "1"}).code, 1);
 }
 
 TEST(Cli, OptimizePoseRestoresAPerturbedProject) {
