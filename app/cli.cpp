@@ -46,7 +46,6 @@ const char* const kUsageText =
     "  --samples N    crease samples (default: the project's export sampling)\n"
     "  --gap-samples COUNT  samples along the boundary crease for the gap (default: the\n"
     "                 project's, normally 100; compare gaps at the same count)\n"
-    "                 normally K = 100; compare gaps at the same K)\n"
     "  -h, --help     this text;  --version  the version\n"
     "\n"
     "Exit codes: 0 success, 1 bad input (the message says why), 2 usage error.\n";
