@@ -118,6 +118,31 @@ TEST(GapEvaluator, AcceleratedSearchEqualsBruteForceAndJacobianEqualsDifferences
     }
 }
 
+TEST(GapEvaluator, MaterialJacobianEqualsDifferences) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    const SegmentShape shape = builder.build(test::referenceFold("closed"));
+    GapEvaluator evaluator;
+    evaluator.reset(shape, 6, 50, GapDefinition::Material);
+    const ReducedPose pose{0.3, -0.4, 5.0, -7.0};
+    GapEvaluator::Jacobian jacobian;
+    evaluator.evaluate(pose, &jacobian);
+    for (int p = 0; p < 4; ++p) {
+        const double h = 1e-6;
+        ReducedPose up = pose, down = pose;
+        double* upValue[] = {&up.a, &up.b, &up.tx, &up.ty};
+        double* downValue[] = {&down.a, &down.b, &down.tx, &down.ty};
+        *upValue[p] += h;
+        *downValue[p] -= h;
+        evaluator.evaluate(up, nullptr);
+        const std::vector<double> plus = evaluator.distances();
+        evaluator.evaluate(down, nullptr);
+        const std::vector<double> minus = evaluator.distances();
+        for (int k = 0; k < evaluator.sampleCount(); ++k) {
+            EXPECT_NEAR(jacobian(k, p), (plus[k] - minus[k]) / (2 * h), 1e-6) << p << " " << k;
+        }
+    }
+}
+
 struct OptimumCase {
     const char* key;
     double mean, meanTolerance, max, maxTolerance;

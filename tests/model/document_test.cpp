@@ -20,9 +20,13 @@ TEST(Document, OpensTheExampleOnTheFinalKeyFrame) {
     EXPECT_EQ(document.currentKeyFrame(), 2);
     EXPECT_EQ(document.displayName(), "origami-sphere-6.rfold");
     EXPECT_NEAR(document.currentEvaluation().gap.mean, 0.0381, 0.0005);  // n = 41
+    // The evaluation the views show carries the collisions and both gap definitions.
+    EXPECT_FALSE(document.currentEvaluation().collisions.empty());
+    EXPECT_GE(document.currentEvaluation().materialGap.mean, document.currentEvaluation().gap.mean);
     document.setCurrentKeyFrame(1);
     EXPECT_EQ(current.count(), 2);
     EXPECT_NEAR(document.currentEvaluation().gap.mean, 0.4377, 0.001);
+    EXPECT_TRUE(document.currentEvaluation().collisions.empty());
     document.setCurrentKeyFrame(7);  // out of range: ignored
     EXPECT_EQ(document.currentKeyFrame(), 1);
 }
