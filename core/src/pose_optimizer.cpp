@@ -205,7 +205,7 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
     // finds the basin; its linear convergence on this large-residual problem is not worth
     // following to the end when the polish minimises the mean anyway.
     const double leastSquaresTolerance =
-        m_options.polishMean ? std::max(m_options.gapTolerance, 1e-5) : m_options.gapTolerance;
+        m_options.polishMean ? std::max(m_options.gapTolerance, 1e-3) : m_options.gapTolerance;
     Eigen::MatrixXd trialJacobian(samples, dims);
     Eigen::VectorXd trialResidual(samples);
     double lambda = -1.0;
@@ -357,6 +357,7 @@ PoseOptimization PoseOptimizer::optimize(const SegmentShape& shape, const Crease
     struct Candidate {
         PoseStart label;
         ReducedPose reduced;
+        double gap = 0.0;  // mean gap at the start
     };
     std::vector<Candidate> candidates{{PoseStart::Given, reducedFromPose(start)}};
     if (m_options.tryAllStarts) {
@@ -369,17 +370,28 @@ PoseOptimization PoseOptimizer::optimize(const SegmentShape& shape, const Crease
             candidates.push_back({PoseStart::ScrewAxis, reducedFromPose(*guess)});
         }
     }
+    // The most promising start first (§5.5: "take the initial guess with the smallest gap"), and
+    // each start a fair share of the time left, so that a slow machine or a long first run
+    // cannot starve the other branch.
+    for (Candidate& candidate : candidates) {
+        candidate.gap = m_evaluator.evaluate(poseFromReduced(candidate.reduced));
+        ++m_evaluations;
+    }
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.gap < b.gap; });
     std::optional<Run> best;
     PoseStart bestStart = PoseStart::Given;
-    for (const Candidate& candidate : candidates) {
-        if (secondsNow() > deadline && best) {
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+        const double now = secondsNow();
+        if (now > deadline && best) {
             break;
         }
-        const Run run = runFrom(candidate.reduced, deadline);
+        const double share = (deadline - now) / static_cast<double>(candidates.size() - k);
+        const Run run = runFrom(candidates[k].reduced, now + std::max(share, 0.0));
         result.iterations += run.iterations;
         if (!best || run.mean < best->mean) {
             best = run;
-            bestStart = candidate.label;
+            bestStart = candidates[k].label;
         }
     }
     // A run never ends above where it started, so with the apex held on the axis the result is

@@ -16,6 +16,14 @@ namespace {
 
 using test::kDeg;
 
+// The default time limit (2 s) suits interactive use; the tests assert the optimum itself, which
+// must not depend on how fast the machine (or a sanitizer build) is.
+PoseOptimizerOptions unhurried() {
+    PoseOptimizerOptions options;
+    options.maxSeconds = 120.0;
+    return options;
+}
+
 // A shape that has nothing but its two boundary creases (all the gap metric reads): B− along x at
 // height `lift`, B+ along the 60° direction in the plane z = 0, both of length 200 mm.
 SegmentShape twoBoundaries(double lift, int points) {
@@ -156,7 +164,7 @@ TEST_P(ReferenceOptimum, FoundFromScratch) {
     const OptimumCase& c = GetParam();
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
     const SegmentShape shape = builder.build(test::referenceFold(c.key));
-    PoseOptimizer optimizer;
+    PoseOptimizer optimizer(unhurried());
     const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
     EXPECT_NEAR(result.gapAfter, c.mean, c.meanTolerance) << toString(result.stopReason);
     EXPECT_NEAR(result.maxGapAfter, c.max, c.maxTolerance);
@@ -178,7 +186,7 @@ INSTANTIATE_TEST_SUITE_P(Reference, ReferenceOptimum,
 TEST(PoseOptimizer, ReturnsToTheReferenceGapsFromPerturbedPoses) {
     const Project project = readProjectFile(ROTAFOLD_EXAMPLE_FILE);
     const SegmentBuilder builder = makeBuilder(project, project.exportSampling);
-    PoseOptimizerOptions options;
+    PoseOptimizerOptions options = unhurried();
     options.tryAllStarts = false;
     PoseOptimizer optimizer(options);
     std::mt19937 random(2026);
@@ -217,7 +225,7 @@ TEST(PoseOptimizer, ReturnsToTheReferenceGapsFromPerturbedPoses) {
 // math.md §7 test 15: the sheet centre held on the symmetry axis.
 TEST(PoseOptimizer, ApexOnAxisReferenceGaps) {
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
-    PoseOptimizerOptions options;
+    PoseOptimizerOptions options = unhurried();
     options.constraint = PoseConstraint::ApexOnAxis;
     PoseOptimizer optimizer(options);
     for (const auto& [key, mean, tolerance] :
@@ -229,7 +237,7 @@ TEST(PoseOptimizer, ApexOnAxisReferenceGaps) {
         EXPECT_LT(result.apexAxisDistance, 1e-9) << key;
     }
     // Free, the apex is off the axis by 2.19 mm (dome) and 0.17 mm (closed) (§5.7).
-    PoseOptimizer free;
+    PoseOptimizer free(unhurried());
     for (const auto& [key, distance] : {std::pair{"dome", 2.19}, std::pair{"closed", 0.17}}) {
         const SegmentShape shape = builder.build(test::referenceFold(key));
         const PoseOptimization result =
@@ -251,7 +259,7 @@ TEST(PoseOptimizer, VerificationSegments) {
     const Case cases[] = {{"A", test::creaseA(), test::constantFold(90, 0.0), 4.70},
                           {"B", test::creaseB(), test::constantFold(90, 0.0), 4.46},
                           {"C", test::creaseB(), test::foldC(), 4.07}};
-    PoseOptimizer optimizer;
+    PoseOptimizer optimizer(unhurried());
     for (const Case& c : cases) {
         const SegmentBuilder builder = test::builderFor(c.spec, 81);
         const SegmentShape shape = builder.build(c.fold);
@@ -264,7 +272,7 @@ TEST(PoseOptimizer, VerificationSegments) {
         EXPECT_LT(result.maxGapAfter, 19.0) << c.name;
         if (std::string(c.name) == "C") {
             EXPECT_NEAR(result.apexAxisDistance, 18.7, 0.1);
-            PoseOptimizerOptions options;
+            PoseOptimizerOptions options = unhurried();
             options.constraint = PoseConstraint::ApexOnAxis;
             PoseOptimizer held(options);
             EXPECT_NEAR(held.optimize(shape, builder.pattern(), result.pose).gapAfter, 6.45, 0.01);
@@ -275,7 +283,7 @@ TEST(PoseOptimizer, VerificationSegments) {
 // math.md §5.6: gap versus torsion, crease A, n = 81, optimised pose (mean / max).
 TEST(PoseOptimizer, GapVersusTorsionTable) {
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
-    PoseOptimizer optimizer;
+    PoseOptimizer optimizer(unhurried());
     struct Row {
         double rho, tau, mean, max;
     };
@@ -293,7 +301,7 @@ TEST(PoseOptimizer, GapVersusTorsionTable) {
 TEST(PoseOptimizer, FlatStateIsAlreadyClosed) {
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 41);
     const SegmentShape flat = builder.build(FoldParameters{});
-    PoseOptimizer optimizer;
+    PoseOptimizer optimizer(unhurried());
     const PoseOptimization result = optimizer.optimize(flat, builder.pattern(), SegmentPose{});
     EXPECT_EQ(result.stopReason, PoseStopReason::AlreadyClosed);
     EXPECT_LT(result.gapAfter, 1e-9);
@@ -325,7 +333,7 @@ TEST(PoseOptimizer, ScrewAxisGuessIsGated) {
 // the table's optima (crease A, τ = 0, n = 41).
 TEST(PoseOptimizer, ConstantFoldFamilyBothBranches) {
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 41);
-    PoseOptimizer optimizer;
+    PoseOptimizer optimizer(unhurried());
     for (const auto& [rho, mean] :
          {std::pair{60.0, 3.058}, std::pair{90.0, 4.699}, std::pair{100.0, 5.364},
           std::pair{110.0, 1.298}, std::pair{120.0, 1.175}, std::pair{130.0, 1.905}}) {
@@ -351,7 +359,7 @@ TEST(PoseOptimizer, NeverWorseThanItsStartAndRepeatable) {
         EXPECT_LE(result.gapAfter, result.gapBefore + 1e-12) << "trial " << trial;
     }
     // Reusing the optimiser (its buffers) does not change the answer.
-    PoseOptimizer optimizer;
+    PoseOptimizer optimizer(unhurried());
     const PoseOptimization first = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
     optimizer.optimize(builder.build(test::referenceFold("closed")), builder.pattern(),
                        SegmentPose{});
@@ -385,7 +393,7 @@ TEST(PoseOptimizer, RejectsBadOptions) {
 
 // Degenerate inputs terminate with a finite answer or a typed error.
 TEST(PoseOptimizer, DegenerateInputs) {
-    PoseOptimizer optimizer;
+    PoseOptimizer optimizer(unhurried());
     // Every vertex in one point: every copy coincides.
     {
         SegmentShape point = twoBoundaries(0.0, 5);
