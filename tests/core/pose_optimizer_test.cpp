@@ -79,6 +79,34 @@ TEST(GapDefinitions, MaterialIsNeverBelowThePaperMetric) {
     }
 }
 
+// The evaluator's Jacobian against central differences of the distances at `pose`. With
+// `skipKinks`, samples whose nearest polyline segment switches within ±h are left out.
+void expectJacobianMatchesDifferences(GapEvaluator& evaluator, const ReducedPose& pose,
+                                      double tolerance, bool skipKinks) {
+    GapEvaluator::Jacobian jacobian;
+    evaluator.evaluate(pose, &jacobian);
+    const std::vector<double> base = evaluator.distances();
+    const double h = 1e-6;
+    for (int p = 0; p < 4; ++p) {
+        ReducedPose up = pose, down = pose;
+        double* upValue[] = {&up.a, &up.b, &up.tx, &up.ty};
+        double* downValue[] = {&down.a, &down.b, &down.tx, &down.ty};
+        *upValue[p] += h;
+        *downValue[p] -= h;
+        evaluator.evaluate(up, nullptr);
+        const std::vector<double> plus = evaluator.distances();
+        evaluator.evaluate(down, nullptr);
+        const std::vector<double> minus = evaluator.distances();
+        for (int k = 0; k < evaluator.sampleCount(); ++k) {
+            if (skipKinks && std::abs(plus[k] + minus[k] - 2 * base[k]) > 1e-6) {
+                continue;
+            }
+            EXPECT_NEAR(jacobian(k, p), (plus[k] - minus[k]) / (2 * h), tolerance)
+                << "parameter " << p << " sample " << k;
+        }
+    }
+}
+
 TEST(GapEvaluator, AcceleratedSearchEqualsBruteForceAndJacobianEqualsDifferences) {
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 161);
     const SegmentShape shape = builder.build(test::referenceFold("dome"));
@@ -88,8 +116,7 @@ TEST(GapEvaluator, AcceleratedSearchEqualsBruteForceAndJacobianEqualsDifferences
     std::uniform_real_distribution<double> angle(-0.6, 0.6), shift(-20.0, 20.0);
     for (int trial = 0; trial < 20; ++trial) {
         const ReducedPose pose{angle(random), angle(random), shift(random), shift(random)};
-        GapEvaluator::Jacobian jacobian;
-        evaluator.evaluate(pose, &jacobian);
+        evaluator.evaluate(pose, nullptr);
         const SegmentPose world = poseFromReduced(pose);
         const Eigen::Isometry3d neighbour = segmentCopyTransform(world, 1, 6);
         std::vector<Eigen::Vector3d> target;
@@ -101,28 +128,7 @@ TEST(GapEvaluator, AcceleratedSearchEqualsBruteForceAndJacobianEqualsDifferences
                 pointToPolylineDistance(world.apply(evaluator.leftSamples()[k]), target);
             ASSERT_NEAR(evaluator.distances()[k], brute, 1e-12) << "trial " << trial;
         }
-        // Central differences of the whole distance vector.
-        const std::vector<double> base = evaluator.distances();
-        for (int p = 0; p < 4; ++p) {
-            const double h = 1e-6;
-            ReducedPose up = pose, down = pose;
-            double* upValue[] = {&up.a, &up.b, &up.tx, &up.ty};
-            double* downValue[] = {&down.a, &down.b, &down.tx, &down.ty};
-            *upValue[p] += h;
-            *downValue[p] -= h;
-            evaluator.evaluate(up, nullptr);
-            const std::vector<double> plus = evaluator.distances();
-            evaluator.evaluate(down, nullptr);
-            const std::vector<double> minus = evaluator.distances();
-            for (int k = 0; k < evaluator.sampleCount(); ++k) {
-                const double difference = (plus[k] - minus[k]) / (2 * h);
-                // A sample whose nearest segment switches inside ±h has a kink; skip those.
-                if (std::abs(plus[k] + minus[k] - 2 * base[k]) > 1e-6) {
-                    continue;
-                }
-                EXPECT_NEAR(jacobian(k, p), difference, 1e-5) << "trial " << trial << " k " << k;
-            }
-        }
+        expectJacobianMatchesDifferences(evaluator, pose, 1e-5, true);
     }
 }
 
@@ -131,24 +137,7 @@ TEST(GapEvaluator, MaterialJacobianEqualsDifferences) {
     const SegmentShape shape = builder.build(test::referenceFold("closed"));
     GapEvaluator evaluator;
     evaluator.reset(shape, 6, 50, GapDefinition::Material);
-    const ReducedPose pose{0.3, -0.4, 5.0, -7.0};
-    GapEvaluator::Jacobian jacobian;
-    evaluator.evaluate(pose, &jacobian);
-    for (int p = 0; p < 4; ++p) {
-        const double h = 1e-6;
-        ReducedPose up = pose, down = pose;
-        double* upValue[] = {&up.a, &up.b, &up.tx, &up.ty};
-        double* downValue[] = {&down.a, &down.b, &down.tx, &down.ty};
-        *upValue[p] += h;
-        *downValue[p] -= h;
-        evaluator.evaluate(up, nullptr);
-        const std::vector<double> plus = evaluator.distances();
-        evaluator.evaluate(down, nullptr);
-        const std::vector<double> minus = evaluator.distances();
-        for (int k = 0; k < evaluator.sampleCount(); ++k) {
-            EXPECT_NEAR(jacobian(k, p), (plus[k] - minus[k]) / (2 * h), 1e-6) << p << " " << k;
-        }
-    }
+    expectJacobianMatchesDifferences(evaluator, ReducedPose{0.3, -0.4, 5.0, -7.0}, 1e-6, false);
 }
 
 struct OptimumCase {
