@@ -168,8 +168,10 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
     const int samples = m_evaluator.sampleCount();
 
     // Residuals r = distances and their Jacobian in the free parameters.
-    Eigen::MatrixXd jacobian(samples, dims);
-    Eigen::VectorXd residual(samples);
+    Eigen::MatrixXd& jacobian = m_buffers.jacobian;
+    Eigen::VectorXd& residual = m_buffers.residual;
+    jacobian.resize(samples, dims);
+    residual.resize(samples);
     auto evaluate = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd& j) {
         const Eigen::Vector4d full = fullParameters(x, apexOnAxis, m_apex);
         const ReducedPose pose{full[0], full[1], full[2], full[3]};
@@ -206,8 +208,10 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
     // following to the end when the polish minimises the mean anyway.
     const double leastSquaresTolerance =
         m_options.polishMean ? std::max(m_options.gapTolerance, 1e-3) : m_options.gapTolerance;
-    Eigen::MatrixXd trialJacobian(samples, dims);
-    Eigen::VectorXd trialResidual(samples);
+    Eigen::MatrixXd& trialJacobian = m_buffers.trialJacobian;
+    Eigen::VectorXd& trialResidual = m_buffers.trialResidual;
+    trialJacobian.resize(samples, dims);
+    trialResidual.resize(samples);
     double lambda = -1.0;
     bool converged = false;
     run.stopReason = PoseStopReason::IterationLimit;

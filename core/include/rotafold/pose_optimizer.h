@@ -93,7 +93,11 @@ private:
 
     PoseOptimizerOptions m_options;
     GapEvaluator m_evaluator;
-    GapEvaluator::Jacobian m_jacobian;
+    GapEvaluator::Jacobian m_jacobian;  // ∂d/∂(a, b, tx, ty) from the evaluator
+    struct Buffers {                    // the solver's, in the free parameters
+        Eigen::MatrixXd jacobian, trialJacobian;
+        Eigen::VectorXd residual, trialResidual;
+    } m_buffers;
     Eigen::Vector3d m_apex = Eigen::Vector3d::Zero();
     double m_lengthScale = 1.0;  // [mm], the boundary crease length
     int m_evaluations = 0;
