@@ -1,10 +1,12 @@
 // Pose optimisation and the two gap definitions (math.md §5.2–§5.7, §7 tests 12, 13, 15).
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <numbers>
 #include <random>
 
 #include "core/test_support.h"
+#include "rotafold/collision.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
 #include "rotafold/gap.h"
@@ -366,6 +368,48 @@ TEST(PoseOptimizer, StopsOnItsTimeLimit) {
     const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
     EXPECT_EQ(result.stopReason, PoseStopReason::TimeLimit);
     EXPECT_LE(result.gapAfter, result.gapBefore);
+}
+
+// Random designs, folds and start poses: the optimiser and the collision check always finish
+// with finite numbers, and the optimiser never ends above its start.
+TEST(PoseOptimizer, RandomDesignsFinishFiniteAndNeverWorse) {
+    std::mt19937 random(42);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    PoseOptimizerOptions options;
+    options.maxIterations = 60;
+    PoseOptimizer optimizer(options);
+    int built = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        CreasePatternSpec spec = test::creaseA();
+        spec.segmentCount = 3 + static_cast<int>(unit(random) * 10);
+        spec.creaseCurvature = {0.001 + 0.004 * unit(random), 0.001 + 0.004 * unit(random)};
+        spec.creaseStartAngle = (unit(random) - 0.5) * 0.6 * std::numbers::pi / spec.segmentCount;
+        FoldParameters fold;
+        for (int k = 0; k < 3; ++k) {
+            fold.foldAngle.push_back((20.0 + 150.0 * unit(random)) * kDeg);
+            fold.torsion.push_back((unit(random) - 0.5) * 8e-3);
+        }
+        SegmentShape shape;
+        std::unique_ptr<SegmentBuilder> builder;
+        try {
+            builder =
+                std::make_unique<SegmentBuilder>(CreasePattern(spec, 64), test::samplingWith(21));
+            shape = builder->build(fold);
+        } catch (const Error&) {
+            continue;  // a design the pattern refuses (the crease misses the rim) is fine
+        }
+        ++built;
+        const SegmentPose start =
+            poseFromReduced({unit(random) - 0.5, unit(random) - 0.5, 20 * (unit(random) - 0.5),
+                             20 * (unit(random) - 0.5)});
+        const PoseOptimization result = optimizer.optimize(shape, builder->pattern(), start);
+        ASSERT_TRUE(std::isfinite(result.gapAfter)) << "trial " << trial;
+        EXPECT_LE(result.gapAfter, result.gapBefore + 1e-12) << "trial " << trial;
+        EXPECT_TRUE(result.pose.rotation.coeffs().allFinite());
+        const CollisionReport collisions = findCollisions(shape, result.pose, spec.segmentCount);
+        EXPECT_TRUE(std::isfinite(collisions.maxDepth));
+    }
+    EXPECT_GT(built, 20);
 }
 
 TEST(PoseOptimizer, RejectsBadOptions) {
