@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace rotafold {
@@ -144,12 +145,56 @@ double maxFoldError(const SegmentShape& shape) {
     return worst * kDegrees;
 }
 
+namespace {
+
+// Axis-aligned bounds of a run of 2D segments; a segment pair can only cross where their boxes
+// overlap, so a whole run is skipped when the query's box misses it (pure pruning: the answer
+// is the one of the exhaustive test).
+struct Box2 {
+    Eigen::Vector2d lower = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d upper = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
+    void add(const Eigen::Vector2d& p) {
+        lower = lower.cwiseMin(p);
+        upper = upper.cwiseMax(p);
+    }
+    bool overlaps(const Box2& other) const {
+        return !((upper.array() < other.lower.array()).any() ||
+                 (other.upper.array() < lower.array()).any());
+    }
+};
+
+constexpr int kPruneRun = 16;  // segments per bounding box
+
+}  // namespace
+
 std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
     constexpr double kEps = 1e-9;
     std::vector<RulingCrossing> crossings;
     const int n = shape.creaseSampleCount;
+    // Boxes over runs of crease edges.
+    std::vector<Box2> creaseRuns;
+    for (int first = 0; first + 1 < n; first += kPruneRun) {
+        Box2 box;
+        for (int k = first; k <= std::min(first + kPruneRun, n - 1); ++k) {
+            box.add(shape.vertices2d[k]);
+        }
+        creaseRuns.push_back(box);
+    }
+    std::vector<Box2> rulingBoxes(n);
+    std::vector<Box2> rulingRuns;
     for (Side side : {Side::Left, Side::Right}) {
         const auto& rulings = shape.rulings(side);
+        rulingRuns.assign((n + kPruneRun - 1) / kPruneRun, Box2{});
+        for (int i = 0; i < n; ++i) {
+            rulingBoxes[i] = Box2{};
+            if (rulings[i].length > 0.0) {
+                rulingBoxes[i].add(shape.vertices2d[i]);
+                rulingBoxes[i].add(shape.vertices2d[i] +
+                                   rulings[i].length * rulings[i].direction2d);
+                rulingRuns[i / kPruneRun].add(rulingBoxes[i].lower);
+                rulingRuns[i / kPruneRun].add(rulingBoxes[i].upper);
+            }
+        }
         for (int i = 0; i < n; ++i) {
             const Ruling& first = rulings[i];
             if (first.length <= 0.0) {
@@ -157,35 +202,42 @@ std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
             }
             const Eigen::Vector2d& p = shape.vertices2d[i];
             const Eigen::Vector2d r = first.length * first.direction2d;
-            const Eigen::Vector2d pMin = p.cwiseMin(p + r), pMax = p.cwiseMax(p + r);
             // Against every later ruling of the same side.
-            for (int j = i + 1; j < n; ++j) {
-                const Ruling& second = rulings[j];
-                if (second.length <= 0.0) {
+            for (int run = i / kPruneRun; run < static_cast<int>(rulingRuns.size()); ++run) {
+                if (!rulingRuns[run].overlaps(rulingBoxes[i])) {
                     continue;
                 }
-                const Eigen::Vector2d& q = shape.vertices2d[j];
-                const Eigen::Vector2d s = second.length * second.direction2d;
-                const Eigen::Vector2d qMin = q.cwiseMin(q + s), qMax = q.cwiseMax(q + s);
-                if ((pMax.array() < qMin.array()).any() || (qMax.array() < pMin.array()).any()) {
-                    continue;
-                }
-                double t = 0.0, u = 0.0;
-                if (intersect(p, r, q, s, t, u) && t > kEps && t < 1.0 - kEps && u > kEps &&
-                    u < 1.0 - kEps) {
-                    crossings.push_back({side, i, j, false, p + t * r});
+                for (int j = std::max(i + 1, run * kPruneRun);
+                     j < std::min(n, (run + 1) * kPruneRun); ++j) {
+                    const Ruling& second = rulings[j];
+                    if (second.length <= 0.0 || !rulingBoxes[j].overlaps(rulingBoxes[i])) {
+                        continue;
+                    }
+                    const Eigen::Vector2d& q = shape.vertices2d[j];
+                    const Eigen::Vector2d s = second.length * second.direction2d;
+                    double t = 0.0, u = 0.0;
+                    if (intersect(p, r, q, s, t, u) && t > kEps && t < 1.0 - kEps && u > kEps &&
+                        u < 1.0 - kEps) {
+                        crossings.push_back({side, i, j, false, p + t * r});
+                    }
                 }
             }
             // Against every crease edge not adjacent to the ruling's crease vertex.
-            for (int k = 0; k + 1 < n; ++k) {
-                if (k == i - 1 || k == i) {
+            for (int run = 0; run < static_cast<int>(creaseRuns.size()); ++run) {
+                if (!creaseRuns[run].overlaps(rulingBoxes[i])) {
                     continue;
                 }
-                const Eigen::Vector2d& q = shape.vertices2d[k];
-                const Eigen::Vector2d s = shape.vertices2d[k + 1] - q;
-                double t = 0.0, u = 0.0;
-                if (intersect(p, r, q, s, t, u) && t > kEps && t <= 1.0 && u >= 0.0 && u <= 1.0) {
-                    crossings.push_back({side, i, k, true, p + t * r});
+                for (int k = run * kPruneRun; k < std::min((run + 1) * kPruneRun, n - 1); ++k) {
+                    if (k == i - 1 || k == i) {
+                        continue;
+                    }
+                    const Eigen::Vector2d& q = shape.vertices2d[k];
+                    const Eigen::Vector2d s = shape.vertices2d[k + 1] - q;
+                    double t = 0.0, u = 0.0;
+                    if (intersect(p, r, q, s, t, u) && t > kEps && t <= 1.0 && u >= 0.0 &&
+                        u <= 1.0) {
+                        crossings.push_back({side, i, k, true, p + t * r});
+                    }
                 }
             }
         }

@@ -1,6 +1,8 @@
 // The forward mode on the verification segments: math.md §7 tests 3–8 and the reference states.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 #include <set>
 
@@ -238,6 +240,64 @@ TEST(SegmentBuilder, CrossingRulingsAreDetected) {  // test 11
         EXPECT_TRUE(CreasePattern(test::creaseA()).contains(c.location));
     }
     EXPECT_EQ(findRulingCrossings(builder.build(test::constantFold(60, 2e-3))).size(), 0u);
+}
+
+// The pruned crossing search against the exhaustive one (every ruling pair of a side, every
+// non-adjacent crease edge) on random folds, many of them invalid.
+TEST(SegmentBuilder, CrossingSearchEqualsExhaustiveTest) {
+    std::mt19937 random(9);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const SegmentBuilder builder = test::builderFor(test::creaseB(), 81);
+    auto crosses = [](const Eigen::Vector2d& p, const Eigen::Vector2d& r, const Eigen::Vector2d& q,
+                      const Eigen::Vector2d& s, bool openEnd) {
+        const double denominator = r.x() * s.y() - r.y() * s.x();
+        if (std::abs(denominator) < 1e-15) {
+            return false;
+        }
+        const Eigen::Vector2d d = q - p;
+        const double t = (d.x() * s.y() - d.y() * s.x()) / denominator;
+        const double u = (d.x() * r.y() - d.y() * r.x()) / denominator;
+        return openEnd ? (t > 1e-9 && t <= 1.0 && u >= 0.0 && u <= 1.0)
+                       : (t > 1e-9 && t < 1 - 1e-9 && u > 1e-9 && u < 1 - 1e-9);
+    };
+    std::size_t total = 0;
+    for (int trial = 0; trial < 30; ++trial) {
+        FoldParameters fold;
+        for (int k = 0; k < 4; ++k) {
+            fold.foldAngle.push_back((20 + 150 * unit(random)) * kDeg);
+            fold.torsion.push_back((unit(random) - 0.5) * 1.2e-2);
+        }
+        const SegmentShape shape = builder.build(fold);
+        std::size_t expected = 0;
+        const int n = shape.creaseSampleCount;
+        for (Side side : {Side::Left, Side::Right}) {
+            const auto& rulings = shape.rulings(side);
+            for (int i = 0; i < n; ++i) {
+                if (rulings[i].length <= 0.0) {
+                    continue;
+                }
+                const Eigen::Vector2d p = shape.vertices2d[i];
+                const Eigen::Vector2d r = rulings[i].length * rulings[i].direction2d;
+                for (int j = i + 1; j < n; ++j) {
+                    if (rulings[j].length > 0.0 &&
+                        crosses(p, r, shape.vertices2d[j],
+                                rulings[j].length * rulings[j].direction2d, false)) {
+                        ++expected;
+                    }
+                }
+                for (int k = 0; k + 1 < n; ++k) {
+                    if (k != i - 1 && k != i &&
+                        crosses(p, r, shape.vertices2d[k],
+                                shape.vertices2d[k + 1] - shape.vertices2d[k], true)) {
+                        ++expected;
+                    }
+                }
+            }
+        }
+        EXPECT_EQ(findRulingCrossings(shape).size(), expected) << "trial " << trial;
+        total += expected;
+    }
+    EXPECT_GT(total, 1000u);  // the sample is rich in crossings
 }
 
 TEST(SegmentBuilder, FocalMarginOfTheFlatLimitMatchesAppendix) {
