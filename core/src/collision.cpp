@@ -119,22 +119,7 @@ void crossingInterval(const Triangle3& t, const double (&distance)[3], double ep
     }
 }
 
-struct Box {
-    Eigen::Vector3d lower = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector3d upper = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
-    void add(const Eigen::Vector3d& p) {
-        lower = lower.cwiseMin(p);
-        upper = upper.cwiseMax(p);
-    }
-    void add(const Box& other) {
-        lower = lower.cwiseMin(other.lower);
-        upper = upper.cwiseMax(other.upper);
-    }
-    bool overlaps(const Box& other, double margin) const {
-        return (lower.array() <= other.upper.array() + margin).all() &&
-               (other.lower.array() <= upper.array() + margin).all();
-    }
-};
+using Box = Eigen::AlignedBox3d;
 
 // A bounding-volume hierarchy (axis-aligned boxes, median split) over triangles.
 class BoxTree {
@@ -150,7 +135,7 @@ public:
     }
 
     template <typename Visit>
-    void query(const Box& box, double margin, Visit&& visit) const {
+    void query(const Box& box, Visit&& visit) const {
         if (m_nodes.empty()) {
             return;
         }
@@ -159,12 +144,12 @@ public:
         stack[top++] = 0;
         while (top > 0) {
             const Node& node = m_nodes[stack[--top]];
-            if (!node.box.overlaps(box, margin)) {
+            if (!node.box.intersects(box)) {
                 continue;
             }
             if (node.left < 0) {
                 for (int k = node.first; k < node.last; ++k) {
-                    if (m_boxes[m_order[k]].overlaps(box, margin)) {
+                    if (m_boxes[m_order[k]].intersects(box)) {
                         visit(m_order[k]);
                     }
                 }
@@ -188,8 +173,8 @@ private:
         m_nodes.emplace_back();
         Box box, centres;
         for (int k = first; k < last; ++k) {
-            box.add(m_boxes[m_order[k]]);
-            centres.add(0.5 * (m_boxes[m_order[k]].lower + m_boxes[m_order[k]].upper));
+            box.extend(m_boxes[m_order[k]]);
+            centres.extend(m_boxes[m_order[k]].center());
         }
         m_nodes[index].box = box;
         // The depth stays below 64 (the query stack) for any count: the split is the median.
@@ -199,13 +184,11 @@ private:
             return index;
         }
         int axis = 0;
-        (centres.upper - centres.lower).maxCoeff(&axis);
+        centres.sizes().maxCoeff(&axis);
         const int middle = (first + last) / 2;
-        std::nth_element(m_order.begin() + first, m_order.begin() + middle, m_order.begin() + last,
-                         [&](int a, int b) {
-                             return m_boxes[a].lower[axis] + m_boxes[a].upper[axis] <
-                                    m_boxes[b].lower[axis] + m_boxes[b].upper[axis];
-                         });
+        std::nth_element(
+            m_order.begin() + first, m_order.begin() + middle, m_order.begin() + last,
+            [&](int a, int b) { return m_boxes[a].center()[axis] < m_boxes[b].center()[axis]; });
         const int left = build(first, middle);
         const int right = build(middle, last);
         m_nodes[index].left = left;
@@ -331,11 +314,10 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
     std::vector<Box> boxes(triangleCount);
     for (int t = 0; t < triangleCount; ++t) {
         for (int k = 0; k < 3; ++k) {
-            boxes[t].add(world[triangles[t][k]]);
+            boxes[t].extend(world[triangles[t][k]]);
         }
     }
     const BoxTree tree(boxes);
-    const double margin = options.contactTolerance;
 
     // (faceA, copy, faceB) → the deepest collision of that face pair.
     std::map<std::tuple<int, int, int>, FaceCollision> byFacePair;
@@ -350,9 +332,12 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
             Box box;
             for (int k = 0; k < 3; ++k) {
                 moved[k] = spin * world[triangles[t][k]];
-                box.add(moved[k]);
+                box.extend(moved[k]);
             }
-            tree.query(box, margin, [&](int s) {
+            // Widened by the contact tolerance, as the triangle test is.
+            box.min().array() -= options.contactTolerance;
+            box.max().array() += options.contactTolerance;
+            tree.query(box, [&](int s) {
                 // Each unordered pair once: within the segment, and at the half turn, where
                 // (s, t) and (t, s) are rotations of each other.
                 if ((copy == 0 && s >= t) || (halfTurn && s > t)) {

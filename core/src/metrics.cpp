@@ -147,21 +147,10 @@ double maxFoldError(const SegmentShape& shape) {
 
 namespace {
 
-// Axis-aligned bounds of a run of 2D segments; a segment pair can only cross where their boxes
-// overlap, so a whole run is skipped when the query's box misses it (pure pruning: the answer
-// is the one of the exhaustive test).
-struct Box2 {
-    Eigen::Vector2d lower = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector2d upper = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
-    void add(const Eigen::Vector2d& p) {
-        lower = lower.cwiseMin(p);
-        upper = upper.cwiseMax(p);
-    }
-    bool overlaps(const Box2& other) const {
-        return !((upper.array() < other.lower.array()).any() ||
-                 (other.upper.array() < lower.array()).any());
-    }
-};
+// Boxes over runs of 2D segments: a segment pair can only cross where their boxes overlap, so a
+// whole run is skipped when the query's box misses it (pure pruning: the answer is the one of
+// the exhaustive test).
+using Box2 = Eigen::AlignedBox2d;
 
 constexpr int kPruneRun = 16;  // segments per bounding box
 
@@ -176,7 +165,7 @@ std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
     for (int first = 0; first + 1 < n; first += kPruneRun) {
         Box2 box;
         for (int k = first; k <= std::min(first + kPruneRun, n - 1); ++k) {
-            box.add(shape.vertices2d[k]);
+            box.extend(shape.vertices2d[k]);
         }
         creaseRuns.push_back(box);
     }
@@ -188,11 +177,10 @@ std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
         for (int i = 0; i < n; ++i) {
             rulingBoxes[i] = Box2{};
             if (rulings[i].length > 0.0) {
-                rulingBoxes[i].add(shape.vertices2d[i]);
-                rulingBoxes[i].add(shape.vertices2d[i] +
-                                   rulings[i].length * rulings[i].direction2d);
-                rulingRuns[i / kPruneRun].add(rulingBoxes[i].lower);
-                rulingRuns[i / kPruneRun].add(rulingBoxes[i].upper);
+                rulingBoxes[i].extend(shape.vertices2d[i]);
+                rulingBoxes[i].extend(shape.vertices2d[i] +
+                                      rulings[i].length * rulings[i].direction2d);
+                rulingRuns[i / kPruneRun].extend(rulingBoxes[i]);
             }
         }
         for (int i = 0; i < n; ++i) {
@@ -204,13 +192,13 @@ std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
             const Eigen::Vector2d r = first.length * first.direction2d;
             // Against every later ruling of the same side.
             for (int run = i / kPruneRun; run < static_cast<int>(rulingRuns.size()); ++run) {
-                if (!rulingRuns[run].overlaps(rulingBoxes[i])) {
+                if (!rulingRuns[run].intersects(rulingBoxes[i])) {
                     continue;
                 }
                 for (int j = std::max(i + 1, run * kPruneRun);
                      j < std::min(n, (run + 1) * kPruneRun); ++j) {
                     const Ruling& second = rulings[j];
-                    if (second.length <= 0.0 || !rulingBoxes[j].overlaps(rulingBoxes[i])) {
+                    if (second.length <= 0.0 || !rulingBoxes[j].intersects(rulingBoxes[i])) {
                         continue;
                     }
                     const Eigen::Vector2d& q = shape.vertices2d[j];
@@ -224,7 +212,7 @@ std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
             }
             // Against every crease edge not adjacent to the ruling's crease vertex.
             for (int run = 0; run < static_cast<int>(creaseRuns.size()); ++run) {
-                if (!creaseRuns[run].overlaps(rulingBoxes[i])) {
+                if (!creaseRuns[run].intersects(rulingBoxes[i])) {
                     continue;
                 }
                 for (int k = run * kPruneRun; k < std::min((run + 1) * kPruneRun, n - 1); ++k) {
