@@ -1,5 +1,6 @@
 # rotafold::core — Qt-free geometry, motion and file formats (Eigen, nlopt, nlohmann-json).
 add_library(rotafold_core STATIC
+    src/atomic_file.cpp
     src/collision.cpp
     src/crease_pattern.cpp
     src/error.cpp
@@ -12,6 +13,7 @@ add_library(rotafold_core STATIC
     src/project.cpp
     src/project_file.cpp
     src/metrics.cpp
+    src/motion.cpp
     src/pchip.cpp
     src/pose_optimizer.cpp
     src/sampling.cpp
@@ -24,4 +26,4 @@ set_target_properties(rotafold_core PROPERTIES AUTOMOC OFF AUTORCC OFF)
 target_include_directories(rotafold_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rotafold_core
     PUBLIC Eigen3::Eigen
-    PRIVATE nlohmann_json::nlohmann_json NLopt::nlopt_cxx rotafold_warnings)
+    PRIVATE nlohmann_json::nlohmann_json NLopt::nlopt_cxx Threads::Threads rotafold_warnings)

@@ -2,6 +2,7 @@
 # Links Qt6::Core and Qt6::Gui only, never Widgets or VTK.
 add_library(rotafold_model STATIC
     include/rotafold/model/document.h
+    src/commands.h
     src/document.cpp
 )
 add_library(rotafold::model ALIAS rotafold_model)

@@ -111,30 +111,6 @@ double signOf(double x, double fallback) {
 
 }  // namespace
 
-void writeTextFileAtomically(const std::filesystem::path& path, const std::string& text) {
-    const std::filesystem::path temporary = path.string() + ".rotafold-tmp";
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (!out) {
-            throw Error("cannot write '" + path.string() +
-                        "': the folder does not exist or is not writable");
-        }
-        out << text;
-        out.flush();
-        if (!out) {
-            std::filesystem::remove(temporary);
-            throw Error("writing '" + path.string() +
-                        "' failed (disk full?); the old file is unchanged");
-        }
-    }
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error) {
-        std::filesystem::remove(temporary);
-        throw Error("cannot replace '" + path.string() + "': " + error.message());
-    }
-}
-
 std::string exportFold(const Project& project, const ExportOptions& options) {
     project.validate();
     if (options.keyFrames.empty()) {
@@ -214,7 +190,8 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
         frame["edges_assignment"] = assignment;
         frame["edges_foldAngle"] = foldAngle;
         frame["rotafold:key_frame_index"] = options.keyFrames[f];
-        frame["rotafold:time"] = key.time;
+        frame["rotafold:frame"] = key.frame;
+        frame["rotafold:time"] = project.frameTime(key.frame);
         const Eigen::Quaterniond& q = key.pose.rotation;
         frame["rotafold:pose"] =
             json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},

@@ -26,6 +26,9 @@ double endSlope(double h0, double h1, double m0, double m1) {
     }
     return d;
 }
+
+// PCHIP slopes from the interval lengths and the values.
+std::vector<double> slopesFromSteps(const std::vector<double>& steps, const std::vector<double>& y);
 }  // namespace
 
 Pchip::Pchip(std::vector<double> values, double length) : m_values(std::move(values)) {
@@ -52,31 +55,60 @@ Pchip::Pchip(std::vector<double> values, double length) : m_values(std::move(val
     }
     m_step = length / (count - 1);
     m_inverseStep = (count - 1) / length;
-    const double h = m_step;
+    // The exact step, not differences of positions: evenly spaced slopes stay bit-identical.
+    m_slopes = slopesFromSteps(std::vector<double>(count - 1, m_step), m_values);
+    buildCubics();
+}
+
+std::vector<double> pchipSlopes(const std::vector<double>& x, const std::vector<double>& y) {
+    ROTAFOLD_ASSERT(x.size() == y.size() && !x.empty(), "PCHIP needs as many positions as values");
+    std::vector<double> steps(x.size() - 1);
+    for (std::size_t k = 0; k + 1 < x.size(); ++k) {
+        steps[k] = x[k + 1] - x[k];
+        ROTAFOLD_ASSERT(steps[k] > 0.0, "PCHIP positions must increase strictly");
+    }
+    return slopesFromSteps(steps, y);
+}
+
+namespace {
+std::vector<double> slopesFromSteps(const std::vector<double>& steps,
+                                    const std::vector<double>& y) {
+    const auto count = static_cast<int>(y.size());
+    std::vector<double> slopes(y.size(), 0.0);
+    if (count == 1) {
+        return slopes;
+    }
     std::vector<double> secants(count - 1);
     for (int k = 0; k + 1 < count; ++k) {
-        secants[k] = (m_values[k + 1] - m_values[k]) / h;
+        secants[k] = (y[k + 1] - y[k]) / steps[k];
     }
     if (count == 2) {
-        m_slopes[0] = m_slopes[1] = secants[0];
-        buildCubics();
-        return;
+        slopes[0] = slopes[1] = secants[0];
+        return slopes;
     }
     for (int k = 1; k + 1 < count; ++k) {
         const double mPrev = secants[k - 1];
         const double mNext = secants[k];
         if (signOf(mPrev) != signOf(mNext) || mPrev == 0.0 || mNext == 0.0) {
-            m_slopes[k] = 0.0;
+            slopes[k] = 0.0;
         } else {
             // Weighted harmonic mean (Fritsch–Butland); with equal spacing w1 = w2 = 3h.
-            const double w1 = 3.0 * h;
-            const double w2 = 3.0 * h;
-            m_slopes[k] = (w1 + w2) / (w1 / mPrev + w2 / mNext);
+            const double w1 = 2.0 * steps[k] + steps[k - 1];
+            const double w2 = steps[k] + 2.0 * steps[k - 1];
+            slopes[k] = (w1 + w2) / (w1 / mPrev + w2 / mNext);
         }
     }
-    m_slopes[0] = endSlope(h, h, secants[0], secants[1]);
-    m_slopes[count - 1] = endSlope(h, h, secants[count - 2], secants[count - 3]);
-    buildCubics();
+    slopes[0] = endSlope(steps[0], steps[1], secants[0], secants[1]);
+    slopes[count - 1] =
+        endSlope(steps[count - 2], steps[count - 3], secants[count - 2], secants[count - 3]);
+    return slopes;
+}
+}  // namespace
+
+double hermite(double y0, double y1, double d0, double d1, double h, double u) {
+    const double u2 = u * u, u3 = u2 * u;
+    return (2.0 * u3 - 3.0 * u2 + 1.0) * y0 + (u3 - 2.0 * u2 + u) * h * d0 +
+           (-2.0 * u3 + 3.0 * u2) * y1 + (u3 - u2) * h * d1;
 }
 
 void Pchip::buildCubics() {

@@ -1,5 +1,6 @@
 #include "rotafold/project.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -11,6 +12,11 @@ void Project::validate() const {
     pattern.validate();
     editSampling.validate();
     exportSampling.validate();
+    if (motion.frameCount < 1 || motion.frameCount > kMaxFrameCount) {
+        throw InvalidInputError("the motion must have between 1 and " +
+                                std::to_string(kMaxFrameCount) + " frames (got " +
+                                std::to_string(motion.frameCount) + ")");
+    }
     if (keyFrames.empty()) {
         throw InvalidInputError("a project needs at least one key frame");
     }
@@ -22,14 +28,29 @@ void Project::validate() const {
         } catch (const InvalidInputError& error) {
             throw InvalidInputError(which + error.what());
         }
-        if (!std::isfinite(key.time)) {
-            throw InvalidInputError(which + "its time must be a finite number");
+        if (key.frame < 0 || key.frame >= motion.frameCount) {
+            throw InvalidInputError(which + "its frame " + std::to_string(key.frame) +
+                                    " is outside the motion (frames 0 to " +
+                                    std::to_string(motion.frameCount - 1) + ")");
         }
-        if (k > 0 && !(key.time > keyFrames[k - 1].time)) {
-            throw InvalidInputError(which + "key frame times must increase strictly");
+        if (k > 0 && !(key.frame > keyFrames[k - 1].frame)) {
+            throw InvalidInputError(which + "key frames must be at strictly increasing frames");
+        }
+        // Interpolation is per control point, so all key frames share the control points.
+        if (key.fold.foldAngle.size() != keyFrames[0].fold.foldAngle.size() ||
+            key.fold.torsion.size() != keyFrames[0].fold.torsion.size()) {
+            throw InvalidInputError(which + "it has " + std::to_string(key.fold.foldAngle.size()) +
+                                    " fold-angle and " + std::to_string(key.fold.torsion.size()) +
+                                    " torsion control values, the first key frame " +
+                                    std::to_string(keyFrames[0].fold.foldAngle.size()) + " and " +
+                                    std::to_string(keyFrames[0].fold.torsion.size()) +
+                                    "; all key frames need the same control points");
         }
         if (!key.pose.rotation.coeffs().allFinite() || !key.pose.translation.allFinite()) {
             throw InvalidInputError(which + "its pose contains NaN or Inf");
+        }
+        if (std::abs(key.pose.rotation.squaredNorm() - 1.0) > 1e-6) {
+            throw InvalidInputError(which + "its rotation is not a unit quaternion");
         }
     }
 }
@@ -47,6 +68,37 @@ std::optional<FoldParameters> Project::flatLimitDirection(int index) const {
         }
     }
     return std::nullopt;
+}
+
+double Project::frameTime(int frame) const {
+    return motion.frameCount > 1 ? static_cast<double>(frame) / (motion.frameCount - 1) : 0.0;
+}
+
+int Project::keyFrameAt(int frame) const {
+    const int index = keyFrameInsertionIndex(frame);
+    return index < static_cast<int>(keyFrames.size()) && keyFrames[index].frame == frame ? index
+                                                                                         : -1;
+}
+
+int Project::keyFrameInsertionIndex(int frame) const {
+    const auto it = std::lower_bound(keyFrames.begin(), keyFrames.end(), frame,
+                                     [](const KeyFrame& key, int f) { return key.frame < f; });
+    return static_cast<int>(it - keyFrames.begin());
+}
+
+const char* interpolationName(Interpolation interpolation) {
+    return interpolation == Interpolation::MonotoneCubic ? "monotone-cubic" : "linear";
+}
+
+Interpolation interpolationFromName(const std::string& name) {
+    if (name == "linear") {
+        return Interpolation::Linear;
+    }
+    if (name == "monotone-cubic") {
+        return Interpolation::MonotoneCubic;
+    }
+    throw InvalidInputError("unknown interpolation \"" + name +
+                            "\" (use \"linear\" or \"monotone-cubic\")");
 }
 
 }  // namespace rotafold

@@ -1,5 +1,6 @@
 #include "rotafold/project_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -151,7 +152,95 @@ SegmentPose readPose(const FieldReader& reader, const json& object, const std::s
     return pose;
 }
 
-Project readVersion1(const FieldReader& reader, const json& root) {
+// Version 1 placed key frames at times (0 = flat … 1 = final) in a motion without a frame count.
+// They become frames of the smallest motion with at least the prototype's 41 frames on which
+// every key lands exactly (or, failing that, 1001 frames, rounded).
+void migrateTimesToFrames(const FieldReader& reader, const std::vector<double>& times,
+                          Project& project) {
+    const double first = times.front(), last = times.back();
+    const double span = last - first;
+    auto normalised = [&](double t) {
+        // Times in [0, 1] keep their meaning; other ranges are mapped onto it.
+        if (first >= 0.0 && last <= 1.0) {
+            return t;
+        }
+        return span > 0.0 ? (t - first) / span : 0.0;
+    };
+    for (int frameCount : {41, 61, 81, 101, 121, 161, 201, 401, 1001}) {
+        bool exact = true;
+        for (double t : times) {
+            const double x = normalised(t) * (frameCount - 1);
+            exact = exact && std::abs(x - std::round(x)) < 1e-6;
+        }
+        if (exact || frameCount == 1001) {
+            project.motion.frameCount = frameCount;
+            break;
+        }
+    }
+    for (std::size_t k = 0; k < times.size(); ++k) {
+        const int frame =
+            static_cast<int>(std::lround(normalised(times[k]) * (project.motion.frameCount - 1)));
+        if (k > 0 && frame <= project.keyFrames[k - 1].frame) {
+            reader.fail("/key_frames/" + std::to_string(k) + "/time",
+                        "is too close to the previous key frame to become a frame of a " +
+                            std::to_string(project.motion.frameCount) + "-frame motion");
+        }
+        project.keyFrames[k].frame = frame;
+    }
+    // Version 1 allowed a constant (one value) next to a profile; a motion interpolates per
+    // control point, so constants are spread over the others' control points.
+    auto spread = [&](std::vector<double> FoldParameters::*field, const char* name) {
+        std::size_t count = 1;
+        for (const KeyFrame& key : project.keyFrames) {
+            count = std::max(count, (key.fold.*field).size());
+        }
+        for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
+            std::vector<double>& values = project.keyFrames[k].fold.*field;
+            if (values.size() == 1) {
+                values.assign(count, values[0]);
+            } else if (values.size() != count) {
+                reader.fail("/key_frames/" + std::to_string(k) + "/" + name,
+                            "has " + std::to_string(values.size()) +
+                                " control values where "
+                                "another key frame has " +
+                                std::to_string(count) +
+                                "; all key frames need the same control points");
+            }
+        }
+    };
+    spread(&FoldParameters::foldAngle, "fold_angle_rad");
+    spread(&FoldParameters::torsion, "torsion_per_mm");
+}
+
+MotionSettings readMotion(const FieldReader& reader, const json& object) {
+    const std::string path = "/motion";
+    MotionSettings motion;
+    if (!object.is_object()) {
+        reader.fail(path, "must be a JSON object");
+    }
+    motion.frameCount =
+        reader.integer(reader.member(object, path, "frame_count"), path + "/frame_count");
+    if (motion.frameCount < 1 || motion.frameCount > kMaxFrameCount) {
+        reader.fail(path + "/frame_count", "must be between 1 and " +
+                                               std::to_string(kMaxFrameCount) + " (got " +
+                                               std::to_string(motion.frameCount) + ")");
+    }
+    if (const json* v = reader.optionalMember(object, "interpolation")) {
+        const std::string name = reader.string(*v, path + "/interpolation");
+        reader.check(path + "/interpolation",
+                     [&] { motion.interpolation = interpolationFromName(name); });
+    }
+    if (const json* v = reader.optionalMember(object, "optimise_pose_every_frame")) {
+        if (!v->is_boolean()) {
+            reader.fail(path + "/optimise_pose_every_frame",
+                        "must be true or false (got " + std::string(v->type_name()) + ")");
+        }
+        motion.optimisePoseEveryFrame = v->get<bool>();
+    }
+    return motion;
+}
+
+Project readProject(const FieldReader& reader, const json& root, int version) {
     Project project;
     if (const json* title = reader.optionalMember(root, "title")) {
         project.title = reader.string(*title, "/title");
@@ -192,14 +281,18 @@ Project readVersion1(const FieldReader& reader, const json& root) {
                 readSampling(reader, *out, "/sampling/export", exportSampling());
         }
     }
+    if (version >= 2) {
+        project.motion = readMotion(reader, reader.member(root, "", "motion"));
+    }
 
     const json& keys = reader.member(root, "", "key_frames");
     if (!keys.is_array() || keys.empty()) {
         reader.fail("/key_frames", "must be a non-empty array of key frames");
     }
-    if (keys.size() > 100000) {
-        reader.fail("/key_frames", "has more than 100000 key frames");
+    if (keys.size() > static_cast<std::size_t>(kMaxFrameCount)) {
+        reader.fail("/key_frames", "has more key frames than a motion can have frames");
     }
+    std::vector<double> times;  // version 1
     for (std::size_t k = 0; k < keys.size(); ++k) {
         const std::string path = "/key_frames/" + std::to_string(k);
         const json& key = keys[k];
@@ -207,9 +300,21 @@ Project readVersion1(const FieldReader& reader, const json& root) {
         if (const json* name = reader.optionalMember(key, "name")) {
             frame.name = reader.string(*name, path + "/name");
         }
-        frame.time = reader.number(reader.member(key, path, "time"), path + "/time");
-        if (k > 0 && !(frame.time > project.keyFrames.back().time)) {
-            reader.fail(path + "/time", "key frame times must increase strictly");
+        if (version == 1) {
+            times.push_back(reader.number(reader.member(key, path, "time"), path + "/time"));
+            if (k > 0 && !(times[k] > times[k - 1])) {
+                reader.fail(path + "/time", "key frame times must increase strictly");
+            }
+        } else {
+            frame.frame = reader.integer(reader.member(key, path, "frame"), path + "/frame");
+            if (frame.frame < 0 || frame.frame >= project.motion.frameCount) {
+                reader.fail(path + "/frame", "must be a frame of the motion, 0 to " +
+                                                 std::to_string(project.motion.frameCount - 1) +
+                                                 " (got " + std::to_string(frame.frame) + ")");
+            }
+            if (k > 0 && !(frame.frame > project.keyFrames.back().frame)) {
+                reader.fail(path + "/frame", "key frames must be at strictly increasing frames");
+            }
         }
         frame.fold.foldAngle = reader.numbers(reader.member(key, path, "fold_angle_rad"),
                                               path + "/fold_angle_rad", 1, 1000);
@@ -219,6 +324,10 @@ Project readVersion1(const FieldReader& reader, const json& root) {
         frame.pose = readPose(reader, reader.member(key, path, "pose"), path + "/pose");
         project.keyFrames.push_back(std::move(frame));
     }
+    if (version == 1) {
+        migrateTimesToFrames(reader, times, project);
+    }
+    reader.check("/key_frames", [&] { project.validate(); });
     return project;
 }
 
@@ -280,7 +389,7 @@ Project parseProject(std::string_view text, const std::string& sourceName) {
                 std::to_string(kProjectFormatVersion) +
                 (version > kProjectFormatVersion ? " (the file is from a newer Rotafold)" : ""));
     }
-    return readVersion1(reader, root);
+    return readProject(reader, root, version);
 }
 
 std::string serializeProject(const Project& project) {
@@ -289,7 +398,7 @@ std::string serializeProject(const Project& project) {
         const Eigen::Quaterniond& q = key.pose.rotation;
         keys.push_back(nlohmann::ordered_json{
             {"name", key.name},
-            {"time", key.time},
+            {"frame", key.frame},
             {"fold_angle_rad", key.fold.foldAngle},
             {"torsion_per_mm", key.fold.torsion},
             {"pose", nlohmann::ordered_json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
@@ -312,6 +421,11 @@ std::string serializeProject(const Project& project) {
                                                {"curvature_per_mm", spec.creaseCurvature}}}}},
         {"sampling", nlohmann::ordered_json{{"edit", writeSampling(project.editSampling)},
                                             {"export", writeSampling(project.exportSampling)}}},
+        {"motion",
+         nlohmann::ordered_json{
+             {"frame_count", project.motion.frameCount},
+             {"interpolation", interpolationName(project.motion.interpolation)},
+             {"optimise_pose_every_frame", project.motion.optimisePoseEveryFrame}}},
         {"key_frames", keys}};
     return root.dump(2) + "\n";
 }
@@ -336,9 +450,10 @@ Project readProjectFile(const std::filesystem::path& path) {
     return parseProject(text.str(), source);
 }
 
-void writeProjectFile(const std::filesystem::path& path, const Project& project) {
+void writeProjectFile(const std::filesystem::path& path, const Project& project,
+                      const WriteFaultInjector& fault) {
     project.validate();
-    writeTextFileAtomically(path, serializeProject(project));
+    writeFileAtomically(path, serializeProject(project), fault);
 }
 
 }  // namespace rotafold

@@ -96,16 +96,18 @@ Eigen::Isometry3d segmentCopyTransform(const SegmentPose& pose, int copy, int se
 Eigen::Quaterniond slerpShortest(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to,
                                  double u) {
     Eigen::Vector4d q0 = from.coeffs(), q1 = to.coeffs();
-    double cosTheta = q0.dot(q1);
-    if (cosTheta < 0.0) {
+    if (q0.dot(q1) < 0.0) {
         q1 = -q1;
-        cosTheta = -cosTheta;
     }
+    // The half angle from chord lengths: accurate also for nearly equal rotations, where acos of
+    // the dot product loses half the digits. math.md §6.2 switches to normalised lerp below
+    // cos θ = 0.9995, which is not constant-speed (5e-5 relative at 0.04 rad); here lerp is
+    // used only once sin θ is too small to divide by, where the two agree to O(θ²) < 1e-12.
+    const double theta = 2.0 * std::atan2((q1 - q0).norm(), (q1 + q0).norm());
     Eigen::Vector4d q;
-    if (cosTheta > 0.9995) {
+    if (std::sin(theta) < 1e-6) {
         q = ((1.0 - u) * q0 + u * q1).normalized();
     } else {
-        const double theta = std::acos(cosTheta);
         q = (std::sin((1.0 - u) * theta) * q0 + std::sin(u * theta) * q1) / std::sin(theta);
     }
     Eigen::Quaterniond result;

@@ -1,4 +1,5 @@
-// Project file v1: exact round trips, atomic writes, and a clear error for every bad file.
+// Project file v2 (and the v1 migration): exact round trips, atomic writes, and a clear error for
+// every bad file.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -22,18 +23,48 @@ fs::path scratchDirectory() {
     return dir;
 }
 
-TEST(ProjectFile, ExampleHasTheReferenceKeyFrames) {
+const std::string kReferenceV1 = "reference/reference-motion-v1.rfold";
+
+TEST(ProjectFile, ExampleIsAMotionFromFlatToClosed) {
     const Project project = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
-    ASSERT_EQ(project.keyFrames.size(), 3u);
-    EXPECT_EQ(project.keyFrames[0].name, "flat");
-    EXPECT_EQ(project.keyFrames[1].name, "dome");
-    EXPECT_EQ(project.keyFrames[2].name, "closed");
+    EXPECT_EQ(project.motion.frameCount, 120);
+    EXPECT_EQ(project.motion.interpolation, Interpolation::Linear);
+    EXPECT_TRUE(project.motion.optimisePoseEveryFrame);
+    ASSERT_GE(project.keyFrames.size(), 3u);
+    EXPECT_EQ(project.keyFrames.front().name, "flat");
+    EXPECT_EQ(project.keyFrames.front().frame, 0);
+    EXPECT_EQ(project.keyFrames.back().name, "closed");
+    EXPECT_EQ(project.keyFrames.back().frame, 119);
     EXPECT_EQ(project.pattern.segmentCount, 6);
     EXPECT_EQ(project.exportSampling.creaseSamples, 161);
 }
 
-TEST(ProjectFile, ExampleReproducesTheReferenceGapsAndDevelopability) {
-    const Project project = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
+TEST(ProjectFile, VersionOneIsMigrated) {
+    // The reference project of math.md §5.7 in format version 1: key frames at times 0, 0.5, 1.
+    const Project project = readProjectFile(test::dataPath(kReferenceV1));
+    EXPECT_EQ(project.motion.frameCount, 41);  // the prototype's frame count
+    ASSERT_EQ(project.keyFrames.size(), 3u);
+    EXPECT_EQ(project.keyFrames[1].name, "dome");
+    EXPECT_EQ(project.keyFrames[1].frame, 20);
+    EXPECT_EQ(project.keyFrames[2].frame, 40);
+    EXPECT_EQ(project.motion.interpolation, Interpolation::Linear);
+    // Saved again it is version 2 and reads back identical.
+    const std::string text = serializeProject(project);
+    EXPECT_NE(text.find("\"version\": 2"), std::string::npos);
+    EXPECT_EQ(parseProject(text), project);
+
+    // Times that do not land on 41 frames pick a finer motion; constants spread over profiles.
+    auto json = test::readJson(kReferenceV1);
+    json["key_frames"][1]["time"] = 0.3125;
+    json["key_frames"][1]["torsion_per_mm"] = {0.0035};
+    const Project finer = parseProject(json.dump());
+    EXPECT_EQ(finer.motion.frameCount, 81);
+    EXPECT_EQ(finer.keyFrames[1].frame, 25);
+    EXPECT_EQ(finer.keyFrames[1].fold.torsion, std::vector<double>(5, 0.0035));
+}
+
+TEST(ProjectFile, ReferenceKeysReproduceTheReferenceGapsAndDevelopability) {
+    const Project project = readProjectFile(test::dataPath(kReferenceV1));
     const SegmentBuilder builder = makeBuilder(project, project.exportSampling);
     const FrameEvaluation dome = evaluateKeyFrame(builder, project, 1);
     const FrameEvaluation closed = evaluateKeyFrame(builder, project, 2);
@@ -59,9 +90,11 @@ TEST(ProjectFile, RoundTripIsExact) {
     // Awkward doubles survive too.
     Project odd = project;
     odd.title = "ünïcödé \"quoted\"\n";
-    odd.keyFrames[1].fold.torsion = {1e-300, -0.1 + 0.2, 3.0000000000000004e-3};
+    odd.keyFrames[1].fold.torsion = {1e-300, -0.1 + 0.2, 3.0000000000000004e-3, 0.0, -1e-3};
     odd.keyFrames[1].pose.translation = {1.0 / 3.0, -2.0 / 7.0, 0.0};
     odd.pattern.rim = RimShape::Arc;
+    odd.motion.interpolation = Interpolation::MonotoneCubic;
+    odd.motion.optimisePoseEveryFrame = false;
     EXPECT_EQ(parseProject(serializeProject(odd)), odd);
 }
 
@@ -72,17 +105,83 @@ TEST(ProjectFile, BundledExampleIsWrittenByteForByte) {
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_EQ(serializeProject(readProjectFile(path)), bytes);
     // Format and version come first, for people and tools that peek at the file.
-    EXPECT_EQ(bytes.rfind("{\n  \"format\": \"rotafold-project\",\n  \"version\": 1,", 0), 0u);
+    EXPECT_EQ(bytes.rfind("{\n  \"format\": \"rotafold-project\",\n  \"version\": 2,", 0), 0u);
+}
+
+std::string readBytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::size_t filesIn(const fs::path& folder) {
+    return static_cast<std::size_t>(
+        std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
 }
 
 TEST(ProjectFile, WriteIsAtomicAndReadable) {
-    const fs::path path = scratchDirectory() / "round-trip.rfold";
+    const fs::path folder = scratchDirectory() / "atomic";
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    const fs::path path = folder / "round-trip.rfold";
     const Project project = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
     writeProjectFile(path, project);
     EXPECT_EQ(readProjectFile(path), project);
-    EXPECT_FALSE(fs::exists(path.string() + ".rotafold-tmp"));
+    EXPECT_EQ(filesIn(folder), 1u);  // no temporary left behind
     // Writing into a folder that does not exist fails and leaves nothing behind.
-    EXPECT_THROW(writeProjectFile(scratchDirectory() / "missing" / "x.rfold", project), Error);
+    EXPECT_THROW(writeProjectFile(folder / "missing" / "x.rfold", project), Error);
+}
+
+TEST(ProjectFile, ASaveInterruptedAtAnyStepLeavesTheOldFileIntact) {
+    const fs::path folder = scratchDirectory() / "interrupted";
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    const fs::path path = folder / "project.rfold";
+    const Project old = readProjectFile(test::dataPath(kReferenceV1));
+    writeProjectFile(path, old);
+    const std::string oldBytes = readBytes(path);
+    // A project big enough to need several write chunks.
+    Project changed = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
+    changed.title = std::string(300000, 'x');
+    const std::string newBytes = serializeProject(changed);
+    ASSERT_GT(newBytes.size(), 4u * 65536u);
+
+    struct Failure {
+        WriteStep step;
+        int chunk;
+    };
+    std::vector<Failure> failures{{WriteStep::CreateTemporary, 0},
+                                  {WriteStep::Sync, 0},
+                                  {WriteStep::Close, 0},
+                                  {WriteStep::Rename, 0}};
+    for (int chunk = 0; chunk * 65536 < static_cast<int>(newBytes.size()); ++chunk) {
+        failures.push_back({WriteStep::WriteChunk, chunk});
+    }
+    for (const Failure& failure : failures) {
+        const auto fault = [&](WriteStep step, int chunk) {
+            return step == failure.step && chunk == failure.chunk;
+        };
+        try {
+            writeProjectFile(path, changed, fault);
+            ADD_FAILURE() << "the failing save reported success";
+        } catch (const Error& error) {
+            EXPECT_NE(std::string(error.what()).find("the file on disk is unchanged"),
+                      std::string::npos)
+                << error.what();
+        }
+        EXPECT_EQ(readBytes(path), oldBytes)
+            << "step " << static_cast<int>(failure.step) << " chunk " << failure.chunk;
+        EXPECT_EQ(filesIn(folder), 1u) << "a temporary was left behind";
+    }
+    // Failing to flush the folder after the rename: the new file is in place, and it is said.
+    EXPECT_THROW(
+        writeProjectFile(path, changed,
+                         [](WriteStep step, int) { return step == WriteStep::SyncFolder; }),
+        Error);
+    EXPECT_EQ(readBytes(path), newBytes);
+    // And an uninterrupted save replaces it.
+    writeProjectFile(path, old);
+    EXPECT_EQ(readBytes(path), oldBytes);
+    EXPECT_EQ(filesIn(folder), 1u);
 }
 
 TEST(ProjectFile, OlderVersionFieldsAreOptional) {

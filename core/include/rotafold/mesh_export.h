@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "rotafold/atomic_file.h"
 #include "rotafold/project.h"
 #include "rotafold/sampling.h"
 
@@ -20,8 +21,5 @@ struct ExportOptions {
 std::string exportFold(const Project& project, const ExportOptions& options);
 // OBJ text of one key frame: all N segments posed, one group per segment, per-face normals.
 std::string exportObj(const Project& project, int keyFrame, const Sampling& sampling);
-
-// Writes text next to the target and renames it into place. Throws Error on failure.
-void writeTextFileAtomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace rotafold

@@ -37,4 +37,10 @@ private:
     std::vector<std::array<double, 4>> m_cubics{{0.0, 0.0, 0.0, 0.0}};
 };
 
+// PCHIP slopes (the same Fritsch–Butland rule) at strictly increasing positions that need not be
+// evenly spaced: key frames in time (math.md §6). Monotone data give a monotone interpolant.
+std::vector<double> pchipSlopes(const std::vector<double>& x, const std::vector<double>& y);
+// The cubic Hermite interpolant through (0, y0) and (h, y1) with slopes d0, d1, at u·h, u ∈ [0, 1].
+double hermite(double y0, double y1, double d0, double d1, double h, double u);
+
 }  // namespace rotafold

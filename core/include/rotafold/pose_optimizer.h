@@ -38,16 +38,11 @@ struct PoseOptimizerOptions {
     // Also optimise from the identity and the screw-axis guess (both branches, open and
     // closed), not only from the given pose; the best result wins.
     bool tryAllStarts = true;
-    bool polishMean = true;   // after least squares, minimise the mean itself (nlopt)
-    int maxIterations = 200;  // per start and stage: LM iterations, polish evaluations
-    double maxSeconds = 2.0;  // wall-clock budget of one optimize() call
-    double stepTolerance =
-        1e-8;  // on the reduced parameters [rad, mm]  // on the reduced parameters [rad, mm]  // on
-               // the reduced parameters [rad, mm]  // on the reduced parameters [rad, mm]  // on
-               // the reduced parameters [rad, mm]
-    double gapTolerance = 1e-9;  // relative change of the objective   // relative change of the
-                                 // objective   // relative change of the objective   // relative
-                                 // change of the objective   // relative change of the objective
+    bool polishMean = true;       // after least squares, minimise the mean itself (nlopt)
+    int maxIterations = 200;      // per start and stage: LM iterations, polish evaluations
+    double maxSeconds = 2.0;      // wall-clock budget of one optimize() call
+    double stepTolerance = 1e-8;  // on the reduced parameters [rad, mm]
+    double gapTolerance = 1e-9;   // relative change of the objective
     // The screw-axis guess is used only when its angle is this close to 2π/N [rad] (§5.5).
     double screwAngleGate = 20.0 * 3.14159265358979323846 / 180.0;
 

@@ -1,5 +1,5 @@
 #pragma once
-// A Rotafold project: the crease pattern, the samplings and the key frames of the motion.
+// A Rotafold project: the crease pattern, the samplings and the motion (its key frames).
 
 #include <optional>
 #include <string>
@@ -12,9 +12,29 @@
 
 namespace rotafold {
 
+// How fold angle, torsion and pose change between key frames (math.md §6).
+enum class Interpolation {
+    Linear,         // the paper's; always valid between valid keys in the bundled motions
+    MonotoneCubic,  // PCHIP in time, C¹ at keys; falls back to linear on an interval with an
+                    // invalid frame (§6.4: per-parameter cubics can make rulings cross)
+};
+
+// Upper bound of a motion's length; also bounds what a file can make us allocate.
+inline constexpr int kMaxFrameCount = 100000;
+
+struct MotionSettings {
+    int frameCount = 41;  // frames 0 … frameCount − 1; frame 0 is t = 0, the last t = 1
+    Interpolation interpolation = Interpolation::Linear;
+    // Re-optimise the pose of every interpolated frame (§6.2, recommended); key frames keep the
+    // pose stored with them.
+    bool optimisePoseEveryFrame = true;
+
+    bool operator==(const MotionSettings&) const = default;
+};
+
 struct KeyFrame {
     std::string name;
-    double time = 0.0;  // position in the motion, 0 = flat … 1 = final
+    int frame = 0;  // position in the motion, 0 … frameCount − 1
     FoldParameters fold;
     SegmentPose pose;
 
@@ -26,15 +46,28 @@ struct Project {
     CreasePatternSpec pattern;
     Sampling editSampling;                                 // while editing (interactive)
     Sampling exportSampling = rotafold::exportSampling();  // evaluation and export
-    std::vector<KeyFrame> keyFrames;
+    MotionSettings motion;
+    std::vector<KeyFrame> keyFrames;  // by increasing frame
 
     bool operator==(const Project&) const = default;
 
-    // Throws InvalidInputError naming the offending part (pattern, sampling, key frame).
+    // Throws InvalidInputError naming the offending part (pattern, sampling, motion, key frame).
     void validate() const;
-    // The flat-limit direction of key frame `index` (math.md §2.3): the next key frame's fold
-    // (or the previous one's) when this one is flat, nothing otherwise.
+    // The flat-limit direction of key frame `index` (math.md §2.3): the linear path tangent, i.e.
+    // the next key frame's fold (or the previous one's) when this one is flat, nothing otherwise.
     std::optional<FoldParameters> flatLimitDirection(int index) const;
+
+    // t = frame / (frameCount − 1), 0 for a one-frame motion.
+    double frameTime(int frame) const;
+    // The index of the key frame at `frame`, or −1 when the frame is interpolated.
+    int keyFrameAt(int frame) const;
+    // The index where a key frame at `frame` belongs to keep the list ordered.
+    int keyFrameInsertionIndex(int frame) const;
 };
+
+// Name of an interpolation mode in files and on the command line ("linear", "monotone-cubic").
+const char* interpolationName(Interpolation interpolation);
+// Throws InvalidInputError listing the accepted names.
+Interpolation interpolationFromName(const std::string& name);
 
 }  // namespace rotafold

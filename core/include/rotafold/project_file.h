@@ -5,12 +5,13 @@
 #include <string>
 #include <string_view>
 
+#include "rotafold/atomic_file.h"
 #include "rotafold/project.h"
 
 namespace rotafold {
 
 // The newest format version this build writes; it reads every version up to it.
-inline constexpr int kProjectFormatVersion = 1;
+inline constexpr int kProjectFormatVersion = 2;
 // Files larger than this are rejected before parsing.
 inline constexpr std::size_t kMaxProjectFileBytes = 64u << 20;
 
@@ -23,6 +24,8 @@ std::string serializeProject(const Project& project);
 Project readProjectFile(const std::filesystem::path& path);
 // Writes next to the target and renames over it, so a failure never leaves a half-written
 // file behind. Throws Error when the file cannot be written.
-void writeProjectFile(const std::filesystem::path& path, const Project& project);
+// `fault` is for tests that interrupt the save at each step (atomic_file.h).
+void writeProjectFile(const std::filesystem::path& path, const Project& project,
+                      const WriteFaultInjector& fault = {});
 
 }  // namespace rotafold

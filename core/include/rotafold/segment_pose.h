@@ -47,7 +47,7 @@ SegmentPose fixGauge(const SegmentPose& pose, const SegmentShape& shape,
 // World transform of segment copy k: Rz(2πk/N)·P.
 Eigen::Isometry3d segmentCopyTransform(const SegmentPose& pose, int copy, int segmentCount);
 
-// Shortest-path unit-quaternion slerp with normalised lerp when nearly parallel (§6.2).
+// Shortest-path unit-quaternion slerp, constant-speed down to sin θ = 1e-6 (§6.2).
 Eigen::Quaterniond slerpShortest(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to,
                                  double u);
 

@@ -1,53 +1,262 @@
 #include "rotafold/model/document.h"
 
-#include <QFileInfo>
+#include <signal.h>
 
+#include <QCoreApplication>
+#include <QCryptographicHash>
+#include <QDeadlineTimer>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QStandardPaths>
+#include <QThread>
+#include <cmath>
+
+#include "commands.h"
 #include "rotafold/error.h"
 #include "rotafold/project_file.h"
 
 namespace rotafold::model {
 
-Document::Document(QObject* parent) : QObject(parent) {}
+namespace {
 
-Document::~Document() = default;
+using Change = DocumentEditor::Change;
+
+// Human numbering in command texts: control points from 1 (at the apex), frames as on the
+// timeline (0 is the first).
+QString pointText(int point) {
+    return QString::number(point + 1);
+}
+
+void checkIndex(int index, int count, const char* what) {
+    if (index < 0 || index >= count) {
+        throw InvalidInputError(std::string("there is no ") + what + " " + std::to_string(index) +
+                                " (there are " + std::to_string(count) + ")");
+    }
+}
+
+QString sidecarPath(const QString& recoveryPath) {
+    return recoveryPath + ".json";
+}
+
+}  // namespace
+
+Document::Document(QObject* parent) : QObject(parent) {
+    m_recoveryDirectory =
+        QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation) + "/recovery";
+    connect(&m_undoStack, &QUndoStack::cleanChanged, this,
+            [this](bool clean) { emit modifiedChanged(!clean); });
+    connect(&m_autosaveTimer, &QTimer::timeout, this, &Document::autosaveNow);
+}
+
+Document::~Document() {
+    cancelMotionEvaluation();
+    joinWorker();
+    // A clean exit leaves no recovery file behind (unsaved changes were the user's choice).
+    removeRecoveryFile();
+}
 
 QString Document::displayName() const {
     return m_filePath.isEmpty() ? tr("untitled") : QFileInfo(m_filePath).fileName();
 }
+
+// ---- Files ------------------------------------------------------------------------------------
 
 void Document::open(const QString& path) {
     Project project = readProjectFile(path.toStdString());
     setProject(std::move(project), QFileInfo(path).absoluteFilePath());
 }
 
+std::unique_ptr<SegmentBuilder> Document::checkedBuilder(const Project& candidate) const {
+    candidate.validate();
+    return std::make_unique<SegmentBuilder>(makeBuilder(candidate, candidate.editSampling));
+}
+
 void Document::setProject(Project project, const QString& filePath) {
-    project.validate();
-    // Build everything first: a pattern that cannot be built must not replace the open one.
-    auto builder = std::make_unique<SegmentBuilder>(makeBuilder(project, project.editSampling));
-    const int last = static_cast<int>(project.keyFrames.size()) - 1;
-    auto current = std::make_unique<FrameEvaluation>(evaluateKeyFrame(*builder, project, last));
+    // Build first: a pattern that cannot be built must not replace the open one.
+    auto builder = checkedBuilder(project);
+    cancelMotionEvaluation();
+    removeRecoveryFile();
     m_project = std::move(project);
-    m_filePath = filePath;
     m_builder = std::move(builder);
-    m_current = std::move(current);
+    m_undoStack.clear();
+    m_undoStack.setClean();
+    const bool pathChanged = m_filePath != filePath;
+    m_filePath = filePath;
     // The final state first: it is what the user recognises.
-    m_currentKeyFrame = last;
+    m_currentFrame = m_project.keyFrames.back().frame;
+    m_current.reset();
+    m_currentEvaluator.clear();
+    m_motionFrames.clear();
+    ++m_revision;
+    m_autosavedRevision = m_revision;
+    scheduleMotionEvaluation();
+    if (pathChanged) {
+        emit filePathChanged(m_filePath);
+    }
     emit projectReplaced();
-    emit currentKeyFrameChanged(m_currentKeyFrame);
+    emit currentFrameChanged(m_currentFrame);
+}
+
+void Document::save() {
+    if (m_filePath.isEmpty()) {
+        throw Error("the project has no file yet; use Save As");
+    }
+    writeProjectFile(m_filePath.toStdString(), m_project);
+    m_undoStack.setClean();
+    removeRecoveryFile();
+    m_autosavedRevision = m_revision;
+}
+
+void Document::saveAs(const QString& path) {
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    writeProjectFile(absolute.toStdString(), m_project);
+    removeRecoveryFile();  // named after the old path
+    m_filePath = absolute;
+    m_undoStack.setClean();
+    m_autosavedRevision = m_revision;
+    emit filePathChanged(m_filePath);
+}
+
+// ---- Autosave and recovery --------------------------------------------------------------------
+
+void Document::setAutosaveInterval(int seconds) {
+    m_autosaveSeconds = std::max(0, seconds);
+    if (m_autosaveSeconds > 0) {
+        m_autosaveTimer.start(m_autosaveSeconds * 1000);
+    } else {
+        m_autosaveTimer.stop();
+    }
+}
+
+void Document::setRecoveryDirectory(const QString& directory) {
+    removeRecoveryFile();
+    m_recoveryDirectory = directory;
+}
+
+QString Document::recoveryFilePath() const {
+    // One file per document: the saved file's path hashed, or the process for an untitled one.
+    const QString key = m_filePath.isEmpty() ? QStringLiteral("untitled-%1-%2")
+                                                   .arg(QCoreApplication::applicationPid())
+                                                   .arg(reinterpret_cast<quintptr>(this), 0, 16)
+                                             : m_filePath;
+    const QString hash = QString::fromLatin1(
+        QCryptographicHash::hash(key.toUtf8(), QCryptographicHash::Sha1).toHex().left(16));
+    return m_recoveryDirectory + "/" + hash + ".rfold";
+}
+
+void Document::autosaveNow() {
+    if (!isModified() || m_autosavedRevision == m_revision || m_project.keyFrames.empty()) {
+        return;
+    }
+    const QString path = recoveryFilePath();
+    try {
+        if (!QDir().mkpath(m_recoveryDirectory)) {
+            throw Error("cannot create the recovery folder '" + m_recoveryDirectory.toStdString() +
+                        "'");
+        }
+        writeProjectFile(path.toStdString(), m_project);
+        const QJsonObject sidecar{
+            {"original_path", m_filePath},
+            {"saved_at", QDateTime::currentDateTimeUtc().toString(Qt::ISODate)},
+            {"pid", QCoreApplication::applicationPid()}};
+        writeFileAtomically(sidecarPath(path).toStdString(),
+                            QJsonDocument(sidecar).toJson().toStdString());
+        m_autosavedRevision = m_revision;
+    } catch (const std::exception& error) {
+        emit autosaveFailed(tr("Autosave failed: %1").arg(QString::fromUtf8(error.what())));
+    }
+}
+
+void Document::removeRecoveryFile() {
+    const QString path = recoveryFilePath();
+    QFile::remove(path);
+    QFile::remove(sidecarPath(path));
+}
+
+std::vector<RecoveryFile> Document::findRecoveryFiles(const QString& directory) {
+    std::vector<RecoveryFile> found;
+    const QDir folder(directory);
+    for (const QFileInfo& info : folder.entryInfoList({"*.rfold"}, QDir::Files, QDir::Time)) {
+        QFile sidecar(sidecarPath(info.absoluteFilePath()));
+        if (!sidecar.open(QIODevice::ReadOnly)) {
+            continue;  // a save in progress, or not ours
+        }
+        const QJsonObject meta = QJsonDocument::fromJson(sidecar.read(1 << 16)).object();
+        const auto pid = static_cast<qint64>(meta.value("pid").toDouble(-1));
+        // A live process is still working on it (another window or instance): not a crash.
+        if (pid > 0 && pid != QCoreApplication::applicationPid() &&
+            ::kill(static_cast<pid_t>(pid), 0) == 0) {
+            continue;
+        }
+        if (pid == QCoreApplication::applicationPid()) {
+            continue;
+        }
+        found.push_back({info.absoluteFilePath(), meta.value("original_path").toString(),
+                         QDateTime::fromString(meta.value("saved_at").toString(), Qt::ISODate)});
+    }
+    return found;
+}
+
+void Document::restore(const RecoveryFile& recovery) {
+    Project project = readProjectFile(recovery.recoveryPath.toStdString());
+    setProject(std::move(project), recovery.originalPath);
+    // Recovered work is unsaved work: mark it modified until the user saves.
+    m_undoStack.resetClean();
+    discardRecoveryFile(recovery);
+}
+
+void Document::discardRecoveryFile(const RecoveryFile& recovery) {
+    QFile::remove(recovery.recoveryPath);
+    QFile::remove(sidecarPath(recovery.recoveryPath));
+}
+
+// ---- Frames and evaluation --------------------------------------------------------------------
+
+void Document::setCurrentFrame(int frame) {
+    if (frame < 0 || frame >= frameCount() || frame == m_currentFrame) {
+        return;
+    }
+    m_currentFrame = frame;
+    m_current.reset();
+    emit currentFrameChanged(frame);
 }
 
 void Document::setCurrentKeyFrame(int index) {
-    if (index < 0 || index >= keyFrameCount() || index == m_currentKeyFrame) {
-        return;
+    if (index >= 0 && index < keyFrameCount()) {
+        setCurrentFrame(m_project.keyFrames[index].frame);
     }
-    m_currentKeyFrame = index;
-    rebuildCurrent();
-    emit currentKeyFrameChanged(index);
 }
 
-const FrameEvaluation& Document::currentEvaluation() const {
-    ROTAFOLD_ASSERT(m_current != nullptr, "no project is open");
+MotionEvaluationOptions Document::editOptions() const {
+    MotionEvaluationOptions options;
+    options.sampling = m_project.editSampling;
+    return options;
+}
+
+const FrameResult& Document::currentFrameResult() const {
+    ROTAFOLD_ASSERT(m_builder != nullptr, "no project is open");
+    if (!m_current) {
+        // Evaluated when asked for: a burst of edits (a drag, a script) costs one evaluation.
+        auto& self = const_cast<Document&>(*this);
+        self.evaluateCurrent();
+    }
     return *m_current;
+}
+
+void Document::evaluateCurrent() {
+    // The background results serve when they are current; otherwise this frame alone.
+    if (motionEvaluationCurrent() && m_currentFrame < static_cast<int>(m_motionFrames.size())) {
+        m_current = std::make_unique<FrameResult>(m_motionFrames[m_currentFrame]);
+        return;
+    }
+    MotionEvaluationOptions options = editOptions();
+    options.onlyFrames = {m_currentFrame};
+    options.threads = 1;
+    m_currentEvaluator.evaluate(m_project, options);
+    m_current = std::make_unique<FrameResult>(m_currentEvaluator.frames()[m_currentFrame]);
 }
 
 const SegmentBuilder& Document::editBuilder() const {
@@ -55,9 +264,324 @@ const SegmentBuilder& Document::editBuilder() const {
     return *m_builder;
 }
 
-void Document::rebuildCurrent() {
-    m_current = std::make_unique<FrameEvaluation>(
-        evaluateKeyFrame(*m_builder, m_project, m_currentKeyFrame));
+void Document::setBackgroundEvaluation(bool enabled) {
+    m_backgroundEvaluation = enabled;
+    if (!enabled) {
+        cancelMotionEvaluation();
+    } else {
+        scheduleMotionEvaluation();
+    }
+}
+
+void Document::cancelMotionEvaluation() {
+    m_evaluationPending = false;
+    m_cancel = true;
+}
+
+void Document::joinWorker() {
+    if (m_worker.joinable()) {
+        m_worker.join();
+    }
+}
+
+void Document::scheduleMotionEvaluation() {
+    if (!m_backgroundEvaluation || m_project.keyFrames.empty()) {
+        return;
+    }
+    if (m_worker.joinable()) {
+        // One worker at a time: stop the running one, start again when it has finished.
+        m_cancel = true;
+        m_evaluationPending = true;
+        return;
+    }
+    startMotionEvaluation();
+}
+
+void Document::startMotionEvaluation() {
+    m_cancel = false;
+    m_evaluationPending = false;
+    if (!m_motionEvaluator) {
+        m_motionEvaluator = std::make_unique<MotionEvaluator>();
+    }
+    const quint64 revision = m_revision;
+    m_worker = std::thread([this, project = m_project, options = editOptions(), revision] {
+        auto frames = std::make_shared<std::vector<FrameResult>>();
+        bool finished = false;
+        QString failure;
+        try {
+            const MotionEvaluationReport report = m_motionEvaluator->evaluate(
+                project, options, &m_cancel, [this](int done, int total) {
+                    QMetaObject::invokeMethod(
+                        this, [this, done, total] { emit motionEvaluationProgress(done, total); },
+                        Qt::QueuedConnection);
+                });
+            finished = !report.cancelled;
+            if (finished) {
+                *frames = m_motionEvaluator->frames();
+            }
+        } catch (const std::exception& error) {
+            failure = QString::fromUtf8(error.what());
+        }
+        QMetaObject::invokeMethod(
+            this,
+            [this, frames, finished, revision] {
+                joinWorker();
+                if (finished && revision == m_revision) {
+                    m_motionFrames = std::move(*frames);
+                    m_motionRevision = revision;
+                    emit motionEvaluationReady();
+                }
+                if (m_evaluationPending || (finished && revision != m_revision)) {
+                    scheduleMotionEvaluation();
+                }
+            },
+            Qt::QueuedConnection);
+    });
+}
+
+bool Document::waitForMotionEvaluation(int timeoutMilliseconds) {
+    if (!m_backgroundEvaluation) {
+        return false;
+    }
+    const QDeadlineTimer deadline(timeoutMilliseconds);
+    while (!motionEvaluationCurrent()) {
+        if (deadline.hasExpired()) {
+            return false;
+        }
+        if (!m_worker.joinable() && !m_evaluationPending) {
+            scheduleMotionEvaluation();
+        }
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+        QThread::msleep(1);
+    }
+    return true;
+}
+
+// ---- Edits ------------------------------------------------------------------------------------
+
+void Document::beginGesture() {
+    m_gesture = m_nextGesture++;
+}
+
+void Document::endGesture() {
+    m_gesture = 0;
+}
+
+void Document::changed(Change change, int keyIndex) {
+    ++m_revision;
+    m_current.reset();
+    if (change == Change::Pattern) {
+        // Cannot fail: every edit was checked on a copy before its command was pushed.
+        m_builder =
+            std::make_unique<SegmentBuilder>(makeBuilder(m_project, m_project.editSampling));
+    }
+    if (m_currentFrame >= frameCount()) {
+        m_currentFrame = frameCount() - 1;
+        emit currentFrameChanged(m_currentFrame);
+    }
+    scheduleMotionEvaluation();
+    switch (change) {
+        case Change::Pattern:
+            emit patternChanged();
+            break;
+        case Change::Motion:
+            emit motionSettingsChanged();
+            break;
+        case Change::KeyFrameAdded:
+            emit keyFrameAdded(keyIndex);
+            break;
+        case Change::KeyFrameRemoved:
+            emit keyFrameRemoved(keyIndex);
+            break;
+        case Change::KeyFrame:
+            emit keyFrameChanged(keyIndex);
+            break;
+    }
+}
+
+void Document::push(std::unique_ptr<QUndoCommand> command) {
+    m_undoStack.push(command.release());
+}
+
+namespace {
+
+// Pushes a value change after checking the changed project; a change to the same value pushes
+// nothing.
+template <class T>
+void pushValue(Document& document, const typename SetValueCommand<T>::Target& target, T value,
+               typename SetValueCommand<T>::Access access, const QString& text,
+               const std::function<void(const Project&)>& check) {
+    Project candidate = document.project();
+    T& slot = access(candidate);
+    if (slot == value) {
+        return;
+    }
+    slot = value;
+    check(candidate);
+    document.undoStack()->push(
+        new SetValueCommand<T>(document, target, std::move(value), std::move(access), text));
+}
+
+}  // namespace
+
+void Document::setFoldAngle(int keyIndex, int point, double radians) {
+    checkIndex(keyIndex, keyFrameCount(), "key frame");
+    checkIndex(point, static_cast<int>(m_project.keyFrames[keyIndex].fold.foldAngle.size()),
+               "fold-angle control point");
+    pushValue<double>(
+        *this,
+        {CommandId::FoldAngle, keyIndex * 100000 + point, m_gesture, Change::KeyFrame, keyIndex},
+        radians,
+        [keyIndex, point](Project& p) -> double& {
+            return p.keyFrames[keyIndex].fold.foldAngle[point];
+        },
+        tr("Change fold angle at point %1 of key frame %2")
+            .arg(pointText(point))
+            .arg(m_project.keyFrames[keyIndex].frame),
+        [](const Project& p) { p.validate(); });
+}
+
+void Document::setTorsion(int keyIndex, int point, double perMillimetre) {
+    checkIndex(keyIndex, keyFrameCount(), "key frame");
+    checkIndex(point, static_cast<int>(m_project.keyFrames[keyIndex].fold.torsion.size()),
+               "torsion control point");
+    pushValue<double>(
+        *this,
+        {CommandId::Torsion, keyIndex * 100000 + point, m_gesture, Change::KeyFrame, keyIndex},
+        perMillimetre,
+        [keyIndex, point](Project& p) -> double& {
+            return p.keyFrames[keyIndex].fold.torsion[point];
+        },
+        tr("Change torsion at point %1 of key frame %2")
+            .arg(pointText(point))
+            .arg(m_project.keyFrames[keyIndex].frame),
+        [](const Project& p) { p.validate(); });
+}
+
+void Document::setPose(int keyIndex, const SegmentPose& pose) {
+    checkIndex(keyIndex, keyFrameCount(), "key frame");
+    SegmentPose normalised = pose;
+    normalised.rotation.normalize();
+    pushValue<SegmentPose>(
+        *this, {CommandId::Pose, keyIndex, m_gesture, Change::KeyFrame, keyIndex}, normalised,
+        [keyIndex](Project& p) -> SegmentPose& { return p.keyFrames[keyIndex].pose; },
+        tr("Move the segment of key frame %1").arg(m_project.keyFrames[keyIndex].frame),
+        [](const Project& p) { p.validate(); });
+}
+
+void Document::setSegmentCount(int segments) {
+    pushValue<int>(
+        *this, {CommandId::SegmentCount, 0, m_gesture, Change::Pattern, -1}, segments,
+        [](Project& p) -> int& { return p.pattern.segmentCount; },
+        tr("Change the number of segments to %1").arg(segments),
+        [this](const Project& p) { checkedBuilder(p); });
+}
+
+void Document::setBoundaryCurvature(double perMillimetre) {
+    pushValue<double>(
+        *this, {CommandId::BoundaryCurvature, 0, m_gesture, Change::Pattern, -1}, perMillimetre,
+        [](Project& p) -> double& { return p.pattern.boundaryCurvature; },
+        tr("Change the boundary crease curvature"),
+        [this](const Project& p) { checkedBuilder(p); });
+}
+
+void Document::setCreaseCurvature(int point, double perMillimetre) {
+    checkIndex(point, static_cast<int>(m_project.pattern.creaseCurvature.size()),
+               "crease control point");
+    pushValue<double>(
+        *this, {CommandId::CreaseCurvature, point, m_gesture, Change::Pattern, -1}, perMillimetre,
+        [point](Project& p) -> double& { return p.pattern.creaseCurvature[point]; },
+        tr("Change crease curvature at point %1").arg(pointText(point)),
+        [this](const Project& p) { checkedBuilder(p); });
+}
+
+void Document::setInterpolation(Interpolation interpolation) {
+    pushValue<Interpolation>(
+        *this, {CommandId::Interpolation, 0, 0, Change::Motion, -1}, interpolation,
+        [](Project& p) -> Interpolation& { return p.motion.interpolation; },
+        interpolation == Interpolation::Linear ? tr("Interpolate linearly")
+                                               : tr("Interpolate with monotone cubics"),
+        [](const Project&) {});
+}
+
+void Document::setOptimisePoseEveryFrame(bool enabled) {
+    pushValue<bool>(
+        *this, {CommandId::OptimisePose, 0, 0, Change::Motion, -1}, enabled,
+        [](Project& p) -> bool& { return p.motion.optimisePoseEveryFrame; },
+        enabled ? tr("Optimise the pose in every frame") : tr("Interpolate the pose between keys"),
+        [](const Project&) {});
+}
+
+void Document::setFrameCount(int frames) {
+    pushValue<int>(
+        *this, {CommandId::FrameCount, 0, m_gesture, Change::Motion, -1}, frames,
+        [](Project& p) -> int& { return p.motion.frameCount; },
+        tr("Change the motion to %1 frames").arg(frames), [](const Project& p) { p.validate(); });
+}
+
+void Document::moveKeyFrame(int keyIndex, int frame) {
+    checkIndex(keyIndex, keyFrameCount(), "key frame");
+    pushValue<int>(
+        *this, {CommandId::MoveKeyFrame, keyIndex, m_gesture, Change::KeyFrame, keyIndex}, frame,
+        [keyIndex](Project& p) -> int& { return p.keyFrames[keyIndex].frame; },
+        tr("Move key frame %1 to frame %2").arg(m_project.keyFrames[keyIndex].frame).arg(frame),
+        [](const Project& p) { p.validate(); });
+}
+
+void Document::renameKeyFrame(int keyIndex, const QString& name) {
+    checkIndex(keyIndex, keyFrameCount(), "key frame");
+    pushValue<std::string>(
+        *this, {CommandId::RenameKeyFrame, keyIndex, 0, Change::KeyFrame, keyIndex},
+        name.toStdString(),
+        [keyIndex](Project& p) -> std::string& { return p.keyFrames[keyIndex].name; },
+        tr("Rename key frame %1 to “%2”").arg(m_project.keyFrames[keyIndex].frame).arg(name),
+        [](const Project&) {});
+}
+
+void Document::addKeyFrame(const KeyFrame& key) {
+    if (m_project.keyFrameAt(key.frame) >= 0) {
+        throw InvalidInputError("frame " + std::to_string(key.frame) + " is a key frame already");
+    }
+    Project candidate = m_project;
+    const int index = candidate.keyFrameInsertionIndex(key.frame);
+    candidate.keyFrames.insert(candidate.keyFrames.begin() + index, key);
+    candidate.validate();
+    push(std::make_unique<KeyFrameListCommand>(*this, index, key, true,
+                                               tr("Add key frame %1").arg(key.frame)));
+}
+
+void Document::removeKeyFrame(int keyIndex) {
+    checkIndex(keyIndex, keyFrameCount(), "key frame");
+    if (keyFrameCount() == 1) {
+        throw InvalidInputError("the last key frame cannot be removed: a motion needs one");
+    }
+    push(std::make_unique<KeyFrameListCommand>(
+        *this, keyIndex, m_project.keyFrames[keyIndex], false,
+        tr("Remove key frame %1").arg(m_project.keyFrames[keyIndex].frame)));
+}
+
+int Document::addFrameAsKeyFrame(int frame) {
+    checkIndex(frame, frameCount(), "frame");
+    if (m_project.keyFrameAt(frame) >= 0) {
+        throw InvalidInputError("frame " + std::to_string(frame) + " is a key frame already");
+    }
+    MotionEvaluationOptions options = editOptions();
+    options.onlyFrames = {frame};
+    options.threads = 1;
+    m_currentEvaluator.evaluate(m_project, options);
+    const FrameResult& result = m_currentEvaluator.frames()[frame];
+    KeyFrame key;
+    key.name = "frame " + std::to_string(frame);
+    key.frame = frame;
+    key.fold = result.state.fold;
+    key.pose = result.pose;
+    Project candidate = m_project;
+    const int index = candidate.keyFrameInsertionIndex(frame);
+    candidate.keyFrames.insert(candidate.keyFrames.begin() + index, key);
+    candidate.validate();
+    push(std::make_unique<KeyFrameListCommand>(*this, index, key, true,
+                                               tr("Add frame %1 as key frame").arg(frame)));
+    return index;
 }
 
 }  // namespace rotafold::model

@@ -1,15 +1,31 @@
 #pragma once
-// The open project as the GUI sees it: a QObject that owns the project, knows its file, and
-// tells observers what changed. Links QtCore only; widgets observe it and never own the data.
+// The open project as the GUI sees it: a QObject that owns the project and its undo stack, knows
+// its file, evaluates the motion in the background and tells observers what changed. Links QtCore
+// and QtGui only; widgets observe it and push edits through its methods, never own the data.
 
+#include <QDateTime>
 #include <QObject>
 #include <QString>
+#include <QTimer>
+#include <QUndoStack>
+#include <atomic>
 #include <memory>
+#include <thread>
+#include <vector>
 
-#include "rotafold/evaluation.h"
+#include "rotafold/motion.h"
 #include "rotafold/project.h"
 
 namespace rotafold::model {
+
+class DocumentEditor;
+
+// A recovery file left by a Rotafold that did not exit cleanly.
+struct RecoveryFile {
+    QString recoveryPath;  // the autosaved project
+    QString originalPath;  // the file it was autosaved for; empty for an untitled project
+    QDateTime savedAt;
+};
 
 class Document : public QObject {
     Q_OBJECT
@@ -19,37 +35,148 @@ public:
     ~Document() override;
 
     const Project& project() const { return m_project; }
+    QUndoStack* undoStack() { return &m_undoStack; }
     const QString& filePath() const { return m_filePath; }
     // The file name for titles ("untitled" when the project was never saved).
     QString displayName() const;
+    // Unsaved changes (the undo stack is away from its clean state).
+    bool isModified() const { return !m_undoStack.isClean(); }
 
-    // Reads a project file. Throws rotafold::Error (FileFormatError, GeometryError) and leaves the
-    // current project untouched when the file cannot be used.
+    // ---- Files -------------------------------------------------------------------------------
+    // Reads a project file (any supported version). Throws rotafold::Error (FileFormatError,
+    // GeometryError) and leaves the current project untouched when the file cannot be used.
     void open(const QString& path);
-    // Replaces the project (validated first; throws InvalidInputError and changes nothing).
+    // Replaces the project (validated first; throws InvalidInputError and changes nothing). The
+    // undo history is cleared; the project counts as unmodified.
     void setProject(Project project, const QString& filePath);
+    // Saves atomically (a failed save leaves the old file intact) and marks the document clean.
+    // Throws rotafold::Error with a message for the user; the project stays modified then.
+    void save();
+    void saveAs(const QString& path);
 
+    // ---- Autosave and recovery ---------------------------------------------------------------
+    // Autosaves every `seconds` (0 switches it off) into the recovery folder while modified.
+    void setAutosaveInterval(int seconds);
+    int autosaveInterval() const { return m_autosaveSeconds; }
+    void setRecoveryDirectory(const QString& directory);
+    const QString& recoveryDirectory() const { return m_recoveryDirectory; }
+    // Writes the recovery file now (what the timer does). Errors are reported by
+    // autosaveFailed(), never thrown: autosave must not interrupt the user.
+    void autosaveNow();
+    QString recoveryFilePath() const;
+    // Recovery files of sessions that ended without a clean exit (their process is gone).
+    static std::vector<RecoveryFile> findRecoveryFiles(const QString& directory);
+    // Opens a recovery file as a modified project that saves to its original path.
+    void restore(const RecoveryFile& recovery);
+    static void discardRecoveryFile(const RecoveryFile& recovery);
+
+    // ---- Frames and evaluation ---------------------------------------------------------------
+    int frameCount() const { return m_project.motion.frameCount; }
     int keyFrameCount() const { return static_cast<int>(m_project.keyFrames.size()); }
-    int currentKeyFrame() const { return m_currentKeyFrame; }
-    void setCurrentKeyFrame(int index);
+    int currentFrame() const { return m_currentFrame; }
+    void setCurrentFrame(int frame);
+    // The key frame at the current frame, or −1 when it is interpolated.
+    int currentKeyFrame() const { return m_project.keyFrameAt(m_currentFrame); }
+    void setCurrentKeyFrame(int index);  // jumps to that key frame's frame
 
-    // The current key frame built and measured at the editing sampling.
-    const FrameEvaluation& currentEvaluation() const;
+    // The current frame built and measured at the editing sampling (always up to date).
+    const FrameResult& currentFrameResult() const;
+    const FrameEvaluation& currentEvaluation() const { return currentFrameResult().evaluation; }
     const SegmentBuilder& editBuilder() const;
 
+    // Every frame at the editing sampling, from the last finished background evaluation; check
+    // motionEvaluationCurrent() to know whether it reflects the latest edit.
+    const std::vector<FrameResult>& motionFrames() const { return m_motionFrames; }
+    bool motionEvaluationCurrent() const { return m_motionRevision == m_revision; }
+    bool motionEvaluationRunning() const { return m_worker.joinable(); }
+    // Evaluates the whole motion in the background after every change (on by default).
+    void setBackgroundEvaluation(bool enabled);
+    // Blocks (processing events) until the background evaluation is current, for tests and the
+    // command line. Returns false on timeout.
+    bool waitForMotionEvaluation(int timeoutMilliseconds = 30000);
+    void cancelMotionEvaluation();
+
+    // ---- Edits: each pushes one undoable command ---------------------------------------------
+    // Edits validate first and throw InvalidInputError / GeometryError without changing anything.
+    // Between beginGesture() and endGesture() (a mouse drag) repeated edits of the same value
+    // merge into one command.
+    void beginGesture();
+    void endGesture();
+
+    void setFoldAngle(int keyIndex, int point, double radians);
+    void setTorsion(int keyIndex, int point, double perMillimetre);
+    void setPose(int keyIndex, const SegmentPose& pose);
+    void setSegmentCount(int segments);
+    void setBoundaryCurvature(double perMillimetre);
+    void setCreaseCurvature(int point, double perMillimetre);
+    void setInterpolation(Interpolation interpolation);
+    void setOptimisePoseEveryFrame(bool enabled);
+    void setFrameCount(int frames);
+    void addKeyFrame(const KeyFrame& key);
+    void removeKeyFrame(int keyIndex);
+    void moveKeyFrame(int keyIndex, int frame);
+    void renameKeyFrame(int keyIndex, const QString& name);
+    // Turns the frame into a key frame with its interpolated shape and its evaluated pose (the
+    // re-optimised one when "optimise pose in every frame" is on). Returns the new key's index.
+    int addFrameAsKeyFrame(int frame);
+
 signals:
-    // The whole project was replaced (opened or set).
+    // The whole project was replaced (opened, set, restored).
     void projectReplaced();
-    void currentKeyFrameChanged(int index);
+    void patternChanged();
+    void motionSettingsChanged();
+    void keyFrameAdded(int keyIndex);
+    void keyFrameRemoved(int keyIndex);
+    void keyFrameChanged(int keyIndex);
+    void currentFrameChanged(int frame);
+    // The current frame's result changed (after an edit or a frame change).
+    void currentFrameEvaluated();
+    void motionEvaluationProgress(int done, int total);
+    // motionFrames() now reflects the latest edit.
+    void motionEvaluationReady();
+    void modifiedChanged(bool modified);
+    void filePathChanged(const QString& path);
+    void autosaveFailed(const QString& message);
 
 private:
-    void rebuildCurrent();
+    friend class DocumentEditor;
+    enum class Change { Pattern, Motion, KeyFrameAdded, KeyFrameRemoved, KeyFrame };
+    // Called by the commands after they changed m_project.
+    void changed(Change change, int keyIndex = -1);
+    void push(std::unique_ptr<QUndoCommand> command);
+    // Throws when `candidate` is not a usable project; returns its editing builder.
+    std::unique_ptr<SegmentBuilder> checkedBuilder(const Project& candidate) const;
+    void evaluateCurrent();
+    void scheduleMotionEvaluation();
+    void startMotionEvaluation();
+    void joinWorker();
+    void removeRecoveryFile();
+    MotionEvaluationOptions editOptions() const;
 
     Project m_project;
     QString m_filePath;
-    int m_currentKeyFrame = 0;
+    QUndoStack m_undoStack;
+    int m_currentFrame = 0;
+    int m_gesture = 0;  // 0: no gesture; otherwise the id of the running one
+    int m_nextGesture = 1;
     std::unique_ptr<SegmentBuilder> m_builder;
-    std::unique_ptr<FrameEvaluation> m_current;
+    MotionEvaluator m_currentEvaluator;  // the current frame, on the GUI thread
+    std::unique_ptr<FrameResult> m_current;
+
+    // Background evaluation of every frame: one worker at a time on a copy of the project.
+    std::unique_ptr<MotionEvaluator> m_motionEvaluator;
+    std::vector<FrameResult> m_motionFrames;
+    std::thread m_worker;
+    std::atomic<bool> m_cancel{false};
+    bool m_backgroundEvaluation = true;
+    bool m_evaluationPending = false;
+    quint64 m_revision = 0;            // increases with every change of the project
+    quint64 m_motionRevision = ~0ull;  // the revision motionFrames() belongs to
+
+    QTimer m_autosaveTimer;
+    int m_autosaveSeconds = 0;
+    QString m_recoveryDirectory;
+    quint64 m_autosavedRevision = 0;
 };
 
 }  // namespace rotafold::model
