@@ -12,6 +12,10 @@ void Project::validate() const {
     pattern.validate();
     editSampling.validate();
     exportSampling.validate();
+    validateMotion();
+}
+
+void Project::validateMotion() const {
     if (motion.frameCount < 1 || motion.frameCount > kMaxFrameCount) {
         throw InvalidInputError("the motion must have between 1 and " +
                                 std::to_string(kMaxFrameCount) + " frames (got " +

@@ -1,38 +1,78 @@
-// The document model without widgets.
+// The document model without widgets: files, commands and undo, autosave and recovery, and the
+// background evaluation of the motion.
 #include <gtest/gtest.h>
 
+#include <QCoreApplication>
+#include <QDir>
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QSignalSpy>
+#include <QTemporaryDir>
+#include <random>
 
 #include "rotafold/error.h"
 #include "rotafold/model/document.h"
+#include "rotafold/project_file.h"
 
 namespace rotafold::model {
 namespace {
 
-TEST(Document, OpensTheExampleOnTheFinalKeyFrame) {
+// Signals and timers need an application object; one for the whole test program.
+QCoreApplication& application() {
+    static int argc = 1;
+    static char name[] = "rotafold_model_tests";
+    static char* argv[] = {name, nullptr};
+    static QCoreApplication app(argc, argv);
+    return app;
+}
+
+class DocumentTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        application();
+        ASSERT_TRUE(m_scratch.isValid());
+        document.setRecoveryDirectory(m_scratch.filePath("recovery"));
+    }
+    QString scratch(const QString& name) const { return m_scratch.filePath(name); }
+    std::string text() const { return serializeProject(document.project()); }
+
     Document document;
+
+private:
+    QTemporaryDir m_scratch;
+};
+
+TEST_F(DocumentTest, OpensTheExampleOnTheFinalKeyFrame) {
     QSignalSpy replaced(&document, &Document::projectReplaced);
-    QSignalSpy current(&document, &Document::currentKeyFrameChanged);
+    QSignalSpy current(&document, &Document::currentFrameChanged);
     document.open(ROTAFOLD_EXAMPLE_FILE);
     EXPECT_EQ(replaced.count(), 1);
     EXPECT_EQ(current.count(), 1);
-    EXPECT_EQ(document.keyFrameCount(), 3);
-    EXPECT_EQ(document.currentKeyFrame(), 2);
+    EXPECT_EQ(document.frameCount(), 120);
+    EXPECT_EQ(document.currentFrame(), 119);
+    EXPECT_EQ(document.currentKeyFrame(), document.keyFrameCount() - 1);
     EXPECT_EQ(document.displayName(), "origami-sphere-6.rfold");
+    EXPECT_FALSE(document.isModified());
     EXPECT_NEAR(document.currentEvaluation().gap.mean, 0.0381, 0.0005);  // n = 41
     // The evaluation the views show carries the collisions and both gap definitions.
     EXPECT_FALSE(document.currentEvaluation().collisions.empty());
     EXPECT_GE(document.currentEvaluation().materialGap.mean, document.currentEvaluation().gap.mean);
-    document.setCurrentKeyFrame(1);
+    document.setCurrentKeyFrame(1);  // the dome
     EXPECT_EQ(current.count(), 2);
+    EXPECT_EQ(document.currentFrame(), 60);
     EXPECT_NEAR(document.currentEvaluation().gap.mean, 0.4377, 0.001);
     EXPECT_TRUE(document.currentEvaluation().collisions.empty());
-    document.setCurrentKeyFrame(7);  // out of range: ignored
-    EXPECT_EQ(document.currentKeyFrame(), 1);
+    // An interpolated frame, its pose re-optimised.
+    document.setCurrentFrame(90);
+    EXPECT_EQ(document.currentKeyFrame(), -1);
+    EXPECT_TRUE(document.currentFrameResult().poseOptimization.has_value());
+    EXPECT_LE(document.currentEvaluation().gap.mean, 0.5);
+    document.setCurrentFrame(700);  // out of range: ignored
+    EXPECT_EQ(document.currentFrame(), 90);
 }
 
-TEST(Document, ABadFileLeavesTheOpenProjectAlone) {
-    Document document;
+TEST_F(DocumentTest, ABadFileLeavesTheOpenProjectAlone) {
     document.open(ROTAFOLD_EXAMPLE_FILE);
     const Project before = document.project();
     QSignalSpy replaced(&document, &Document::projectReplaced);
@@ -41,6 +81,289 @@ TEST(Document, ABadFileLeavesTheOpenProjectAlone) {
     EXPECT_THROW(document.open(ROTAFOLD_TEST_DATA_DIR "/no-such-file.rfold"), FileFormatError);
     EXPECT_EQ(replaced.count(), 0);
     EXPECT_EQ(document.project(), before);
+}
+
+TEST_F(DocumentTest, EveryEditIsAnUndoableCommandThatSaysWhatItDid) {
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    const std::string original = text();
+    QSignalSpy changed(&document, &Document::keyFrameChanged);
+    QSignalSpy modified(&document, &Document::modifiedChanged);
+    const int key = document.project().keyFrameAt(81);
+    ASSERT_GE(key, 0);
+    document.setFoldAngle(key, 2, 1.8);
+    EXPECT_EQ(document.undoStack()->undoText(), "Change fold angle at point 3 of key frame 81");
+    EXPECT_EQ(document.project().keyFrames[key].fold.foldAngle[2], 1.8);
+    ASSERT_EQ(changed.count(), 1);
+    EXPECT_EQ(changed.at(0).at(0).toInt(), key);
+    EXPECT_TRUE(document.isModified());
+    EXPECT_EQ(modified.count(), 1);
+
+    document.undoStack()->undo();
+    EXPECT_EQ(text(), original);
+    EXPECT_EQ(changed.count(), 2);
+    EXPECT_FALSE(document.isModified());
+
+    document.setTorsion(key, 0, 2e-3);
+    EXPECT_EQ(document.undoStack()->undoText(), "Change torsion at point 1 of key frame 81");
+    document.setSegmentCount(7);
+    EXPECT_EQ(document.undoStack()->undoText(), "Change the number of segments to 7");
+    EXPECT_EQ(document.editBuilder().pattern().segmentCount(), 7);
+    document.setInterpolation(Interpolation::MonotoneCubic);
+    EXPECT_EQ(document.undoStack()->undoText(), "Interpolate with monotone cubics");
+    document.moveKeyFrame(key, 85);
+    EXPECT_EQ(document.undoStack()->undoText(), "Move key frame 81 to frame 85");
+    document.removeKeyFrame(key);
+    EXPECT_EQ(document.undoStack()->undoText(), "Remove key frame 85");
+    const int added = document.addFrameAsKeyFrame(40);
+    EXPECT_EQ(document.undoStack()->undoText(), "Add frame 40 as key frame");
+    EXPECT_EQ(document.project().keyFrames[added].frame, 40);
+    document.undoStack()->setIndex(0);
+    EXPECT_EQ(text(), original);
+    EXPECT_EQ(document.editBuilder().pattern().segmentCount(), 6);
+}
+
+TEST_F(DocumentTest, ADragIsOneCommandAndADragBackIsNone) {
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    const std::string original = text();
+    const double start = document.project().keyFrames[1].fold.foldAngle[0];
+    document.beginGesture();
+    for (int step = 1; step <= 20; ++step) {
+        document.setFoldAngle(1, 0, start + 0.01 * step);
+    }
+    document.endGesture();
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    EXPECT_DOUBLE_EQ(document.project().keyFrames[1].fold.foldAngle[0], start + 0.2);
+    document.undoStack()->undo();
+    EXPECT_EQ(text(), original);
+    document.undoStack()->redo();
+    EXPECT_DOUBLE_EQ(document.project().keyFrames[1].fold.foldAngle[0], start + 0.2);
+
+    // A second drag does not merge into the first; one that returns to its start vanishes.
+    document.beginGesture();
+    document.setFoldAngle(1, 0, start + 0.3);
+    document.setFoldAngle(1, 0, start + 0.2);
+    document.endGesture();
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    // Outside a gesture every edit is its own command.
+    document.setFoldAngle(1, 0, start);
+    document.setFoldAngle(1, 0, start + 0.1);
+    EXPECT_EQ(document.undoStack()->count(), 3);
+    // Setting the same value again is not an edit.
+    document.setFoldAngle(1, 0, start + 0.1);
+    EXPECT_EQ(document.undoStack()->count(), 3);
+}
+
+TEST_F(DocumentTest, RefusedEditsChangeNothing) {
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    const std::string original = text();
+    EXPECT_THROW(document.setFoldAngle(1, 0, 3.2), InvalidInputError);  // beyond 180°
+    EXPECT_THROW(document.setFoldAngle(1, 9, 1.0), InvalidInputError);  // no such point
+    EXPECT_THROW(document.setFoldAngle(42, 0, 1.0), InvalidInputError);
+    EXPECT_THROW(document.setSegmentCount(2), InvalidInputError);
+    EXPECT_THROW(document.moveKeyFrame(1, 0), InvalidInputError);      // onto the flat key
+    EXPECT_THROW(document.setFrameCount(100), InvalidInputError);      // the last key is at 119
+    EXPECT_THROW(document.addFrameAsKeyFrame(60), InvalidInputError);  // a key already
+    EXPECT_THROW(document.setCreaseCurvature(0, 0.05), Error);  // the crease leaves the segment
+    EXPECT_EQ(document.undoStack()->count(), 0);
+    EXPECT_EQ(text(), original);
+    EXPECT_FALSE(document.isModified());
+}
+
+TEST_F(DocumentTest, AddingAFrameAsKeyFrameKeepsItsShapeAndEvaluatedPose) {
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.setCurrentFrame(90);
+    const FrameResult before = document.currentFrameResult();
+    QSignalSpy added(&document, &Document::keyFrameAdded);
+    const int index = document.addFrameAsKeyFrame(90);
+    ASSERT_EQ(added.count(), 1);
+    EXPECT_EQ(added.at(0).at(0).toInt(), index);
+    const KeyFrame& key = document.project().keyFrames[index];
+    EXPECT_EQ(key.fold, before.state.fold);
+    EXPECT_EQ(key.pose, before.pose);
+    // The frame is now a key: same shape and pose, no re-optimisation.
+    EXPECT_EQ(document.currentKeyFrame(), index);
+    EXPECT_FALSE(document.currentFrameResult().poseOptimization.has_value());
+    EXPECT_NEAR(document.currentEvaluation().gap.mean, before.evaluation.gap.mean, 1e-9);
+}
+
+// The property: 10 000 random edit sequences, undone completely, give the starting
+// project byte for byte; redone completely, the final one.
+TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
+    document.setBackgroundEvaluation(false);
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    std::mt19937 random(20261212);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    auto pick = [&](int count) { return static_cast<int>(random() % std::max(1, count)); };
+    int applied = 0, refused = 0;
+    QUndoStack& stack = *document.undoStack();
+    for (int sequence = 0; sequence < 10000; ++sequence) {
+        const std::string startText = text();
+        const int startIndex = stack.index();
+        const int length = 1 + pick(6);
+        const bool gesture = pick(4) == 0;
+        if (gesture) {
+            document.beginGesture();
+        }
+        for (int e = 0; e < length; ++e) {
+            const int keys = document.keyFrameCount();
+            const int key = pick(keys);
+            try {
+                switch (pick(12)) {
+                    case 0:
+                        document.setFoldAngle(key, pick(5), (unit(random) - 0.5) * 6.0);
+                        break;
+                    case 1:
+                        document.setTorsion(key, pick(5), (unit(random) - 0.5) * 0.02);
+                        break;
+                    case 2: {
+                        SegmentPose pose = document.project().keyFrames[key].pose;
+                        pose.rotation = Eigen::Quaterniond(unit(random), unit(random) - 0.5,
+                                                           unit(random) - 0.5, unit(random) - 0.5);
+                        pose.translation.x() += unit(random) - 0.5;
+                        document.setPose(key, pose);
+                        break;
+                    }
+                    case 3:
+                        document.setSegmentCount(3 + pick(10));
+                        break;
+                    case 4:
+                        document.setBoundaryCurvature((unit(random) - 0.5) * 0.004);
+                        break;
+                    case 5:
+                        document.setCreaseCurvature(0, 0.002 + unit(random) * 0.001);
+                        break;
+                    case 6:
+                        document.setInterpolation(pick(2) ? Interpolation::Linear
+                                                          : Interpolation::MonotoneCubic);
+                        break;
+                    case 7:
+                        document.setFrameCount(120 + pick(60));
+                        break;
+                    case 8: {
+                        KeyFrame added = document.project().keyFrames[key];
+                        added.frame = pick(document.frameCount());
+                        added.name = "random";
+                        document.addKeyFrame(added);
+                        break;
+                    }
+                    case 9:
+                        document.removeKeyFrame(key);
+                        break;
+                    case 10:
+                        document.moveKeyFrame(key, pick(document.frameCount()));
+                        break;
+                    default:
+                        document.setOptimisePoseEveryFrame(pick(2) == 0);
+                        break;
+                }
+                ++applied;
+            } catch (const Error&) {
+                ++refused;  // refused edits must leave no trace either
+            }
+        }
+        if (gesture) {
+            document.endGesture();
+        }
+        const std::string endText = text();
+        const int endIndex = stack.index();
+        stack.setIndex(startIndex);
+        ASSERT_EQ(text(), startText) << "sequence " << sequence << " did not undo";
+        stack.setIndex(endIndex);
+        ASSERT_EQ(text(), endText) << "sequence " << sequence << " did not redo";
+    }
+    EXPECT_GT(applied, 20000);
+    EXPECT_GT(refused, 100);
+    // All the way back to the file as opened.
+    stack.setIndex(0);
+    EXPECT_EQ(text(), serializeProject(readProjectFile(ROTAFOLD_EXAMPLE_FILE)));
+}
+
+TEST_F(DocumentTest, SaveAsWritesTheProjectAndMarksItClean) {
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.setTorsion(1, 0, 3e-3);
+    QSignalSpy path(&document, &Document::filePathChanged);
+    document.saveAs(scratch("saved.rfold"));
+    EXPECT_FALSE(document.isModified());
+    EXPECT_EQ(path.count(), 1);
+    EXPECT_EQ(document.displayName(), "saved.rfold");
+    EXPECT_EQ(readProjectFile(scratch("saved.rfold").toStdString()), document.project());
+    document.setTorsion(1, 0, 2e-3);
+    document.save();
+    EXPECT_EQ(readProjectFile(scratch("saved.rfold").toStdString()), document.project());
+    // A save that cannot be written keeps the project modified.
+    document.setTorsion(1, 0, 1e-3);
+    EXPECT_THROW(document.saveAs(scratch("no/such/folder/x.rfold")), Error);
+    EXPECT_TRUE(document.isModified());
+}
+
+TEST_F(DocumentTest, AutosaveLeavesARecoveryFileThatIsFoundAndRestoredAfterACrash) {
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.setAutosaveInterval(60);
+    document.autosaveNow();  // unmodified: nothing to save
+    EXPECT_FALSE(QFile::exists(document.recoveryFilePath()));
+    document.setFoldAngle(2, 1, 1.7);
+    document.autosaveNow();
+    const QString recovery = document.recoveryFilePath();
+    ASSERT_TRUE(QFile::exists(recovery));
+    EXPECT_EQ(readProjectFile(recovery.toStdString()), document.project());
+    // A running session's file is not offered.
+    EXPECT_TRUE(Document::findRecoveryFiles(document.recoveryDirectory()).empty());
+
+    // Simulate the crash: the same files, written by a process that has gone (no pid is that
+    // large: Linux's pid_max is at most 2^22).
+    const QString crashed = document.recoveryDirectory() + "/crashed.rfold";
+    ASSERT_TRUE(QFile::copy(recovery, crashed));
+    QFile sidecar(recovery + ".json");
+    ASSERT_TRUE(sidecar.open(QIODevice::ReadOnly));
+    QJsonObject meta = QJsonDocument::fromJson(sidecar.readAll()).object();
+    meta["pid"] = 2147480000.0;
+    QFile copy(crashed + ".json");
+    ASSERT_TRUE(copy.open(QIODevice::WriteOnly));
+    copy.write(QJsonDocument(meta).toJson());
+    copy.close();
+
+    const std::vector<RecoveryFile> found =
+        Document::findRecoveryFiles(document.recoveryDirectory());
+    ASSERT_EQ(found.size(), 1u);
+    EXPECT_EQ(found[0].originalPath, document.filePath());
+    EXPECT_TRUE(found[0].savedAt.isValid());
+    Document restored;
+    restored.setBackgroundEvaluation(false);
+    restored.setRecoveryDirectory(document.recoveryDirectory());
+    restored.restore(found[0]);
+    EXPECT_EQ(restored.project(), document.project());
+    EXPECT_EQ(restored.filePath(), document.filePath());
+    EXPECT_TRUE(restored.isModified());
+    EXPECT_FALSE(QFile::exists(crashed));
+
+    // Saving (here: to another file) removes the session's own recovery file.
+    document.saveAs(scratch("after.rfold"));
+    EXPECT_FALSE(QFile::exists(recovery));
+}
+
+TEST_F(DocumentTest, TheMotionIsEvaluatedInTheBackgroundAfterEveryEdit) {
+    QSignalSpy ready(&document, &Document::motionEvaluationReady);
+    QSignalSpy progress(&document, &Document::motionEvaluationProgress);
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    ASSERT_TRUE(document.waitForMotionEvaluation());
+    EXPECT_EQ(document.motionFrames().size(), 120u);
+    EXPECT_GE(ready.count(), 1);
+    QCoreApplication::processEvents();
+    EXPECT_GT(progress.count(), 0);
+    for (const FrameResult& frame : document.motionFrames()) {
+        EXPECT_LE(frame.evaluation.gap.mean, 0.5);
+    }
+    // Edits while it runs: the last one wins, the views never see a stale "current" result.
+    for (int step = 0; step < 5; ++step) {
+        document.setTorsion(3, 2, 2e-3 + step * 1e-4);
+    }
+    EXPECT_FALSE(document.motionEvaluationCurrent());
+    ASSERT_TRUE(document.waitForMotionEvaluation());
+    EXPECT_TRUE(document.motionEvaluationCurrent());
+    const int frame = 85;
+    document.setCurrentFrame(frame);
+    EXPECT_EQ(document.currentEvaluation().gap.mean,
+              document.motionFrames()[frame].evaluation.gap.mean);
 }
 
 }  // namespace

@@ -53,6 +53,8 @@ struct Project {
 
     // Throws InvalidInputError naming the offending part (pattern, sampling, motion, key frame).
     void validate() const;
+    // The motion and key-frame part of validate(), without the (costlier) pattern check.
+    void validateMotion() const;
     // The flat-limit direction of key frame `index` (math.md §2.3): the linear path tangent, i.e.
     // the next key frame's fold (or the previous one's) when this one is flat, nothing otherwise.
     std::optional<FoldParameters> flatLimitDirection(int index) const;

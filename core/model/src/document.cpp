@@ -237,7 +237,7 @@ MotionEvaluationOptions Document::editOptions() const {
 }
 
 const FrameResult& Document::currentFrameResult() const {
-    ROTAFOLD_ASSERT(m_builder != nullptr, "no project is open");
+    ROTAFOLD_ASSERT(!m_project.keyFrames.empty(), "no project is open");
     if (!m_current) {
         // Evaluated when asked for: a burst of edits (a drag, a script) costs one evaluation.
         auto& self = const_cast<Document&>(*this);
@@ -260,7 +260,12 @@ void Document::evaluateCurrent() {
 }
 
 const SegmentBuilder& Document::editBuilder() const {
-    ROTAFOLD_ASSERT(m_builder != nullptr, "no project is open");
+    ROTAFOLD_ASSERT(!m_project.keyFrames.empty(), "no project is open");
+    if (!m_builder) {
+        // Cannot fail: every pattern edit was checked on a copy before its command was pushed.
+        m_builder =
+            std::make_unique<SegmentBuilder>(makeBuilder(m_project, m_project.editSampling));
+    }
     return *m_builder;
 }
 
@@ -371,9 +376,7 @@ void Document::changed(Change change, int keyIndex) {
     ++m_revision;
     m_current.reset();
     if (change == Change::Pattern) {
-        // Cannot fail: every edit was checked on a copy before its command was pushed.
-        m_builder =
-            std::make_unique<SegmentBuilder>(makeBuilder(m_project, m_project.editSampling));
+        m_builder.reset();  // rebuilt when next needed: undoing a burst of edits builds once
     }
     if (m_currentFrame >= frameCount()) {
         m_currentFrame = frameCount() - 1;
@@ -438,7 +441,7 @@ void Document::setFoldAngle(int keyIndex, int point, double radians) {
         tr("Change fold angle at point %1 of key frame %2")
             .arg(pointText(point))
             .arg(m_project.keyFrames[keyIndex].frame),
-        [](const Project& p) { p.validate(); });
+        [](const Project& p) { p.validateMotion(); });
 }
 
 void Document::setTorsion(int keyIndex, int point, double perMillimetre) {
@@ -455,7 +458,7 @@ void Document::setTorsion(int keyIndex, int point, double perMillimetre) {
         tr("Change torsion at point %1 of key frame %2")
             .arg(pointText(point))
             .arg(m_project.keyFrames[keyIndex].frame),
-        [](const Project& p) { p.validate(); });
+        [](const Project& p) { p.validateMotion(); });
 }
 
 void Document::setPose(int keyIndex, const SegmentPose& pose) {
@@ -466,7 +469,7 @@ void Document::setPose(int keyIndex, const SegmentPose& pose) {
         *this, {CommandId::Pose, keyIndex, m_gesture, Change::KeyFrame, keyIndex}, normalised,
         [keyIndex](Project& p) -> SegmentPose& { return p.keyFrames[keyIndex].pose; },
         tr("Move the segment of key frame %1").arg(m_project.keyFrames[keyIndex].frame),
-        [](const Project& p) { p.validate(); });
+        [](const Project& p) { p.validateMotion(); });
 }
 
 void Document::setSegmentCount(int segments) {
@@ -516,7 +519,8 @@ void Document::setFrameCount(int frames) {
     pushValue<int>(
         *this, {CommandId::FrameCount, 0, m_gesture, Change::Motion, -1}, frames,
         [](Project& p) -> int& { return p.motion.frameCount; },
-        tr("Change the motion to %1 frames").arg(frames), [](const Project& p) { p.validate(); });
+        tr("Change the motion to %1 frames").arg(frames),
+        [](const Project& p) { p.validateMotion(); });
 }
 
 void Document::moveKeyFrame(int keyIndex, int frame) {
@@ -525,7 +529,7 @@ void Document::moveKeyFrame(int keyIndex, int frame) {
         *this, {CommandId::MoveKeyFrame, keyIndex, m_gesture, Change::KeyFrame, keyIndex}, frame,
         [keyIndex](Project& p) -> int& { return p.keyFrames[keyIndex].frame; },
         tr("Move key frame %1 to frame %2").arg(m_project.keyFrames[keyIndex].frame).arg(frame),
-        [](const Project& p) { p.validate(); });
+        [](const Project& p) { p.validateMotion(); });
 }
 
 void Document::renameKeyFrame(int keyIndex, const QString& name) {
@@ -545,7 +549,7 @@ void Document::addKeyFrame(const KeyFrame& key) {
     Project candidate = m_project;
     const int index = candidate.keyFrameInsertionIndex(key.frame);
     candidate.keyFrames.insert(candidate.keyFrames.begin() + index, key);
-    candidate.validate();
+    candidate.validateMotion();
     push(std::make_unique<KeyFrameListCommand>(*this, index, key, true,
                                                tr("Add key frame %1").arg(key.frame)));
 }
@@ -578,7 +582,7 @@ int Document::addFrameAsKeyFrame(int frame) {
     Project candidate = m_project;
     const int index = candidate.keyFrameInsertionIndex(frame);
     candidate.keyFrames.insert(candidate.keyFrames.begin() + index, key);
-    candidate.validate();
+    candidate.validateMotion();
     push(std::make_unique<KeyFrameListCommand>(*this, index, key, true,
                                                tr("Add frame %1 as key frame").arg(frame)));
     return index;

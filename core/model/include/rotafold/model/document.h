@@ -159,7 +159,7 @@ private:
     int m_currentFrame = 0;
     int m_gesture = 0;  // 0: no gesture; otherwise the id of the running one
     int m_nextGesture = 1;
-    std::unique_ptr<SegmentBuilder> m_builder;
+    mutable std::unique_ptr<SegmentBuilder> m_builder;  // built on demand after a pattern edit
     MotionEvaluator m_currentEvaluator;  // the current frame, on the GUI thread
     std::unique_ptr<FrameResult> m_current;
 
