@@ -12,6 +12,7 @@
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
 #include "rotafold/mesh_export.h"
+#include "rotafold/motion.h"
 #include "rotafold/pose_optimizer.h"
 #include "rotafold/project_file.h"
 
@@ -25,22 +26,29 @@ const char* const kUsageText =
     "Usage: rotafold-cli COMMAND FILE [OPTIONS]\n"
     "\n"
     "Commands:\n"
-    "  info FILE                      pattern, sampling and key frames of a project\n"
-    "  evaluate FILE [--frame K] [--json] [--detail] [--samples N] [--contact-tolerance MM]\n"
+    "  info FILE                      pattern, sampling, motion and key frames of a project\n"
+    "  evaluate FILE [--frames all|keys | --frame K] [--json] [--detail] [--samples N]\n"
+    "               [--contact-tolerance MM]\n"
     "                                 developability, ruling crossings, gaps and collisions of\n"
-    "                                 key frame K (index or name; default: every key frame);\n"
-    "                                 --detail adds the gap at every sample, each crossing and\n"
-    "                                 each colliding face pair; faces piercing each other by\n"
-    "                                 less than --contact-tolerance (e.g. the paper's\n"
-    "                                 thickness; default 1e-6 mm) count as touching\n"
+    "                                 every frame of the motion (default), of the key frames, or\n"
+    "                                 of frame K (a number, or a key frame's name), each with the\n"
+    "                                 pose the motion gives it; --detail adds the gap at every\n"
+    "                                 sample, each crossing and each colliding face pair; faces\n"
+    "                                 piercing each other by less than --contact-tolerance (e.g.\n"
+    "                                 the paper's thickness; default 1e-6 mm) count as touching\n"
     "  optimize-pose FILE [--frame K] [--apex-on-axis] [--material-gap] [--samples N]\n"
     "                [-o OUT]         optimise the segment pose of key frame K (default: every\n"
     "                                 key frame) to close the gaps (the paper's metric, or the\n"
     "                                 distance of the same point of paper seen from both\n"
     "                                 segments); writes the project back to FILE, or to OUT\n"
-    "  export FILE --format fold|obj [--frame K] [--samples N] -o OUT\n"
-    "                                 FOLD 1.2 (every key frame unless --frame) or OBJ (one file\n"
-    "                                 per key frame: OUT-<index>-<name>.obj without --frame)\n"
+    "  add-keyframe FILE --frame K [-o OUT]\n"
+    "                                 turn interpolated frame K into a key frame (its shape and\n"
+    "                                 its evaluated pose); writes FILE back, or OUT\n"
+    "  export FILE --format fold|obj [--frame K | --all-frames] [--samples N] -o OUT\n"
+    "                                 FOLD 1.2 with the key frames (default), frame K, or every\n"
+    "                                 frame of the motion (--all-frames, an animation); OBJ of\n"
+    "                                 key frame K, or one file per key frame\n"
+    "                                 (OUT-<index>-<name>.obj) without --frame\n"
     "\n"
     "Options:\n"
     "  --samples N    crease samples (default: the project's export sampling)\n"
@@ -58,6 +66,8 @@ struct Options {
     std::string command;
     std::string file;
     std::optional<std::string> frame;
+    std::optional<std::string> frames;  // "all" or "keys"
+    bool allFrames = false;
     std::optional<std::string> format;
     std::optional<std::string> output;
     std::optional<int> samples;
@@ -106,6 +116,13 @@ Options parse(const std::vector<std::string>& arguments) {
         };
         if (a == "--frame") {
             options.frame = value();
+        } else if (a == "--frames") {
+            options.frames = value();
+            if (*options.frames != "all" && *options.frames != "keys") {
+                throw UsageError("--frames takes all or keys (got '" + *options.frames + "')");
+            }
+        } else if (a == "--all-frames") {
+            options.allFrames = true;
         } else if (a == "--format") {
             options.format = value();
         } else if (a == "-o" || a == "--output") {
@@ -141,30 +158,46 @@ Options parse(const std::vector<std::string>& arguments) {
         throw UsageError("unexpected argument '" + positional[2] + "'");
     }
     options.file = positional[1];
+    if (options.frame && (options.frames || options.allFrames)) {
+        throw UsageError(
+            "--frame selects one frame; it cannot be combined with --frames or "
+            "--all-frames");
+    }
     return options;
 }
 
-// Key frame by index or by name.
-int findKeyFrame(const Project& project, const std::string& which) {
-    const auto count = static_cast<int>(project.keyFrames.size());
-    for (int k = 0; k < count; ++k) {
-        if (project.keyFrames[k].name == which) {
-            return k;
+// A frame of the motion by number, or a key frame's by its name.
+int findFrame(const Project& project, const std::string& which) {
+    for (const KeyFrame& key : project.keyFrames) {
+        if (key.name == which) {
+            return key.frame;
         }
     }
     try {
         std::size_t used = 0;
-        const int index = std::stoi(which, &used);
-        if (used == which.size() && index >= 0 && index < count) {
-            return index;
+        const int frame = std::stoi(which, &used);
+        if (used == which.size() && frame >= 0 && frame < project.motion.frameCount) {
+            return frame;
         }
     } catch (const std::exception&) {
     }
-    throw InvalidInputError("there is no key frame '" + which + "': give an index from 0 to " +
-                            std::to_string(count - 1) + " or one of the key frame names");
+    throw InvalidInputError("there is no frame '" + which + "': give a frame from 0 to " +
+                            std::to_string(project.motion.frameCount - 1) +
+                            " or the name of a key frame");
 }
 
-std::vector<int> selectedFrames(const Project& project, const Options& options) {
+// The key frame at frame K (number or name); an interpolated frame is an error.
+int findKeyFrame(const Project& project, const std::string& which) {
+    const int frame = findFrame(project, which);
+    const int index = project.keyFrameAt(frame);
+    if (index < 0) {
+        throw InvalidInputError("frame " + std::to_string(frame) +
+                                " is not a key frame (make it one with add-keyframe)");
+    }
+    return index;
+}
+
+std::vector<int> selectedKeyFrames(const Project& project, const Options& options) {
     if (options.frame) {
         return {findKeyFrame(project, *options.frame)};
     }
@@ -173,6 +206,23 @@ std::vector<int> selectedFrames(const Project& project, const Options& options) 
         all[k] = static_cast<int>(k);
     }
     return all;
+}
+
+std::vector<int> selectedFrames(const Project& project, const Options& options) {
+    if (options.frame) {
+        return {findFrame(project, *options.frame)};
+    }
+    std::vector<int> frames;
+    if (options.frames.value_or("all") == "keys") {
+        for (const KeyFrame& key : project.keyFrames) {
+            frames.push_back(key.frame);
+        }
+        return frames;
+    }
+    for (int f = 0; f < project.motion.frameCount; ++f) {
+        frames.push_back(f);
+    }
+    return frames;
 }
 
 Sampling samplingFor(const Project& project, const Options& options) {
@@ -209,6 +259,11 @@ int info(const Options& options, std::ostream& out) {
     };
     sampling("Editing      ", project.editSampling);
     sampling("Export       ", project.exportSampling);
+    out << "Motion       " << project.motion.frameCount << " frames, "
+        << interpolationName(project.motion.interpolation) << " interpolation, pose "
+        << (project.motion.optimisePoseEveryFrame ? "re-optimised in every frame"
+                                                  : "interpolated between key frames")
+        << '\n';
     out << "Key frames   " << project.keyFrames.size() << '\n';
     for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
         const KeyFrame& key = project.keyFrames[k];
@@ -218,15 +273,17 @@ int info(const Options& options, std::ostream& out) {
             high = std::max(high, rho * kDegrees);
         }
         out << "  " << k << "  " << std::left << std::setw(10) << key.name << std::right
-            << " t = " << std::setw(5) << key.time << "  fold " << low << " .. " << high
+            << " frame " << std::setw(4) << key.frame << "  fold " << low << " .. " << high
             << " deg  (" << key.fold.foldAngle.size() << " fold, " << key.fold.torsion.size()
             << " torsion control values)\n";
     }
     return kOk;
 }
 
-nlohmann::json frameJson(const FrameEvaluation& e, const KeyFrame& key, int index,
+nlohmann::json frameJson(const FrameResult& result, const Project& project, int frameNumber,
                          const Sampling& sampling, bool detail) {
+    const FrameEvaluation& e = result.evaluation;
+    const int keyIndex = result.state.keyIndex;
     nlohmann::json crossings = nlohmann::json::array();
     for (const RulingCrossing& c : e.metrics.crossings) {
         crossings.push_back({{"side", c.side == Side::Left ? "left" : "right"},
@@ -249,26 +306,31 @@ nlohmann::json frameJson(const FrameEvaluation& e, const KeyFrame& key, int inde
         }
         collisions["pairs"] = std::move(pairs);
     }
-    nlohmann::json frame{{"index", index},
-                         {"name", key.name},
-                         {"time", key.time},
-                         {"crease_samples", sampling.creaseSamples},
-                         {"flatness_mm", e.metrics.flatnessMax},
-                         {"angle_sum_deg", e.metrics.angleSumErrorMax},
-                         {"isometry_mm", e.metrics.isometryMax},
-                         {"fold_error_deg", e.metrics.foldErrorMax},
-                         {"ruling_crossings", e.metrics.rulingCrossingCount()},
-                         {"crossings", crossings},
-                         {"focal_violations", e.metrics.focal.violations},
-                         {"tangent_rulings", e.metrics.tangentRulings},
-                         {"valid", e.metrics.valid()},
-                         {"gap_samples", sampling.gapSamples},
-                         {"gap_mean_mm", e.gap.mean},
-                         {"gap_max_mm", e.gap.max},
-                         {"gap_rms_mm", e.gap.rms},
-                         {"material_gap_mean_mm", e.materialGap.mean},
-                         {"material_gap_max_mm", e.materialGap.max},
-                         {"collisions", collisions}};
+    nlohmann::json frame{
+        {"frame", frameNumber},
+        {"time", project.frameTime(frameNumber)},
+        {"key_frame", keyIndex >= 0 ? nlohmann::json(keyIndex) : nlohmann::json()},
+        {"name", keyIndex >= 0 ? project.keyFrames[keyIndex].name : ""},
+        {"pose",
+         keyIndex >= 0 ? "key frame" : (result.poseOptimization ? "optimised" : "interpolated")},
+        {"monotone_cubic_rejected", result.cubicRejected},
+        {"crease_samples", sampling.creaseSamples},
+        {"flatness_mm", e.metrics.flatnessMax},
+        {"angle_sum_deg", e.metrics.angleSumErrorMax},
+        {"isometry_mm", e.metrics.isometryMax},
+        {"fold_error_deg", e.metrics.foldErrorMax},
+        {"ruling_crossings", e.metrics.rulingCrossingCount()},
+        {"crossings", crossings},
+        {"focal_violations", e.metrics.focal.violations},
+        {"tangent_rulings", e.metrics.tangentRulings},
+        {"valid", e.metrics.valid()},
+        {"gap_samples", sampling.gapSamples},
+        {"gap_mean_mm", e.gap.mean},
+        {"gap_max_mm", e.gap.max},
+        {"gap_rms_mm", e.gap.rms},
+        {"material_gap_mean_mm", e.materialGap.mean},
+        {"material_gap_max_mm", e.materialGap.max},
+        {"collisions", collisions}};
     if (std::isfinite(e.metrics.focal.margin)) {
         frame["focal_margin"] = e.metrics.focal.margin;
     }
@@ -309,30 +371,40 @@ void printDetail(const FrameEvaluation& e, std::ostream& out) {
 int evaluate(const Options& options, std::ostream& out) {
     const Project project = readProjectFile(options.file);
     const Sampling sampling = samplingFor(project, options);
-    const SegmentBuilder builder = makeBuilder(project, sampling);
+    const std::vector<int> frames = selectedFrames(project, options);
+    MotionEvaluationOptions evaluation;
+    evaluation.sampling = sampling;
+    evaluation.collisions.contactTolerance = options.contactTolerance;
+    evaluation.onlyFrames = frames;
+    MotionEvaluator evaluator;
+    const MotionEvaluationReport report = evaluator.evaluate(project, evaluation);
     nlohmann::json results = nlohmann::json::array();
     if (!options.json) {
         out << "n = " << sampling.creaseSamples << " crease samples, K = " << sampling.gapSamples
-            << " gap samples\n";
-        out << std::left << std::setw(4) << "#" << std::setw(10) << "key frame" << std::right
+            << " gap samples; " << frames.size() << " of " << project.motion.frameCount
+            << " frames, " << interpolationName(project.motion.interpolation) << ", pose "
+            << (project.motion.optimisePoseEveryFrame ? "re-optimised" : "interpolated") << " ("
+            << std::fixed << std::setprecision(3) << report.seconds << " s)\n"
+            << std::defaultfloat << std::setprecision(6);
+        out << std::left << std::setw(6) << "frame" << std::setw(10) << "key frame" << std::right
             << std::setw(13) << "flatness mm" << std::setw(14) << "angle sum deg" << std::setw(13)
             << "isometry mm" << std::setw(10) << "crossings" << std::setw(12) << "gap mean mm"
             << std::setw(11) << "gap max mm" << std::setw(11) << "collisions" << std::setw(10)
             << "depth mm"
             << "  valid\n";
     }
-    for (int index : selectedFrames(project, options)) {
-        CollisionOptions collisionOptions;
-        collisionOptions.contactTolerance = options.contactTolerance;
-        const FrameEvaluation e = evaluateKeyFrame(builder, project, index, collisionOptions);
-        const KeyFrame& key = project.keyFrames[index];
+    for (int f : frames) {
+        const FrameResult& result = evaluator.frames()[f];
+        const FrameEvaluation& e = result.evaluation;
         if (options.json) {
-            results.push_back(frameJson(e, key, index, sampling, options.detail));
+            results.push_back(frameJson(result, project, f, sampling, options.detail));
             continue;
         }
-        out << std::left << std::setw(4) << index << std::setw(10) << key.name << std::right
-            << std::scientific << std::setprecision(2) << std::setw(13) << e.metrics.flatnessMax
-            << std::setw(14) << e.metrics.angleSumErrorMax << std::setw(13) << e.metrics.isometryMax
+        const int key = result.state.keyIndex;
+        out << std::left << std::setw(6) << f << std::setw(10)
+            << (key >= 0 ? project.keyFrames[key].name : "") << std::right << std::scientific
+            << std::setprecision(2) << std::setw(13) << e.metrics.flatnessMax << std::setw(14)
+            << e.metrics.angleSumErrorMax << std::setw(13) << e.metrics.isometryMax
             << std::defaultfloat << std::setw(10) << e.metrics.rulingCrossingCount() << std::fixed
             << std::setprecision(4) << std::setw(12) << e.gap.mean << std::setw(11) << e.gap.max
             << std::setw(11) << e.collisions.modelPairCount << std::setw(10)
@@ -345,6 +417,23 @@ int evaluate(const Options& options, std::ostream& out) {
     if (options.json) {
         out << results.dump(2) << '\n';
     }
+    return kOk;
+}
+
+int addKeyFrame(const Options& options, std::ostream& out) {
+    if (!options.frame) {
+        throw UsageError("add-keyframe needs the frame: --frame K");
+    }
+    Project project = readProjectFile(options.file);
+    const int frame = findFrame(project, *options.frame);
+    // The editing sampling, as the GUI's "add current frame as key frame".
+    const KeyFrame key = keyFrameFromFrame(project, frame, project.editSampling);
+    const int index = project.keyFrameInsertionIndex(frame);
+    project.keyFrames.insert(project.keyFrames.begin() + index, key);
+    const std::string target = options.output.value_or(options.file);
+    writeProjectFile(target, project);
+    out << "frame " << frame << " is now key frame " << index << " ('" << key.name << "'); wrote "
+        << target << '\n';
     return kOk;
 }
 
@@ -367,7 +456,7 @@ int optimizePose(const Options& options, std::ostream& out) {
         << "max after" << std::setw(12) << "apex-axis" << std::setw(7) << "iter" << std::setw(9)
         << "ms"
         << "  start / stop\n";
-    for (int index : selectedFrames(project, options)) {
+    for (int index : selectedKeyFrames(project, options)) {
         KeyFrame& key = project.keyFrames[index];
         const SegmentShape shape = buildKeyFrame(builder, project, index);
         const auto begin = std::chrono::steady_clock::now();
@@ -410,17 +499,27 @@ int exportCommand(const Options& options, std::ostream& out) {
     }
     const Project project = readProjectFile(options.file);
     const Sampling sampling = samplingFor(project, options);
-    const std::vector<int> frames = selectedFrames(project, options);
     if (*options.format == "fold") {
         ExportOptions exportOptions;
-        exportOptions.keyFrames = frames;
+        if (options.allFrames) {
+            exportOptions.frames = selectedFrames(project, options);
+        } else if (options.frame && project.keyFrameAt(findFrame(project, *options.frame)) < 0) {
+            exportOptions.frames = {findFrame(project, *options.frame)};
+        } else {
+            exportOptions.keyFrames = selectedKeyFrames(project, options);
+        }
         exportOptions.sampling = sampling;
         exportOptions.creator = "Rotafold " ROTAFOLD_VERSION;
         writeTextFileAtomically(*options.output, exportFold(project, exportOptions));
-        out << "wrote " << *options.output << " (FOLD 1.2, " << frames.size()
+        out << "wrote " << *options.output << " (FOLD 1.2, "
+            << exportOptions.frames.size() + exportOptions.keyFrames.size()
             << " folded frame(s))\n";
         return kOk;
     }
+    if (options.allFrames) {
+        throw UsageError("--all-frames is for --format fold (an animation in one file)");
+    }
+    const std::vector<int> frames = selectedKeyFrames(project, options);
     const std::filesystem::path target(*options.output);
     for (int index : frames) {
         std::filesystem::path path = target;
@@ -459,6 +558,9 @@ int run(const std::vector<std::string>& arguments, std::ostream& out, std::ostre
         }
         if (options.command == "export") {
             return exportCommand(options, out);
+        }
+        if (options.command == "add-keyframe") {
+            return addKeyFrame(options, out);
         }
         if (options.command == "optimize-pose") {
             return optimizePose(options, out);

@@ -2,6 +2,9 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QCommandLineParser>
+#include <QLocale>
+#include <QMessageBox>
+#include <QSettings>
 #include <cstdio>
 #include <cstdlib>
 #include <string_view>
@@ -103,5 +106,32 @@ int main(int argc, char** argv) {
         }
     }
     window.show();
+    // Unsaved work is autosaved (setting "autosave/intervalSeconds", 0 switches it off); work a
+    // crashed session left behind is offered back.
+    document.setAutosaveInterval(QSettings().value("autosave/intervalSeconds", 60).toInt());
+    for (const rotafold::model::RecoveryFile& recovery :
+         rotafold::model::Document::findRecoveryFiles(document.recoveryDirectory())) {
+        const QString original = recovery.originalPath.isEmpty()
+                                     ? QObject::tr("an untitled project")
+                                     : recovery.originalPath;
+        const auto answer = QMessageBox::question(
+            &window, QObject::tr("Recover unsaved work"),
+            QObject::tr("Rotafold did not exit cleanly. Unsaved work on %1 was autosaved at %2.\n"
+                        "Restore it?")
+                .arg(original, QLocale().toString(recovery.savedAt.toLocalTime())),
+            QMessageBox::Yes | QMessageBox::No | QMessageBox::Discard, QMessageBox::Yes);
+        if (answer == QMessageBox::Yes) {
+            try {
+                document.restore(recovery);
+                break;
+            } catch (const std::exception& error) {
+                QMessageBox::warning(&window, QObject::tr("Recover unsaved work"),
+                                     QObject::tr("The recovery file could not be read: %1")
+                                         .arg(QString::fromUtf8(error.what())));
+            }
+        } else if (answer == QMessageBox::Discard) {
+            rotafold::model::Document::discardRecoveryFile(recovery);
+        }
+    }
     return QApplication::exec();
 }

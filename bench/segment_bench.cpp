@@ -1,10 +1,12 @@
 // Speed targets of the geometry core (reported in the issue notes, not asserted in tests):
 // segment rebuild <= 50 us at 1000 crease samples; pose optimisation <= 2 ms; collision check
-// <= 5 ms at the default (editing) sampling.
+// <= 5 ms at the default (editing) sampling; the bundled 120-frame motion re-evaluated with pose
+// re-optimisation <= 100 ms on 2 cores.
 #include <benchmark/benchmark.h>
 
 #include "rotafold/collision.h"
 #include "rotafold/evaluation.h"
+#include "rotafold/motion.h"
 #include "rotafold/pose_optimizer.h"
 #include "rotafold/project_file.h"
 
@@ -12,7 +14,15 @@ namespace {
 
 using namespace rotafold;
 
+// The reference project of math.md §5.7 (key frames flat, dome, closed): the single-frame numbers
+// stay comparable across issues.
 const Project& example() {
+    static const Project project = readProjectFile(ROTAFOLD_REFERENCE_FILE);
+    return project;
+}
+
+// The bundled example: a 120-frame motion.
+const Project& motion() {
     static const Project project = readProjectFile(ROTAFOLD_EXAMPLE_FILE);
     return project;
 }
@@ -161,5 +171,56 @@ void projectLoad(benchmark::State& state) {
 BENCHMARK(projectLoad)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+// Every frame of the bundled motion from scratch, as after opening the file: build, metrics,
+// pose re-optimisation of the interpolated frames, gaps, collisions; on all cores.
+void motionFullEvaluation(benchmark::State& state) {
+    MotionEvaluationOptions options;
+    options.sampling = motion().editSampling;
+    options.sampling.creaseSamples = static_cast<int>(state.range(0));
+    options.measureCollisions = state.range(1) != 0;
+    options.threads = static_cast<int>(state.range(2));
+    int recomputed = 0;
+    for (auto _ : state) {
+        MotionEvaluator evaluator;
+        recomputed = evaluator.evaluate(motion(), options).framesRecomputed;
+        benchmark::DoNotOptimize(recomputed);
+    }
+    state.counters["frames"] = recomputed;
+}
+BENCHMARK(motionFullEvaluation)
+    ->ArgNames({"n", "collisions", "threads"})
+    ->Args({41, 1, 0})
+    ->Args({41, 0, 0})
+    ->Args({41, 1, 1})
+    ->Args({161, 1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// After an edit of one key frame: only the frames up to its neighbouring keys are recomputed.
+void motionIncremental(benchmark::State& state) {
+    MotionEvaluationOptions options;
+    options.sampling = motion().editSampling;
+    MotionEvaluator evaluator;
+    evaluator.evaluate(motion(), options);
+    Project edited = motion();
+    int recomputed = 0;
+    for (auto _ : state) {
+        edited.keyFrames[3].fold.torsion[2] += 1e-7;
+        recomputed = evaluator.evaluate(edited, options).framesRecomputed;
+        benchmark::DoNotOptimize(recomputed);
+    }
+    state.counters["frames"] = recomputed;
+}
+BENCHMARK(motionIncremental)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Saving the motion project (serialise, write, fsync, rename).
+void projectSave(benchmark::State& state) {
+    const std::string path = "/tmp/rotafold-bench-save.rfold";
+    for (auto _ : state) {
+        writeProjectFile(path, motion());
+    }
+}
+BENCHMARK(projectSave)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -43,7 +43,7 @@ gtest_discover_tests(rotafold_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 
 add_test(NAME cli.binary.info COMMAND rotafold-cli info ${ROTAFOLD_EXAMPLES_DIR}/origami-sphere-6.rfold)
 add_test(NAME cli.binary.usage COMMAND rotafold-cli)
 add_test(NAME cli.binary.bad_input COMMAND rotafold-cli info ${ROTAFOLD_TEST_DATA_DIR}/bad/binary.rfold)
-set_tests_properties(cli.binary.info PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "Key frames   3")
+set_tests_properties(cli.binary.info PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "Key frames   8")
 set_tests_properties(cli.binary.usage cli.binary.bad_input PROPERTIES LABELS cli WILL_FAIL TRUE)
 
 find_package(Qt6 6.4 REQUIRED COMPONENTS Test)

@@ -11,6 +11,7 @@
 #include "rotafold/boundary_fold.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
+#include "rotafold/motion.h"
 #include "rotafold/segment_edges.h"
 
 namespace rotafold {
@@ -113,10 +114,42 @@ double signOf(double x, double fallback) {
 
 std::string exportFold(const Project& project, const ExportOptions& options) {
     project.validate();
-    if (options.keyFrames.empty()) {
-        throw InvalidInputError("nothing to export: no key frame selected");
+    if (options.keyFrames.empty() && options.frames.empty()) {
+        throw InvalidInputError("nothing to export: no frame selected");
     }
     const SegmentBuilder builder = makeBuilder(project, options.sampling);
+    // What each exported frame is: a key frame as stored, or a frame of the evaluated motion
+    // (interpolated, its pose re-optimised when the project says so).
+    struct Exported {
+        std::string title;
+        int keyIndex = -1;
+        int frame = 0;
+        FoldParameters fold;
+        SegmentPose pose;
+        SegmentShape shape;
+    };
+    std::vector<Exported> exported;
+    if (!options.frames.empty()) {
+        MotionEvaluationOptions evaluation;
+        evaluation.sampling = options.sampling;
+        evaluation.measureCollisions = false;
+        evaluation.onlyFrames = options.frames;
+        MotionEvaluator evaluator;
+        evaluator.evaluate(project, evaluation);
+        for (int f : options.frames) {
+            const FrameResult& result = evaluator.frames()[f];
+            const int key = result.state.keyIndex;
+            exported.push_back(
+                {key >= 0 ? project.keyFrames[key].name : "frame " + std::to_string(f), key, f,
+                 result.state.fold, result.pose, result.evaluation.shape});
+        }
+    } else {
+        for (int index : options.keyFrames) {
+            const KeyFrame& key = project.keyFrames.at(index);
+            exported.push_back({key.name, index, key.frame, key.fold, key.pose,
+                                buildKeyFrame(builder, project, index)});
+        }
+    }
     const CreasePattern& pattern = builder.pattern();
     const int last = static_cast<int>(project.keyFrames.size()) - 1;
 
@@ -142,9 +175,8 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
     }
 
     std::vector<FrameMesh> meshes;
-    for (int index : options.keyFrames) {
-        const SegmentShape shape = buildKeyFrame(builder, project, index);
-        meshes.push_back(sheetMesh(shape, pattern, project.keyFrames[index].pose));
+    for (const Exported& frame : exported) {
+        meshes.push_back(sheetMesh(frame.shape, pattern, frame.pose));
     }
     // The crease pattern is meshed as the last exported frame (the folded target).
     const FrameMesh& top = meshes.back();
@@ -152,8 +184,7 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
     root["file_spec"] = 1.2;
     root["file_creator"] = options.creator;
     root["file_title"] = project.title;
-    root["file_classes"] =
-        json::array({options.keyFrames.size() > 1 ? "animation" : "singleModel"});
+    root["file_classes"] = json::array({exported.size() > 1 ? "animation" : "singleModel"});
     root["frame_title"] = "crease pattern";
     root["frame_classes"] = json::array({"creasePattern"});
     root["frame_attributes"] = json::array({"2D"});
@@ -171,9 +202,9 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
     json frames = json::array();
     for (std::size_t f = 0; f < meshes.size(); ++f) {
         const FrameMesh& mesh = meshes[f];
-        const KeyFrame& key = project.keyFrames[options.keyFrames[f]];
+        const Exported& key = exported[f];
         json frame;
-        frame["frame_title"] = key.name;
+        frame["frame_title"] = key.title;
         frame["frame_inherit"] = true;
         frame["frame_parent"] = 0;
         frame["frame_classes"] = json::array({"foldedForm"});
@@ -189,7 +220,9 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
         assignEdges(mesh, centralSign, boundarySign, assignment, foldAngle);
         frame["edges_assignment"] = assignment;
         frame["edges_foldAngle"] = foldAngle;
-        frame["rotafold:key_frame_index"] = options.keyFrames[f];
+        if (key.keyIndex >= 0) {
+            frame["rotafold:key_frame_index"] = key.keyIndex;
+        }
         frame["rotafold:frame"] = key.frame;
         frame["rotafold:time"] = project.frameTime(key.frame);
         const Eigen::Quaterniond& q = key.pose.rotation;

@@ -463,4 +463,29 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
     return report;
 }
 
+KeyFrame keyFrameFromFrame(const Project& project, int frame, const Sampling& sampling) {
+    if (frame < 0 || frame >= project.motion.frameCount) {
+        throw InvalidInputError("there is no frame " + std::to_string(frame) +
+                                " (the motion has frames 0 to " +
+                                std::to_string(project.motion.frameCount - 1) + ")");
+    }
+    if (project.keyFrameAt(frame) >= 0) {
+        throw InvalidInputError("frame " + std::to_string(frame) + " is a key frame already");
+    }
+    MotionEvaluationOptions options;
+    options.sampling = sampling;
+    options.measureCollisions = false;
+    options.onlyFrames = {frame};
+    options.threads = 1;
+    MotionEvaluator evaluator;
+    evaluator.evaluate(project, options);
+    const FrameResult& result = evaluator.frames()[frame];
+    KeyFrame key;
+    key.name = "frame " + std::to_string(frame);
+    key.frame = frame;
+    key.fold = result.state.fold;
+    key.pose = result.pose;
+    return key;
+}
+
 }  // namespace rotafold

@@ -48,16 +48,37 @@ TEST(Cli, InfoDescribesTheProject) {
     const Result r = run({"info", kExample});
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("N = 6"), std::string::npos);
-    EXPECT_NE(r.out.find("Key frames   3"), std::string::npos);
+    EXPECT_NE(r.out.find("Key frames   8"), std::string::npos);
+    EXPECT_NE(r.out.find("Motion       120 frames, linear"), std::string::npos);
     EXPECT_NE(r.out.find("closed"), std::string::npos);
     EXPECT_NE(r.out.find("174.7405992"), std::string::npos);
 }
 
-TEST(Cli, EvaluateJsonHasOneObjectPerKeyFrame) {
-    const Result r = run({"evaluate", kExample, "--json"});
+TEST(Cli, EvaluateCoversEveryFrameOfTheMotion) {
+    const Result r = run({"evaluate", kExample, "--json", "--samples", "41"});
     ASSERT_EQ(r.code, 0) << r.err;
-    const auto frames = nlohmann::json::parse(r.out);
-    ASSERT_EQ(frames.size(), 3u);
+    const auto all = nlohmann::json::parse(r.out);
+    ASSERT_EQ(all.size(), 120u);
+    for (std::size_t f = 0; f < all.size(); ++f) {
+        EXPECT_EQ(all[f]["frame"], f);
+        EXPECT_LE(all[f]["gap_mean_mm"].get<double>(), 0.5);
+        EXPECT_EQ(all[f]["pose"], all[f]["key_frame"].is_null() ? "optimised" : "key frame");
+    }
+    EXPECT_EQ(nlohmann::json::parse(
+                  run({"evaluate", kExample, "--frames", "all", "--json", "--samples", "41"}).out),
+              all);
+    EXPECT_EQ(run({"evaluate", kExample, "--frames", "some"}).code, 2);
+    EXPECT_EQ(run({"evaluate", kExample, "--frame", "3", "--frames", "all"}).code, 2);
+    EXPECT_EQ(run({"evaluate", kExample, "--frame", "120"}).code, 1);
+}
+
+TEST(Cli, EvaluateKeyFramesOnly) {
+    const Result r = run({"evaluate", kExample, "--json", "--frames", "keys"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto all = nlohmann::json::parse(r.out);
+    ASSERT_EQ(all.size(), 8u);
+    // The reference key frames: flat, dome and closed.
+    const nlohmann::json frames = {all[0], all[1], all[7]};
     for (const auto& frame : frames) {
         for (const char* key : {"flatness_mm", "angle_sum_deg", "isometry_mm", "ruling_crossings",
                                 "gap_mean_mm", "gap_max_mm"}) {
@@ -73,11 +94,11 @@ TEST(Cli, EvaluateJsonHasOneObjectPerKeyFrame) {
 
 TEST(Cli, EvaluateOneFrameByNameOrIndex) {
     const Result byName = run({"evaluate", kExample, "--frame", "dome", "--json"});
-    const Result byIndex = run({"evaluate", kExample, "--frame", "1", "--json"});
+    const Result byIndex = run({"evaluate", kExample, "--frame", "60", "--json"});
     ASSERT_EQ(byName.code, 0);
     EXPECT_EQ(byName.out, byIndex.out);
     EXPECT_EQ(nlohmann::json::parse(byName.out).size(), 1u);
-    const Result text = run({"evaluate", kExample, "--samples", "81"});
+    const Result text = run({"evaluate", kExample, "--samples", "81", "--frames", "keys"});
     EXPECT_EQ(text.code, 0);
     EXPECT_NE(text.out.find("n = 81"), std::string::npos);
 }
@@ -147,7 +168,7 @@ TEST(Cli, ExportFoldFollowsTheSpec) {
     std::set<std::string> kinds(fold["edges_assignment"].begin(), fold["edges_assignment"].end());
     EXPECT_EQ(kinds, (std::set<std::string>{"B", "F", "M", "V"}));
     const auto& frames = fold["file_frames"];
-    ASSERT_EQ(frames.size(), 3u);
+    ASSERT_EQ(frames.size(), 8u);
     for (const auto& frame : frames) {
         EXPECT_TRUE(frame["frame_inherit"].get<bool>());
         EXPECT_EQ(frame["frame_classes"], nlohmann::json::array({"foldedForm"}));
@@ -166,15 +187,62 @@ TEST(Cli, ExportFoldFollowsTheSpec) {
         }
     }
     // The closed frame shares the crease pattern's vertices; mountains on the boundary creases.
-    EXPECT_EQ(frames[2]["vertices_coords"].size(), vertices);
-    EXPECT_EQ(frames[2].count("faces_vertices"), 0u);
+    EXPECT_EQ(frames[7]["vertices_coords"].size(), vertices);
+    EXPECT_EQ(frames[7].count("faces_vertices"), 0u);
+}
+
+TEST(Cli, ExportFoldAllFramesIsAnAnimation) {
+    const fs::path out = scratch("motion.fold");
+    const Result r = run({"export", kExample, "--format", "fold", "--all-frames", "--samples", "41",
+                          "-o", out.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto fold = readJsonFile(out);
+    EXPECT_EQ(fold["file_classes"], nlohmann::json::array({"animation"}));
+    const auto& frames = fold["file_frames"];
+    ASSERT_EQ(frames.size(), 120u);
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+        EXPECT_EQ(frames[f]["rotafold:frame"], f);
+        EXPECT_EQ(frames[f]["frame_classes"], nlohmann::json::array({"foldedForm"}));
+    }
+    EXPECT_EQ(frames[60]["frame_title"], "dome");
+    EXPECT_EQ(frames[61]["frame_title"], "frame 61");
+    EXPECT_EQ(frames[61].count("rotafold:key_frame_index"), 0u);
+    // One interpolated frame alone; --all-frames is for FOLD only.
+    const fs::path one = scratch("frame-30.fold");
+    ASSERT_EQ(
+        run({"export", kExample, "--format", "fold", "--frame", "30", "-o", one.string()}).code, 0);
+    EXPECT_EQ(readJsonFile(one)["file_frames"].size(), 1u);
+    EXPECT_EQ(run({"export", kExample, "--format", "obj", "--all-frames", "-o", one.string()}).code,
+              2);
+}
+
+TEST(Cli, AddKeyframeTurnsAnInterpolatedFrameIntoAKeyFrame) {
+    const fs::path copy = scratch("add-key.rfold");
+    fs::copy_file(kExample, copy, fs::copy_options::overwrite_existing);
+    const Result r = run({"add-keyframe", copy.string(), "--frame", "90"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Project project = readProjectFile(copy);
+    ASSERT_EQ(project.keyFrames.size(), 9u);
+    const int index = project.keyFrameAt(90);
+    ASSERT_GE(index, 0);
+    EXPECT_EQ(project.keyFrames[index].name, "frame 90");
+    // The new key frame shows what the interpolated frame showed (same shape, same pose).
+    const auto before = nlohmann::json::parse(
+        run({"evaluate", kExample, "--frame", "90", "--json", "--samples", "41"}).out);
+    const auto after = nlohmann::json::parse(
+        run({"evaluate", copy.string(), "--frame", "90", "--json", "--samples", "41"}).out);
+    EXPECT_EQ(after[0]["pose"], "key frame");
+    EXPECT_NEAR(after[0]["gap_mean_mm"].get<double>(), before[0]["gap_mean_mm"].get<double>(),
+                1e-6);
+    EXPECT_EQ(run({"add-keyframe", copy.string(), "--frame", "90"}).code, 1);  // a key now
+    EXPECT_EQ(run({"add-keyframe", copy.string()}).code, 2);
 }
 
 TEST(Cli, ExportObjWritesOneFilePerKeyFrame) {
     const fs::path out = scratch("sphere.obj");
     const Result r = run({"export", kExample, "--format", "obj", "-o", out.string()});
     ASSERT_EQ(r.code, 0) << r.err;
-    for (const char* name : {"sphere-0-flat.obj", "sphere-1-dome.obj", "sphere-2-closed.obj"}) {
+    for (const char* name : {"sphere-0-flat.obj", "sphere-1-dome.obj", "sphere-7-closed.obj"}) {
         std::ifstream in(out.parent_path() / name);
         ASSERT_TRUE(in) << name;
         int vertices = 0, normals = 0, faces = 0, groups = 0;
@@ -198,9 +266,14 @@ TEST(Cli, ExportObjWritesOneFilePerKeyFrame) {
 }
 
 TEST(Cli, EvaluateDetailListsGapSamplesAndCollisions) {
-    const Result r = run({"evaluate", kExample, "--json", "--detail", "--samples", "41"});
+    const Result r =
+        run({"evaluate", kExample, "--json", "--detail", "--samples", "41", "--frames", "keys"});
     ASSERT_EQ(r.code, 0) << r.err;
-    const auto frames = nlohmann::json::parse(r.out);
+    const auto keys = nlohmann::json::parse(r.out);
+    for (const auto& frame : keys) {
+        EXPECT_EQ(frame["gap_per_sample"].size(), 100u);
+    }
+    const nlohmann::json frames = {keys[0], keys[1], keys[7]};  // flat, dome, closed
     for (const auto& frame : frames) {
         const auto& samples = frame["gap_per_sample"];
         ASSERT_EQ(samples.size(), 100u);
@@ -255,9 +328,9 @@ TEST(Cli, OptimizePoseRestoresAPerturbedProject) {
         run({"evaluate", repaired.string(), "--frame", "dome", "--json"}).out);
     EXPECT_NEAR(frames[0]["gap_mean_mm"].get<double>(), 0.4378, 0.002);
     // Without -o the file itself is updated; the apex can be held on the axis.
-    ASSERT_EQ(run({"optimize-pose", spoiled.string(), "--apex-on-axis", "--frame", "1"}).code, 0);
+    ASSERT_EQ(run({"optimize-pose", spoiled.string(), "--apex-on-axis", "--frame", "60"}).code, 0);
     const auto held =
-        nlohmann::json::parse(run({"evaluate", spoiled.string(), "--frame", "1", "--json"}).out);
+        nlohmann::json::parse(run({"evaluate", spoiled.string(), "--frame", "60", "--json"}).out);
     EXPECT_NEAR(held[0]["gap_mean_mm"].get<double>(), 0.777, 0.005);
     // Optimised for the material gap, that gap is smaller than at the paper metric's optimum.
     const double materialAtPaperOptimum = frames[0]["material_gap_mean_mm"].get<double>();
@@ -267,7 +340,7 @@ TEST(Cli, OptimizePoseRestoresAPerturbedProject) {
                   .code,
               0);
     const auto materialFrames =
-        nlohmann::json::parse(run({"evaluate", material.string(), "--frame", "1", "--json"}).out);
+        nlohmann::json::parse(run({"evaluate", material.string(), "--frame", "60", "--json"}).out);
     EXPECT_LT(materialFrames[0]["material_gap_mean_mm"].get<double>(),
               materialAtPaperOptimum - 0.01);
 }
@@ -288,7 +361,7 @@ TEST(Cli, ExitCodes) {
     EXPECT_NE(bad.err.find("/version"), std::string::npos);
     const Result noFrame = run({"evaluate", kExample, "--frame", "sideways"});
     EXPECT_EQ(noFrame.code, 1);
-    EXPECT_NE(noFrame.err.find("no key frame 'sideways'"), std::string::npos);
+    EXPECT_NE(noFrame.err.find("there is no frame 'sideways'"), std::string::npos);
     EXPECT_EQ(run({"evaluate", kExample, "--samples", "2"}).code, 1);
     EXPECT_EQ(run({"optimize-pose"}).code, 2);
     EXPECT_EQ(run({"optimize-pose", "/nonexistent/file.rfold"}).code, 1);

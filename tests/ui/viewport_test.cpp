@@ -77,7 +77,7 @@ protected:
 
 TEST_F(ViewportTest, FinalKeyFrameIsShownFirstWithBothPaperColours) {
     EXPECT_EQ(document.currentKeyFrame(), document.keyFrameCount() - 1);
-    EXPECT_EQ(window->keyFrameSelector()->count(), 3);
+    EXPECT_EQ(window->keyFrameSelector()->count(), 8);
     const QImage image = render();
     ASSERT_FALSE(image.isNull());
     const ColourCounts counts = countColours(image);

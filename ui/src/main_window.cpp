@@ -59,11 +59,24 @@ MainWindow::MainWindow(model::Document* document, QWidget* parent)
         updateTitle();
         frameWholeMotion();
     });
-    connect(m_document, &model::Document::currentKeyFrameChanged, this, [this](int index) {
+    connect(m_document, &model::Document::currentFrameChanged, this, [this] {
         const QSignalBlocker block(m_keyFrameSelector);
-        m_keyFrameSelector->setCurrentIndex(index);
+        m_keyFrameSelector->setCurrentIndex(m_document->currentKeyFrame());
         showCurrentFrame();
     });
+    // Every edit (and its undo) changes what the current frame shows.
+    for (auto signal : {&model::Document::keyFrameAdded, &model::Document::keyFrameRemoved,
+                        &model::Document::keyFrameChanged}) {
+        connect(m_document, signal, this, [this] {
+            refreshKeyFrames();
+            showCurrentFrame();
+        });
+    }
+    for (auto signal :
+         {&model::Document::patternChanged, &model::Document::motionSettingsChanged}) {
+        connect(m_document, signal, this, &MainWindow::showCurrentFrame);
+    }
+    connect(m_document, &model::Document::modifiedChanged, this, &MainWindow::updateTitle);
     updateTitle();
 }
 
@@ -81,10 +94,23 @@ void MainWindow::createActions() {
         }
     });
     open->setShortcut(QKeySequence::Open);
+    QAction* save = file->addAction(tr("&Save"), this, [this] { saveProject(false); });
+    save->setShortcut(QKeySequence::Save);
+    QAction* saveAs = file->addAction(tr("Save &As…"), this, [this] { saveProject(true); });
+    saveAs->setShortcut(QKeySequence::SaveAs);
     file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"), qApp, &QApplication::closeAllWindows);
     quit->setShortcut(QKeySequence::Quit);
     quit->setMenuRole(QAction::QuitRole);
+
+    // Undo/Redo carry the command's text ("Undo Change fold angle at point 3 of key frame 81").
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = m_document->undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    QAction* redo = m_document->undoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setShortcut(QKeySequence::Redo);
+    edit->addAction(undo);
+    edit->addAction(redo);
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     QAction* toggle = m_viewportDock->toggleViewAction();
@@ -171,7 +197,7 @@ void MainWindow::refreshKeyFrames() {
     for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
         const KeyFrame& key = project.keyFrames[k];
         m_keyFrameSelector->addItem(
-            tr("%1  (t = %2)").arg(QString::fromStdString(key.name)).arg(key.time));
+            tr("%1  (frame %2)").arg(QString::fromStdString(key.name)).arg(key.frame));
     }
     m_keyFrameSelector->setCurrentIndex(m_document->currentKeyFrame());
 }
@@ -180,15 +206,19 @@ void MainWindow::showCurrentFrame() {
     if (m_document->keyFrameCount() == 0) {
         return;
     }
-    const FrameEvaluation& frame = m_document->currentEvaluation();
-    const KeyFrame& key = m_document->project().keyFrames[m_document->currentKeyFrame()];
+    const FrameResult& result = m_document->currentFrameResult();
+    const FrameEvaluation& frame = result.evaluation;
+    const int keyIndex = m_document->currentKeyFrame();
+    const QString frameName =
+        keyIndex >= 0 ? QString::fromStdString(m_document->project().keyFrames[keyIndex].name)
+                      : tr("frame %1").arg(m_document->currentFrame());
     FrameDiagnostics diagnostics;
     diagnostics.crossings = frame.metrics.crossings;
     diagnostics.collidingFaces = frame.collisions.collidingFaces;
     diagnostics.gapArcLength = frame.gap.arcLength;
     diagnostics.gapDistance = frame.gap.distance;
     diagnostics.showGap = m_gapColoursAction->isChecked();
-    m_viewport->showSegments(m_document->editBuilder().pattern(), frame.shape, key.pose, 0,
+    m_viewport->showSegments(m_document->editBuilder().pattern(), frame.shape, result.pose, 0,
                              diagnostics);
     const SegmentMetrics& m = frame.metrics;
     const QString collisions = frame.collisions.empty()
@@ -199,7 +229,7 @@ void MainWindow::showCurrentFrame() {
     m_metrics->setText(
         tr("%1 — flatness %2 mm · angle sum %3° · isometry %4 mm · gap mean %5 mm, max %6 mm · "
            "%7 · %8")
-            .arg(QString::fromStdString(key.name))
+            .arg(frameName)
             .arg(m.flatnessMax, 0, 'g', 2)
             .arg(m.angleSumErrorMax, 0, 'g', 2)
             .arg(m.isometryMax, 0, 'g', 2)
@@ -231,14 +261,49 @@ void MainWindow::frameWholeMotion() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+    if (m_document->isModified()) {
+        const auto answer = QMessageBox::question(
+            this, tr("Unsaved changes"),
+            tr("Save the changes to %1 before closing?").arg(m_document->displayName()),
+            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+        if (answer == QMessageBox::Cancel || (answer == QMessageBox::Save && !saveProject(false))) {
+            event->ignore();
+            return;
+        }
+    }
     QSettings settings;
     settings.setValue("mainWindow/geometry", saveGeometry());
     settings.setValue("mainWindow/state", saveState());
     QMainWindow::closeEvent(event);
 }
 
+bool MainWindow::saveProject(bool askForPath) {
+    QString path = m_document->filePath();
+    if (askForPath || path.isEmpty()) {
+        path = QFileDialog::getSaveFileName(this, tr("Save Rotafold project"), path,
+                                            tr("Rotafold projects (*.rfold)"));
+        if (path.isEmpty()) {
+            return false;
+        }
+    }
+    try {
+        if (path == m_document->filePath()) {
+            m_document->save();
+        } else {
+            m_document->saveAs(path);
+        }
+    } catch (const Error& error) {
+        showError(tr("The project could not be saved."), QString::fromStdString(error.what()));
+        return false;
+    }
+    updateTitle();
+    return true;
+}
+
 void MainWindow::updateTitle() {
-    setWindowTitle(tr("%1 — Rotafold").arg(m_document->displayName()));
+    // "[*]" is where Qt puts the modified marker.
+    setWindowTitle(tr("%1[*] — Rotafold").arg(m_document->displayName()));
+    setWindowModified(m_document->isModified());
 }
 
 void MainWindow::showError(const QString& what, const QString& detail) {

@@ -13,6 +13,9 @@ namespace rotafold {
 
 struct ExportOptions {
     std::vector<int> keyFrames;  // indices into project.keyFrames, in export order
+    // Or frames of the motion (0 … frameCount − 1), evaluated as the motion shows them; when
+    // given, keyFrames is ignored.
+    std::vector<int> frames;
     Sampling sampling = exportSampling();
     std::string creator = "Rotafold";
 };

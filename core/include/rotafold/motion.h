@@ -138,4 +138,8 @@ private:
     std::vector<std::optional<std::pair<FrameState, bool>>> m_cubicVerdicts;  // state, valid
 };
 
+// Frame `frame` made a key frame: its interpolated shape and its evaluated pose (re-optimised when
+// the project says so), named "frame K". Throws InvalidInputError when it is a key already.
+KeyFrame keyFrameFromFrame(const Project& project, int frame, const Sampling& sampling);
+
 }  // namespace rotafold

@@ -565,20 +565,7 @@ void Document::removeKeyFrame(int keyIndex) {
 }
 
 int Document::addFrameAsKeyFrame(int frame) {
-    checkIndex(frame, frameCount(), "frame");
-    if (m_project.keyFrameAt(frame) >= 0) {
-        throw InvalidInputError("frame " + std::to_string(frame) + " is a key frame already");
-    }
-    MotionEvaluationOptions options = editOptions();
-    options.onlyFrames = {frame};
-    options.threads = 1;
-    m_currentEvaluator.evaluate(m_project, options);
-    const FrameResult& result = m_currentEvaluator.frames()[frame];
-    KeyFrame key;
-    key.name = "frame " + std::to_string(frame);
-    key.frame = frame;
-    key.fold = result.state.fold;
-    key.pose = result.pose;
+    const KeyFrame key = keyFrameFromFrame(m_project, frame, m_project.editSampling);
     Project candidate = m_project;
     const int index = candidate.keyFrameInsertionIndex(frame);
     candidate.keyFrames.insert(candidate.keyFrames.begin() + index, key);

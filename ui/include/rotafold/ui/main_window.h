@@ -43,6 +43,9 @@ private:
     void showCurrentFrame();
     void frameWholeMotion();
     void updateTitle();
+    // Saves to the document's file (asking for one when it has none, or when `askForPath`);
+    // false when the user cancelled or the save failed (the error is shown).
+    bool saveProject(bool askForPath);
     void showError(const QString& what, const QString& detail);
 
     model::Document* m_document;
