@@ -407,17 +407,17 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
         }
     }
 
-    std::vector<int> todo;
+    std::vector<int> pending;
     for (int f = 0; f < frameCount; ++f) {
         const bool stale = !m_upToDate[f] || !(m_frames[f].state == states[f]) ||
                            m_frames[f].cubicRejected != (rejected[f] != 0);
         if (stale && wanted[f]) {
-            todo.push_back(f);
+            pending.push_back(f);
         } else if (stale) {
             m_upToDate[f] = 0;  // left out of this call: no longer matches the project
         }
     }
-    total = done.load() + static_cast<int>(todo.size());
+    total = done.load() + static_cast<int>(pending.size());
     const int segments = project.pattern.segmentCount;
     const int gapSamples = options.sampling.gapSamples;
     std::vector<PoseOptimizer> optimizers;
@@ -425,8 +425,8 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
         optimizers.emplace_back(m_context->pose);
     }
     const bool finished =
-        parallelFor(static_cast<int>(todo.size()), threads, cancel, [&](int job, int w) {
-            const int f = todo[job];
+        parallelFor(static_cast<int>(pending.size()), threads, cancel, [&](int job, int w) {
+            const int f = pending[job];
             m_upToDate[f] = 0;
             FrameResult& result = m_frames[f];
             const FrameState& state = states[f];
@@ -454,7 +454,7 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
             m_upToDate[f] = 1;
             reportProgress();
         });
-    for (int f : todo) {
+    for (int f : pending) {
         report.framesRecomputed += m_upToDate[f] != 0;
     }
     report.cancelled = !finished;

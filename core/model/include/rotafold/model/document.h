@@ -160,7 +160,7 @@ private:
     int m_gesture = 0;  // 0: no gesture; otherwise the id of the running one
     int m_nextGesture = 1;
     mutable std::unique_ptr<SegmentBuilder> m_builder;  // built on demand after a pattern edit
-    MotionEvaluator m_currentEvaluator;  // the current frame, on the GUI thread
+    MotionEvaluator m_currentEvaluator;                 // the current frame, on the GUI thread
     std::unique_ptr<FrameResult> m_current;
 
     // Background evaluation of every frame: one worker at a time on a copy of the project.
