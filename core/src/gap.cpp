@@ -11,9 +11,10 @@ namespace rotafold {
 
 namespace {
 
-// Polyline segments per bounding sphere: small enough that a sphere rejects most of them,
-// large enough that there are few spheres to test (K = 100 samples against ~80 segments).
-constexpr int kChunkSegments = 8;
+// Polyline segments per bounding sphere: small enough that the sphere holding the nearest point
+// costs few segment tests, large enough that there are few spheres (B− has ~120 points at
+// n = 41, ~480 at n = 161; 4 measured best at both, 8 cost 13 % more instructions at n = 41).
+constexpr int kChunkSegments = 4;
 
 // Squared distance from p to segment [a, a + e] and the clamped parameter of the nearest point.
 inline double segmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -21,6 +22,15 @@ inline double segmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vect
     const Eigen::Vector3d e = b - a;
     const double lengthSquared = e.squaredNorm();
     parameter = lengthSquared > 0.0 ? std::clamp((p - a).dot(e) / lengthSquared, 0.0, 1.0) : 0.0;
+    return (a + parameter * e - p).squaredNorm();
+}
+
+// The same with 1/|e|² known (rotations keep lengths: it is computed once per shape).
+inline double segmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                     const Eigen::Vector3d& b, double inverseLengthSquared,
+                                     double& parameter) {
+    const Eigen::Vector3d e = b - a;
+    parameter = std::clamp((p - a).dot(e) * inverseLengthSquared, 0.0, 1.0);
     return (a + parameter * e - p).squaredNorm();
 }
 
@@ -87,11 +97,17 @@ void GapEvaluator::reset(const SegmentShape& shape, int segmentCount, int sample
         }
         m_chunks.push_back(chunk);
     }
+    m_inverseLengthSquared.assign(std::max(pointCount - 1, 0), 0.0);
+    for (int k = 0; k + 1 < pointCount; ++k) {
+        const double lengthSquared = (m_rightPolyline[k + 1] - m_rightPolyline[k]).squaredNorm();
+        m_inverseLengthSquared[k] = lengthSquared > 0.0 ? 1.0 / lengthSquared : 0.0;
+    }
     m_rightWorld.resize(pointCount);
     m_chunkCentreWorld.resize(m_chunks.size());
     m_nearestSegment.assign(samples, 0);
     m_nearestParameter.assign(samples, 0.0);
     m_distance.assign(samples, 0.0);
+    m_difference.assign(samples, Eigen::Vector3d::Zero());
     m_nearestLocal.resize(3, samples);
 }
 
@@ -110,7 +126,8 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
             const Eigen::Vector3d p = rotation * m_left[k] + translation;
             const Eigen::Vector3d q =
                 neighbourRotation * m_rightAtSamples[k] + neighbourTranslation;
-            m_distance[k] = (p - q).norm();
+            m_difference[k] = p - q;
+            m_distance[k] = m_difference[k].norm();
             sum += m_distance[k];
             if (nearestLocal) {
                 nearestLocal->col(k) = m_rightAtSamples[k];
@@ -137,26 +154,36 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
         } else {
             // Warm start: this sample's nearest segment of the previous call.
             bestSegment = std::min(m_nearestSegment[k], lastSegment);
-            best = segmentDistanceSquared(p, m_rightWorld[bestSegment],
-                                          m_rightWorld[bestSegment + 1], bestParameter);
+            best =
+                segmentDistanceSquared(p, m_rightWorld[bestSegment], m_rightWorld[bestSegment + 1],
+                                       m_inverseLengthSquared[bestSegment], bestParameter);
+            double bestDistance = std::sqrt(best);
             for (std::size_t c = 0; c < m_chunks.size(); ++c) {
-                const double toSphere = (p - m_chunkCentreWorld[c]).norm() - m_chunks[c].radius;
-                if (toSphere > 0.0 && toSphere * toSphere >= best) {
+                // Skip a chunk whose bounding sphere lies farther than the best so far
+                // (|p − centre| ≥ radius + best distance), without a square root per sphere.
+                const double reach = m_chunks[c].radius + bestDistance;
+                if ((p - m_chunkCentreWorld[c]).squaredNorm() >= reach * reach) {
                     continue;
                 }
                 for (int j = m_chunks[c].first; j < m_chunks[c].last; ++j) {
                     const double d2 =
-                        segmentDistanceSquared(p, m_rightWorld[j], m_rightWorld[j + 1], parameter);
+                        segmentDistanceSquared(p, m_rightWorld[j], m_rightWorld[j + 1],
+                                               m_inverseLengthSquared[j], parameter);
                     if (d2 < best) {
                         best = d2;
                         bestSegment = j;
                         bestParameter = parameter;
+                        bestDistance = std::sqrt(best);
                     }
                 }
             }
         }
         m_nearestSegment[k] = bestSegment;
         m_nearestParameter[k] = bestParameter;
+        m_difference[k] =
+            singlePoint ? Eigen::Vector3d(p - m_rightWorld[0])
+                        : Eigen::Vector3d(p - ((1.0 - bestParameter) * m_rightWorld[bestSegment] +
+                                               bestParameter * m_rightWorld[bestSegment + 1]));
         m_distance[k] = std::sqrt(best);
         sum += m_distance[k];
         if (nearestLocal) {
@@ -183,24 +210,25 @@ double GapEvaluator::evaluate(const ReducedPose& pose, Jacobian* jacobian) {
     }
     // d_k = |e_k|, e_k = A x_k + t − Rz(A q_k + t), A = Rx(a)·Ry(b), q_k held at the nearest point
     // (its movement along the polyline is second order: the envelope theorem).
+    const Eigen::Matrix3d spin = rotationAboutZ(2.0 * std::numbers::pi / m_segmentCount);
     const Eigen::Matrix3d& dA = tilt.byA;
     const Eigen::Matrix3d& dB = tilt.byB;
-    const Eigen::Matrix3d spin = rotationAboutZ(2.0 * std::numbers::pi / m_segmentCount);
+    const Eigen::Matrix3d spinDA = spin * dA, spinDB = spin * dB;
     const Eigen::Matrix3d shift = Eigen::Matrix3d::Identity() - spin;
     const int samples = sampleCount();
     jacobian->resize(samples, 4);
     for (int k = 0; k < samples; ++k) {
-        const Eigen::Vector3d& x = m_left[k];
-        const Eigen::Vector3d q = m_nearestLocal.col(k);
-        const Eigen::Vector3d e = rotation * x + translation - spin * (rotation * q + translation);
-        const double d = e.norm();
+        // e_k = A x_k + t − Rz(A q_k + t), kept from the evaluation.
+        const double d = m_distance[k];
         if (d <= 0.0) {
             jacobian->row(k).setZero();
             continue;
         }
-        const Eigen::Vector3d g = e / d;
-        (*jacobian)(k, 0) = g.dot(dA * x - spin * (dA * q));
-        (*jacobian)(k, 1) = g.dot(dB * x - spin * (dB * q));
+        const Eigen::Vector3d g = m_difference[k] / d;
+        const Eigen::Vector3d& x = m_left[k];
+        const Eigen::Vector3d q = m_nearestLocal.col(k);
+        (*jacobian)(k, 0) = g.dot(dA * x - spinDA * q);
+        (*jacobian)(k, 1) = g.dot(dB * x - spinDB * q);
         (*jacobian)(k, 2) = g.dot(shift.col(0));
         (*jacobian)(k, 3) = g.dot(shift.col(1));
     }

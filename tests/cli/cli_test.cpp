@@ -64,9 +64,13 @@ TEST(Cli, EvaluateCoversEveryFrameOfTheMotion) {
         EXPECT_LE(all[f]["gap_mean_mm"].get<double>(), 0.5);
         EXPECT_EQ(all[f]["pose"], all[f]["key_frame"].is_null() ? "optimised" : "key frame");
     }
-    EXPECT_EQ(nlohmann::json::parse(
-                  run({"evaluate", kExample, "--frames", "all", "--json", "--samples", "41"}).out),
-              all);
+    // --frames all is the default (compared at a coarse sampling: the whole motion twice).
+    const std::vector<std::string> coarse{"--json", "--samples", "21", "--gap-samples", "20"};
+    std::vector<std::string> byDefault{"evaluate", kExample};
+    byDefault.insert(byDefault.end(), coarse.begin(), coarse.end());
+    std::vector<std::string> explicitAll = byDefault;
+    explicitAll.insert(explicitAll.end(), {"--frames", "all"});
+    EXPECT_EQ(run(explicitAll).out, run(byDefault).out);
     EXPECT_EQ(run({"evaluate", kExample, "--frames", "some"}).code, 2);
     EXPECT_EQ(run({"evaluate", kExample, "--frame", "3", "--frames", "all"}).code, 2);
     EXPECT_EQ(run({"evaluate", kExample, "--frame", "120"}).code, 1);
@@ -193,7 +197,7 @@ TEST(Cli, ExportFoldFollowsTheSpec) {
 
 TEST(Cli, ExportFoldAllFramesIsAnAnimation) {
     const fs::path out = scratch("motion.fold");
-    const Result r = run({"export", kExample, "--format", "fold", "--all-frames", "--samples", "41",
+    const Result r = run({"export", kExample, "--format", "fold", "--all-frames", "--samples", "21",
                           "-o", out.string()});
     ASSERT_EQ(r.code, 0) << r.err;
     const auto fold = readJsonFile(out);

@@ -24,7 +24,6 @@ MotionEvaluationOptions appendixOptions(bool optimisePose) {
     options.sampling = test::samplingWith(81);
     options.optimisePose = optimisePose;
     options.measureCollisions = false;
-    options.pose.maxSeconds = 60.0;  // never the limit, also under sanitizers
     return options;
 }
 

@@ -157,9 +157,12 @@ TEST(MotionInterpolation, FlatKeyTakesItsRulingsFromThePathTangent) {
     EXPECT_FALSE(interpolator.frame(1, Interpolation::Linear).flatLimitDirection.has_value());
 }
 
+// The editing sampling; collisions are left out where a test is not about them (they are a
+// fifth of the evaluation time, and these tests run under the sanitizers too).
 MotionEvaluationOptions quickOptions() {
     MotionEvaluationOptions options;
     options.sampling = example().editSampling;
+    options.measureCollisions = false;
     return options;
 }
 
@@ -270,7 +273,6 @@ TEST_P(ExampleMotion, EveryFrameClosesToHalfAMillimetreWithoutCrossings) {
     MotionEvaluationOptions options;
     options.sampling = test::samplingWith(GetParam());
     options.measureCollisions = false;
-    options.pose.maxSeconds = 60.0;  // the iteration limits decide, also under sanitizers
     MotionEvaluator evaluator;
     evaluator.evaluate(example(), options);
     ASSERT_TRUE(evaluator.complete());

@@ -77,6 +77,7 @@ private:
     std::vector<Eigen::Vector3d> m_left;            // B+(u_k), segment coordinates
     std::vector<Eigen::Vector3d> m_rightAtSamples;  // B−(u_k), segment coordinates
     std::vector<Eigen::Vector3d> m_rightPolyline;   // the B− vertices, segment coordinates
+    std::vector<double> m_inverseLengthSquared;     // 1/|segment|² (0 for a degenerate one)
     std::vector<Chunk> m_chunks;
     // Per-call buffers.
     std::vector<Eigen::Vector3d> m_rightWorld;
@@ -84,6 +85,7 @@ private:
     std::vector<int> m_nearestSegment;  // warm start of the next call
     std::vector<double> m_nearestParameter;
     std::vector<double> m_distance;
+    std::vector<Eigen::Vector3d> m_difference;  // world: sample minus its nearest point
     Eigen::Matrix<double, 3, Eigen::Dynamic> m_nearestLocal;
 };
 

@@ -65,11 +65,21 @@ private:
     bool m_cubicRotation = true;
 };
 
+// Pose optimiser options whose result does not depend on the machine's speed.
+inline PoseOptimizerOptions reproduciblePoseOptions() {
+    PoseOptimizerOptions options;
+    options.maxSeconds = 600.0;
+    return options;
+}
+
 struct MotionEvaluationOptions {
     Sampling sampling;
     // Re-optimise the pose of interpolated frames (the project's setting by default).
     std::optional<bool> optimisePose;
-    PoseOptimizerOptions pose;  // gapSamples is taken from the sampling
+    // gapSamples is taken from the sampling. The wall-clock limit is only a safety net here (the
+    // iteration limits bound the work): a frame must come out the same on a slow machine, under
+    // a sanitizer or with other work running, so that evaluations are reproducible.
+    PoseOptimizerOptions pose = reproduciblePoseOptions();
     bool measureCollisions = true;
     CollisionOptions collisions;
     int threads = 0;  // 0: one per core

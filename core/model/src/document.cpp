@@ -427,38 +427,37 @@ void pushValue(Document& document, const typename SetValueCommand<T>::Target& ta
 
 }  // namespace
 
-void Document::setFoldAngle(int keyIndex, int point, double radians) {
-    checkIndex(keyIndex, keyFrameCount(), "key frame");
-    checkIndex(point, static_cast<int>(m_project.keyFrames[keyIndex].fold.foldAngle.size()),
-               "fold-angle control point");
+namespace {
+
+// Fold angle and torsion are edited the same way: one value of a key frame's profile.
+void pushProfileValue(Document& document, CommandId id, int gesture, int keyIndex, int point,
+                      double value, std::vector<double> FoldParameters::*profile,
+                      const char* pointName, const QString& text) {
+    checkIndex(keyIndex, document.keyFrameCount(), "key frame");
+    checkIndex(point,
+               static_cast<int>((document.project().keyFrames[keyIndex].fold.*profile).size()),
+               pointName);
     pushValue<double>(
-        *this,
-        {CommandId::FoldAngle, keyIndex * 100000 + point, m_gesture, Change::KeyFrame, keyIndex},
-        radians,
-        [keyIndex, point](Project& p) -> double& {
-            return p.keyFrames[keyIndex].fold.foldAngle[point];
+        document, {id, keyIndex * 100000 + point, gesture, Change::KeyFrame, keyIndex}, value,
+        [keyIndex, point, profile](Project& p) -> double& {
+            return (p.keyFrames[keyIndex].fold.*profile)[point];
         },
-        tr("Change fold angle at point %1 of key frame %2")
-            .arg(pointText(point))
-            .arg(m_project.keyFrames[keyIndex].frame),
+        text.arg(pointText(point)).arg(document.project().keyFrames[keyIndex].frame),
         [](const Project& p) { p.validateMotion(); });
 }
 
+}  // namespace
+
+void Document::setFoldAngle(int keyIndex, int point, double radians) {
+    pushProfileValue(*this, CommandId::FoldAngle, m_gesture, keyIndex, point, radians,
+                     &FoldParameters::foldAngle, "fold-angle control point",
+                     tr("Change fold angle at point %1 of key frame %2"));
+}
+
 void Document::setTorsion(int keyIndex, int point, double perMillimetre) {
-    checkIndex(keyIndex, keyFrameCount(), "key frame");
-    checkIndex(point, static_cast<int>(m_project.keyFrames[keyIndex].fold.torsion.size()),
-               "torsion control point");
-    pushValue<double>(
-        *this,
-        {CommandId::Torsion, keyIndex * 100000 + point, m_gesture, Change::KeyFrame, keyIndex},
-        perMillimetre,
-        [keyIndex, point](Project& p) -> double& {
-            return p.keyFrames[keyIndex].fold.torsion[point];
-        },
-        tr("Change torsion at point %1 of key frame %2")
-            .arg(pointText(point))
-            .arg(m_project.keyFrames[keyIndex].frame),
-        [](const Project& p) { p.validateMotion(); });
+    pushProfileValue(*this, CommandId::Torsion, m_gesture, keyIndex, point, perMillimetre,
+                     &FoldParameters::torsion, "torsion control point",
+                     tr("Change torsion at point %1 of key frame %2"));
 }
 
 void Document::setPose(int keyIndex, const SegmentPose& pose) {
