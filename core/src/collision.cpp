@@ -49,6 +49,18 @@ bool pointInTriangle(const Eigen::Vector2d& p, const Triangle2& t) {
     return (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
 }
 
+template <class Indices>
+bool sharesVertex(const Indices& a, const Indices& b) {
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            if (a[i] == b[j]) {
+                return true;
+            }
+        }
+    }
+    return false;
+}
+
 bool touches(const Triangle2& a, const Triangle2& b, double tolerance) {
     for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
@@ -341,6 +353,11 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
                 // Each unordered pair once: within the segment, and at the half turn, where
                 // (s, t) and (t, s) are rotations of each other.
                 if ((copy == 0 && s >= t) || (halfTurn && s > t)) {
+                    return;
+                }
+                // Within the segment, triangles sharing a vertex touch in the flat sheet: a fold,
+                // never a collision (the flat test below would say so after the dearer one).
+                if (copy == 0 && sharesVertex(triangles[s], triangles[t])) {
                     return;
                 }
                 ++report.triangleTests;

@@ -11,10 +11,12 @@ namespace rotafold {
 
 namespace {
 
-// Polyline segments per bounding sphere: small enough that the sphere holding the nearest point
-// costs few segment tests, large enough that there are few spheres (B− has ~120 points at
-// n = 41, ~480 at n = 161; 4 measured best at both, 8 cost 13 % more instructions at n = 41).
-constexpr int kChunkSegments = 4;
+// Two levels of bounding spheres over the B− polyline (~120 points at n = 41, ~480 at n = 161):
+// spheres over this many segments, and groups of this many spheres. Measured on the bundled
+// motion (instructions for the whole evaluation): one level of 8 segments 2.52 G / 3.59 G at
+// n = 41 / 161, one level of 4 2.24 G / 3.50 G, two levels 2 × 8 2.26 G / 3.14 G.
+constexpr int kChunkSegments = 2;
+constexpr int kGroupChunks = 8;
 
 // Squared distance from p to segment [a, a + e] and the clamped parameter of the nearest point.
 inline double segmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -81,21 +83,37 @@ void GapEvaluator::reset(const SegmentShape& shape, int segmentCount, int sample
     }
     m_rightPolyline = shape.rightBoundary.points;
     const int pointCount = static_cast<int>(m_rightPolyline.size());
-    m_chunks.clear();
-    for (int first = 0; first == 0 || first < pointCount - 1; first += kChunkSegments) {
+    // Bounding spheres of runs of polyline points (centre: the middle of their box).
+    auto sphereOver = [&](int firstPoint, int lastPoint) {
         Chunk chunk;
-        chunk.first = first;
-        chunk.last = std::min(first + kChunkSegments, pointCount - 1);
-        Eigen::Vector3d lower = m_rightPolyline[first], upper = lower;
-        for (int k = first; k <= chunk.last; ++k) {
+        Eigen::Vector3d lower = m_rightPolyline[firstPoint], upper = lower;
+        for (int k = firstPoint; k <= lastPoint; ++k) {
             lower = lower.cwiseMin(m_rightPolyline[k]);
             upper = upper.cwiseMax(m_rightPolyline[k]);
         }
         chunk.centre = 0.5 * (lower + upper);
-        for (int k = first; k <= chunk.last; ++k) {
+        for (int k = firstPoint; k <= lastPoint; ++k) {
             chunk.radius = std::max(chunk.radius, (m_rightPolyline[k] - chunk.centre).norm());
         }
+        return chunk;
+    };
+    m_chunks.clear();
+    for (int first = 0; first == 0 || first < pointCount - 1; first += kChunkSegments) {
+        Chunk chunk = sphereOver(first, std::min(first + kChunkSegments, pointCount - 1));
+        chunk.first = first;
+        chunk.last = std::min(first + kChunkSegments, pointCount - 1);
         m_chunks.push_back(chunk);
+    }
+    // A second level: groups of chunks, so that a sample far from most of the crease tests a
+    // few group spheres instead of every chunk sphere.
+    m_groups.clear();
+    const auto chunkCount = static_cast<int>(m_chunks.size());
+    for (int first = 0; first < chunkCount; first += kGroupChunks) {
+        const int last = std::min(first + kGroupChunks, chunkCount);
+        Chunk group = sphereOver(m_chunks[first].first, m_chunks[last - 1].last);
+        group.first = first;
+        group.last = last;
+        m_groups.push_back(group);
     }
     m_inverseLengthSquared.assign(std::max(pointCount - 1, 0), 0.0);
     for (int k = 0; k + 1 < pointCount; ++k) {
@@ -104,6 +122,7 @@ void GapEvaluator::reset(const SegmentShape& shape, int segmentCount, int sample
     }
     m_rightWorld.resize(pointCount);
     m_chunkCentreWorld.resize(m_chunks.size());
+    m_groupCentreWorld.resize(m_groups.size());
     m_nearestSegment.assign(samples, 0);
     m_nearestParameter.assign(samples, 0.0);
     m_distance.assign(samples, 0.0);
@@ -141,6 +160,9 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
     for (std::size_t c = 0; c < m_chunks.size(); ++c) {
         m_chunkCentreWorld[c] = neighbourRotation * m_chunks[c].centre + neighbourTranslation;
     }
+    for (std::size_t g = 0; g < m_groups.size(); ++g) {
+        m_groupCentreWorld[g] = neighbourRotation * m_groups[g].centre + neighbourTranslation;
+    }
     const int lastSegment = std::max(0, static_cast<int>(m_rightPolyline.size()) - 2);
     const bool singlePoint = m_rightPolyline.size() == 1;
     for (int k = 0; k < samples; ++k) {
@@ -158,22 +180,30 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
                 segmentDistanceSquared(p, m_rightWorld[bestSegment], m_rightWorld[bestSegment + 1],
                                        m_inverseLengthSquared[bestSegment], bestParameter);
             double bestDistance = std::sqrt(best);
-            for (std::size_t c = 0; c < m_chunks.size(); ++c) {
-                // Skip a chunk whose bounding sphere lies farther than the best so far
-                // (|p − centre| ≥ radius + best distance), without a square root per sphere.
-                const double reach = m_chunks[c].radius + bestDistance;
-                if ((p - m_chunkCentreWorld[c]).squaredNorm() >= reach * reach) {
+            // Skip a sphere that lies farther than the best so far (|p − centre| ≥ radius + best
+            // distance), without a square root per sphere.
+            auto outOfReach = [&](const Chunk& sphere, const Eigen::Vector3d& centre) {
+                const double reach = sphere.radius + bestDistance;
+                return (p - centre).squaredNorm() >= reach * reach;
+            };
+            for (std::size_t g = 0; g < m_groups.size(); ++g) {
+                if (outOfReach(m_groups[g], m_groupCentreWorld[g])) {
                     continue;
                 }
-                for (int j = m_chunks[c].first; j < m_chunks[c].last; ++j) {
-                    const double d2 =
-                        segmentDistanceSquared(p, m_rightWorld[j], m_rightWorld[j + 1],
-                                               m_inverseLengthSquared[j], parameter);
-                    if (d2 < best) {
-                        best = d2;
-                        bestSegment = j;
-                        bestParameter = parameter;
-                        bestDistance = std::sqrt(best);
+                for (int c = m_groups[g].first; c < m_groups[g].last; ++c) {
+                    if (outOfReach(m_chunks[c], m_chunkCentreWorld[c])) {
+                        continue;
+                    }
+                    for (int j = m_chunks[c].first; j < m_chunks[c].last; ++j) {
+                        const double d2 =
+                            segmentDistanceSquared(p, m_rightWorld[j], m_rightWorld[j + 1],
+                                                   m_inverseLengthSquared[j], parameter);
+                        if (d2 < best) {
+                            best = d2;
+                            bestSegment = j;
+                            bestParameter = parameter;
+                            bestDistance = std::sqrt(best);
+                        }
                     }
                 }
             }

@@ -64,7 +64,7 @@ public:
 
 private:
     struct Chunk {
-        int first = 0, last = 0;  // polyline points first..last
+        int first = 0, last = 0;  // polyline points first..last (a group: chunks first..last−1)
         Eigen::Vector3d centre = Eigen::Vector3d::Zero();
         double radius = 0.0;
     };
@@ -79,9 +79,11 @@ private:
     std::vector<Eigen::Vector3d> m_rightPolyline;   // the B− vertices, segment coordinates
     std::vector<double> m_inverseLengthSquared;     // 1/|segment|² (0 for a degenerate one)
     std::vector<Chunk> m_chunks;
+    std::vector<Chunk> m_groups;
     // Per-call buffers.
     std::vector<Eigen::Vector3d> m_rightWorld;
     std::vector<Eigen::Vector3d> m_chunkCentreWorld;
+    std::vector<Eigen::Vector3d> m_groupCentreWorld;
     std::vector<int> m_nearestSegment;  // warm start of the next call
     std::vector<double> m_nearestParameter;
     std::vector<double> m_distance;
