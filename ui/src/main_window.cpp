@@ -196,8 +196,11 @@ void MainWindow::refreshKeyFrames() {
     const Project& project = m_document->project();
     for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
         const KeyFrame& key = project.keyFrames[k];
+        const QString name = QString::fromStdString(key.name);
+        const QString frame = tr("frame %1").arg(key.frame);
+        // Key frames made from a frame are named after it: no need to say it twice.
         m_keyFrameSelector->addItem(
-            tr("%1  (frame %2)").arg(QString::fromStdString(key.name)).arg(key.frame));
+            name == frame || name.isEmpty() ? frame : tr("%1  (%2)").arg(name, frame));
     }
     m_keyFrameSelector->setCurrentIndex(m_document->currentKeyFrame());
 }
