@@ -3,6 +3,7 @@
 
 #include <numbers>
 
+#include <QAction>
 #include <QApplication>
 #include <QComboBox>
 #include <QDockWidget>
@@ -257,6 +258,29 @@ TEST_F(ViewportTest, OpeningABadFileKeepsTheProject) {
     EXPECT_TRUE(shown.contains("not-json.rfold")) << shown.toStdString();
     EXPECT_TRUE(shown.contains("not valid JSON at line 1")) << shown.toStdString();
     EXPECT_EQ(document.project(), before);
+}
+
+TEST_F(ViewportTest, AnEditRedrawsTheViewAndEditUndoRestoresIt) {
+    showKeyFrame("dome");
+    const QImage before = render();
+    EXPECT_FALSE(window->isWindowModified());
+    const int dome = document.currentKeyFrame();
+    document.setFoldAngle(dome, 2, 1.2);  // much less folded in the middle of the crease
+    const QImage edited = render();
+    EXPECT_NE(edited, before) << "the 3D view did not follow the edit";
+    EXPECT_TRUE(window->isWindowModified());
+    // Edit ▸ Undo names the command and restores the frame exactly.
+    QAction* undo = nullptr;
+    for (QAction* action : window->findChildren<QAction*>()) {
+        if (action->text().contains("Change fold angle at point 3 of key frame 60")) {
+            undo = action;
+        }
+    }
+    ASSERT_NE(undo, nullptr) << "no Undo action with the command's text";
+    EXPECT_EQ(undo->shortcut(), QKeySequence(QKeySequence::Undo));
+    undo->trigger();
+    EXPECT_FALSE(window->isWindowModified());
+    EXPECT_EQ(render(), before);
 }
 
 }  // namespace
