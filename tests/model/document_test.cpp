@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <QCoreApplication>
+#include <QDeadlineTimer>
 #include <QDir>
 #include <QFile>
 #include <QJsonDocument>
@@ -208,7 +209,7 @@ TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
             const int keys = document.keyFrameCount();
             const int key = pick(keys);
             try {
-                switch (pick(12)) {
+                switch (pick(24)) {
                     case 0:
                         document.setFoldAngle(key, pick(5), (unit(random) - 0.5) * 6.0);
                         break;
@@ -252,8 +253,25 @@ TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
                     case 10:
                         document.moveKeyFrame(key, pick(document.frameCount()));
                         break;
-                    default:
+                    case 11:
+                        document.renameKeyFrame(key, QString("key %1").arg(pick(100)));
+                        break;
+                    case 12:  // evaluates a frame: rarer, to keep the test quick
+                        if (pick(8) == 0) {
+                            document.addFrameAsKeyFrame(pick(document.frameCount()));
+                        } else {
+                            document.renameKeyFrame(key, "");
+                        }
+                        break;
+                    case 13:
                         document.setOptimisePoseEveryFrame(pick(2) == 0);
+                        break;
+                    default:  // the common edits of a session: the fold of a key frame
+                        if (pick(2) == 0) {
+                            document.setFoldAngle(key, pick(5), (unit(random) - 0.5) * 6.0);
+                        } else {
+                            document.setTorsion(key, pick(5), (unit(random) - 0.5) * 0.02);
+                        }
                         break;
                 }
                 ++applied;
@@ -338,6 +356,25 @@ TEST_F(DocumentTest, AutosaveLeavesARecoveryFileThatIsFoundAndRestoredAfterACras
 
     // Saving (here: to another file) removes the session's own recovery file.
     document.saveAs(scratch("after.rfold"));
+    EXPECT_FALSE(QFile::exists(recovery));
+}
+
+TEST_F(DocumentTest, TheAutosaveTimerWritesTheRecoveryFile) {
+    document.setBackgroundEvaluation(false);
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.setAutosaveInterval(1);
+    EXPECT_EQ(document.autosaveInterval(), 1);
+    document.setTorsion(1, 4, 3e-3);
+    const QString recovery = document.recoveryFilePath();
+    EXPECT_FALSE(QFile::exists(recovery));
+    QDeadlineTimer deadline(5000);
+    while (!QFile::exists(recovery) && !deadline.hasExpired()) {
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 50);
+    }
+    ASSERT_TRUE(QFile::exists(recovery)) << "no autosave within 5 s at a 1 s interval";
+    EXPECT_EQ(readProjectFile(recovery.toStdString()), document.project());
+    document.setAutosaveInterval(0);              // off
+    document.saveAs(scratch("autosaved.rfold"));  // a save removes it
     EXPECT_FALSE(QFile::exists(recovery));
 }
 
