@@ -1,16 +1,30 @@
-# rotafold::ui — the main window, docks and the VTK viewport. Only src/viewport_3d.cpp includes
-# VTK headers.
+# rotafold::ui — the main window, its docks and the VTK viewport. Only src/viewport_3d.cpp
+# includes VTK headers.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Charts)
 add_library(rotafold_ui STATIC
+    include/rotafold/ui/background_task.h
+    include/rotafold/ui/control_panel.h
+    include/rotafold/ui/crease_editor.h
     include/rotafold/ui/main_window.h
+    include/rotafold/ui/metrics_chart.h
+    include/rotafold/ui/parameter_graphs.h
+    include/rotafold/ui/timeline.h
     include/rotafold/ui/viewport_3d.h
+    src/background_task.cpp
+    src/control_panel.cpp
+    src/crease_editor.cpp
     src/main_window.cpp
+    src/metrics_chart.cpp
+    src/parameter_graphs.cpp
+    src/timeline.cpp
     src/viewport_3d.cpp
     ${PROJECT_SOURCE_DIR}/resources/rotafold.qrc
 )
 add_library(rotafold::ui ALIAS rotafold_ui)
 target_include_directories(rotafold_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(rotafold_ui PRIVATE ROTAFOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(rotafold_ui
-    PUBLIC rotafold::model Qt6::Widgets Qt6::OpenGLWidgets
+    PUBLIC rotafold::model Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
     PRIVATE Qt6::OpenGL ${VTK_LIBRARIES} rotafold_warnings)
 # Without autoinit VTK's OpenGL factories are missing and the view renders all black.
 vtk_module_autoinit(TARGETS rotafold_ui MODULES ${VTK_LIBRARIES})

@@ -488,4 +488,56 @@ KeyFrame keyFrameFromFrame(const Project& project, int frame, const Sampling& sa
     return key;
 }
 
+std::vector<bool> poseOnlyKeyFrames(const Project& project) {
+    const int count = static_cast<int>(project.keyFrames.size());
+    std::vector<bool> poseOnly(static_cast<std::size_t>(count), false);
+    for (int k = 1; k + 1 < count; ++k) {
+        // The motion without this key: what would it interpolate at the key's frame?
+        Project without = project;
+        without.keyFrames.erase(without.keyFrames.begin() + k);
+        const MotionInterpolator interpolator(
+            without, std::vector<SegmentPose>(without.keyFrames.size()));
+        const FoldParameters expected =
+            interpolator.frame(project.keyFrames[k].frame, project.motion.interpolation).fold;
+        const FoldParameters& actual = project.keyFrames[k].fold;
+        auto near = [](const std::vector<double>& a, const std::vector<double>& b, double tol) {
+            if (a.size() != b.size()) {
+                return false;
+            }
+            for (std::size_t j = 0; j < a.size(); ++j) {
+                if (std::abs(a[j] - b[j]) > tol) {
+                    return false;
+                }
+            }
+            return true;
+        };
+        poseOnly[k] = near(actual.foldAngle, expected.foldAngle, 1e-9) &&
+                      near(actual.torsion, expected.torsion, 1e-12);
+    }
+    return poseOnly;
+}
+
+std::vector<std::optional<PoseOptimization>> optimiseKeyFramePoses(
+    const Project& project, const Sampling& sampling, const std::atomic<bool>* cancel,
+    const std::function<void(int done, int total)>& progress) {
+    project.validate();
+    const SegmentBuilder builder = makeBuilder(project, sampling);
+    const int count = static_cast<int>(project.keyFrames.size());
+    std::vector<std::optional<PoseOptimization>> results(static_cast<std::size_t>(count));
+    const int threads = std::max(1, std::min<int>(count, std::thread::hardware_concurrency()));
+    PoseOptimizerOptions options = reproduciblePoseOptions();
+    options.gapSamples = sampling.gapSamples;
+    std::vector<PoseOptimizer> optimizers(static_cast<std::size_t>(threads),
+                                          PoseOptimizer(options));
+    std::atomic<int> done{0};
+    parallelFor(count, threads, cancel, [&](int k, int worker) {
+        const SegmentShape shape = buildKeyFrame(builder, project, k);
+        results[k] = optimizers[worker].optimize(shape, builder.pattern(), project.keyFrames[k].pose);
+        if (progress) {
+            progress(done.fetch_add(1) + 1, count);
+        }
+    });
+    return results;
+}
+
 }  // namespace rotafold

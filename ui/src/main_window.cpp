@@ -1,68 +1,91 @@
 #include "rotafold/ui/main_window.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
+#include <QCheckBox>
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QDesktopServices>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDir>
 #include <QDockWidget>
 #include <QFile>
 #include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QSettings>
 #include <QSignalBlocker>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QUndoView>
+#include <QUrl>
+#include <memory>
 
+#include "rotafold/atomic_file.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
+#include "rotafold/mesh_export.h"
 #include "rotafold/model/document.h"
+#include "rotafold/motion.h"
 #include "rotafold/project_file.h"
+#include "rotafold/ui/background_task.h"
+#include "rotafold/ui/control_panel.h"
+#include "rotafold/ui/crease_editor.h"
+#include "rotafold/ui/metrics_chart.h"
+#include "rotafold/ui/parameter_graphs.h"
+#include "rotafold/ui/timeline.h"
 #include "rotafold/ui/viewport_3d.h"
 
 namespace rotafold::ui {
 
 namespace {
 const char* const kExampleResource = ":/examples/origami-sphere-6.rfold";
+constexpr int kMaxRecentFiles = 8;
+// Bumped when the set of docks changes, so that an old saved layout is not half applied.
+constexpr int kLayoutVersion = 2;
 }  // namespace
 
 MainWindow::MainWindow(model::Document* document, QWidget* parent)
     : QMainWindow(parent), m_document(document) {
     setObjectName("MainWindow");
     setDockNestingEnabled(true);
-    resize(1200, 800);
-
-    m_viewport = new Viewport3D;
-    m_viewport->setObjectName("Viewport3D");
-    m_viewportDock = new QDockWidget(tr("3D view"), this);
-    m_viewportDock->setObjectName("Viewport3DDock");
-    m_viewportDock->setWidget(m_viewport);
-    m_viewportDock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
-                                QDockWidget::DockWidgetClosable);
-    // The 3D view is the main pane until the other panes arrive: it spans the window.
-    setCentralWidget(nullptr);
-    addDockWidget(Qt::LeftDockWidgetArea, m_viewportDock);
+    setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks |
+                   QMainWindow::AllowTabbedDocks);
+    resize(1400, 900);
 
     m_metrics = new QLabel;
     statusBar()->addPermanentWidget(m_metrics, 1);
+    m_task = new BackgroundTask(statusBar(), this);
 
+    createDocks();
     createActions();
+    resetLayout();
 
     // The user's layout of the last session (QMainWindow needs objectNames on docks and bars).
     const QSettings settings;
     restoreGeometry(settings.value("mainWindow/geometry").toByteArray());
-    restoreState(settings.value("mainWindow/state").toByteArray());
+    restoreState(settings.value("mainWindow/state").toByteArray(), kLayoutVersion);
+    m_timeline->setFrameRate(settings.value("playback/framesPerSecond", 24).toInt());
 
     connect(m_document, &model::Document::projectReplaced, this, [this] {
         refreshKeyFrames();
         updateTitle();
         frameWholeMotion();
+        if (!m_document->filePath().isEmpty()) {
+            addRecentFile(m_document->filePath());
+        }
     });
     connect(m_document, &model::Document::currentFrameChanged, this, [this] {
         const QSignalBlocker block(m_keyFrameSelector);
         m_keyFrameSelector->setCurrentIndex(m_document->currentKeyFrame());
         showCurrentFrame();
+        updateActions();
     });
     // Every edit (and its undo) changes what the current frame shows.
     for (auto signal : {&model::Document::keyFrameAdded, &model::Document::keyFrameRemoved,
@@ -70,6 +93,7 @@ MainWindow::MainWindow(model::Document* document, QWidget* parent)
         connect(m_document, signal, this, [this] {
             refreshKeyFrames();
             showCurrentFrame();
+            updateActions();
         });
     }
     for (auto signal :
@@ -77,60 +101,317 @@ MainWindow::MainWindow(model::Document* document, QWidget* parent)
         connect(m_document, signal, this, &MainWindow::showCurrentFrame);
     }
     connect(m_document, &model::Document::modifiedChanged, this, &MainWindow::updateTitle);
+    connect(m_document, &model::Document::filePathChanged, this, [this](const QString& path) {
+        updateTitle();
+        addRecentFile(path);
+    });
+    connect(m_document, &model::Document::autosaveFailed, this, [this](const QString& message) {
+        statusBar()->showMessage(tr("Autosave failed: %1").arg(message), 10000);
+    });
     updateTitle();
 }
 
-void MainWindow::createActions() {
-    QMenu* file = menuBar()->addMenu(tr("&File"));
-    QAction* example = file->addAction(tr("&New from Example"), this, [this] { newFromExample(); });
-    example->setShortcut(QKeySequence::New);
-    example->setStatusTip(tr("Start from the bundled origami sphere (6 segments)"));
-    QAction* open = file->addAction(tr("&Open…"), this, [this] {
-        const QString path =
-            QFileDialog::getOpenFileName(this, tr("Open Rotafold project"), QString(),
-                                         tr("Rotafold projects (*.rfold);;All files (*)"));
-        if (!path.isEmpty()) {
-            openFile(path);
+MainWindow::~MainWindow() = default;
+
+QDockWidget* MainWindow::addPane(QWidget* pane, const QString& title, const QString& name) {
+    auto* dock = new QDockWidget(title, this);
+    dock->setObjectName(name);
+    dock->setWidget(pane);
+    dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
+                      QDockWidget::DockWidgetClosable);
+    m_docks.append(dock);
+    return dock;
+}
+
+void MainWindow::createDocks() {
+    m_viewport = new Viewport3D;
+    m_viewport->setObjectName("Viewport3D");
+    m_viewportDock = addPane(m_viewport, tr("3D view"), "Viewport3DDock");
+    m_creaseEditor = new CreaseEditor(m_document);
+    addPane(m_creaseEditor, tr("Crease editor"), "CreaseEditorDock");
+    m_graphs = new ParameterGraphs(m_document);
+    addPane(m_graphs, tr("Parameter graphs"), "ParameterGraphsDock");
+    m_timeline = new Timeline(m_document);
+    addPane(m_timeline, tr("Timeline"), "TimelineDock");
+    m_metricsChart = new MetricsChart(m_document);
+    addPane(m_metricsChart, tr("Metrics"), "MetricsDock");
+    m_undoView = new QUndoView(m_document->undoStack());
+    m_undoView->setObjectName("UndoView");
+    m_undoView->setEmptyLabel(tr("<opened>"));
+    addPane(m_undoView, tr("History"), "UndoHistoryDock");
+    // The 3D view is the main pane: the window has no central widget, every pane is a dock.
+    setCentralWidget(nullptr);
+
+    auto confirm = [this](int frame) { return confirmNewKeyFrame(frame); };
+    m_graphs->setConfirmNewKeyFrame(confirm);
+    for (auto* source : {static_cast<QObject*>(m_graphs), static_cast<QObject*>(m_creaseEditor->canvas())}) {
+        connect(source, SIGNAL(statusMessage(QString)), this, SLOT(showStatusMessage(QString)));
+    }
+
+    // Pose dragging in the 3D view: one gesture, one undo step (with the new key frame when the
+    // frame was interpolated); the clones follow because they are drawn from the one pose.
+    connect(m_viewport, &Viewport3D::poseDragStarted, this, [this] {
+        m_poseDragKey = -1;
+        if (m_document->keyFrameCount() == 0 ||
+            (m_document->currentKeyFrame() < 0 && !confirmNewKeyFrame(m_document->currentFrame()))) {
+            return;
+        }
+        m_document->beginGesture();
+        try {
+            m_poseDragKey = m_document->editableKeyFrame();
+        } catch (const Error& error) {
+            m_document->endGesture();
+            statusBar()->showMessage(
+                tr("Cannot move this frame: %1").arg(QString::fromStdString(error.what())), 8000);
         }
     });
-    open->setShortcut(QKeySequence::Open);
-    QAction* save = file->addAction(tr("&Save"), this, [this] { saveProject(false); });
-    save->setShortcut(QKeySequence::Save);
-    QAction* saveAs = file->addAction(tr("Save &As…"), this, [this] { saveProject(true); });
-    saveAs->setShortcut(QKeySequence::SaveAs);
+    connect(m_viewport, &Viewport3D::poseDragged, this, [this](const SegmentPose& pose) {
+        if (m_poseDragKey < 0) {
+            return;
+        }
+        try {
+            m_document->setPose(m_poseDragKey, pose);
+        } catch (const Error& error) {
+            statusBar()->showMessage(QString::fromStdString(error.what()), 5000);
+        }
+    });
+    connect(m_viewport, &Viewport3D::poseDragFinished, this, [this] {
+        if (m_poseDragKey >= 0) {
+            m_document->endGesture();
+            const FrameEvaluation& e = m_document->currentEvaluation();
+            statusBar()->showMessage(
+                tr("Segment moved: mean gap %1 mm").arg(e.gap.mean, 0, 'f', 3), 5000);
+        }
+        m_poseDragKey = -1;
+    });
+}
+
+void MainWindow::resetLayout() {
+    for (QDockWidget* dock : m_docks) {
+        dock->setFloating(false);
+        dock->show();
+        removeDockWidget(dock);
+        dock->show();
+    }
+    QDockWidget* crease = m_creaseEditor->parentWidget() ? qobject_cast<QDockWidget*>(m_creaseEditor->parentWidget()) : nullptr;
+    QDockWidget* graphs = qobject_cast<QDockWidget*>(m_graphs->parentWidget());
+    QDockWidget* timeline = qobject_cast<QDockWidget*>(m_timeline->parentWidget());
+    QDockWidget* metrics = qobject_cast<QDockWidget*>(m_metricsChart->parentWidget());
+    QDockWidget* history = qobject_cast<QDockWidget*>(m_undoView->parentWidget());
+    QDockWidget* control = m_controlPanel ? qobject_cast<QDockWidget*>(m_controlPanel->parentWidget()) : nullptr;
+    // The paper's four panes on top — the 3D view large, the crease editor over the graphs
+    // beside it, the control panel (with the history) on the right — the timeline and the
+    // metrics chart across the bottom.
+    addDockWidget(Qt::LeftDockWidgetArea, m_viewportDock);
+    addDockWidget(Qt::RightDockWidgetArea, crease);
+    splitDockWidget(crease, control ? control : history, Qt::Horizontal);
+    splitDockWidget(crease, graphs, Qt::Vertical);
+    if (control) {
+        tabifyDockWidget(control, history);
+        control->raise();
+    }
+    addDockWidget(Qt::BottomDockWidgetArea, timeline);
+    splitDockWidget(timeline, metrics, Qt::Vertical);
+    resizeDocks({m_viewportDock, crease, control ? control : history},
+                {width() * 45 / 100, width() * 28 / 100, width() * 27 / 100}, Qt::Horizontal);
+    resizeDocks({crease, graphs}, {250, 290}, Qt::Vertical);
+    resizeDocks({timeline, metrics}, {80, 230}, Qt::Vertical);
+}
+
+QList<QDockWidget*> MainWindow::docks() const {
+    return m_docks;
+}
+
+QAction* MainWindow::action(const QString& objectName) const {
+    return findChild<QAction*>(objectName);
+}
+
+void MainWindow::createActions() {
+    auto make = [this](QMenu* menu, const QString& text, const char* name,
+                       const QKeySequence& shortcut, const QString& tip, auto slot) {
+        QAction* a = menu->addAction(text);
+        a->setObjectName(name);
+        a->setShortcut(shortcut);
+        a->setStatusTip(tip);
+        a->setToolTip(tip);
+        connect(a, &QAction::triggered, this, slot);
+        return a;
+    };
+
+    // File
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    make(file, tr("&New from Example"), "NewFromExampleAction", QKeySequence::New,
+         tr("Start from the bundled origami sphere (6 segments)"), [this] {
+             if (!m_document->isModified() ||
+                 QMessageBox::question(this, tr("Unsaved changes"),
+                                       tr("Discard the changes to %1?")
+                                           .arg(m_document->displayName())) == QMessageBox::Yes) {
+                 newFromExample();
+             }
+         });
+    QAction* open = make(file, tr("&Open…"), "OpenAction", QKeySequence::Open,
+                         tr("Open a Rotafold project"), [this] {
+                             const QString path = QFileDialog::getOpenFileName(
+                                 this, tr("Open Rotafold project"), QString(),
+                                 tr("Rotafold projects (*.rfold);;All files (*)"));
+                             if (!path.isEmpty()) {
+                                 openFile(path);
+                             }
+                         });
+    m_recentMenu = file->addMenu(tr("Open &Recent"));
+    m_recentMenu->setObjectName("RecentMenu");
+    refreshRecentFiles();
+    QAction* save = make(file, tr("&Save"), "SaveAction", QKeySequence::Save,
+                         tr("Save the project"), [this] { saveProject(false); });
+    make(file, tr("Save &As…"), "SaveAsAction", QKeySequence::SaveAs,
+         tr("Save the project under a new name"), [this] { saveProject(true); });
     file->addSeparator();
-    QAction* quit = file->addAction(tr("&Quit"), qApp, &QApplication::closeAllWindows);
-    quit->setShortcut(QKeySequence::Quit);
+    make(file, tr("&Export…"), "ExportAction", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E),
+         tr("Export the motion (FOLD) or the current key frame (OBJ)"),
+         [this] { exportProject(); });
+    file->addSeparator();
+    QAction* quit = make(file, tr("&Quit"), "QuitAction", QKeySequence::Quit, tr("Quit Rotafold"),
+                         [] { QApplication::closeAllWindows(); });
     quit->setMenuRole(QAction::QuitRole);
 
-    // Undo/Redo carry the command's text ("Undo Change fold angle at point 3 of key frame 81").
+    // Edit: Undo/Redo carry the command's text ("Undo Change fold angle at point 3 of …").
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
     QAction* undo = m_document->undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setObjectName("UndoAction");
     undo->setShortcut(QKeySequence::Undo);
     QAction* redo = m_document->undoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setObjectName("RedoAction");
     redo->setShortcut(QKeySequence::Redo);
     edit->addAction(undo);
     edit->addAction(redo);
+    edit->addSeparator();
+    QAction* preferences =
+        make(edit, tr("&Preferences…"), "PreferencesAction", QKeySequence::Preferences,
+             tr("Autosave, playback and editing preferences"), [this] { showPreferences(); });
+    if (preferences->shortcut().isEmpty()) {
+        preferences->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Comma));
+    }
+    preferences->setMenuRole(QAction::PreferencesRole);
 
+    // Motion (before the docks' control panel, which shows some of these as buttons).
+    QMenu* motion = menuBar()->addMenu(tr("&Motion"));
+    QAction* addKey = make(motion, tr("&Add Key Frame"), "AddKeyFrameAction",
+                           QKeySequence(Qt::CTRL | Qt::Key_K),
+                           tr("Make the current frame a key frame (its shape and pose as shown)"),
+                           [this] {
+                               try {
+                                   m_document->addFrameAsKeyFrame(m_document->currentFrame());
+                               } catch (const Error& error) {
+                                   showError(tr("Cannot add a key frame here."),
+                                             QString::fromStdString(error.what()));
+                               }
+                           });
+    make(motion, tr("&Remove Key Frame"), "RemoveKeyFrameAction",
+         QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_K),
+         tr("Remove the current key frame; its frames are interpolated again"), [this] {
+             try {
+                 m_document->removeKeyFrame(m_document->currentKeyFrame());
+             } catch (const Error& error) {
+                 showError(tr("Cannot remove this key frame."),
+                           QString::fromStdString(error.what()));
+             }
+         });
+    motion->addSeparator();
+    QAction* optimise = make(motion, tr("&Optimise Pose"), "OptimisePoseAction",
+                             QKeySequence(Qt::CTRL | Qt::Key_J),
+                             tr("Move the segment so that it meets its neighbours (this frame)"),
+                             [this] { optimisePoseOfCurrentFrame(); });
+    QAction* optimiseAll = make(
+        motion, tr("Optimise Pose in A&ll Frames"), "OptimiseAllPosesAction",
+        QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_J),
+        tr("Optimise every key frame's pose and re-optimise every interpolated frame's"),
+        [this] { optimisePoseInAllFrames(); });
+    QAction* high = make(motion, tr("Evaluate at &High Sampling"), "HighSamplingAction",
+                         QKeySequence(Qt::CTRL | Qt::Key_R),
+                         tr("Measure every frame at the export sampling (metrics chart)"),
+                         [this] { evaluateAtHighSampling(); });
+    m_poseModeAction = make(motion, tr("&Drag Moves Segment"), "PoseModeAction",
+                            QKeySequence(Qt::Key_M),
+                            tr("Mouse drags in the 3D view move the segment instead of the camera "
+                               "(or hold Ctrl): left rotates, right translates, Shift for the "
+                               "third axis"),
+                            [this](bool on) { m_viewport->setPoseDragMode(on); });
+    m_poseModeAction->setCheckable(true);
+    motion->addSeparator();
+    QAction* play = make(motion, tr("&Play/Pause"), "PlayPauseAction", QKeySequence(Qt::Key_Space),
+                         tr("Play the motion"), [this] { m_timeline->togglePlay(); });
+    connect(m_timeline, &Timeline::playingChanged, play,
+            [play](bool playing) { play->setText(playing ? tr("&Pause") : tr("&Play")); });
+    play->setText(tr("&Play"));
+    make(motion, tr("&Next Frame"), "NextFrameAction", QKeySequence(Qt::Key_Right),
+         tr("Step one frame forward"), [this] { m_timeline->stepFrames(1); });
+    make(motion, tr("P&revious Frame"), "PreviousFrameAction", QKeySequence(Qt::Key_Left),
+         tr("Step one frame back"), [this] { m_timeline->stepFrames(-1); });
+    make(motion, tr("Next &Key Frame"), "NextKeyFrameAction", QKeySequence(Qt::Key_PageDown),
+         tr("Jump to the next key frame"), [this] { m_timeline->jumpToKeyFrame(1); });
+    make(motion, tr("Previous K&ey Frame"), "PreviousKeyFrameAction",
+         QKeySequence(Qt::Key_PageUp), tr("Jump to the previous key frame"),
+         [this] { m_timeline->jumpToKeyFrame(-1); });
+    make(motion, tr("&First Frame"), "FirstFrameAction", QKeySequence(Qt::Key_Home),
+         tr("Jump to the first frame"), [this] { m_timeline->jumpToEnd(-1); });
+    make(motion, tr("&Last Frame"), "LastFrameAction", QKeySequence(Qt::Key_End),
+         tr("Jump to the last frame"), [this] { m_timeline->jumpToEnd(1); });
+
+    // The control panel needs the Motion actions.
+    m_controlPanel = new ControlPanel(m_document, {optimise, optimiseAll, high, addKey});
+    m_controlPanel->setConfirmNewKeyFrame([this](int frame) { return confirmNewKeyFrame(frame); });
+    connect(m_controlPanel, SIGNAL(statusMessage(QString)), this, SLOT(showStatusMessage(QString)));
+    addPane(m_controlPanel, tr("Control panel"), "ControlPanelDock");
+
+    // View
     QMenu* view = menuBar()->addMenu(tr("&View"));
-    QAction* toggle = m_viewportDock->toggleViewAction();
-    toggle->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_1));
-    view->addAction(toggle);
-    QAction* reset = view->addAction(tr("&Reset Camera"), m_viewport, &Viewport3D::resetCamera);
-    reset->setShortcut(QKeySequence(Qt::Key_Home));
+    int number = 1;
+    for (QDockWidget* dock : m_docks) {
+        QAction* toggle = dock->toggleViewAction();
+        toggle->setObjectName(dock->objectName() + "Toggle");
+        toggle->setShortcut(QKeySequence(Qt::CTRL | static_cast<Qt::Key>(Qt::Key_0 + number++)));
+        view->addAction(toggle);
+    }
+    make(view, tr("Reset &Layout"), "ResetLayoutAction", QKeySequence(),
+         tr("Put every pane back where it started"), [this] { resetLayout(); });
     view->addSeparator();
-    m_gapColoursAction = view->addAction(tr("&Gap Colours"));
-    m_gapColoursAction->setObjectName("GapColoursAction");
+    make(view, tr("&Reset Camera"), "ResetCameraAction", QKeySequence(Qt::CTRL | Qt::Key_0),
+         tr("Look at the whole model from the default direction"),
+         [this] { m_viewport->resetCamera(); });
+    m_gapColoursAction = make(
+        view, tr("&Gap Colours"), "GapColoursAction", QKeySequence(Qt::CTRL | Qt::Key_G),
+        tr("Colour the boundary creases by the gap to the neighbouring segment (legend in mm) "
+           "instead of mountain/valley"),
+        [this] { showCurrentFrame(); });
     m_gapColoursAction->setCheckable(true);
     m_gapColoursAction->setChecked(true);
-    m_gapColoursAction->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_G));
-    m_gapColoursAction->setStatusTip(
-        tr("Colour the boundary creases by the gap to the neighbouring segment (legend in mm) "
-           "instead of mountain/valley"));
-    connect(m_gapColoursAction, &QAction::toggled, this, [this] { showCurrentFrame(); });
+    m_rulingsOnAllAction = make(view, tr("Rulings on &All Segments"), "RulingsOnAllAction",
+                                QKeySequence(), tr("Draw every segment's rulings"),
+                                [this] { showCurrentFrame(); });
+    m_rulingsOnAllAction->setCheckable(true);
+    QMenu* others = view->addMenu(tr("&Other Segments"));
+    m_othersGroup = new QActionGroup(this);
+    const std::pair<const char*, QString> modes[] = {
+        {"OthersSolidAction", tr("&Solid")},
+        {"OthersWireframeAction", tr("&Wireframe")},
+        {"OthersHiddenAction", tr("&Hidden (one segment)")}};
+    for (const auto& [name, text] : modes) {
+        QAction* a = others->addAction(text);
+        a->setObjectName(name);
+        a->setCheckable(true);
+        m_othersGroup->addAction(a);
+    }
+    m_othersGroup->actions().first()->setChecked(true);
+    m_othersGroup->actions().last()->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_U));
+    m_othersGroup->actions().last()->setStatusTip(
+        tr("Show only the highlighted segment (the paper's ONE mode)"));
+    connect(m_othersGroup, &QActionGroup::triggered, this, [this] { showCurrentFrame(); });
 
+    // Help
     QMenu* help = menuBar()->addMenu(tr("&Help"));
-    help->addAction(tr("&About Rotafold"), this, [this] {
+    make(help, tr("&User Guide"), "UserGuideAction", QKeySequence::HelpContents,
+         tr("Open the user guide"), [this] { openUserGuide(); });
+    make(help, tr("&About Rotafold"), "AboutAction", QKeySequence(), tr("About Rotafold"), [this] {
         QMessageBox::about(this, tr("About Rotafold"),
                            tr("<b>Rotafold</b> %1<br>Folding motion of rotationally symmetric "
                               "curved-crease origami.<br>After Watanabe &amp; Mitani, "
@@ -139,25 +420,284 @@ void MainWindow::createActions() {
                                .arg(QApplication::applicationVersion()));
     });
 
-    QToolBar* toolbar = addToolBar(tr("Key frames"));
+    QToolBar* toolbar = addToolBar(tr("Main"));
     toolbar->setObjectName("KeyFrameToolBar");
     toolbar->addAction(open);
+    toolbar->addAction(save);
+    toolbar->addAction(undo);
+    toolbar->addAction(redo);
     toolbar->addSeparator();
     toolbar->addWidget(new QLabel(tr(" Key frame: ")));
     m_keyFrameSelector = new QComboBox;
     m_keyFrameSelector->setObjectName("KeyFrameSelector");
     m_keyFrameSelector->setMinimumContentsLength(14);
-    m_keyFrameSelector->setToolTip(tr("The key frame shown in the 3D view"));
+    m_keyFrameSelector->setToolTip(tr("Jump to a key frame"));
     toolbar->addWidget(m_keyFrameSelector);
     connect(m_keyFrameSelector, &QComboBox::currentIndexChanged, this, [this](int index) {
         if (index >= 0) {
-            try {
-                m_document->setCurrentKeyFrame(index);
-            } catch (const Error& error) {
-                showError(tr("Cannot show this key frame."), QString::fromStdString(error.what()));
-            }
+            m_document->setCurrentKeyFrame(index);
         }
     });
+    toolbar->addSeparator();
+    toolbar->addAction(play);
+    toolbar->addAction(m_poseModeAction);
+    toolbar->addAction(optimise);
+    toolbar->addAction(addKey);
+}
+
+void MainWindow::showStatusMessage(const QString& message) {
+    statusBar()->showMessage(message, 8000);
+}
+
+bool MainWindow::confirmNewKeyFrame(int frame) {
+    if (!QSettings().value("editing/askBeforeNewKeyFrame", false).toBool()) {
+        return true;
+    }
+    return QMessageBox::question(this, tr("Edit an interpolated frame"),
+                                 tr("Frame %1 is interpolated. Make it a key frame to edit it?")
+                                     .arg(frame)) == QMessageBox::Yes;
+}
+
+void MainWindow::optimisePoseOfCurrentFrame() {
+    if (m_document->keyFrameCount() == 0 ||
+        (m_document->currentKeyFrame() < 0 && !confirmNewKeyFrame(m_document->currentFrame()))) {
+        return;
+    }
+    try {
+        m_document->beginGesture();
+        const int key = m_document->editableKeyFrame();
+        const PoseOptimization result = m_document->optimisePose(key);
+        m_document->endGesture();
+        statusBar()->showMessage(tr("Pose optimised: mean gap %1 → %2 mm (%3)")
+                                     .arg(result.gapBefore, 0, 'f', 4)
+                                     .arg(result.gapAfter, 0, 'f', 4)
+                                     .arg(QString::fromStdString(toString(result.stopReason))),
+                                 10000);
+    } catch (const Error& error) {
+        m_document->endGesture();
+        showError(tr("The pose could not be optimised."), QString::fromStdString(error.what()));
+    }
+}
+
+bool MainWindow::optimisePoseInAllFrames() {
+    if (m_document->keyFrameCount() == 0) {
+        return false;
+    }
+    auto snapshot = std::make_shared<Project>(m_document->project());
+    auto results = std::make_shared<std::vector<std::optional<PoseOptimization>>>();
+    return m_task->start(
+        tr("Optimising the pose of %n key frame(s)", nullptr, m_document->keyFrameCount()),
+        [snapshot, results](const std::atomic<bool>& cancel, const BackgroundTask::Progress& p) {
+            *results = optimiseKeyFramePoses(*snapshot, snapshot->editSampling, &cancel, p);
+        },
+        [this, snapshot, results](bool cancelled, const QString& error) {
+            if (!error.isEmpty()) {
+                showError(tr("The poses could not be optimised."), error);
+                return;
+            }
+            if (m_document->project().keyFrames != snapshot->keyFrames) {
+                statusBar()->showMessage(
+                    tr("The key frames changed while their poses were optimised: nothing "
+                       "applied; run it again"),
+                    10000);
+                return;
+            }
+            if (cancelled) {
+                // The finished key frames are applied; the others keep their poses.
+                statusBar()->showMessage(tr("Cancelled: the finished key frames are applied"),
+                                         10000);
+            }
+            try {
+                m_document->applyOptimisedPoses(*results);
+            } catch (const Error& e) {
+                showError(tr("The poses could not be applied."), QString::fromStdString(e.what()));
+            }
+        });
+}
+
+bool MainWindow::evaluateAtHighSampling() {
+    if (m_document->keyFrameCount() == 0) {
+        return false;
+    }
+    auto snapshot = std::make_shared<Project>(m_document->project());
+    auto gaps = std::make_shared<std::vector<double>>();
+    return m_task->start(
+        tr("Evaluating %1 frames at n = %2")
+            .arg(snapshot->motion.frameCount)
+            .arg(snapshot->exportSampling.creaseSamples),
+        [snapshot, gaps](const std::atomic<bool>& cancel, const BackgroundTask::Progress& p) {
+            MotionEvaluator evaluator;
+            MotionEvaluationOptions options;
+            options.sampling = snapshot->exportSampling;
+            const MotionEvaluationReport report = evaluator.evaluate(*snapshot, options, &cancel, p);
+            if (!report.cancelled) {
+                for (const FrameResult& frame : evaluator.frames()) {
+                    gaps->push_back(frame.evaluation.gap.mean);
+                }
+            }
+        },
+        [this, snapshot, gaps](bool cancelled, const QString& error) {
+            if (!error.isEmpty()) {
+                showError(tr("The motion could not be evaluated."), error);
+            } else if (!cancelled && m_document->project() == *snapshot) {
+                m_metricsChart->setHighSamplingGaps(*gaps, snapshot->exportSampling.creaseSamples);
+                statusBar()->showMessage(
+                    tr("Largest mean gap at n = %1: %2 mm")
+                        .arg(snapshot->exportSampling.creaseSamples)
+                        .arg(*std::max_element(gaps->begin(), gaps->end()), 0, 'f', 4),
+                    10000);
+            }
+        });
+}
+
+void MainWindow::exportProject() {
+    if (m_document->keyFrameCount() == 0) {
+        return;
+    }
+    const QString animation = tr("FOLD animation, every frame (*.fold)");
+    const QString keys = tr("FOLD, key frames only (*.fold)");
+    const QString obj = tr("OBJ mesh of the current frame's key frame (*.obj)");
+    QString filter = animation;
+    const QString base = QFileInfo(m_document->displayName()).completeBaseName();
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export"), base + ".fold",
+                                                      animation + ";;" + keys + ";;" + obj,
+                                                      &filter);
+    if (path.isEmpty()) {
+        return;
+    }
+    auto snapshot = std::make_shared<Project>(m_document->project());
+    const int currentKey = m_document->currentKeyFrame();
+    if (filter == obj && currentKey < 0) {
+        showError(tr("OBJ export needs a key frame."),
+                  tr("Go to a key frame (Page Up/Down) or make this frame one (Ctrl+K)."));
+        return;
+    }
+    m_task->start(
+        tr("Exporting %1").arg(QFileInfo(path).fileName()),
+        [snapshot, path, filter, animation, obj, currentKey](const std::atomic<bool>& cancel,
+                                                             const BackgroundTask::Progress&) {
+            std::string text;
+            if (filter == obj) {
+                text = exportObj(*snapshot, currentKey, snapshot->exportSampling);
+            } else {
+                ExportOptions options;
+                options.sampling = snapshot->exportSampling;
+                if (filter == animation) {
+                    for (int f = 0; f < snapshot->motion.frameCount; ++f) {
+                        options.frames.push_back(f);
+                    }
+                } else {
+                    for (int k = 0; k < static_cast<int>(snapshot->keyFrames.size()); ++k) {
+                        options.keyFrames.push_back(k);
+                    }
+                }
+                text = exportFold(*snapshot, options);
+            }
+            if (!cancel) {  // a cancelled export writes nothing
+                writeFileAtomically(path.toStdString(), text);
+            }
+        },
+        [this, path](bool cancelled, const QString& error) {
+            if (!error.isEmpty()) {
+                showError(tr("The export failed."), error);
+            } else {
+                statusBar()->showMessage(cancelled ? tr("Export cancelled: nothing written")
+                                                   : tr("Exported %1").arg(path),
+                                         10000);
+            }
+        });
+}
+
+void MainWindow::showPreferences() {
+    QSettings settings;
+    QDialog dialog(this);
+    dialog.setWindowTitle(tr("Preferences"));
+    auto* autosave = new QSpinBox;
+    autosave->setRange(0, 3600);
+    autosave->setSuffix(tr(" s"));
+    autosave->setSpecialValueText(tr("off"));
+    autosave->setValue(settings.value("autosave/intervalSeconds", 60).toInt());
+    auto* rate = new QSpinBox;
+    rate->setRange(1, 120);
+    rate->setSuffix(tr(" fps"));
+    rate->setValue(m_timeline->frameRate());
+    auto* ask = new QCheckBox(tr("Ask before an edit makes an interpolated frame a key frame"));
+    ask->setChecked(settings.value("editing/askBeforeNewKeyFrame", false).toBool());
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+    connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    auto* form = new QFormLayout(&dialog);
+    form->addRow(tr("Autosave every"), autosave);
+    form->addRow(tr("Playback frame rate"), rate);
+    form->addRow(ask);
+    form->addRow(buttons);
+    if (dialog.exec() != QDialog::Accepted) {
+        return;
+    }
+    settings.setValue("autosave/intervalSeconds", autosave->value());
+    settings.setValue("playback/framesPerSecond", rate->value());
+    settings.setValue("editing/askBeforeNewKeyFrame", ask->isChecked());
+    m_document->setAutosaveInterval(autosave->value());
+    m_timeline->setFrameRate(rate->value());
+}
+
+void MainWindow::openUserGuide() {
+    // Installed with the package, or beside the sources in a build tree.
+    const QStringList candidates = {
+        QCoreApplication::applicationDirPath() + "/../share/doc/rotafold/user-guide/README.md",
+        QStringLiteral(ROTAFOLD_SOURCE_DIR "/docs/user-guide/README.md")};
+    for (const QString& candidate : candidates) {
+        if (QFileInfo::exists(candidate)) {
+            QDesktopServices::openUrl(QUrl::fromLocalFile(QFileInfo(candidate).absoluteFilePath()));
+            return;
+        }
+    }
+    showError(tr("The user guide is not installed."),
+              tr("It is in docs/user-guide/ of the Rotafold sources."));
+}
+
+void MainWindow::addRecentFile(const QString& path) {
+    if (path.isEmpty()) {
+        return;
+    }
+    QSettings settings;
+    QStringList files = settings.value("recentFiles").toStringList();
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    files.removeAll(absolute);
+    files.prepend(absolute);
+    while (files.size() > kMaxRecentFiles) {
+        files.removeLast();
+    }
+    settings.setValue("recentFiles", files);
+    refreshRecentFiles();
+}
+
+void MainWindow::refreshRecentFiles() {
+    m_recentMenu->clear();
+    const QStringList files = QSettings().value("recentFiles").toStringList();
+    int number = 1;
+    for (const QString& path : files) {
+        QAction* a = m_recentMenu->addAction(
+            tr("&%1 %2").arg(number++).arg(QFileInfo(path).fileName()), this, [this, path] {
+                if (!m_document->isModified() ||
+                    QMessageBox::question(this, tr("Unsaved changes"),
+                                          tr("Discard the changes to %1?")
+                                              .arg(m_document->displayName())) ==
+                        QMessageBox::Yes) {
+                    openFile(path);
+                }
+            });
+        a->setStatusTip(path);
+    }
+    if (files.isEmpty()) {
+        m_recentMenu->addAction(tr("(none)"))->setEnabled(false);
+    } else {
+        m_recentMenu->addSeparator();
+        m_recentMenu->addAction(tr("&Clear"), this, [this] {
+            QSettings().remove("recentFiles");
+            refreshRecentFiles();
+        });
+    }
 }
 
 bool MainWindow::openFile(const QString& path) {
@@ -205,6 +745,12 @@ void MainWindow::refreshKeyFrames() {
     m_keyFrameSelector->setCurrentIndex(m_document->currentKeyFrame());
 }
 
+void MainWindow::updateActions() {
+    const bool key = m_document->currentKeyFrame() >= 0;
+    action("AddKeyFrameAction")->setEnabled(!key);
+    action("RemoveKeyFrameAction")->setEnabled(key && m_document->keyFrameCount() > 1);
+}
+
 void MainWindow::showCurrentFrame() {
     if (m_document->keyFrameCount() == 0) {
         return;
@@ -221,8 +767,12 @@ void MainWindow::showCurrentFrame() {
     diagnostics.gapArcLength = frame.gap.arcLength;
     diagnostics.gapDistance = frame.gap.distance;
     diagnostics.showGap = m_gapColoursAction->isChecked();
-    m_viewport->showSegments(m_document->editBuilder().pattern(), frame.shape, result.pose, 0,
-                             diagnostics);
+    DisplayOptions display;
+    display.rulingsOnAll = m_rulingsOnAllAction->isChecked();
+    const int mode = static_cast<int>(m_othersGroup->actions().indexOf(m_othersGroup->checkedAction()));
+    display.others = static_cast<DisplayOptions::OtherSegments>(std::max(0, mode));
+    m_viewport->showSegments(m_document->editBuilder().pattern(), frame.shape, result.pose,
+                             diagnostics, display);
     const SegmentMetrics& m = frame.metrics;
     const QString collisions = frame.collisions.empty()
                                    ? tr("no collisions")
@@ -274,9 +824,12 @@ void MainWindow::closeEvent(QCloseEvent* event) {
             return;
         }
     }
+    m_timeline->pause();
+    m_task->cancel();
     QSettings settings;
     settings.setValue("mainWindow/geometry", saveGeometry());
-    settings.setValue("mainWindow/state", saveState());
+    settings.setValue("mainWindow/state", saveState(kLayoutVersion));
+    settings.setValue("playback/framesPerSecond", m_timeline->frameRate());
     QMainWindow::closeEvent(event);
 }
 

@@ -37,6 +37,8 @@
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <set>
 #include <vector>
 
@@ -102,6 +104,86 @@ struct Viewport3D::Impl {
     double gapMaximum = 0.0;
     bool painting = false;
     Eigen::AlignedBox3d sceneBounds;  // empty: frame the actors
+    // What was shown last: the pose drag starts from it, tests read the copies' vertices.
+    SegmentPose shownPose;
+    std::vector<vtkSmartPointer<vtkPoints>> shownPoints;  // per copy
+    bool poseMode = false;
+    enum class Drag { None, Rotate, Spin, Translate, Lift } drag = Drag::None;
+    QPointF dragStart;
+    SegmentPose dragStartPose;
+    Eigen::Vector3d dragAxisHorizontal, dragAxisVertical;  // world axes the drag rotates about
+    double dragMillimetresPerPixel = 0.1;
+
+    // The camera's right and up directions in world coordinates.
+    void cameraAxes(Eigen::Vector3d& right, Eigen::Vector3d& up, Eigen::Vector3d& towardsViewer,
+                    double& millimetresPerPixel) const {
+        vtkCamera* camera = renderer->GetActiveCamera();
+        double position[3], focal[3], viewUp[3];
+        camera->GetPosition(position);
+        camera->GetFocalPoint(focal);
+        camera->GetViewUp(viewUp);
+        towardsViewer = (Eigen::Vector3d(position) - Eigen::Vector3d(focal)).normalized();
+        up = Eigen::Vector3d(viewUp);
+        up = (up - up.dot(towardsViewer) * towardsViewer).normalized();
+        right = up.cross(towardsViewer).normalized();
+        const double distance = (Eigen::Vector3d(position) - Eigen::Vector3d(focal)).norm();
+        const double height = std::max(1, widget->height());
+        millimetresPerPixel =
+            camera->GetParallelProjection()
+                ? 2.0 * camera->GetParallelScale() / height
+                : 2.0 * distance * std::tan(camera->GetViewAngle() * std::numbers::pi / 360.0) /
+                      height;
+    }
+
+    void startPoseDrag(const QMouseEvent* event) {
+        const bool shift = event->modifiers() & Qt::ShiftModifier;
+        drag = event->button() == Qt::LeftButton ? (shift ? Drag::Spin : Drag::Rotate)
+                                                 : (shift ? Drag::Lift : Drag::Translate);
+        dragStart = event->position();
+        dragStartPose = shownPose;
+        Eigen::Vector3d right, up, towards;
+        cameraAxes(right, up, towards, dragMillimetresPerPixel);
+        // Of the segment's in-plane axes, the one nearest the screen's vertical turns with a
+        // horizontal drag, the other with a vertical drag; signs make the paper follow the mouse.
+        const Eigen::Matrix3d axes = shownPose.rotation.toRotationMatrix();
+        const Eigen::Vector3d ex = axes.col(0), ey = axes.col(1);
+        const bool xVertical = std::abs(ex.dot(up)) >= std::abs(ey.dot(up));
+        const Eigen::Vector3d vertical = xVertical ? ex : ey, horizontal = xVertical ? ey : ex;
+        dragAxisHorizontal = vertical.dot(up) >= 0.0 ? vertical : -vertical;
+        dragAxisVertical = horizontal.dot(right) >= 0.0 ? horizontal : -horizontal;
+    }
+
+    SegmentPose dragPose(const QPointF& position) const {
+        constexpr double kRadiansPerPixel = 0.5 * std::numbers::pi / 180.0;
+        const double dx = position.x() - dragStart.x(), dy = position.y() - dragStart.y();
+        SegmentPose pose = dragStartPose;
+        // Rotations about the apex (mesh vertex 0, the segment origin): it stays where it is.
+        Eigen::Quaterniond turn = Eigen::Quaterniond::Identity();
+        switch (drag) {
+            case Drag::Rotate:
+                turn = Eigen::AngleAxisd(kRadiansPerPixel * dy, dragAxisVertical) *
+                       Eigen::AngleAxisd(kRadiansPerPixel * dx, dragAxisHorizontal);
+                break;
+            case Drag::Spin:
+                turn = Eigen::AngleAxisd(kRadiansPerPixel * dx,
+                                         dragStartPose.rotation * Eigen::Vector3d::UnitZ());
+                break;
+            case Drag::Translate: {
+                Eigen::Vector3d right, up, towards;
+                double unused = 0.0;
+                cameraAxes(right, up, towards, unused);
+                pose.translation += dragMillimetresPerPixel * (dx * right - dy * up);
+                break;
+            }
+            case Drag::Lift:
+                pose.translation.z() -= dragMillimetresPerPixel * dy;
+                break;
+            case Drag::None:
+                break;
+        }
+        pose.rotation = (turn * dragStartPose.rotation).normalized();
+        return pose;
+    }
     QMetaObject::Connection contextCleanup;
 
     void makeCurrent(vtkObject*, unsigned long, void*) {
@@ -122,13 +204,17 @@ struct Viewport3D::Impl {
 
     void clear() {
         for (auto& actor : paperActors) {
-            renderer->RemoveActor(actor);
+            if (actor) {
+                renderer->RemoveActor(actor);
+            }
         }
         for (auto& actor : lineActors) {
             renderer->RemoveActor(actor);
         }
         for (auto& actor : collisionActors) {
-            renderer->RemoveActor(actor);
+            if (actor) {
+                renderer->RemoveActor(actor);
+            }
         }
         renderer->RemoveViewProp(gapLegend);
         paperActors.clear();
@@ -261,6 +347,9 @@ QColor creaseColour(double foldAngle) {
 QColor Viewport3D::frontPaperColour() {
     return {242, 226, 186};
 }
+QColor Viewport3D::highlightPaperColour() {
+    return {246, 214, 160};
+}
 QColor Viewport3D::backPaperColour() {
     return {112, 160, 214};
 }
@@ -324,10 +413,13 @@ double gapAt(const FrameDiagnostics& diagnostics, double u) {
 }  // namespace
 
 void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& shape,
-                              const SegmentPose& pose, int highlighted,
-                              const FrameDiagnostics& diagnostics) {
+                              const SegmentPose& pose, const FrameDiagnostics& diagnostics,
+                              const DisplayOptions& display) {
     const int segmentCount = pattern.segmentCount();
+    const int highlighted = std::clamp(display.highlighted, 0, segmentCount - 1);
     d->clear();
+    d->shownPose = pose;
+    d->shownPoints.clear();
     d->picker->InitializePickList();
     const Triangulation triangles = triangulate(shape);
     const std::set<int> colliding(diagnostics.collidingFaces.begin(),
@@ -370,12 +462,20 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
             lines.push_back(edge);
         }
     }
+    using Others = DisplayOptions::OtherSegments;
     for (int k = 0; k < segmentCount; ++k) {
         const Eigen::Isometry3d transform = segmentCopyTransform(pose, k, segmentCount);
         vtkNew<vtkPoints> points;
         points->SetDataType(VTK_DOUBLE);
         for (const Eigen::Vector3d& v : shape.vertices3d) {
             addPoint(points, transform * v);
+        }
+        d->shownPoints.emplace_back(points.GetPointer());
+        const bool plain = k != highlighted;
+        if (plain && display.others == Others::Hidden) {
+            d->paperActors.push_back(nullptr);
+            d->collisionActors.push_back(nullptr);
+            continue;
         }
         vtkNew<vtkCellArray> cells, collidingCells;
         for (std::size_t t = 0; t < triangles.triangles.size(); ++t) {
@@ -391,7 +491,12 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
         mapper->SetInputData(paper);
         auto actor = vtkSmartPointer<vtkActor>::New();
         actor->SetMapper(mapper);
-        setColour(actor->GetProperty(), frontPaperColour());
+        // The highlighted segment is a shade warmer, so that its rulings read as its own.
+        setColour(actor->GetProperty(), plain ? frontPaperColour() : highlightPaperColour());
+        if (plain && display.others == Others::Wireframe) {
+            actor->GetProperty()->SetRepresentationToWireframe();
+            actor->GetProperty()->LightingOff();
+        }
         actor->GetProperty()->SetAmbient(0.25);
         actor->GetProperty()->SetDiffuse(0.75);
         vtkNew<vtkProperty> back;
@@ -453,7 +558,7 @@ void Viewport3D::showSegments(const CreasePattern& pattern, const SegmentShape& 
             for (int i = 0; i < n; ++i) {
                 const Ruling& ruling = shape.rulings(side)[i];
                 const bool crossing = crossingRulings.count({side, i}) > 0;
-                if (ruling.length > 0.0 && (k == highlighted || crossing)) {
+                if (ruling.length > 0.0 && (!plain || display.rulingsOnAll || crossing)) {
                     (crossing ? warnings : rulings)
                         .add(transform * shape.vertices3d[i],
                              transform * shape.vertices3d[ruling.endVertex],
@@ -523,7 +628,7 @@ int Viewport3D::pickSegment(const QPoint& position) const {
     }
     vtkActor* actor = d->picker->GetActor();
     for (std::size_t k = 0; k < d->paperActors.size(); ++k) {
-        if (d->paperActors[k] == actor ||
+        if ((d->paperActors[k] && d->paperActors[k] == actor) ||
             (d->collisionActors[k] && d->collisionActors[k] == actor)) {
             return static_cast<int>(k);
         }
@@ -598,15 +703,67 @@ void Viewport3D::paintGL() {
     state->Pop();
 }
 
+void Viewport3D::setPoseDragMode(bool enabled) {
+    d->poseMode = enabled;
+    setCursor(enabled ? Qt::SizeAllCursor : Qt::ArrowCursor);
+}
+
+bool Viewport3D::poseDragMode() const {
+    return d->poseMode;
+}
+
+bool Viewport3D::poseDragging() const {
+    return d->drag != Impl::Drag::None;
+}
+
+Eigen::Vector3d Viewport3D::shownVertex(int copy, int vertex) const {
+    if (copy < 0 || copy >= static_cast<int>(d->shownPoints.size()) || vertex < 0 ||
+        vertex >= d->shownPoints[copy]->GetNumberOfPoints()) {
+        return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    }
+    Eigen::Vector3d p;
+    d->shownPoints[copy]->GetPoint(vertex, p.data());
+    return p;
+}
+
+int Viewport3D::shownCopyCount() const {
+    return static_cast<int>(d->shownPoints.size());
+}
+
 void Viewport3D::mousePressEvent(QMouseEvent* event) {
-    d->forwardButton(event, true);
+    const bool poseButton =
+        event->button() == Qt::LeftButton || event->button() == Qt::RightButton;
+    if (d->drag == Impl::Drag::None && poseButton && !d->shownPoints.empty() &&
+        (d->poseMode || (event->modifiers() & Qt::ControlModifier))) {
+        d->startPoseDrag(event);
+        emit poseDragStarted();
+        event->accept();
+        return;
+    }
+    if (d->drag == Impl::Drag::None) {
+        d->forwardButton(event, true);
+    }
 }
 
 void Viewport3D::mouseReleaseEvent(QMouseEvent* event) {
+    if (d->drag != Impl::Drag::None) {
+        if (!(event->buttons() & (Qt::LeftButton | Qt::RightButton))) {
+            emit poseDragged(d->dragPose(event->position()));
+            d->drag = Impl::Drag::None;
+            emit poseDragFinished();
+        }
+        event->accept();
+        return;
+    }
     d->forwardButton(event, false);
 }
 
 void Viewport3D::mouseMoveEvent(QMouseEvent* event) {
+    if (d->drag != Impl::Drag::None) {
+        emit poseDragged(d->dragPose(event->position()));
+        event->accept();
+        return;
+    }
     d->eventPosition(event->position(), event->modifiers());
     d->interactor->InvokeEvent(vtkCommand::MouseMoveEvent);
 }

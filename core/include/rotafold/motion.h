@@ -152,4 +152,17 @@ private:
 // the project says so), named "frame K". Throws InvalidInputError when it is a key already.
 KeyFrame keyFrameFromFrame(const Project& project, int frame, const Sampling& sampling);
 
+// Key frames that only pin the pose (the paper's Fig. 8 squares): their fold angle and torsion
+// are what the motion would interpolate there without them (within 1e-9 rad and 1e-12 /mm).
+// The first and last key frame always count as shape key frames.
+std::vector<bool> poseOnlyKeyFrames(const Project& project);
+
+// The pose optimised for each key frame at `sampling`, started from its stored pose (reproducible
+// options, the sampling's gap samples), on every core. `cancel` stops handing out key frames;
+// `progress` (called from worker threads) reports finished key frames. One entry per key frame,
+// empty for the key frames a cancel left out.
+std::vector<std::optional<PoseOptimization>> optimiseKeyFramePoses(
+    const Project& project, const Sampling& sampling, const std::atomic<bool>* cancel = nullptr,
+    const std::function<void(int done, int total)>& progress = {});
+
 }  // namespace rotafold

@@ -26,6 +26,7 @@ enum class CommandId : int {
     RenameKeyFrame,
     AddKeyFrame,
     RemoveKeyFrame,
+    EditSampling,
 };
 
 // What the commands may touch in the document.

@@ -370,6 +370,31 @@ void Document::beginGesture() {
 
 void Document::endGesture() {
     m_gesture = 0;
+    if (m_gestureMacro) {
+        m_gestureMacro = false;
+        m_undoStack.endMacro();
+    }
+}
+
+int Document::editableKeyFrame() {
+    const int current = currentKeyFrame();
+    if (current >= 0) {
+        return current;
+    }
+    const int frame = m_currentFrame;
+    if (m_gesture != 0 && !m_gestureMacro) {
+        m_undoStack.beginMacro(tr("Edit frame %1 (made a key frame)").arg(frame));
+        m_gestureMacro = true;
+    }
+    try {
+        return addFrameAsKeyFrame(frame);
+    } catch (...) {
+        if (m_gestureMacro) {
+            m_gestureMacro = false;
+            m_undoStack.endMacro();
+        }
+        throw;
+    }
 }
 
 void Document::changed(Change change, int keyIndex) {
@@ -512,6 +537,62 @@ void Document::setOptimisePoseEveryFrame(bool enabled) {
         [](Project& p) -> bool& { return p.motion.optimisePoseEveryFrame; },
         enabled ? tr("Optimise the pose in every frame") : tr("Interpolate the pose between keys"),
         [](const Project&) {});
+}
+
+void Document::setEditCreaseSamples(int samples) {
+    pushValue<int>(
+        *this, {CommandId::EditSampling, 0, 0, Change::Pattern, -1}, samples,
+        [](Project& p) -> int& { return p.editSampling.creaseSamples; },
+        tr("Edit at %1 crease samples").arg(samples),
+        [](const Project& p) { p.editSampling.validate(); });
+}
+
+PoseOptimization Document::optimisePose(int keyIndex) {
+    checkIndex(keyIndex, keyFrameCount(), "key frame");
+    PoseOptimizerOptions options = reproduciblePoseOptions();
+    options.gapSamples = m_project.editSampling.gapSamples;
+    PoseOptimizer optimizer(options);
+    const SegmentShape shape = buildKeyFrame(editBuilder(), m_project, keyIndex);
+    const PoseOptimization result =
+        optimizer.optimize(shape, editBuilder().pattern(), m_project.keyFrames[keyIndex].pose);
+    if (!(result.pose == m_project.keyFrames[keyIndex].pose)) {
+        const QString text = tr("Optimise the pose of key frame %1 (gap %2 → %3 mm)")
+                                 .arg(m_project.keyFrames[keyIndex].frame)
+                                 .arg(result.gapBefore, 0, 'f', 3)
+                                 .arg(result.gapAfter, 0, 'f', 3);
+        m_undoStack.beginMacro(text);
+        try {
+            setPose(keyIndex, result.pose);
+        } catch (...) {
+            m_undoStack.endMacro();
+            throw;
+        }
+        m_undoStack.endMacro();
+    }
+    return result;
+}
+
+void Document::applyOptimisedPoses(const std::vector<std::optional<PoseOptimization>>& poses) {
+    if (static_cast<int>(poses.size()) != keyFrameCount()) {
+        throw InvalidInputError("the optimised poses are for " + std::to_string(poses.size()) +
+                                " key frames, the motion has " +
+                                std::to_string(keyFrameCount()) + "; optimise again");
+    }
+    bool changes = !m_project.motion.optimisePoseEveryFrame;
+    for (int k = 0; k < keyFrameCount(); ++k) {
+        changes = changes || (poses[k] && !(poses[k]->pose == m_project.keyFrames[k].pose));
+    }
+    if (!changes) {
+        return;  // an empty undo step would only confuse
+    }
+    m_undoStack.beginMacro(tr("Optimise the pose in all frames"));
+    for (int k = 0; k < keyFrameCount(); ++k) {
+        if (poses[k]) {
+            setPose(k, poses[k]->pose);
+        }
+    }
+    setOptimisePoseEveryFrame(true);
+    m_undoStack.endMacro();
 }
 
 void Document::setFrameCount(int frames) {

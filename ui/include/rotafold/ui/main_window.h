@@ -1,13 +1,19 @@
 #pragma once
-// The main window: menus, the key-frame selector and the dockable 3D view. It observes the
-// Document and never changes the project behind its back.
+// The workbench: every pane is a dock the user can move, float and hide — the 3D view, the
+// crease editor, the parameter graphs, the control panel, the timeline, the metrics chart and
+// the undo history — with the File, Edit, View, Motion and Help menus. It observes the Document
+// and changes the project only through the document's edits.
 
 #include <QMainWindow>
+#include <QStringList>
 
 class QAction;
+class QActionGroup;
 class QComboBox;
 class QDockWidget;
 class QLabel;
+class QMenu;
+class QUndoView;
 
 namespace rotafold::model {
 class Document;
@@ -15,6 +21,12 @@ class Document;
 
 namespace rotafold::ui {
 
+class BackgroundTask;
+class ControlPanel;
+class CreaseEditor;
+class MetricsChart;
+class ParameterGraphs;
+class Timeline;
 class Viewport3D;
 
 class MainWindow : public QMainWindow {
@@ -22,38 +34,84 @@ class MainWindow : public QMainWindow {
 
 public:
     explicit MainWindow(model::Document* document, QWidget* parent = nullptr);
+    ~MainWindow() override;
 
     Viewport3D* viewport() const { return m_viewport; }
     QDockWidget* viewportDock() const { return m_viewportDock; }
+    CreaseEditor* creaseEditor() const { return m_creaseEditor; }
+    ParameterGraphs* parameterGraphs() const { return m_graphs; }
+    ControlPanel* controlPanel() const { return m_controlPanel; }
+    Timeline* timeline() const { return m_timeline; }
+    MetricsChart* metricsChart() const { return m_metricsChart; }
+    QUndoView* undoView() const { return m_undoView; }
+    BackgroundTask* backgroundTask() const { return m_task; }
     QComboBox* keyFrameSelector() const { return m_keyFrameSelector; }
     QAction* gapColoursAction() const { return m_gapColoursAction; }
+    // Any action by its objectName ("OptimisePoseAction", …), or nullptr.
+    QAction* action(const QString& objectName) const;
+    // Every dock, in View-menu order.
+    QList<QDockWidget*> docks() const;
 
     // Opens a project; on failure shows the error and keeps the current project. Returns success.
     bool openFile(const QString& path);
     // Loads the bundled origami-sphere example as a new, untitled project.
     bool newFromExample();
+    // Puts every dock where a new installation has it.
+    void resetLayout();
+    // Starts the background optimisation of every key frame's pose (Motion menu); false while
+    // another long task runs.
+    bool optimisePoseInAllFrames();
+    // Starts the evaluation of every frame at the export sampling (metrics chart, high curve).
+    bool evaluateAtHighSampling();
+
+public slots:
+    void showStatusMessage(const QString& message);
 
 protected:
     // Saves the window geometry and the dock layout for the next session.
     void closeEvent(QCloseEvent* event) override;
 
 private:
+    void createDocks();
     void createActions();
     void refreshKeyFrames();
     void showCurrentFrame();
     void frameWholeMotion();
     void updateTitle();
+    void updateActions();
+    void addRecentFile(const QString& path);
+    void refreshRecentFiles();
+    void showPreferences();
+    void exportProject();
+    void openUserGuide();
+    void optimisePoseOfCurrentFrame();
+    // Asks (when the preference says so) before an interpolated frame becomes a key frame.
+    bool confirmNewKeyFrame(int frame);
     // Saves to the document's file (asking for one when it has none, or when `askForPath`);
     // false when the user cancelled or the save failed (the error is shown).
     bool saveProject(bool askForPath);
     void showError(const QString& what, const QString& detail);
+    QDockWidget* addPane(QWidget* pane, const QString& title, const QString& name);
 
     model::Document* m_document;
     Viewport3D* m_viewport = nullptr;
     QDockWidget* m_viewportDock = nullptr;
+    CreaseEditor* m_creaseEditor = nullptr;
+    ParameterGraphs* m_graphs = nullptr;
+    ControlPanel* m_controlPanel = nullptr;
+    Timeline* m_timeline = nullptr;
+    MetricsChart* m_metricsChart = nullptr;
+    QUndoView* m_undoView = nullptr;
+    QList<QDockWidget*> m_docks;
+    BackgroundTask* m_task = nullptr;
     QComboBox* m_keyFrameSelector = nullptr;
     QLabel* m_metrics = nullptr;
     QAction* m_gapColoursAction = nullptr;
+    QAction* m_rulingsOnAllAction = nullptr;
+    QAction* m_poseModeAction = nullptr;
+    QActionGroup* m_othersGroup = nullptr;
+    QMenu* m_recentMenu = nullptr;
+    int m_poseDragKey = -1;  // the key frame a running pose drag edits, −1 when refused
 };
 
 }  // namespace rotafold::ui

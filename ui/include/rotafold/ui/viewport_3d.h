@@ -30,6 +30,14 @@ struct FrameDiagnostics {
     bool showGap = true;               // colour B+ by gap (with a legend) instead of by fold
 };
 
+// How the segments are drawn (View ▸ display options).
+struct DisplayOptions {
+    enum class OtherSegments { Solid, Wireframe, Hidden };  // Hidden: the paper's "ONE" mode
+    int highlighted = 0;  // the segment drawn with its rulings (and tinted)
+    OtherSegments others = OtherSegments::Solid;
+    bool rulingsOnAll = false;  // draw the rulings of every copy, not only the highlighted one
+};
+
 class Viewport3D : public QOpenGLWidget {
     Q_OBJECT
 
@@ -38,6 +46,7 @@ public:
     ~Viewport3D() override;
 
     static QColor frontPaperColour();
+    static QColor highlightPaperColour();
     static QColor backPaperColour();
     static QColor mountainColour();
     static QColor valleyColour();
@@ -46,10 +55,21 @@ public:
     // The gap legend's colour at `fraction` ∈ [0, 1] of its range (green → yellow → red).
     static QColor gapColour(double fraction);
 
-    // Shows the N posed copies of a segment; `highlighted` gets its rulings drawn.
+    // Shows the N posed copies of a segment.
     void showSegments(const CreasePattern& pattern, const SegmentShape& shape,
-                      const SegmentPose& pose, int highlighted,
-                      const FrameDiagnostics& diagnostics = {});
+                      const SegmentPose& pose, const FrameDiagnostics& diagnostics = {},
+                      const DisplayOptions& display = {});
+    // World position of mesh vertex `vertex` of copy `copy` as last shown (for tests), or NaN.
+    Eigen::Vector3d shownVertex(int copy, int vertex) const;
+    int shownCopyCount() const;
+
+    // Pose dragging: with the mode on (or Ctrl held), the left button rotates the segment about
+    // its own in-plane axes through the apex (Shift: about its normal), the right button moves
+    // it in the view plane (Shift: along the symmetry axis). The camera keeps the middle button
+    // and the wheel. The view only reports the new pose; the owner pushes it as an edit.
+    void setPoseDragMode(bool enabled);
+    bool poseDragMode() const;
+    bool poseDragging() const;
     // The upper end of the gap legend after the last showSegments() [mm]; 0 without a legend.
     double gapLegendMaximum() const;
     // The region the camera frames: the whole motion, so that switching frames keeps the view.
@@ -63,6 +83,12 @@ public:
     int pickSegment(const QPoint& position) const;
     // Where a world point appears in widget coordinates.
     QPointF projectToWidget(const Eigen::Vector3d& world) const;
+
+signals:
+    void poseDragStarted();
+    // The pose the drag has reached, from the pose shown when it started (no drift).
+    void poseDragged(const rotafold::SegmentPose& pose);
+    void poseDragFinished();
 
 protected:
     void initializeGL() override;

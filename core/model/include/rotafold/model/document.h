@@ -10,6 +10,7 @@
 #include <QUndoStack>
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -102,6 +103,11 @@ public:
     // merge into one command.
     void beginGesture();
     void endGesture();
+    bool inGesture() const { return m_gesture != 0; }
+    // The key frame an edit at the current frame goes to: the current key frame, or the current
+    // frame made a key frame first (Document::addFrameAsKeyFrame), as in the paper. Inside a
+    // gesture the new key frame and the edits form one undo step.
+    int editableKeyFrame();
 
     void setFoldAngle(int keyIndex, int point, double radians);
     void setTorsion(int keyIndex, int point, double perMillimetre);
@@ -112,6 +118,14 @@ public:
     void setInterpolation(Interpolation interpolation);
     void setOptimisePoseEveryFrame(bool enabled);
     void setFrameCount(int frames);
+    // The crease samples n of the editing sampling (the density of every interactive frame).
+    void setEditCreaseSamples(int samples);
+    // Optimises the pose of a key frame (math.md §5.5) and pushes it as one command; returns the
+    // optimiser's report (gap before/after). Nothing is pushed when the pose does not change.
+    PoseOptimization optimisePose(int keyIndex);
+    // Sets the poses of several key frames as one undo step (Motion ▸ Optimise Pose in All Frames:
+    // also switches on the per-frame pose optimisation of the interpolated frames).
+    void applyOptimisedPoses(const std::vector<std::optional<PoseOptimization>>& poses);
     void addKeyFrame(const KeyFrame& key);
     void removeKeyFrame(int keyIndex);
     void moveKeyFrame(int keyIndex, int frame);
@@ -158,6 +172,7 @@ private:
     QUndoStack m_undoStack;
     int m_currentFrame = 0;
     int m_gesture = 0;  // 0: no gesture; otherwise the id of the running one
+    bool m_gestureMacro = false;  // the gesture made a key frame: its commands form a macro
     int m_nextGesture = 1;
     mutable std::unique_ptr<SegmentBuilder> m_builder;  // built on demand after a pattern edit
     MotionEvaluator m_currentEvaluator;                 // the current frame, on the GUI thread

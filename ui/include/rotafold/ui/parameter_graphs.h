@@ -1,0 +1,81 @@
+#pragma once
+// The parameter graphs (QtCharts): fold angle and torsion along the crease, one chart each —
+// the current frame's curve with its control points, the neighbouring key frames' curves faint.
+// Dragging a control point edits it; at an interpolated frame the frame first becomes a key
+// frame (one undo step with the edit), as in the paper.
+
+#include <QWidget>
+#include <functional>
+#include <vector>
+
+#include "rotafold/fold_parameters.h"
+
+class QChart;
+class QChartView;
+class QComboBox;
+class QLabel;
+class QLineSeries;
+class QScatterSeries;
+class QValueAxis;
+
+namespace rotafold::model {
+class Document;
+}
+
+namespace rotafold::ui {
+
+class ParameterGraphs : public QWidget {
+    Q_OBJECT
+
+public:
+    enum class Profile { FoldAngle, Torsion };
+
+    explicit ParameterGraphs(model::Document* document, QWidget* parent = nullptr);
+
+    QChartView* chartView(Profile profile) const;
+    // Widget position (in chartView(profile)->viewport()) of a control point's marker.
+    QPointF controlPointPosition(Profile profile, int point) const;
+    int controlPointCount(Profile profile) const;
+    // Asked before an interpolated frame becomes a key frame; false cancels the edit. Unset:
+    // the frame becomes a key frame without asking.
+    void setConfirmNewKeyFrame(std::function<bool(int frame)> confirm) {
+        m_confirm = std::move(confirm);
+    }
+
+signals:
+    void statusMessage(const QString& message);
+
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
+private:
+    struct Chart {
+        Profile profile;
+        QChartView* view = nullptr;
+        QChart* chart = nullptr;
+        QLineSeries* curve = nullptr;      // the current frame, PCHIP between control points
+        QScatterSeries* points = nullptr;  // its control points (draggable at a key frame)
+        QLineSeries* previous = nullptr;   // the bracketing key frames, faint
+        QLineSeries* next = nullptr;
+        QValueAxis* x = nullptr;
+        QValueAxis* y = nullptr;
+    };
+    Chart makeChart(Profile profile, const QString& title);
+    void refresh();
+    void fill(Chart& chart);
+    // Control values of a profile in display units (degrees, 1/mm).
+    std::vector<double> displayValues(Profile profile, const FoldParameters& fold) const;
+    double controlX(int point, int count) const;
+
+    model::Document* m_document;
+    Chart m_charts[2];
+    QComboBox* m_xAxis;
+    std::function<bool(int)> m_confirm;
+    struct Drag {
+        int chart = -1;
+        int point = -1;
+        int keyIndex = -1;
+    } m_drag;
+};
+
+}  // namespace rotafold::ui

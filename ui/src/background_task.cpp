@@ -1,0 +1,115 @@
+#include "rotafold/ui/background_task.h"
+
+#include <QCoreApplication>
+#include <QDeadlineTimer>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QStatusBar>
+#include <exception>
+
+#include "rotafold/error.h"
+
+namespace rotafold::ui {
+
+BackgroundTask::BackgroundTask(QStatusBar* statusBar, QObject* parent) : QObject(parent) {
+    m_label = new QLabel;
+    m_bar = new QProgressBar;
+    m_bar->setObjectName("TaskProgress");
+    m_bar->setMaximumWidth(220);
+    m_bar->setTextVisible(true);
+    m_cancelButton = new QPushButton(tr("Cancel"));
+    m_cancelButton->setObjectName("TaskCancel");
+    m_cancelButton->setToolTip(tr("Stop the running task (Esc); finished parts are kept"));
+    m_cancelButton->setShortcut(QKeySequence(Qt::Key_Escape));
+    connect(m_cancelButton, &QPushButton::clicked, this, &BackgroundTask::cancel);
+    statusBar->addPermanentWidget(m_label);
+    statusBar->addPermanentWidget(m_bar);
+    statusBar->addPermanentWidget(m_cancelButton);
+    for (QWidget* w : {static_cast<QWidget*>(m_label), static_cast<QWidget*>(m_bar),
+                       static_cast<QWidget*>(m_cancelButton)}) {
+        w->hide();
+    }
+}
+
+BackgroundTask::~BackgroundTask() {
+    m_cancel = true;
+    if (m_worker.joinable()) {
+        m_worker.join();
+    }
+}
+
+bool BackgroundTask::start(const QString& title, Work work, Done done) {
+    if (running()) {
+        return false;
+    }
+    m_cancel = false;
+    m_done = std::move(done);
+    m_title = title;
+    m_label->setText(title);
+    m_bar->setRange(0, 0);  // busy until the first progress report
+    for (QWidget* w : {static_cast<QWidget*>(m_label), static_cast<QWidget*>(m_bar),
+                       static_cast<QWidget*>(m_cancelButton)}) {
+        w->show();
+    }
+    m_cancelButton->setEnabled(true);
+    m_worker = std::thread([this, work = std::move(work)] {
+        QString error;
+        try {
+            work(m_cancel, [this](int finished, int total) {
+                QMetaObject::invokeMethod(
+                    this, [this, finished, total] { showProgress(finished, total); },
+                    Qt::QueuedConnection);
+            });
+        } catch (const Error& e) {
+            error = QString::fromStdString(e.what());
+        } catch (const std::exception& e) {
+            error = tr("internal error: %1").arg(QString::fromLocal8Bit(e.what()));
+        }
+        const bool cancelled = m_cancel.load();
+        QMetaObject::invokeMethod(
+            this, [this, cancelled, error] { finish(cancelled, error); }, Qt::QueuedConnection);
+    });
+    return true;
+}
+
+void BackgroundTask::cancel() {
+    if (running()) {
+        m_cancel = true;
+        m_cancelButton->setEnabled(false);
+        m_label->setText(tr("%1 — cancelling…").arg(m_title));
+    }
+}
+
+bool BackgroundTask::wait(int timeoutMilliseconds) {
+    const QDeadlineTimer deadline(timeoutMilliseconds);
+    while (running() && !deadline.hasExpired()) {
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    }
+    return !running();
+}
+
+void BackgroundTask::showProgress(int done, int total) {
+    if (total > 0) {
+        m_bar->setRange(0, total);
+        m_bar->setValue(done);
+        m_bar->setFormat(tr("%v of %m"));
+    }
+    emit progressChanged(done, total);
+}
+
+void BackgroundTask::finish(bool cancelled, const QString& error) {
+    m_worker.join();
+    for (QWidget* w : {static_cast<QWidget*>(m_label), static_cast<QWidget*>(m_bar),
+                       static_cast<QWidget*>(m_cancelButton)}) {
+        w->hide();
+    }
+    Done done = std::move(m_done);
+    m_done = nullptr;
+    if (done) {
+        done(cancelled, error);
+    }
+    emit finished();
+}
+
+}  // namespace rotafold::ui

@@ -1,0 +1,354 @@
+#include "rotafold/ui/crease_editor.h"
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QSignalBlocker>
+#include <QSpinBox>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "rotafold/error.h"
+#include "rotafold/model/document.h"
+#include "rotafold/segment_edges.h"
+#include "rotafold/ui/viewport_3d.h"
+
+namespace rotafold::ui {
+
+namespace {
+constexpr double kHitRadius = 9.0;  // [px]
+
+QPointF toQt(const Eigen::Vector2d& p) {
+    return {p.x(), p.y()};
+}
+
+QColor foldColour(double foldAngle) {
+    if (foldAngle > 1e-6) {
+        return Viewport3D::valleyColour();
+    }
+    return foldAngle < -1e-6 ? Viewport3D::mountainColour() : QColor(90, 90, 90);
+}
+}  // namespace
+
+CreaseCanvas::CreaseCanvas(model::Document* document, QWidget* parent)
+    : QWidget(parent), m_document(document) {
+    setObjectName("CreaseCanvas");
+    setMouseTracking(true);
+    setMinimumSize(160, 160);
+    setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
+    setToolTip(tr("Drag a control point across the crease to change its curvature"));
+}
+
+void CreaseCanvas::setWholeSheet(bool whole) {
+    m_wholeSheet = whole;
+    fitView();
+    update();
+}
+
+int CreaseCanvas::controlPointCount() const {
+    return m_document->keyFrameCount() > 0
+               ? static_cast<int>(m_document->project().pattern.creaseCurvature.size())
+               : 0;
+}
+
+double CreaseCanvas::controlPointArcLength(int point) const {
+    const double length = m_document->editBuilder().pattern().creaseLength();
+    const int count = controlPointCount();
+    // One control value is a constant curvature: its handle sits in the middle of the crease.
+    return count <= 1 ? 0.5 * length : length * point / (count - 1);
+}
+
+void CreaseCanvas::creaseAt(double s, Eigen::Vector2d& point, Eigen::Vector2d& normal) const {
+    const SegmentShape& shape = m_document->currentEvaluation().shape;
+    const int n = shape.creaseSampleCount;
+    const auto& arc = shape.arcLength;
+    const int i = std::clamp(
+        static_cast<int>(std::upper_bound(arc.begin(), arc.begin() + n, s) - arc.begin()) - 1, 0,
+        n - 2);
+    const double t = std::clamp((s - arc[i]) / (arc[i + 1] - arc[i]), 0.0, 1.0);
+    point = (1.0 - t) * shape.vertices2d[i] + t * shape.vertices2d[i + 1];
+    const Eigen::Vector2d tangent = (shape.vertices2d[i + 1] - shape.vertices2d[i]).normalized();
+    normal = Eigen::Vector2d(-tangent.y(), tangent.x());
+}
+
+QPointF CreaseCanvas::controlPointPosition(int point) const {
+    Eigen::Vector2d p, normal;
+    creaseAt(controlPointArcLength(point), p, normal);
+    return m_toWidget.map(toQt(p));
+}
+
+void CreaseCanvas::fitView() {
+    if (m_document->keyFrameCount() == 0 || m_drag.point >= 0) {
+        return;
+    }
+    const CreasePattern& pattern = m_document->editBuilder().pattern();
+    double left = 1e300, right = -1e300, bottom = 1e300, top = -1e300;
+    const int copies = m_wholeSheet ? pattern.segmentCount() : 1;
+    for (int k = 0; k < copies; ++k) {
+        QTransform rotation;
+        rotation.rotateRadians(k * pattern.segmentAngle());
+        for (const Eigen::Vector2d& p : pattern.loop().points) {
+            const QPointF q = rotation.map(toQt(p));
+            left = std::min(left, q.x());
+            right = std::max(right, q.x());
+            bottom = std::min(bottom, q.y());
+            top = std::max(top, q.y());
+        }
+    }
+    const QRectF box(QPointF(left, bottom), QPointF(right, top));
+    const double margin = 16.0;
+    const double scale = std::min((width() - 2 * margin) / std::max(box.width(), 1e-9),
+                                  (height() - 2 * margin) / std::max(box.height(), 1e-9));
+    // y up, as on paper seen from the front.
+    m_toWidget = QTransform();
+    m_toWidget.translate(width() / 2.0, height() / 2.0);
+    m_toWidget.scale(scale, -scale);
+    m_toWidget.translate(-box.center().x(), -box.center().y());
+}
+
+void CreaseCanvas::resizeEvent(QResizeEvent*) {
+    fitView();
+}
+
+void CreaseCanvas::paintEvent(QPaintEvent*) {
+    QPainter painter(this);
+    painter.setRenderHint(QPainter::Antialiasing);
+    painter.fillRect(rect(), QColor(250, 250, 247));
+    if (m_document->keyFrameCount() == 0) {
+        return;
+    }
+    if (m_toWidget.isIdentity()) {
+        fitView();
+    }
+    const CreasePattern& pattern = m_document->editBuilder().pattern();
+    const FrameResult& result = m_document->currentFrameResult();
+    const SegmentShape& shape = result.evaluation.shape;
+    const int n = shape.creaseSampleCount;
+    std::set<std::pair<Side, int>> crossing;
+    for (const RulingCrossing& c : result.evaluation.metrics.crossings) {
+        crossing.insert({c.side, c.first});
+        if (!c.withCrease) {
+            crossing.insert({c.side, c.second});
+        }
+    }
+    const std::vector<SegmentEdge> edges = segmentEdges(shape, pattern, result.pose);
+    const int copies = m_wholeSheet ? pattern.segmentCount() : 1;
+    for (int k = 0; k < copies; ++k) {
+        QTransform transform;
+        transform.rotateRadians(k * pattern.segmentAngle());
+        transform *= m_toWidget;
+        painter.setTransform(transform);
+        const bool main = k == 0;
+        // Paper.
+        QPainterPath outline;
+        outline.moveTo(toQt(pattern.loop().points.front()));
+        for (const Eigen::Vector2d& p : pattern.loop().points) {
+            outline.lineTo(toQt(p));
+        }
+        outline.closeSubpath();
+        painter.setPen(Qt::NoPen);
+        painter.setBrush(main ? Viewport3D::highlightPaperColour().lighter(112)
+                              : Viewport3D::frontPaperColour().lighter(118));
+        painter.drawPath(outline);
+        // Rulings of the current frame (the same on every segment).
+        for (Side side : {Side::Left, Side::Right}) {
+            for (int i = 0; i < n; ++i) {
+                const Ruling& ruling = shape.rulings(side)[i];
+                if (ruling.length <= 0.0) {
+                    continue;
+                }
+                const bool bad = crossing.count({side, i}) > 0;
+                QPen pen(bad ? Viewport3D::crossingColour() : QColor(150, 150, 150),
+                         bad ? 1.6 : 0.7);
+                pen.setCosmetic(true);  // widths in pixels, whatever the zoom
+                painter.setPen(pen);
+                painter.drawLine(toQt(shape.vertices2d[i]), toQt(shape.vertices2d[ruling.endVertex]));
+            }
+        }
+        // Creases with their fold colours, the paper edge dark.
+        for (const SegmentEdge& edge : edges) {
+            if (edge.kind == EdgeKind::Ruling) {
+                continue;
+            }
+            QPen pen(edge.kind == EdgeKind::PaperEdge ? QColor(40, 40, 40)
+                                                      : foldColour(edge.foldAngle),
+                     edge.kind == EdgeKind::PaperEdge ? 1.0 : 2.2);
+            pen.setCosmetic(true);
+            painter.setPen(pen);
+            painter.drawLine(toQt(shape.vertices2d[edge.a]), toQt(shape.vertices2d[edge.b]));
+        }
+    }
+    // Control points (on segment 0), in widget coordinates.
+    painter.resetTransform();
+    for (int j = 0; j < controlPointCount(); ++j) {
+        const QPointF p = controlPointPosition(j);
+        const bool active = j == m_hover || j == m_drag.point;
+        painter.setPen(QPen(QColor(20, 20, 20), 1.2));
+        painter.setBrush(active ? palette().color(QPalette::Highlight) : QColor(255, 255, 255));
+        const double r = active ? 6.0 : 4.5;
+        painter.drawEllipse(p, r, r);
+    }
+}
+
+void CreaseCanvas::mousePressEvent(QMouseEvent* event) {
+    if (event->button() != Qt::LeftButton || m_document->keyFrameCount() == 0) {
+        return;
+    }
+    int nearest = -1;
+    double best = kHitRadius;
+    for (int j = 0; j < controlPointCount(); ++j) {
+        const double distance = QLineF(controlPointPosition(j), event->position()).length();
+        if (distance <= best) {
+            best = distance;
+            nearest = j;
+        }
+    }
+    if (nearest < 0) {
+        return;
+    }
+    // A curvature change Δκ in the PCHIP hat around point j moves the point along the crease's
+    // normal by about Δκ h²/6 (h the control spacing; L²/8 for a constant curvature at the
+    // middle): the inverse makes the point follow the mouse to first order.
+    const double length = m_document->editBuilder().pattern().creaseLength();
+    const int count = controlPointCount();
+    const double spacing = count > 1 ? length / (count - 1) : length;
+    m_drag.point = nearest;
+    m_drag.startCurvature = m_document->project().pattern.creaseCurvature[nearest];
+    m_drag.scale = count > 1 ? 6.0 / (spacing * spacing) : 8.0 / (length * length);
+    Eigen::Vector2d point;
+    creaseAt(controlPointArcLength(nearest), point, m_drag.normal);
+    const QPointF mouse = m_toWidget.inverted().map(event->position());
+    m_drag.startPoint = Eigen::Vector2d(mouse.x(), mouse.y());
+    m_document->beginGesture();
+    update();
+}
+
+void CreaseCanvas::mouseMoveEvent(QMouseEvent* event) {
+    if (m_drag.point < 0) {
+        int hover = -1;
+        for (int j = 0; j < controlPointCount(); ++j) {
+            if (QLineF(controlPointPosition(j), event->position()).length() <= kHitRadius) {
+                hover = j;
+            }
+        }
+        if (hover != m_hover) {
+            m_hover = hover;
+            if (hover >= 0) {
+                emit statusMessage(
+                    tr("Crease control point %1: κ2D = %2 /mm — drag across the crease to bend it")
+                        .arg(hover + 1)
+                        .arg(m_document->project().pattern.creaseCurvature[hover], 0, 'g', 4));
+            }
+            update();
+        }
+        return;
+    }
+    const QPointF mouse = m_toWidget.inverted().map(event->position());
+    const double offset =
+        (Eigen::Vector2d(mouse.x(), mouse.y()) - m_drag.startPoint).dot(m_drag.normal);
+    const double curvature = m_drag.startCurvature + m_drag.scale * offset;
+    try {
+        m_document->setCreaseCurvature(m_drag.point, curvature);
+        emit statusMessage(tr("Crease control point %1: κ2D = %2 /mm")
+                               .arg(m_drag.point + 1)
+                               .arg(curvature, 0, 'g', 4));
+    } catch (const Error& error) {
+        // The pattern refuses this curvature (the crease would leave the paper): keep the last
+        // valid one and say why.
+        emit statusMessage(tr("Not applied: %1").arg(QString::fromStdString(error.what())));
+    }
+}
+
+void CreaseCanvas::mouseReleaseEvent(QMouseEvent* event) {
+    if (event->button() == Qt::LeftButton && m_drag.point >= 0) {
+        m_document->endGesture();
+        m_drag.point = -1;
+        fitView();
+        update();
+    }
+}
+
+CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
+    : QWidget(parent), m_document(document) {
+    setObjectName("CreaseEditor");
+    m_canvas = new CreaseCanvas(document);
+    m_segments = new QSpinBox;
+    m_segments->setObjectName("SegmentCount");
+    m_segments->setRange(3, 64);
+    m_segments->setKeyboardTracking(false);
+    m_segments->setToolTip(tr("N: the number of segments around the axis"));
+    m_boundaryCurvature = new QDoubleSpinBox;
+    m_boundaryCurvature->setObjectName("BoundaryCurvature");
+    m_boundaryCurvature->setDecimals(5);
+    m_boundaryCurvature->setRange(-0.05, 0.05);
+    m_boundaryCurvature->setSingleStep(0.0005);
+    m_boundaryCurvature->setSuffix(tr(" /mm"));
+    m_boundaryCurvature->setKeyboardTracking(false);
+    m_boundaryCurvature->setToolTip(tr("k2D: the curvature of the boundary creases (0: straight)"));
+    m_wholeSheet = new QCheckBox(tr("Whole sheet"));
+    m_wholeSheet->setObjectName("WholeSheet");
+    m_wholeSheet->setToolTip(tr("Show all N segments of the flat sheet"));
+    m_status = new QLabel;
+    m_status->setWordWrap(true);
+
+    auto* form = new QFormLayout;
+    form->addRow(tr("Segments N"), m_segments);
+    form->addRow(tr("Boundary curvature k2D"), m_boundaryCurvature);
+    form->addRow(m_wholeSheet);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(4, 4, 4, 4);
+    layout->addWidget(m_canvas, 1);
+    layout->addLayout(form);
+    layout->addWidget(m_status);
+
+    auto apply = [this](auto edit) {
+        try {
+            edit();
+            m_status->clear();
+        } catch (const Error& error) {
+            m_status->setText(tr("Not applied: %1").arg(QString::fromStdString(error.what())));
+            refresh();
+        }
+    };
+    connect(m_segments, &QSpinBox::valueChanged, this, [this, apply](int n) {
+        apply([this, n] { m_document->setSegmentCount(n); });
+    });
+    connect(m_boundaryCurvature, &QDoubleSpinBox::valueChanged, this, [this, apply](double k) {
+        apply([this, k] { m_document->setBoundaryCurvature(k); });
+    });
+    connect(m_wholeSheet, &QCheckBox::toggled, m_canvas, &CreaseCanvas::setWholeSheet);
+    connect(m_canvas, &CreaseCanvas::statusMessage, m_status, &QLabel::setText);
+    for (auto signal : {&model::Document::projectReplaced, &model::Document::patternChanged}) {
+        connect(m_document, signal, this, &CreaseEditor::refresh);
+    }
+    for (auto signal : {&model::Document::currentFrameChanged, &model::Document::keyFrameChanged,
+                        &model::Document::keyFrameAdded, &model::Document::keyFrameRemoved}) {
+        connect(m_document, signal, m_canvas, qOverload<>(&QWidget::update));
+    }
+    connect(m_document, &model::Document::motionSettingsChanged, m_canvas,
+            qOverload<>(&QWidget::update));
+    if (m_document->keyFrameCount() > 0) {
+        refresh();
+    }
+}
+
+void CreaseEditor::refresh() {
+    if (m_document->keyFrameCount() == 0) {
+        return;
+    }
+    const CreasePatternSpec& spec = m_document->project().pattern;
+    {
+        const QSignalBlocker a(m_segments), b(m_boundaryCurvature);
+        m_segments->setValue(spec.segmentCount);
+        m_boundaryCurvature->setValue(spec.boundaryCurvature);
+    }
+    m_canvas->setWholeSheet(m_canvas->wholeSheet());  // refits the view to the new pattern
+}
+
+}  // namespace rotafold::ui

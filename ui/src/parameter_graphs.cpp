@@ -1,0 +1,299 @@
+#include "rotafold/ui/parameter_graphs.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineSeries>
+#include <QMouseEvent>
+#include <QScatterSeries>
+#include <QValueAxis>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "rotafold/error.h"
+#include "rotafold/model/document.h"
+#include "rotafold/pchip.h"
+
+namespace rotafold::ui {
+
+namespace {
+constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+constexpr double kHitRadius = 10.0;  // [px]
+constexpr int kCurveSamples = 120;
+}  // namespace
+
+ParameterGraphs::ParameterGraphs(model::Document* document, QWidget* parent)
+    : QWidget(parent), m_document(document) {
+    setObjectName("ParameterGraphs");
+    m_charts[0] = makeChart(Profile::FoldAngle, tr("Fold angle ρ [°]"));
+    m_charts[1] = makeChart(Profile::Torsion, tr("Torsion τ [1/mm]"));
+    m_xAxis = new QComboBox;
+    m_xAxis->setObjectName("GraphXAxis");
+    m_xAxis->addItems({tr("Arc length s [mm]"), tr("Control point")});
+    connect(m_xAxis, &QComboBox::currentIndexChanged, this, &ParameterGraphs::refresh);
+
+    auto* axisRow = new QHBoxLayout;
+    auto* caption = new QLabel(tr("Solid: this frame (dots: control points) · dashed: previous "
+                                  "key frame · dotted: next key frame"));
+    caption->setWordWrap(true);
+    axisRow->addWidget(caption, 1);
+    axisRow->addWidget(new QLabel(tr("x:")));
+    axisRow->addWidget(m_xAxis);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(2, 2, 2, 2);
+    layout->addWidget(m_charts[0].view, 1);
+    layout->addWidget(m_charts[1].view, 1);
+    layout->addLayout(axisRow);
+
+    for (auto signal : {&model::Document::currentFrameChanged, &model::Document::keyFrameChanged,
+                        &model::Document::keyFrameAdded, &model::Document::keyFrameRemoved}) {
+        connect(m_document, signal, this, &ParameterGraphs::refresh);
+    }
+    for (auto signal : {&model::Document::projectReplaced, &model::Document::patternChanged,
+                        &model::Document::motionSettingsChanged}) {
+        connect(m_document, signal, this, &ParameterGraphs::refresh);
+    }
+    if (m_document->keyFrameCount() > 0) {
+        refresh();
+    }
+}
+
+ParameterGraphs::Chart ParameterGraphs::makeChart(Profile profile, const QString& title) {
+    Chart c;
+    c.profile = profile;
+    c.chart = new QChart;
+    c.chart->setTitle(title);
+    c.chart->legend()->hide();  // the pane's caption explains the curves
+    c.chart->setMargins(QMargins(2, 2, 2, 2));
+    c.previous = new QLineSeries;
+    c.previous->setName(tr("previous key"));
+    c.next = new QLineSeries;
+    c.next->setName(tr("next key"));
+    c.curve = new QLineSeries;
+    c.curve->setName(tr("this frame"));
+    c.points = new QScatterSeries;
+    c.points->setName(tr("control points"));
+    c.points->setMarkerSize(10.0);
+    const QColor main = profile == Profile::FoldAngle ? QColor(40, 90, 200) : QColor(190, 90, 20);
+    QPen curvePen(main, 2.2);
+    c.curve->setPen(curvePen);
+    c.points->setColor(main);
+    c.points->setBorderColor(QColor(20, 20, 20));
+    for (QLineSeries* faint : {c.previous, c.next}) {
+        QPen pen(QColor(150, 150, 150), 1.2, faint == c.previous ? Qt::DashLine : Qt::DotLine);
+        faint->setPen(pen);
+    }
+    for (QAbstractSeries* series : std::initializer_list<QAbstractSeries*>{
+             c.previous, c.next, c.curve, c.points}) {
+        c.chart->addSeries(series);
+    }
+    c.x = new QValueAxis;
+    c.y = new QValueAxis;
+    c.y->setLabelFormat(profile == Profile::FoldAngle ? "%.0f" : "%.4f");
+    c.x->setTruncateLabels(false);
+    c.y->setTruncateLabels(false);
+    c.x->setLabelFormat("%.0f");
+    c.chart->addAxis(c.x, Qt::AlignBottom);
+    c.chart->addAxis(c.y, Qt::AlignLeft);
+    for (QAbstractSeries* series : c.chart->series()) {
+        series->attachAxis(c.x);
+        series->attachAxis(c.y);
+    }
+    c.view = new QChartView(c.chart);
+    c.view->setObjectName(profile == Profile::FoldAngle ? "FoldAngleChart" : "TorsionChart");
+    c.view->setRenderHint(QPainter::Antialiasing);
+    c.view->setMinimumHeight(100);
+    c.view->viewport()->installEventFilter(this);
+    c.view->viewport()->setMouseTracking(true);
+    c.view->setToolTip(tr("Drag a control point up or down to edit it (at an interpolated frame "
+                          "the frame becomes a key frame)"));
+    return c;
+}
+
+QChartView* ParameterGraphs::chartView(Profile profile) const {
+    return m_charts[profile == Profile::FoldAngle ? 0 : 1].view;
+}
+
+int ParameterGraphs::controlPointCount(Profile profile) const {
+    return static_cast<int>(m_charts[profile == Profile::FoldAngle ? 0 : 1].points->count());
+}
+
+QPointF ParameterGraphs::controlPointPosition(Profile profile, int point) const {
+    const Chart& c = m_charts[profile == Profile::FoldAngle ? 0 : 1];
+    const QPointF scene = c.chart->mapToPosition(c.points->at(point), c.points);
+    return c.view->mapFromScene(scene);
+}
+
+std::vector<double> ParameterGraphs::displayValues(Profile profile,
+                                                   const FoldParameters& fold) const {
+    std::vector<double> values = profile == Profile::FoldAngle ? fold.foldAngle : fold.torsion;
+    if (profile == Profile::FoldAngle) {
+        for (double& v : values) {
+            v *= kDegreesPerRadian;
+        }
+    }
+    return values;
+}
+
+double ParameterGraphs::controlX(int point, int count) const {
+    if (m_xAxis->currentIndex() == 1) {
+        return point + 1;
+    }
+    const double length = m_document->editBuilder().pattern().creaseLength();
+    return count <= 1 ? 0.5 * length : length * point / (count - 1);
+}
+
+void ParameterGraphs::refresh() {
+    if (m_document->keyFrameCount() == 0) {
+        return;
+    }
+    for (Chart& c : m_charts) {
+        fill(c);
+    }
+}
+
+void ParameterGraphs::fill(Chart& c) {
+    const FrameResult& result = m_document->currentFrameResult();
+    const FrameState& state = result.state;
+    const Project& project = m_document->project();
+    auto curve = [&](const FoldParameters& fold, QLineSeries* series, QScatterSeries* points) {
+        const std::vector<double> values = displayValues(c.profile, fold);
+        const int count = static_cast<int>(values.size());
+        QList<QPointF> line;
+        if (count == 1) {
+            line = {QPointF(controlX(0, 2), values[0]), QPointF(controlX(1, 2), values[0])};
+        } else {
+            // The profile as the geometry uses it: PCHIP between the control values (§1.2).
+            const Pchip pchip(values, 1.0);
+            for (int k = 0; k <= kCurveSamples; ++k) {
+                const double u = static_cast<double>(k) / kCurveSamples;
+                const double x = controlX(0, count) + u * (controlX(count - 1, count) -
+                                                           controlX(0, count));
+                line.append(QPointF(x, pchip.value(u)));
+            }
+        }
+        series->replace(line);
+        if (points) {
+            QList<QPointF> marks;
+            for (int j = 0; j < count; ++j) {
+                marks.append(QPointF(controlX(j, count), values[j]));
+            }
+            points->replace(marks);
+        }
+    };
+    curve(state.fold, c.curve, c.points);
+    const bool bracketed = state.previousKey >= 0 && state.previousKey != state.nextKey;
+    if (bracketed) {
+        curve(project.keyFrames[state.previousKey].fold, c.previous, nullptr);
+        curve(project.keyFrames[state.nextKey].fold, c.next, nullptr);
+    } else {
+        // At a key frame the faint curves are its neighbours.
+        const int key = state.keyIndex;
+        c.previous->clear();
+        c.next->clear();
+        if (key > 0) {
+            curve(project.keyFrames[key - 1].fold, c.previous, nullptr);
+        }
+        if (key >= 0 && key + 1 < static_cast<int>(project.keyFrames.size())) {
+            curve(project.keyFrames[key + 1].fold, c.next, nullptr);
+        }
+    }
+    c.curve->setName(state.keyIndex >= 0
+                         ? tr("key frame %1").arg(project.keyFrames[state.keyIndex].frame)
+                         : tr("frame %1 (interpolated)").arg(m_document->currentFrame()));
+    if (m_drag.point >= 0) {
+        return;  // the axes hold still under a dragged point
+    }
+    double lo = 0.0, hi = 0.0;
+    bool first = true;
+    for (QLineSeries* series : {c.curve, c.previous, c.next}) {
+        for (const QPointF& p : series->points()) {
+            lo = first ? p.y() : std::min(lo, p.y());
+            hi = first ? p.y() : std::max(hi, p.y());
+            first = false;
+        }
+    }
+    const double minimumSpan = c.profile == Profile::FoldAngle ? 10.0 : 0.002;
+    const double span = std::max(hi - lo, minimumSpan);
+    c.y->setRange(lo - 0.15 * span, hi + 0.15 * span);
+    const int count = static_cast<int>(c.points->count());
+    c.x->setRange(controlX(0, std::max(count, 2)), controlX(std::max(count, 2) - 1,
+                                                             std::max(count, 2)));
+    c.x->setTitleText(m_xAxis->currentText());
+}
+
+bool ParameterGraphs::eventFilter(QObject* watched, QEvent* event) {
+    int index = -1;
+    for (int k = 0; k < 2; ++k) {
+        if (watched == m_charts[k].view->viewport()) {
+            index = k;
+        }
+    }
+    if (index < 0 || m_document->keyFrameCount() == 0) {
+        return QWidget::eventFilter(watched, event);
+    }
+    Chart& c = m_charts[index];
+    auto* mouse = dynamic_cast<QMouseEvent*>(event);
+    if (event->type() == QEvent::MouseButtonPress && mouse->button() == Qt::LeftButton) {
+        int nearest = -1;
+        double best = kHitRadius;
+        for (int j = 0; j < c.points->count(); ++j) {
+            const double d = QLineF(controlPointPosition(c.profile, j), mouse->position()).length();
+            if (d <= best) {
+                best = d;
+                nearest = j;
+            }
+        }
+        if (nearest < 0) {
+            return false;
+        }
+        const int frame = m_document->currentFrame();
+        if (m_document->currentKeyFrame() < 0 && m_confirm && !m_confirm(frame)) {
+            return true;
+        }
+        const int keysBefore = m_document->keyFrameCount();
+        m_document->beginGesture();
+        try {
+            m_drag = {index, nearest, m_document->editableKeyFrame()};
+        } catch (const Error& error) {
+            m_document->endGesture();
+            emit statusMessage(tr("Cannot edit this frame: %1")
+                                   .arg(QString::fromStdString(error.what())));
+            return true;
+        }
+        if (m_document->keyFrameCount() > keysBefore) {
+            emit statusMessage(tr("Frame %1 is now a key frame").arg(frame));
+        }
+        return true;
+    }
+    if (event->type() == QEvent::MouseMove && m_drag.point >= 0 && m_drag.chart == index) {
+        const double value = c.chart->mapToValue(c.view->mapToScene(mouse->position().toPoint()),
+                                                 c.points)
+                                 .y();
+        try {
+            if (c.profile == Profile::FoldAngle) {
+                m_document->setFoldAngle(m_drag.keyIndex, m_drag.point, value / kDegreesPerRadian);
+                emit statusMessage(tr("Fold angle at point %1: %2°").arg(m_drag.point + 1).arg(value, 0, 'f', 2));
+            } else {
+                m_document->setTorsion(m_drag.keyIndex, m_drag.point, value);
+                emit statusMessage(tr("Torsion at point %1: %2 /mm").arg(m_drag.point + 1).arg(value, 0, 'g', 4));
+            }
+        } catch (const Error& error) {
+            emit statusMessage(tr("Not applied: %1").arg(QString::fromStdString(error.what())));
+        }
+        return true;
+    }
+    if (event->type() == QEvent::MouseButtonRelease && m_drag.point >= 0) {
+        m_document->endGesture();
+        m_drag = {};
+        refresh();
+        return true;
+    }
+    return QWidget::eventFilter(watched, event);
+}
+
+}  // namespace rotafold::ui
