@@ -53,7 +53,7 @@ target_link_libraries(rotafold_model_tests PRIVATE rotafold_test_support rotafol
 gtest_discover_tests(rotafold_model_tests PROPERTIES LABELS model DISCOVERY_TIMEOUT 60)
 
 if(ROTAFOLD_BUILD_GUI)
-  add_executable(rotafold_ui_tests ui/ui_test_main.cpp ui/viewport_test.cpp)
+  add_executable(rotafold_ui_tests ui/ui_test_main.cpp ui/viewport_test.cpp ui/workbench_test.cpp)
   target_link_libraries(rotafold_ui_tests PRIVATE rotafold_test_support rotafold::ui Qt6::Test
                         GTest::gtest rotafold_warnings)
   # PRE_TEST: discovery at build time would start a QApplication where there is no display.

@@ -138,6 +138,8 @@ double differingFraction(const QImage& a, const QImage& b) {
 
 TEST_F(ViewportTest, DraggingRotatesTheCameraAndResetRestoresIt) {
     Viewport3D* view = window->viewport();
+    // The framing depends on the view's size, which the dock layout settles after opening.
+    view->resetCamera();
     const QImage before = render();
     const QPoint centre = view->rect().center();
     QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, centre);

@@ -335,8 +335,9 @@ void MainWindow::createActions() {
                             tr("Mouse drags in the 3D view move the segment instead of the camera "
                                "(or hold Ctrl): left rotates, right translates, Shift for the "
                                "third axis"),
-                            [this](bool on) { m_viewport->setPoseDragMode(on); });
+                            [] {});
     m_poseModeAction->setCheckable(true);
+    connect(m_poseModeAction, &QAction::toggled, m_viewport, &Viewport3D::setPoseDragMode);
     motion->addSeparator();
     QAction* play = make(motion, tr("&Play/Pause"), "PlayPauseAction", QKeySequence(Qt::Key_Space),
                          tr("Play the motion"), [this] { m_timeline->togglePlay(); });
@@ -382,13 +383,14 @@ void MainWindow::createActions() {
         view, tr("&Gap Colours"), "GapColoursAction", QKeySequence(Qt::CTRL | Qt::Key_G),
         tr("Colour the boundary creases by the gap to the neighbouring segment (legend in mm) "
            "instead of mountain/valley"),
-        [this] { showCurrentFrame(); });
+        [] {});
     m_gapColoursAction->setCheckable(true);
     m_gapColoursAction->setChecked(true);
+    connect(m_gapColoursAction, &QAction::toggled, this, [this] { showCurrentFrame(); });
     m_rulingsOnAllAction = make(view, tr("Rulings on &All Segments"), "RulingsOnAllAction",
-                                QKeySequence(), tr("Draw every segment's rulings"),
-                                [this] { showCurrentFrame(); });
+                                QKeySequence(), tr("Draw every segment's rulings"), [] {});
     m_rulingsOnAllAction->setCheckable(true);
+    connect(m_rulingsOnAllAction, &QAction::toggled, this, [this] { showCurrentFrame(); });
     QMenu* others = view->addMenu(tr("&Other Segments"));
     m_othersGroup = new QActionGroup(this);
     const std::pair<const char*, QString> modes[] = {

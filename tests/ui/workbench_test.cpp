@@ -1,0 +1,370 @@
+// The workbench under Xvfb, driven by simulated mouse and keyboard input: scrubbing, dragging
+// graph points, crease control points and the segment pose, key frames, playback, the metrics
+// chart, background tasks, saving, and the dock layout across sessions.
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QChartView>
+#include <QDir>
+#include <QDockWidget>
+#include <QImage>
+#include <QSettings>
+#include <QTemporaryDir>
+#include <QPushButton>
+#include <QTest>
+#include <QUndoView>
+#include <cmath>
+#include <numbers>
+
+#include "rotafold/model/document.h"
+#include "rotafold/motion.h"
+#include "rotafold/project_file.h"
+#include "rotafold/ui/background_task.h"
+#include "rotafold/ui/crease_editor.h"
+#include "rotafold/ui/main_window.h"
+#include "rotafold/ui/metrics_chart.h"
+#include "rotafold/ui/parameter_graphs.h"
+#include "rotafold/ui/timeline.h"
+#include "rotafold/ui/viewport_3d.h"
+
+namespace rotafold::ui {
+namespace {
+
+using Profile = ParameterGraphs::Profile;
+
+class WorkbenchTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        QSettings().clear();
+        window = std::make_unique<MainWindow>(&document);
+        ASSERT_TRUE(window->openFile(ROTAFOLD_EXAMPLE_FILE));
+        window->resize(1400, 900);
+        window->show();
+        ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+        QTest::qWait(50);
+        ASSERT_TRUE(document.waitForMotionEvaluation());
+    }
+    void TearDown() override {
+        document.undoStack()->setClean();  // no "save changes?" question
+        window->close();
+    }
+
+    int keyIndexAt(int frame) const { return document.project().keyFrameAt(frame); }
+
+    // Every copy's vertices as shown in the 3D view.
+    std::vector<Eigen::Vector3d> shownVertices() const {
+        std::vector<Eigen::Vector3d> vertices;
+        const int count = static_cast<int>(document.currentEvaluation().shape.vertices3d.size());
+        for (int copy = 0; copy < window->viewport()->shownCopyCount(); ++copy) {
+            for (int v = 0; v < count; ++v) {
+                vertices.push_back(window->viewport()->shownVertex(copy, v));
+            }
+        }
+        return vertices;
+    }
+
+    static double largestMove(const std::vector<Eigen::Vector3d>& a,
+                              const std::vector<Eigen::Vector3d>& b) {
+        if (a.size() != b.size()) {
+            return 1e300;
+        }
+        double largest = 0.0;
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            largest = std::max(largest, (a[k] - b[k]).norm());
+        }
+        return largest;
+    }
+
+    // A left-button drag in `widget` from `from` by `by`, in `steps` moves.
+    static void drag(QWidget* widget, QPoint from, QPoint by, int steps = 8,
+                     Qt::MouseButton button = Qt::LeftButton,
+                     Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+        QTest::mousePress(widget, button, modifiers, from);
+        for (int k = 1; k <= steps; ++k) {
+            QTest::mouseMove(widget, from + by * k / steps);
+        }
+        QTest::mouseRelease(widget, button, modifiers, from + by);
+    }
+
+    model::Document document;
+    std::unique_ptr<MainWindow> window;
+};
+
+TEST_F(WorkbenchTest, EveryPaneIsADockWithAViewMenuToggle) {
+    const QStringList expected = {"Viewport3DDock",      "CreaseEditorDock", "ParameterGraphsDock",
+                                  "TimelineDock",        "MetricsDock",      "UndoHistoryDock",
+                                  "ControlPanelDock"};
+    QStringList names;
+    for (QDockWidget* dock : window->docks()) {
+        names << dock->objectName();
+        EXPECT_TRUE(dock->features() & QDockWidget::DockWidgetFloatable);
+        EXPECT_TRUE(dock->features() & QDockWidget::DockWidgetClosable);
+        EXPECT_NE(window->action(dock->objectName() + "Toggle"), nullptr);
+    }
+    EXPECT_EQ(names, expected);
+    for (const char* name :
+         {"NewFromExampleAction", "OpenAction", "SaveAction", "SaveAsAction", "ExportAction",
+          "QuitAction", "UndoAction", "RedoAction", "PreferencesAction", "ResetCameraAction",
+          "AddKeyFrameAction", "RemoveKeyFrameAction", "OptimisePoseAction",
+          "OptimiseAllPosesAction", "PlayPauseAction", "UserGuideAction", "AboutAction"}) {
+        ASSERT_NE(window->action(name), nullptr) << name;
+    }
+    EXPECT_EQ(window->action("UndoAction")->shortcut(), QKeySequence(QKeySequence::Undo));
+    EXPECT_EQ(window->action("SaveAction")->shortcut(), QKeySequence(QKeySequence::Save));
+    EXPECT_EQ(window->action("PlayPauseAction")->shortcut(), QKeySequence(Qt::Key_Space));
+}
+
+TEST_F(WorkbenchTest, ScrubbingTheTimelineShowsThatFrame) {
+    TimelineTrack* track = window->timeline()->track();
+    const auto before = shownVertices();
+    const QPoint at(static_cast<int>(std::lround(track->frameX(64))), track->height() / 2);
+    QTest::mousePress(track, Qt::LeftButton, Qt::NoModifier, at);
+    QTest::mouseMove(track, at + QPoint(static_cast<int>(track->frameX(66) - track->frameX(64)), 0));
+    QTest::mouseRelease(track, Qt::LeftButton, Qt::NoModifier,
+                        at + QPoint(static_cast<int>(track->frameX(66) - track->frameX(64)), 0));
+    EXPECT_EQ(document.currentFrame(), 66);
+    EXPECT_EQ(document.currentKeyFrame(), -1);  // interpolated between 60 and 70
+    EXPECT_GT(largestMove(before, shownVertices()), 1.0) << "the 3D view did not follow";
+    // The shown segment is the interpolated frame with its re-optimised pose.
+    const FrameResult& result = document.currentFrameResult();
+    EXPECT_TRUE(result.poseOptimization.has_value());
+    const Eigen::Vector3d expected =
+        segmentCopyTransform(result.pose, 0, 6) * result.evaluation.shape.vertices3d[5];
+    EXPECT_LT((window->viewport()->shownVertex(0, 5) - expected).norm(), 1e-9);
+    // Keyboard steps and jumps.
+    window->action("NextFrameAction")->trigger();
+    EXPECT_EQ(document.currentFrame(), 67);
+    window->action("NextKeyFrameAction")->trigger();
+    EXPECT_EQ(document.currentFrame(), 70);
+    window->action("PreviousKeyFrameAction")->trigger();
+    EXPECT_EQ(document.currentFrame(), 60);
+    window->action("FirstFrameAction")->trigger();
+    EXPECT_EQ(document.currentFrame(), 0);
+}
+
+TEST_F(WorkbenchTest, DraggingAGraphPointEditsTheKeyFrameAndUndoRestoresItExactly) {
+    document.setCurrentFrame(81);
+    QTest::qWait(20);
+    ASSERT_GE(document.currentKeyFrame(), 0);
+    const Project original = document.project();
+    const auto before = shownVertices();
+    const QImage beforeImage = window->viewport()->grabFramebuffer();
+    const int commands = document.undoStack()->count();
+    QWidget* chart = window->parameterGraphs()->chartView(Profile::FoldAngle)->viewport();
+    const QPoint point =
+        window->parameterGraphs()->controlPointPosition(Profile::FoldAngle, 2).toPoint();
+    drag(chart, point, QPoint(0, -25));
+    const int key = keyIndexAt(81);
+    const double changed = document.project().keyFrames[key].fold.foldAngle[2];
+    EXPECT_GT(changed, original.keyFrames[key].fold.foldAngle[2] + 1e-3) << "dragged up: larger";
+    EXPECT_EQ(document.undoStack()->count(), commands + 1) << "the drag is one undo step";
+    EXPECT_GT(largestMove(before, shownVertices()), 0.1) << "the 3D mesh did not change";
+    window->action("UndoAction")->trigger();
+    EXPECT_EQ(document.project(), original);
+    EXPECT_EQ(largestMove(before, shownVertices()), 0.0);
+    const QImage afterUndo = window->viewport()->grabFramebuffer();
+    EXPECT_EQ(beforeImage, afterUndo) << "undo restores the rendered pixels";
+}
+
+TEST_F(WorkbenchTest, EditingAnInterpolatedFrameMakesItAKeyFrameInTheSameUndoStep) {
+    document.setCurrentFrame(64);
+    QTest::qWait(20);
+    const Project original = document.project();
+    const int commands = document.undoStack()->count();
+    QWidget* chart = window->parameterGraphs()->chartView(Profile::Torsion)->viewport();
+    const QPoint point =
+        window->parameterGraphs()->controlPointPosition(Profile::Torsion, 1).toPoint();
+    drag(chart, point, QPoint(0, 15));
+    ASSERT_EQ(document.keyFrameCount(), static_cast<int>(original.keyFrames.size()) + 1);
+    EXPECT_EQ(document.currentKeyFrame(), keyIndexAt(64));
+    EXPECT_EQ(document.undoStack()->count(), commands + 1);
+    EXPECT_NE(document.project().keyFrames[keyIndexAt(64)].fold.torsion[1],
+              document.currentFrameResult().state.fold.torsion[1] + 1.0);
+    window->action("UndoAction")->trigger();
+    EXPECT_EQ(document.project(), original);
+    EXPECT_EQ(document.currentKeyFrame(), -1);
+}
+
+TEST_F(WorkbenchTest, APoseDragMovesAllSegmentsSymmetricallyAsOneUndoStep) {
+    document.setCurrentFrame(60);  // the dome key frame
+    QTest::qWait(20);
+    const int key = document.currentKeyFrame();
+    ASSERT_GE(key, 0);
+    const SegmentPose original = document.project().keyFrames[key].pose;
+    const auto before = shownVertices();
+    const int commands = document.undoStack()->count();
+    Viewport3D* view = window->viewport();
+    const QPoint centre = view->rect().center();
+    // Ctrl + left drag rotates the segment; Ctrl + right drag translates it.
+    drag(view, centre, QPoint(30, 12), 10, Qt::LeftButton, Qt::ControlModifier);
+    drag(view, centre, QPoint(-20, 0), 5, Qt::RightButton, Qt::ControlModifier);
+    EXPECT_EQ(document.undoStack()->count(), commands + 2) << "one undo step per drag";
+    const SegmentPose moved = document.project().keyFrames[key].pose;
+    EXPECT_GT(moved.rotation.angularDistance(original.rotation), 0.05);
+    EXPECT_GT((moved.translation - original.translation).norm(), 0.5);
+    EXPECT_GT(largestMove(before, shownVertices()), 1.0);
+    // Every copy is the first rotated by 2πk/N about the axis: the clones followed.
+    const int n = document.project().pattern.segmentCount;
+    ASSERT_EQ(view->shownCopyCount(), n);
+    const int vertices = static_cast<int>(document.currentEvaluation().shape.vertices3d.size());
+    for (int copy = 1; copy < n; ++copy) {
+        const Eigen::Matrix3d turn = rotationAboutZ(2.0 * std::numbers::pi * copy / n);
+        for (int v = 0; v < vertices; v += 17) {
+            EXPECT_LT((view->shownVertex(copy, v) - turn * view->shownVertex(0, v)).norm(), 1e-9);
+        }
+    }
+    window->action("UndoAction")->trigger();
+    window->action("UndoAction")->trigger();
+    EXPECT_EQ(document.project().keyFrames[key].pose, original);
+    EXPECT_EQ(largestMove(before, shownVertices()), 0.0);
+}
+
+TEST_F(WorkbenchTest, AddingAKeyFrameReinterpolatesItsNeighbours) {
+    document.setCurrentFrame(64);
+    auto foldAt = [this](int frame) { return document.motionFrames()[frame].state.fold; };
+    const FoldParameters at62 = foldAt(62), at66 = foldAt(66), at50 = foldAt(50), at80 = foldAt(80);
+    window->action("AddKeyFrameAction")->trigger();
+    const int key = keyIndexAt(64);
+    ASSERT_GE(key, 0);
+    // Made from the frame as shown: it pins the pose only (a square on the timeline) …
+    window->timeline()->track()->refreshKeyFrames();
+    EXPECT_TRUE(window->timeline()->track()->poseOnly()[key]);
+    // … until its shape is edited.
+    document.setFoldAngle(key, 2, document.project().keyFrames[key].fold.foldAngle[2] + 0.05);
+    EXPECT_FALSE(window->timeline()->track()->poseOnly()[key]);
+    ASSERT_TRUE(document.waitForMotionEvaluation());
+    EXPECT_NE(foldAt(62), at62);
+    EXPECT_NE(foldAt(66), at66);
+    EXPECT_EQ(foldAt(50), at50) << "before the previous key frame nothing changes";
+    EXPECT_EQ(foldAt(80), at80) << "after the next key frame nothing changes";
+    EXPECT_EQ(window->metricsChart()->plottedFrameCount(), document.frameCount());
+}
+
+TEST_F(WorkbenchTest, DraggingACreaseControlPointBendsTheCreaseAndUndoes) {
+    CreaseCanvas* canvas = window->creaseEditor()->canvas();
+    ASSERT_GE(canvas->controlPointCount(), 1);
+    const Project original = document.project();
+    const QPoint point = canvas->controlPointPosition(0).toPoint();
+    drag(canvas, point, QPoint(0, -6));
+    EXPECT_NE(document.project().pattern.creaseCurvature, original.pattern.creaseCurvature);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    window->action("UndoAction")->trigger();
+    EXPECT_EQ(document.project(), original);
+}
+
+TEST_F(WorkbenchTest, ClickingTheMetricsChartJumpsToThatFrame) {
+    MetricsChart* chart = window->metricsChart();
+    const QPoint at = chart->framePosition(30).toPoint();
+    QTest::mouseClick(chart->chartView()->viewport(), Qt::LeftButton, Qt::NoModifier, at);
+    EXPECT_NEAR(document.currentFrame(), 30, 1);
+}
+
+TEST_F(WorkbenchTest, PlaybackAdvancesAndPauses) {
+    document.setCurrentFrame(0);
+    window->timeline()->setFrameRate(50);
+    window->action("PlayPauseAction")->trigger();
+    EXPECT_TRUE(window->timeline()->isPlaying());
+    QTest::qWait(400);
+    window->action("PlayPauseAction")->trigger();
+    EXPECT_FALSE(window->timeline()->isPlaying());
+    const int reached = document.currentFrame();
+    EXPECT_GE(reached, 3);
+    QTest::qWait(100);
+    EXPECT_EQ(document.currentFrame(), reached);
+}
+
+TEST_F(WorkbenchTest, OptimisePoseInAllFramesRunsInTheBackgroundAsOneUndoStep) {
+    // Disturb two key poses so that there is something to optimise.
+    for (int frame : {60, 81}) {
+        const int key = keyIndexAt(frame);
+        SegmentPose pose = document.project().keyFrames[key].pose;
+        pose.translation.x() += 1.5;
+        document.setPose(key, pose);
+    }
+    const Project disturbed = document.project();
+    const int commands = document.undoStack()->count();
+    ASSERT_TRUE(window->optimisePoseInAllFrames());
+    EXPECT_TRUE(window->backgroundTask()->running());
+    EXPECT_FALSE(window->optimisePoseInAllFrames()) << "one long task at a time";
+    ASSERT_TRUE(window->backgroundTask()->wait());
+    EXPECT_EQ(document.undoStack()->count(), commands + 1);
+    EXPECT_NE(document.project(), disturbed);
+    ASSERT_TRUE(document.waitForMotionEvaluation());
+    EXPECT_LT(document.motionFrames()[60].evaluation.gap.mean,
+              0.6) << "the dome key frame's gap is closed again";
+    window->action("UndoAction")->trigger();
+    EXPECT_EQ(document.project(), disturbed);
+}
+
+TEST_F(WorkbenchTest, CancellingAHighSamplingEvaluationKeepsTheProject) {
+    const Project original = document.project();
+    ASSERT_TRUE(window->evaluateAtHighSampling());
+    window->backgroundTask()->cancelButton()->click();
+    ASSERT_TRUE(window->backgroundTask()->wait());
+    EXPECT_EQ(document.project(), original);
+    EXPECT_EQ(document.undoStack()->count(), 0);
+}
+
+TEST_F(WorkbenchTest, SavingAndReopeningGivesTheSameProject) {
+    document.setCurrentFrame(81);
+    const int key = document.currentKeyFrame();
+    document.setTorsion(key, 0, 0.001);
+    QTemporaryDir folder;
+    const QString path = folder.filePath("edited.rfold");
+    document.saveAs(path);
+    EXPECT_FALSE(document.isModified());
+    EXPECT_FALSE(window->isWindowModified());
+    model::Document reopened;
+    reopened.open(path);
+    EXPECT_EQ(reopened.project(), document.project());
+    EXPECT_TRUE(window->windowTitle().startsWith("edited.rfold"));
+}
+
+TEST_F(WorkbenchTest, TheWholeDockLayoutSurvivesARestart) {
+    QDockWidget* metrics = window->findChild<QDockWidget*>("MetricsDock");
+    QDockWidget* graphs = window->findChild<QDockWidget*>("ParameterGraphsDock");
+    QDockWidget* crease = window->findChild<QDockWidget*>("CreaseEditorDock");
+    metrics->hide();
+    window->addDockWidget(Qt::LeftDockWidgetArea, graphs);
+    crease->setFloating(true);
+    QTest::qWait(50);
+    window->close();
+    window = std::make_unique<MainWindow>(&document);
+    window->show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+    EXPECT_TRUE(window->findChild<QDockWidget*>("MetricsDock")->isHidden());
+    EXPECT_EQ(window->dockWidgetArea(window->findChild<QDockWidget*>("ParameterGraphsDock")),
+              Qt::LeftDockWidgetArea);
+    EXPECT_TRUE(window->findChild<QDockWidget*>("CreaseEditorDock")->isFloating());
+    window->resetLayout();
+    EXPECT_FALSE(window->findChild<QDockWidget*>("MetricsDock")->isHidden());
+    EXPECT_FALSE(window->findChild<QDockWidget*>("CreaseEditorDock")->isFloating());
+}
+
+TEST_F(WorkbenchTest, OneSegmentModeHidesTheOtherSegments) {
+    auto paper = [this] {
+        const QImage image = window->viewport()->grabFramebuffer();
+        int count = 0;
+        for (int y = 0; y < image.height(); ++y) {
+            for (int x = 0; x < image.width(); ++x) {
+                const QRgb p = image.pixel(x, y);
+                count += (qRed(p) - qBlue(p) > 20 || qBlue(p) - qRed(p) > 40) ? 1 : 0;
+            }
+        }
+        return count;
+    };
+    document.setCurrentFrame(60);
+    QTest::qWait(20);
+    const int all = paper();
+    window->action("OthersHiddenAction")->trigger();
+    QTest::qWait(20);
+    const int one = paper();
+    EXPECT_LT(one, all / 2);
+    EXPECT_GT(one, all / 12);
+    window->action("OthersSolidAction")->trigger();
+    QTest::qWait(20);
+    EXPECT_EQ(paper(), all);
+}
+
+}  // namespace
+}  // namespace rotafold::ui
