@@ -1,6 +1,10 @@
 // rotafold: the desktop application. Checks for a display before Qt tries to open one.
 #include <QApplication>
 #include <QComboBox>
+#include <QDir>
+#include <QDeadlineTimer>
+#include <QDockWidget>
+#include <QWindow>
 #include <QCommandLineParser>
 #include <QLocale>
 #include <QMessageBox>
@@ -57,6 +61,12 @@ struct Arguments {
     QCommandLineParser parser;
     QCommandLineOption keyFrame{
         {"k", "key-frame"}, "Show this key frame (index or name) first.", "key frame"};
+    QCommandLineOption frame{{"f", "frame"}, "Show this frame of the motion first.", "frame"};
+    QCommandLineOption screenshots{
+        "screenshots",
+        "Save a picture of the window and of each pane into this folder, then quit (for the "
+        "documentation).",
+        "folder"};
     Arguments() {
         parser.setApplicationDescription(
             "Folding motion of rotationally symmetric curved-crease origami.");
@@ -65,8 +75,45 @@ struct Arguments {
         parser.addPositionalArgument("file",
                                      "A Rotafold project (.rfold); default: the bundled example.");
         parser.addOption(keyFrame);
+        parser.addOption(frame);
+        parser.addOption(screenshots);
     }
 };
+
+// Pictures for the documentation: the whole window and each dock, once the motion is evaluated.
+int saveScreenshots(rotafold::ui::MainWindow& window, rotafold::model::Document& document,
+                    const QString& folder) {
+    if (!QDir().mkpath(folder)) {
+        std::fprintf(stderr, "rotafold: cannot create %s\n", qPrintable(folder));
+        return 1;
+    }
+    auto processEventsFor = [](int milliseconds) {
+        const QDeadlineTimer deadline(milliseconds);
+        while (!deadline.hasExpired()) {
+            QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+        }
+    };
+    const QDeadlineTimer exposed(10000);
+    while (!(window.windowHandle() && window.windowHandle()->isExposed()) && !exposed.hasExpired()) {
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    }
+    document.waitForMotionEvaluation();
+    processEventsFor(500);
+    bool ok = window.grab().save(folder + "/workbench.png");
+    for (QDockWidget* dock : window.docks()) {
+        if (dock->isVisible()) {
+            QString name = dock->objectName();
+            name.remove("Dock");
+            ok = dock->grab().save(folder + "/pane-" + name.toLower() + ".png") && ok;
+        }
+    }
+    if (!ok) {
+        std::fprintf(stderr, "rotafold: could not write the pictures into %s\n",
+                     qPrintable(folder));
+    }
+    document.undoStack()->setClean();
+    return ok ? 0 : 1;
+}
 
 }  // namespace
 
@@ -105,7 +152,20 @@ int main(int argc, char** argv) {
             }
         }
     }
+    if (arguments.parser.isSet(arguments.frame)) {
+        bool ok = false;
+        const int frame = arguments.parser.value(arguments.frame).toInt(&ok);
+        if (!ok || frame < 0 || frame >= document.frameCount()) {
+            std::fprintf(stderr, "rotafold: --frame must be a frame number from 0 to %d\n",
+                         document.frameCount() - 1);
+            return 2;
+        }
+        document.setCurrentFrame(frame);
+    }
     window.show();
+    if (arguments.parser.isSet(arguments.screenshots)) {
+        return saveScreenshots(window, document, arguments.parser.value(arguments.screenshots));
+    }
     // Unsaved work is autosaved (setting "autosave/intervalSeconds", 0 switches it off); work a
     // crashed session left behind is offered back.
     document.setAutosaveInterval(QSettings().value("autosave/intervalSeconds", 60).toInt());

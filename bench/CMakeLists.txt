@@ -10,3 +10,18 @@ if(BUILD_TESTING)
            --benchmark_min_time=0.01)
   set_tests_properties(bench.smoke PROPERTIES LABELS bench)
 endif()
+
+if(ROTAFOLD_BUILD_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+  add_executable(rotafold_gui_bench gui_bench.cpp)
+  target_link_libraries(rotafold_gui_bench PRIVATE rotafold::ui Qt6::Test Qt6::OpenGL
+                        benchmark::benchmark rotafold_warnings)
+  target_compile_definitions(rotafold_gui_bench PRIVATE
+      ROTAFOLD_EXAMPLE_FILE="${PROJECT_SOURCE_DIR}/resources/examples/origami-sphere-6.rfold")
+  if(BUILD_TESTING)
+    # Needs a display: the test suite runs under xvfb-run (packaging/run-tests.sh).
+    add_test(NAME bench.gui_smoke COMMAND rotafold_gui_bench --benchmark_min_time=0.01
+             --benchmark_filter=poseDragToRepaint/41|scrubToRepaint)
+    set_tests_properties(bench.gui_smoke PROPERTIES LABELS "bench;ui")
+  endif()
+endif()

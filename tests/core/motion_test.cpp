@@ -291,3 +291,68 @@ INSTANTIATE_TEST_SUITE_P(Sampling, ExampleMotion, ::testing::Values(41, 161));
 
 }  // namespace
 }  // namespace rotafold
+
+namespace rotafold {
+namespace {
+
+TEST(PoseOnlyKeyFrames, AKeyFrameMadeFromItsInterpolatedShapeIsPoseOnlyUntilItsShapeChanges) {
+    Project project = example();
+    // The example's key frames all carry their own shapes (found by shape optimisation).
+    for (bool poseOnly : poseOnlyKeyFrames(project)) {
+        EXPECT_FALSE(poseOnly);
+    }
+    const KeyFrame made = keyFrameFromFrame(project, 64, project.editSampling);
+    const int index = project.keyFrameInsertionIndex(64);
+    project.keyFrames.insert(project.keyFrames.begin() + index, made);
+    std::vector<bool> poseOnly = poseOnlyKeyFrames(project);
+    ASSERT_EQ(poseOnly.size(), project.keyFrames.size());
+    EXPECT_TRUE(poseOnly[index]);
+    EXPECT_FALSE(poseOnly[index - 1]);
+    EXPECT_FALSE(poseOnly[index + 1]);
+    // Moving the pose keeps it pose-only; a change of 1e-6 rad in one fold angle does not.
+    project.keyFrames[index].pose.translation.x() += 3.0;
+    EXPECT_TRUE(poseOnlyKeyFrames(project)[index]);
+    project.keyFrames[index].fold.foldAngle[1] += 1e-6;
+    EXPECT_FALSE(poseOnlyKeyFrames(project)[index]);
+    // The first and last key frames always count as shape key frames.
+    EXPECT_FALSE(poseOnlyKeyFrames(project).front());
+    EXPECT_FALSE(poseOnlyKeyFrames(project).back());
+}
+
+TEST(OptimiseKeyFramePoses, EachKeyFrameGetsItsOptimisedPoseAndCancelLeavesTheRest) {
+    Project project = example();
+    const int dome = project.keyFrameAt(60);
+    project.keyFrames[dome].pose.translation.x() += 2.0;
+    std::atomic<int> reported{0};
+    const auto results = optimiseKeyFramePoses(project, project.editSampling, nullptr,
+                                               [&](int, int total) {
+                                                   EXPECT_EQ(total, 8);
+                                                   ++reported;
+                                               });
+    ASSERT_EQ(results.size(), project.keyFrames.size());
+    EXPECT_EQ(reported.load(), 8);
+    for (const auto& result : results) {
+        ASSERT_TRUE(result.has_value());
+        EXPECT_LE(result->gapAfter, result->gapBefore + 1e-12);
+    }
+    // The disturbed dome closes again to its reference gap (0.4378 mm at n = 41, K = 100).
+    EXPECT_GT(results[dome]->gapBefore, 0.6);
+    EXPECT_NEAR(results[dome]->gapAfter, 0.4378, 0.01);
+    // The same as one optimiser run by hand: the result does not depend on threading.
+    PoseOptimizerOptions options = reproduciblePoseOptions();
+    options.gapSamples = project.editSampling.gapSamples;
+    PoseOptimizer optimizer(options);
+    const SegmentBuilder builder = makeBuilder(project, project.editSampling);
+    const PoseOptimization alone = optimizer.optimize(buildKeyFrame(builder, project, dome),
+                                                      builder.pattern(),
+                                                      project.keyFrames[dome].pose);
+    EXPECT_EQ(alone.pose, results[dome]->pose);
+    // Cancelled before the start: nothing is optimised.
+    const std::atomic<bool> cancel{true};
+    for (const auto& result : optimiseKeyFramePoses(project, project.editSampling, &cancel)) {
+        EXPECT_FALSE(result.has_value());
+    }
+}
+
+}  // namespace
+}  // namespace rotafold

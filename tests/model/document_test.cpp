@@ -187,6 +187,79 @@ TEST_F(DocumentTest, AddingAFrameAsKeyFrameKeepsItsShapeAndEvaluatedPose) {
     EXPECT_NEAR(document.currentEvaluation().gap.mean, before.evaluation.gap.mean, 1e-9);
 }
 
+TEST_F(DocumentTest, EditingAnInterpolatedFrameInAGestureIsOneUndoStepWithItsNewKeyFrame) {
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    const std::string opened = text();
+    document.setCurrentFrame(64);
+    ASSERT_EQ(document.currentKeyFrame(), -1);
+    document.beginGesture();
+    const int key = document.editableKeyFrame();
+    EXPECT_EQ(document.editableKeyFrame(), key) << "the second edit goes to the same key frame";
+    for (int step = 1; step <= 5; ++step) {
+        document.setFoldAngle(key, 2, 1.6 + 0.01 * step);
+    }
+    document.endGesture();
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    EXPECT_EQ(document.undoStack()->undoText(), "Edit frame 64 (made a key frame)");
+    EXPECT_DOUBLE_EQ(document.project().keyFrames[key].fold.foldAngle[2], 1.6 + 0.05);
+    document.undoStack()->undo();
+    EXPECT_EQ(text(), opened);
+    document.undoStack()->redo();
+    EXPECT_DOUBLE_EQ(document.project().keyFrames[key].fold.foldAngle[2], 1.6 + 0.05);
+    // At a key frame nothing is added.
+    document.setCurrentFrame(81);
+    EXPECT_EQ(document.editableKeyFrame(), document.currentKeyFrame());
+    EXPECT_EQ(document.undoStack()->count(), 1);
+}
+
+TEST_F(DocumentTest, OptimisingPosesIsUndoable) {
+    document.setBackgroundEvaluation(false);
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    const std::string opened = text();
+    const int dome = document.project().keyFrameAt(60);
+    SegmentPose pose = document.project().keyFrames[dome].pose;
+    pose.translation.y() += 2.0;
+    document.setPose(dome, pose);
+    const PoseOptimization result = document.optimisePose(dome);
+    EXPECT_GT(result.gapBefore, result.gapAfter + 0.1);
+    EXPECT_EQ(document.project().keyFrames[dome].pose, result.pose);
+    EXPECT_TRUE(document.undoStack()->undoText().startsWith("Optimise the pose of key frame 60"));
+    EXPECT_EQ(document.undoStack()->count(), 2);
+    // Optimising again changes nothing and pushes nothing.
+    document.optimisePose(dome);
+    EXPECT_LE(document.undoStack()->count(), 3);
+    while (document.undoStack()->canUndo()) {
+        document.undoStack()->undo();
+    }
+    EXPECT_EQ(text(), opened);
+
+    // All key frames at once: one step that also switches on the per-frame pose optimisation.
+    document.setOptimisePoseEveryFrame(false);
+    document.setPose(dome, pose);
+    const int before = document.undoStack()->count();
+    document.applyOptimisedPoses(optimiseKeyFramePoses(document.project(),
+                                                       document.project().editSampling));
+    EXPECT_EQ(document.undoStack()->count(), before + 1);
+    EXPECT_EQ(document.undoStack()->undoText(), "Optimise the pose in all frames");
+    EXPECT_TRUE(document.project().motion.optimisePoseEveryFrame);
+    EXPECT_FALSE(document.project().keyFrames[dome].pose == pose);
+    EXPECT_THROW(document.applyOptimisedPoses({}), InvalidInputError);
+    document.undoStack()->undo();
+    EXPECT_EQ(document.project().keyFrames[dome].pose, pose);
+    EXPECT_FALSE(document.project().motion.optimisePoseEveryFrame);
+}
+
+TEST_F(DocumentTest, TheEditingSamplingIsAnUndoableEditAndRefusesNonsense) {
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.setEditCreaseSamples(81);
+    EXPECT_EQ(document.project().editSampling.creaseSamples, 81);
+    EXPECT_EQ(document.currentEvaluation().shape.creaseSampleCount, 81);
+    EXPECT_THROW(document.setEditCreaseSamples(2), InvalidInputError);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    document.undoStack()->undo();
+    EXPECT_EQ(document.currentEvaluation().shape.creaseSampleCount, 41);
+}
+
 // The property: 10 000 random edit sequences, undone completely, give the starting
 // project byte for byte; redone completely, the final one.
 TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
@@ -209,7 +282,7 @@ TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
             const int keys = document.keyFrameCount();
             const int key = pick(keys);
             try {
-                switch (pick(24)) {
+                switch (pick(26)) {
                     case 0:
                         document.setFoldAngle(key, pick(5), (unit(random) - 0.5) * 6.0);
                         break;
@@ -265,6 +338,16 @@ TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
                         break;
                     case 13:
                         document.setOptimisePoseEveryFrame(pick(2) == 0);
+                        break;
+                    case 14:
+                        document.setEditCreaseSamples(pick(3) == 0 ? 2 : 31 + 10 * pick(4));
+                        break;
+                    case 15:  // an edit of the shown frame: it may become a key frame first
+                        document.setCurrentFrame(pick(document.frameCount()));
+                        if (pick(8) == 0 || document.currentKeyFrame() >= 0) {
+                            document.setFoldAngle(document.editableKeyFrame(), pick(5),
+                                                  (unit(random) - 0.5) * 6.0);
+                        }
                         break;
                     default:  // the common edits of a session: the fold of a key frame
                         if (pick(2) == 0) {

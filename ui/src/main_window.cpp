@@ -434,6 +434,7 @@ void MainWindow::createActions() {
     m_keyFrameSelector->setObjectName("KeyFrameSelector");
     m_keyFrameSelector->setMinimumContentsLength(14);
     m_keyFrameSelector->setToolTip(tr("Jump to a key frame"));
+    m_keyFrameSelector->setPlaceholderText(tr("(interpolated frame)"));
     toolbar->addWidget(m_keyFrameSelector);
     connect(m_keyFrameSelector, &QComboBox::currentIndexChanged, this, [this](int index) {
         if (index >= 0) {

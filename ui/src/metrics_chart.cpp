@@ -1,6 +1,7 @@
 #include "rotafold/ui/metrics_chart.h"
 
 #include <QChart>
+#include <QGraphicsLayout>
 #include <QChartView>
 #include <QLineSeries>
 #include <QMouseEvent>
@@ -20,15 +21,17 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     m_chart = new QChart;
     m_chart->setTitle(tr("Per frame"));
     m_chart->setMargins(QMargins(2, 2, 2, 2));
+    m_chart->setBackgroundRoundness(0);
+    m_chart->layout()->setContentsMargins(0, 0, 0, 0);
     m_chart->legend()->setAlignment(Qt::AlignRight);
     m_gap = new QLineSeries;
-    m_gap->setName(tr("mean gap [mm]"));
+    m_gap->setName(tr("mean gap [mm] (left)"));
     m_gap->setPen(QPen(QColor(40, 90, 200), 2.0));
     m_highSampling = new QLineSeries;
     m_highSampling->setName(tr("mean gap, high sampling [mm]"));
     m_highSampling->setPen(QPen(QColor(20, 40, 110), 1.4, Qt::DashLine));
     m_flatness = new QLineSeries;
-    m_flatness->setName(tr("max quad flatness [mm]"));
+    m_flatness->setName(tr("max quad flatness [mm] (right)"));
     m_flatness->setPen(QPen(QColor(200, 110, 20), 1.4));
     m_keys = new QScatterSeries;
     m_keys->setName(tr("key frames"));
@@ -46,10 +49,9 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     m_frames->setTickAnchor(0.0);
     m_frames->setTickInterval(10.0);
     m_gapAxis = new QValueAxis;
-    m_gapAxis->setTitleText(tr("gap [mm]"));
+    // Units are in the legend: axis titles would be cut on a short chart.
     m_gapAxis->setLabelFormat("%.2f");
     m_flatnessAxis = new QValueAxis;
-    m_flatnessAxis->setTitleText(tr("flatness [mm]"));
     m_flatnessAxis->setLabelFormat("%.1e");
     for (QValueAxis* axis : {m_frames, m_gapAxis, m_flatnessAxis}) {
         axis->setTruncateLabels(false);

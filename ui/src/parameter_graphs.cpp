@@ -1,6 +1,7 @@
 #include "rotafold/ui/parameter_graphs.h"
 
 #include <QChart>
+#include <QGraphicsLayout>
 #include <QChartView>
 #include <QComboBox>
 #include <QHBoxLayout>
@@ -29,8 +30,8 @@ constexpr int kCurveSamples = 120;
 ParameterGraphs::ParameterGraphs(model::Document* document, QWidget* parent)
     : QWidget(parent), m_document(document) {
     setObjectName("ParameterGraphs");
-    m_charts[0] = makeChart(Profile::FoldAngle, tr("Fold angle ρ [°]"));
-    m_charts[1] = makeChart(Profile::Torsion, tr("Torsion τ [1/mm]"));
+    m_charts[0] = makeChart(Profile::FoldAngle, tr("ρ [°]"));
+    m_charts[1] = makeChart(Profile::Torsion, tr("τ [1/mm]"));
     m_xAxis = new QComboBox;
     m_xAxis->setObjectName("GraphXAxis");
     m_xAxis->addItems({tr("Arc length s [mm]"), tr("Control point")});
@@ -66,7 +67,9 @@ ParameterGraphs::Chart ParameterGraphs::makeChart(Profile profile, const QString
     Chart c;
     c.profile = profile;
     c.chart = new QChart;
-    c.chart->setTitle(title);
+    // The unit sits on the y axis: a chart title would take a third of a short chart's height.
+    c.chart->setBackgroundRoundness(0);
+    c.chart->layout()->setContentsMargins(0, 0, 0, 0);
     c.chart->legend()->hide();  // the pane's caption explains the curves
     c.chart->setMargins(QMargins(2, 2, 2, 2));
     c.previous = new QLineSeries;
@@ -94,6 +97,12 @@ ParameterGraphs::Chart ParameterGraphs::makeChart(Profile profile, const QString
     c.x = new QValueAxis;
     c.y = new QValueAxis;
     c.y->setLabelFormat(profile == Profile::FoldAngle ? "%.0f" : "%.4f");
+    c.y->setTitleText(title);
+    QFont titleFont = c.y->titleFont();
+    titleFont.setPointSizeF(titleFont.pointSizeF() * 0.85);
+    titleFont.setBold(false);
+    c.y->setTitleFont(titleFont);
+    c.y->setTickCount(4);
     c.x->setTruncateLabels(false);
     c.y->setTruncateLabels(false);
     c.x->setLabelFormat("%.0f");
@@ -223,7 +232,6 @@ void ParameterGraphs::fill(Chart& c) {
     const int count = static_cast<int>(c.points->count());
     c.x->setRange(controlX(0, std::max(count, 2)), controlX(std::max(count, 2) - 1,
                                                              std::max(count, 2)));
-    c.x->setTitleText(m_xAxis->currentText());
 }
 
 bool ParameterGraphs::eventFilter(QObject* watched, QEvent* event) {

@@ -1,0 +1,136 @@
+// Latency of the workbench (Google Benchmark, under a display: xvfb-run): from a simulated
+// mouse event to the repainted 3D frame. Target ≤ 16 ms at the editing sampling (one 60 Hz
+// frame). Each iteration sends one drag event, which pushes the edit, re-evaluates the current
+// frame, rebuilds the VTK scene, and then repaints the 3D view and waits for OpenGL to finish.
+#include <benchmark/benchmark.h>
+
+#include <QApplication>
+#include <QChartView>
+#include <QMouseEvent>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
+#include <QSettings>
+#include <QStandardPaths>
+#include <QTest>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include "rotafold/model/document.h"
+#include "rotafold/ui/main_window.h"
+#include "rotafold/ui/parameter_graphs.h"
+#include "rotafold/ui/viewport_3d.h"
+
+namespace {
+
+using rotafold::model::Document;
+using rotafold::ui::MainWindow;
+using rotafold::ui::ParameterGraphs;
+using rotafold::ui::Viewport3D;
+
+struct Workbench {
+    Document document;
+    MainWindow window{&document};
+    Workbench(int frame, int creaseSamples) {
+        document.open(ROTAFOLD_EXAMPLE_FILE);
+        if (creaseSamples != document.project().editSampling.creaseSamples) {
+            document.setEditCreaseSamples(creaseSamples);
+        }
+        document.setCurrentFrame(frame);
+        window.resize(1400, 900);
+        window.show();
+        if (!QTest::qWaitForWindowExposed(&window)) {
+            std::fprintf(stderr, "the window was not exposed\n");
+        }
+        document.waitForMotionEvaluation();
+        QTest::qWait(100);
+    }
+    ~Workbench() { document.undoStack()->setClean(); }
+
+    // Paints the 3D view now and waits until OpenGL has drawn it.
+    void repaintAndFinish() {
+        Viewport3D* view = window.viewport();
+        view->repaint();
+        view->makeCurrent();
+        QOpenGLContext::currentContext()->functions()->glFinish();
+        view->doneCurrent();
+    }
+};
+
+void sendMove(QWidget* widget, QPointF position, Qt::MouseButton button) {
+    QMouseEvent move(QEvent::MouseMove, position, widget->mapToGlobal(position), Qt::NoButton,
+                     button, Qt::ControlModifier);
+    QCoreApplication::sendEvent(widget, &move);
+}
+
+// Ctrl + left drag in the 3D view at the dome key frame: the segment rotates, all six follow.
+void poseDragToRepaint(benchmark::State& state) {
+    Workbench bench(60, static_cast<int>(state.range(0)));
+    Viewport3D* view = bench.window.viewport();
+    const QPointF centre = view->rect().center();
+    QMouseEvent press(QEvent::MouseButtonPress, centre, view->mapToGlobal(centre), Qt::LeftButton,
+                      Qt::LeftButton, Qt::ControlModifier);
+    const int commandsBefore = bench.document.undoStack()->count();
+    QCoreApplication::sendEvent(view, &press);
+    int step = 0;
+    for (auto _ : state) {
+        sendMove(view, centre + QPointF(1 + step++ % 2, 0), Qt::LeftButton);
+        bench.repaintAndFinish();
+    }
+    QMouseEvent release(QEvent::MouseButtonRelease, centre, view->mapToGlobal(centre),
+                        Qt::LeftButton, Qt::NoButton, Qt::ControlModifier);
+    QCoreApplication::sendEvent(view, &release);
+    // 1: the whole drag is one undo step.
+    state.counters["commands"] = bench.document.undoStack()->count() - commandsBefore;
+}
+BENCHMARK(poseDragToRepaint)->Arg(41)->Arg(81)->Unit(benchmark::kMillisecond);
+
+// Dragging a fold-angle point in the parameter graphs at a key frame.
+void graphDragToRepaint(benchmark::State& state) {
+    Workbench bench(81, static_cast<int>(state.range(0)));
+    ParameterGraphs* graphs = bench.window.parameterGraphs();
+    QWidget* chart = graphs->chartView(ParameterGraphs::Profile::FoldAngle)->viewport();
+    const QPointF point = graphs->controlPointPosition(ParameterGraphs::Profile::FoldAngle, 2);
+    QMouseEvent press(QEvent::MouseButtonPress, point, chart->mapToGlobal(point), Qt::LeftButton,
+                      Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(chart, &press);
+    int step = 0;
+    for (auto _ : state) {
+        sendMove(chart, point + QPointF(0, -1 - step++ % 2), Qt::LeftButton);
+        bench.repaintAndFinish();
+    }
+    QMouseEvent release(QEvent::MouseButtonRelease, point, chart->mapToGlobal(point),
+                        Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(chart, &release);
+}
+BENCHMARK(graphDragToRepaint)->Arg(41)->Unit(benchmark::kMillisecond);
+
+// Scrubbing: one frame further along the motion (an interpolated frame, pose re-optimised).
+void scrubToRepaint(benchmark::State& state) {
+    Workbench bench(40, 41);
+    int frame = 40;
+    for (auto _ : state) {
+        frame = frame == 58 ? 40 : frame + 1;
+        bench.document.setCurrentFrame(frame);
+        bench.repaintAndFinish();
+    }
+}
+BENCHMARK(scrubToRepaint)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+        std::fprintf(stderr, "the GUI benchmarks need a display: run them under xvfb-run\n");
+        return 1;
+    }
+    rotafold::ui::setDefaultSurfaceFormat();
+    QApplication app(argc, argv);
+    QStandardPaths::setTestModeEnabled(true);  // the layout settings are not the user's
+    QCoreApplication::setOrganizationName("RotafoldBenchmarks");
+    QSettings().clear();
+    benchmark::Initialize(&argc, argv);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
