@@ -14,6 +14,9 @@
 #include <QTest>
 #include <QUndoView>
 #include <cmath>
+#include <nlohmann/json.hpp>
+#include <QFile>
+#include <QFileInfo>
 #include <numbers>
 
 #include "rotafold/model/document.h"
@@ -318,6 +321,96 @@ TEST_F(WorkbenchTest, SavingAndReopeningGivesTheSameProject) {
     reopened.open(path);
     EXPECT_EQ(reopened.project(), document.project());
     EXPECT_TRUE(window->windowTitle().startsWith("edited.rfold"));
+}
+
+TEST_F(WorkbenchTest, ExportingTheAnimationRunsInTheBackgroundAndWritesEveryFrame) {
+    QTemporaryDir folder;
+    const QString path = folder.filePath("motion.fold");
+    ASSERT_TRUE(window->startExport(path, MainWindow::ExportKind::FoldAnimation));
+    EXPECT_TRUE(window->backgroundTask()->running());
+    ASSERT_TRUE(window->backgroundTask()->wait(120000));
+    QFile file(path);
+    ASSERT_TRUE(file.open(QIODevice::ReadOnly));
+    const auto fold = nlohmann::json::parse(file.readAll().toStdString());
+    EXPECT_EQ(fold["file_frames"].size(), static_cast<std::size_t>(document.frameCount()));
+    // OBJ needs a key frame: at an interpolated frame it does not start.
+    document.setCurrentFrame(64);
+    EXPECT_FALSE(window->startExport(folder.filePath("frame.obj"),
+                                     MainWindow::ExportKind::ObjCurrentKeyFrame));
+    document.setCurrentFrame(60);
+    ASSERT_TRUE(window->startExport(folder.filePath("dome.obj"),
+                                    MainWindow::ExportKind::ObjCurrentKeyFrame));
+    ASSERT_TRUE(window->backgroundTask()->wait());
+    EXPECT_GT(QFileInfo(folder.filePath("dome.obj")).size(), 10000);
+}
+
+TEST_F(WorkbenchTest, APoseDragAtAnInterpolatedFrameAddsTheKeyFrameInTheSameStep) {
+    document.setCurrentFrame(90);
+    QTest::qWait(20);
+    const Project original = document.project();
+    drag(window->viewport(), window->viewport()->rect().center(), QPoint(0, 25), 6,
+         Qt::LeftButton, Qt::ControlModifier);
+    ASSERT_EQ(document.keyFrameCount(), static_cast<int>(original.keyFrames.size()) + 1);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    EXPECT_EQ(document.undoStack()->undoText(), "Edit frame 90 (made a key frame)");
+    window->action("UndoAction")->trigger();
+    EXPECT_EQ(document.project(), original);
+}
+
+TEST_F(WorkbenchTest, SpaceInThe3DViewPlaysAndTheModeActionSwitchesDragging) {
+    // Shortcuts reach only the active window.
+    window->activateWindow();
+    ASSERT_TRUE(QTest::qWaitForWindowActive(window.get()));
+    window->viewport()->setFocus();
+    document.setCurrentFrame(0);
+    QTest::keyClick(window->viewport(), Qt::Key_Space);
+    EXPECT_TRUE(window->timeline()->isPlaying());
+    QTest::keyClick(window->viewport(), Qt::Key_Space);
+    EXPECT_FALSE(window->timeline()->isPlaying());
+    // With "Drag Moves Segment" on, a plain drag moves the segment instead of the camera.
+    document.setCurrentFrame(60);
+    window->action("PoseModeAction")->setChecked(true);
+    EXPECT_TRUE(window->viewport()->poseDragMode());
+    const SegmentPose before = document.project().keyFrames[keyIndexAt(60)].pose;
+    drag(window->viewport(), window->viewport()->rect().center(), QPoint(20, 0));
+    EXPECT_FALSE(document.project().keyFrames[keyIndexAt(60)].pose == before);
+    window->action("PoseModeAction")->setChecked(false);
+    EXPECT_FALSE(window->viewport()->poseDragMode());
+}
+
+// The history pane lists every edit by its text; selecting an entry goes back to that state.
+TEST_F(WorkbenchTest, TheHistoryListsEveryEditAndSelectingAnEntryGoesBackThere) {
+    const Project opened = document.project();
+    document.setCurrentFrame(81);
+    QTest::qWait(20);
+    QWidget* chart = window->parameterGraphs()->chartView(Profile::FoldAngle)->viewport();
+    drag(chart, window->parameterGraphs()->controlPointPosition(Profile::FoldAngle, 1).toPoint(),
+         QPoint(0, -20));
+    document.setCurrentFrame(90);
+    window->action("AddKeyFrameAction")->trigger();
+    drag(window->viewport(), window->viewport()->rect().center(), QPoint(15, 5), 5,
+         Qt::LeftButton, Qt::ControlModifier);
+    window->action("OptimisePoseAction")->trigger();
+    const Project edited = document.project();
+    QUndoView* history = window->undoView();
+    ASSERT_EQ(history->model()->rowCount(), 5);  // "<opened>" and four edits
+    EXPECT_EQ(history->model()->index(1, 0).data().toString(),
+              "Change fold angle at point 2 of key frame 81");
+    EXPECT_EQ(history->model()->index(2, 0).data().toString(), "Add frame 90 as key frame");
+    EXPECT_EQ(history->model()->index(3, 0).data().toString(), "Move the segment of key frame 90");
+    EXPECT_TRUE(history->model()->index(4, 0).data().toString().startsWith(
+        "Optimise the pose of key frame 90"));
+    if (const char* folder = std::getenv("ROTAFOLD_SCREENSHOT_DIR")) {
+        window->findChild<QDockWidget*>("UndoHistoryDock")->raise();
+        QTest::qWait(50);
+        window->findChild<QDockWidget*>("UndoHistoryDock")
+            ->grab()
+            .save(QDir(folder).filePath("pane-undohistory.png"));
+    }
+    history->setCurrentIndex(history->model()->index(0, 0));
+    EXPECT_EQ(document.project(), opened);
+    history->setCurrentIndex(history->model()->index(4, 0));
+    EXPECT_EQ(document.project(), edited);
 }
 
 TEST_F(WorkbenchTest, TheWholeDockLayoutSurvivesARestart) {

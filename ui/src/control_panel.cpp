@@ -74,6 +74,7 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     m_table->setObjectName("ProfileTable");
     m_table->setHorizontalHeaderLabels({tr("ρ [°]"), tr("τ [1/mm]")});
     m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    m_table->horizontalHeader()->setMinimumSectionSize(60);
     m_table->verticalHeader()->setDefaultSectionSize(22);
     m_table->setMinimumHeight(140);
     m_table->setToolTip(tr("Double-click a value to edit it"));
@@ -190,6 +191,7 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     scroll->setWidget(content);
     scroll->setWidgetResizable(true);
     scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);  // the content narrows instead
     auto* outer = new QVBoxLayout(this);
     outer->setContentsMargins(0, 0, 0, 0);
     outer->addWidget(scroll);

@@ -22,6 +22,7 @@
 #include <QSignalBlocker>
 #include <QSpinBox>
 #include <QStatusBar>
+#include <QStyle>
 #include <QToolBar>
 #include <QUndoView>
 #include <QUrl>
@@ -138,6 +139,7 @@ void MainWindow::createDocks() {
     m_undoView = new QUndoView(m_document->undoStack());
     m_undoView->setObjectName("UndoView");
     m_undoView->setEmptyLabel(tr("<opened>"));
+    m_undoView->setCleanIcon(style()->standardIcon(QStyle::SP_DialogSaveButton));
     addPane(m_undoView, tr("History"), "UndoHistoryDock");
     // The 3D view is the main pane: the window has no central widget, every pane is a dock.
     setCentralWidget(nullptr);
@@ -559,33 +561,46 @@ void MainWindow::exportProject() {
     }
     const QString animation = tr("FOLD animation, every frame (*.fold)");
     const QString keys = tr("FOLD, key frames only (*.fold)");
-    const QString obj = tr("OBJ mesh of the current frame's key frame (*.obj)");
+    const QString obj = tr("OBJ mesh of the current key frame (*.obj)");
     QString filter = animation;
     const QString base = QFileInfo(m_document->displayName()).completeBaseName();
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export"), base + ".fold",
-                                                      animation + ";;" + keys + ";;" + obj,
-                                                      &filter);
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Export"), base + ".fold", animation + ";;" + keys + ";;" + obj, &filter);
     if (path.isEmpty()) {
         return;
     }
-    auto snapshot = std::make_shared<Project>(m_document->project());
-    const int currentKey = m_document->currentKeyFrame();
-    if (filter == obj && currentKey < 0) {
+    const ExportKind kind = filter == obj    ? ExportKind::ObjCurrentKeyFrame
+                            : filter == keys ? ExportKind::FoldKeyFrames
+                                             : ExportKind::FoldAnimation;
+    if (kind == ExportKind::ObjCurrentKeyFrame && m_document->currentKeyFrame() < 0) {
         showError(tr("OBJ export needs a key frame."),
                   tr("Go to a key frame (Page Up/Down) or make this frame one (Ctrl+K)."));
         return;
     }
-    m_task->start(
+    if (!startExport(path, kind)) {
+        showError(tr("The export cannot start now."),
+                  tr("Another long task is running; wait for it or cancel it."));
+    }
+}
+
+bool MainWindow::startExport(const QString& path, ExportKind kind) {
+    const int currentKey = m_document->currentKeyFrame();
+    if (m_document->keyFrameCount() == 0 ||
+        (kind == ExportKind::ObjCurrentKeyFrame && currentKey < 0)) {
+        return false;
+    }
+    auto snapshot = std::make_shared<Project>(m_document->project());
+    return m_task->start(
         tr("Exporting %1").arg(QFileInfo(path).fileName()),
-        [snapshot, path, filter, animation, obj, currentKey](const std::atomic<bool>& cancel,
-                                                             const BackgroundTask::Progress&) {
+        [snapshot, path, kind, currentKey](const std::atomic<bool>& cancel,
+                                           const BackgroundTask::Progress&) {
             std::string text;
-            if (filter == obj) {
+            if (kind == ExportKind::ObjCurrentKeyFrame) {
                 text = exportObj(*snapshot, currentKey, snapshot->exportSampling);
             } else {
                 ExportOptions options;
                 options.sampling = snapshot->exportSampling;
-                if (filter == animation) {
+                if (kind == ExportKind::FoldAnimation) {
                     for (int f = 0; f < snapshot->motion.frameCount; ++f) {
                         options.frames.push_back(f);
                     }
@@ -596,7 +611,8 @@ void MainWindow::exportProject() {
                 }
                 text = exportFold(*snapshot, options);
             }
-            if (!cancel) {  // a cancelled export writes nothing
+            // The export itself cannot stop half way; a cancelled export writes nothing.
+            if (!cancel) {
                 writeFileAtomically(path.toStdString(), text);
             }
         },

@@ -348,7 +348,7 @@ QColor Viewport3D::frontPaperColour() {
     return {242, 226, 186};
 }
 QColor Viewport3D::highlightPaperColour() {
-    return {246, 214, 160};
+    return {250, 204, 138};
 }
 QColor Viewport3D::backPaperColour() {
     return {112, 160, 214};

@@ -555,7 +555,10 @@ PoseOptimization Document::optimisePose(int keyIndex) {
     const SegmentShape shape = buildKeyFrame(editBuilder(), m_project, keyIndex);
     const PoseOptimization result =
         optimizer.optimize(shape, editBuilder().pattern(), m_project.keyFrames[keyIndex].pose);
-    if (!(result.pose == m_project.keyFrames[keyIndex].pose)) {
+    // A change that does not close the gap is not worth an undo step.
+    constexpr double kImprovement = 1e-9;  // [mm]
+    if (!(result.pose == m_project.keyFrames[keyIndex].pose) &&
+        result.gapAfter < result.gapBefore - kImprovement) {
         const QString text = tr("Optimise the pose of key frame %1 (gap %2 → %3 mm)")
                                  .arg(m_project.keyFrames[keyIndex].frame)
                                  .arg(result.gapBefore, 0, 'f', 3)

@@ -63,6 +63,10 @@ public:
     bool optimisePoseInAllFrames();
     // Starts the evaluation of every frame at the export sampling (metrics chart, high curve).
     bool evaluateAtHighSampling();
+    enum class ExportKind { FoldAnimation, FoldKeyFrames, ObjCurrentKeyFrame };
+    // Starts writing an export in the background (File ▸ Export… asks for the path and kind);
+    // false when it cannot start (another task runs, or OBJ at an interpolated frame).
+    bool startExport(const QString& path, ExportKind kind);
 
 public slots:
     void showStatusMessage(const QString& message);

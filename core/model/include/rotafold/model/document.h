@@ -121,7 +121,7 @@ public:
     // The crease samples n of the editing sampling (the density of every interactive frame).
     void setEditCreaseSamples(int samples);
     // Optimises the pose of a key frame (math.md §5.5) and pushes it as one command; returns the
-    // optimiser's report (gap before/after). Nothing is pushed when the pose does not change.
+    // optimiser's report (gap before/after). Nothing is pushed when the gap does not improve.
     PoseOptimization optimisePose(int keyIndex);
     // Sets the poses of several key frames as one undo step (Motion ▸ Optimise Pose in All Frames:
     // also switches on the per-frame pose optimisation of the interpolated frames).
