@@ -299,6 +299,11 @@ void Document::scheduleMotionEvaluation() {
         m_evaluationPending = true;
         return;
     }
+    if (m_gesture != 0) {
+        // A drag gets the whole machine for its live updates; the motion follows when it ends.
+        m_evaluationPending = true;
+        return;
+    }
     startMotionEvaluation();
 }
 
@@ -353,8 +358,8 @@ bool Document::waitForMotionEvaluation(int timeoutMilliseconds) {
         if (deadline.hasExpired()) {
             return false;
         }
-        if (!m_worker.joinable() && !m_evaluationPending) {
-            scheduleMotionEvaluation();
+        if (!m_worker.joinable() && (!m_evaluationPending || m_gesture != 0)) {
+            startMotionEvaluation();  // also inside a gesture: the caller asked to wait for it
         }
         QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
         QThread::msleep(1);
@@ -373,6 +378,9 @@ void Document::endGesture() {
     if (m_gestureMacro) {
         m_gestureMacro = false;
         m_undoStack.endMacro();
+    }
+    if (m_evaluationPending && !m_worker.joinable()) {
+        scheduleMotionEvaluation();
     }
 }
 

@@ -90,7 +90,8 @@ public:
     const std::vector<FrameResult>& motionFrames() const { return m_motionFrames; }
     bool motionEvaluationCurrent() const { return m_motionRevision == m_revision; }
     bool motionEvaluationRunning() const { return m_worker.joinable(); }
-    // Evaluates the whole motion in the background after every change (on by default).
+    // Evaluates the whole motion in the background after every change (on by default); during a
+    // gesture (a drag) it waits for the gesture's end.
     void setBackgroundEvaluation(bool enabled);
     // Blocks (processing events) until the background evaluation is current, for tests and the
     // command line. Returns false on timeout.
