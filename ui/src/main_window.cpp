@@ -195,12 +195,14 @@ void MainWindow::resetLayout() {
         removeDockWidget(dock);
         dock->show();
     }
-    QDockWidget* crease = m_creaseEditor->parentWidget() ? qobject_cast<QDockWidget*>(m_creaseEditor->parentWidget()) : nullptr;
-    QDockWidget* graphs = qobject_cast<QDockWidget*>(m_graphs->parentWidget());
-    QDockWidget* timeline = qobject_cast<QDockWidget*>(m_timeline->parentWidget());
-    QDockWidget* metrics = qobject_cast<QDockWidget*>(m_metricsChart->parentWidget());
-    QDockWidget* history = qobject_cast<QDockWidget*>(m_undoView->parentWidget());
-    QDockWidget* control = m_controlPanel ? qobject_cast<QDockWidget*>(m_controlPanel->parentWidget()) : nullptr;
+    auto dockOf = [](QWidget* pane) { return qobject_cast<QDockWidget*>(pane->parentWidget()); };
+    QDockWidget* crease = dockOf(m_creaseEditor);
+    QDockWidget* graphs = dockOf(m_graphs);
+    QDockWidget* timeline = dockOf(m_timeline);
+    QDockWidget* metrics = dockOf(m_metricsChart);
+    QDockWidget* history = dockOf(m_undoView);
+    // The control panel is made with the Motion menu's actions, after the other panes.
+    QDockWidget* control = m_controlPanel ? dockOf(m_controlPanel) : nullptr;
     // The paper's four panes on top — the 3D view large, the crease editor over the graphs
     // beside it, the control panel (with the history) on the right — the timeline and the
     // metrics chart across the bottom.
@@ -667,7 +669,11 @@ void MainWindow::openUserGuide() {
         QStringLiteral(ROTAFOLD_SOURCE_DIR "/docs/user-guide/README.md")};
     for (const QString& candidate : candidates) {
         if (QFileInfo::exists(candidate)) {
-            QDesktopServices::openUrl(QUrl::fromLocalFile(QFileInfo(candidate).absoluteFilePath()));
+            const QString path = QFileInfo(candidate).absoluteFilePath();
+            if (!QDesktopServices::openUrl(QUrl::fromLocalFile(path))) {
+                showError(tr("No program is set up to open the user guide."),
+                          tr("It is at %1 (Markdown text).").arg(path));
+            }
             return;
         }
     }
