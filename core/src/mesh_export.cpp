@@ -135,7 +135,9 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
         evaluation.measureCollisions = false;
         evaluation.onlyFrames = options.frames;
         MotionEvaluator evaluator;
-        evaluator.evaluate(project, evaluation);
+        if (evaluator.evaluate(project, evaluation, options.cancel, options.progress).cancelled) {
+            throw CancelledError();
+        }
         for (int f : options.frames) {
             const FrameResult& result = evaluator.frames()[f];
             const int key = result.state.keyIndex;

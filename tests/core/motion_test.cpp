@@ -7,6 +7,7 @@
 
 #include "core/test_support.h"
 #include "rotafold/error.h"
+#include "rotafold/mesh_export.h"
 #include "rotafold/motion.h"
 #include "rotafold/project_file.h"
 
@@ -352,6 +353,26 @@ TEST(OptimiseKeyFramePoses, EachKeyFrameGetsItsOptimisedPoseAndCancelLeavesTheRe
     for (const auto& result : optimiseKeyFramePoses(project, project.editSampling, &cancel)) {
         EXPECT_FALSE(result.has_value());
     }
+}
+
+TEST(ExportFold, AnAnimationExportReportsProgressAndStopsWhenCancelled) {
+    const Project& project = example();
+    ExportOptions options;
+    options.sampling = project.editSampling;
+    for (int f = 0; f < project.motion.frameCount; f += 10) {
+        options.frames.push_back(f);
+    }
+    std::atomic<int> reports{0};
+    options.progress = [&](int done, int total) {
+        EXPECT_LE(done, total);
+        ++reports;
+    };
+    const std::string text = exportFold(project, options);
+    EXPECT_GE(reports.load(), 1);
+    EXPECT_NE(text.find("\"file_frames\""), std::string::npos);
+    const std::atomic<bool> cancel{true};
+    options.cancel = &cancel;
+    EXPECT_THROW(exportFold(project, options), CancelledError);
 }
 
 }  // namespace

@@ -342,6 +342,19 @@ TEST_F(WorkbenchTest, ExportingTheAnimationRunsInTheBackgroundAndWritesEveryFram
                                     MainWindow::ExportKind::ObjCurrentKeyFrame));
     ASSERT_TRUE(window->backgroundTask()->wait());
     EXPECT_GT(QFileInfo(folder.filePath("dome.obj")).size(), 10000);
+    // Cancelled while the frames are evaluated: stops early and writes nothing.
+    int progressReports = 0;
+    QObject::connect(window->backgroundTask(), &BackgroundTask::progressChanged, window.get(),
+            [&](int, int) {
+                if (++progressReports == 2) {
+                    window->backgroundTask()->cancel();
+                }
+            });
+    const QString cancelled = folder.filePath("cancelled.fold");
+    ASSERT_TRUE(window->startExport(cancelled, MainWindow::ExportKind::FoldAnimation));
+    ASSERT_TRUE(window->backgroundTask()->wait(120000));
+    EXPECT_GE(progressReports, 2);
+    EXPECT_FALSE(QFileInfo::exists(cancelled));
 }
 
 TEST_F(WorkbenchTest, APoseDragAtAnInterpolatedFrameAddsTheKeyFrameInTheSameStep) {

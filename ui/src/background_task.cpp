@@ -61,6 +61,8 @@ bool BackgroundTask::start(const QString& title, Work work, Done done) {
                     this, [this, finished, total] { showProgress(finished, total); },
                     Qt::QueuedConnection);
             });
+        } catch (const CancelledError&) {
+            // m_cancel is set: reported as cancelled, not as an error
         } catch (const Error& e) {
             error = QString::fromStdString(e.what());
         } catch (const std::exception& e) {

@@ -32,6 +32,8 @@ QDoubleSpinBox* makeField(double range, int decimals, const QString& suffix) {
     field->setDecimals(decimals);
     field->setSuffix(suffix);
     field->setKeyboardTracking(false);
+    field->setMinimumWidth(70);  // lets the panel narrow with its dock
+    field->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
     return field;
 }
 }  // namespace
@@ -51,6 +53,8 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     m_name = new QLineEdit;
     m_name->setObjectName("KeyFrameName");
     m_name->setToolTip(tr("The key frame's name (Enter renames it)"));
+    m_name->setMinimumWidth(80);
+    m_name->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
     frameForm->addRow(m_frame);
     frameForm->addRow(tr("Key frame name"), m_name);
     connect(m_name, &QLineEdit::editingFinished, this, [this] {

@@ -595,13 +595,15 @@ bool MainWindow::startExport(const QString& path, ExportKind kind) {
     return m_task->start(
         tr("Exporting %1").arg(QFileInfo(path).fileName()),
         [snapshot, path, kind, currentKey](const std::atomic<bool>& cancel,
-                                           const BackgroundTask::Progress&) {
+                                           const BackgroundTask::Progress& progress) {
             std::string text;
             if (kind == ExportKind::ObjCurrentKeyFrame) {
                 text = exportObj(*snapshot, currentKey, snapshot->exportSampling);
             } else {
                 ExportOptions options;
                 options.sampling = snapshot->exportSampling;
+                options.cancel = &cancel;
+                options.progress = progress;
                 if (kind == ExportKind::FoldAnimation) {
                     for (int f = 0; f < snapshot->motion.frameCount; ++f) {
                         options.frames.push_back(f);
@@ -613,7 +615,7 @@ bool MainWindow::startExport(const QString& path, ExportKind kind) {
                 }
                 text = exportFold(*snapshot, options);
             }
-            // The export itself cannot stop half way; a cancelled export writes nothing.
+            // A cancelled export writes nothing (the motion's evaluation stops between frames).
             if (!cancel) {
                 writeFileAtomically(path.toStdString(), text);
             }

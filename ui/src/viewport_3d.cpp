@@ -760,7 +760,13 @@ void Viewport3D::mouseReleaseEvent(QMouseEvent* event) {
 
 void Viewport3D::mouseMoveEvent(QMouseEvent* event) {
     if (d->drag != Impl::Drag::None) {
-        emit poseDragged(d->dragPose(event->position()));
+        if (!(event->buttons() & (Qt::LeftButton | Qt::RightButton))) {
+            // The release went elsewhere (a dialog opened during the press): the drag is over.
+            d->drag = Impl::Drag::None;
+            emit poseDragFinished();
+        } else {
+            emit poseDragged(d->dragPose(event->position()));
+        }
         event->accept();
         return;
     }

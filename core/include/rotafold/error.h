@@ -24,6 +24,12 @@ public:
     using Error::Error;
 };
 
+// Long work stopped because its caller asked it to (a Cancel button); nothing was produced.
+class CancelledError : public Error {
+public:
+    CancelledError() : Error("cancelled") {}
+};
+
 // A file that cannot be read or does not follow its format. `field` is a JSON-pointer-like
 // path to the offending field ("/key_frames/2/fold_angle_rad"), empty when not applicable.
 class FileFormatError : public Error {

@@ -1,7 +1,9 @@
 #pragma once
 // Exports of folded states: FOLD 1.2 (crease pattern plus folded forms) and Wavefront OBJ.
 
+#include <atomic>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,9 +20,14 @@ struct ExportOptions {
     std::vector<int> frames;
     Sampling sampling = exportSampling();
     std::string creator = "Rotafold";
+    // Long exports (every frame of a motion): a flag that stops them with CancelledError, and
+    // the frames evaluated so far (called from worker threads).
+    const std::atomic<bool>* cancel = nullptr;
+    std::function<void(int done, int total)> progress;
 };
 
-// FOLD 1.2 JSON text (docs/file-format.md, "FOLD export"). Throws Error for bad indices.
+// FOLD 1.2 JSON text (docs/file-format.md, "FOLD export"). Throws Error for bad indices,
+// CancelledError when options.cancel was set.
 std::string exportFold(const Project& project, const ExportOptions& options);
 // OBJ text of one key frame: all N segments posed, one group per segment, per-face normals.
 std::string exportObj(const Project& project, int keyFrame, const Sampling& sampling);
