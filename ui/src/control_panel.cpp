@@ -32,8 +32,8 @@ QDoubleSpinBox* makeField(double range, int decimals, const QString& suffix) {
     field->setDecimals(decimals);
     field->setSuffix(suffix);
     field->setKeyboardTracking(false);
-    field->setMinimumWidth(70);  // lets the panel narrow with its dock
-    field->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    field->setMinimumWidth(90);  // lets the panel narrow with its dock
+    field->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
     return field;
 }
 }  // namespace
@@ -116,6 +116,8 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
         poseGrid->addWidget(m_pose[k], k % 3, (k / 3) * 2 + 1);
         connect(m_pose[k], &QDoubleSpinBox::valueChanged, this, &ControlPanel::editPose);
     }
+    poseGrid->setColumnStretch(1, 1);
+    poseGrid->setColumnStretch(3, 1);
     poseBox->setToolTip(tr("R = Rz(ψ)·Rx(a)·Ry(b); the apex at (x, y, z). ψ and z only turn and "
                            "lift the whole model; a, b, x, y change how segments meet."));
     layout->addWidget(poseBox);
@@ -127,7 +129,7 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     m_interpolation->setObjectName("Interpolation");
     m_interpolation->addItem(tr("Linear"), static_cast<int>(Interpolation::Linear));
     m_interpolation->addItem(tr("Monotone cubic"), static_cast<int>(Interpolation::MonotoneCubic));
-    m_optimiseEveryFrame = new QCheckBox(tr("Optimise the pose in every frame"));
+    m_optimiseEveryFrame = new QCheckBox(tr("Optimise the pose of every frame"));
     m_frameCount = new QSpinBox;
     m_frameCount->setRange(1, kMaxFrameCount);
     m_frameCount->setKeyboardTracking(false);
@@ -187,6 +189,7 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     m_metrics = new QLabel;
     m_metrics->setObjectName("FrameMetrics");
     m_metrics->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_metrics->setWordWrap(true);  // long lines would widen the whole panel
     metricsLayout->addWidget(m_metrics);
     layout->addWidget(metricsBox);
     layout->addStretch(1);
