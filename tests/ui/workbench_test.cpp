@@ -10,7 +10,11 @@
 #include <QImage>
 #include <QSettings>
 #include <QTemporaryDir>
+#include <QMessageBox>
 #include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTimer>
 #include <QTest>
 #include <QUndoView>
 #include <cmath>
@@ -23,6 +27,7 @@
 #include "rotafold/motion.h"
 #include "rotafold/project_file.h"
 #include "rotafold/ui/background_task.h"
+#include "rotafold/ui/control_panel.h"
 #include "rotafold/ui/crease_editor.h"
 #include "rotafold/ui/main_window.h"
 #include "rotafold/ui/metrics_chart.h"
@@ -253,6 +258,84 @@ TEST_F(WorkbenchTest, DraggingACreaseControlPointBendsTheCreaseAndUndoes) {
     EXPECT_EQ(document.undoStack()->count(), 1);
     window->action("UndoAction")->trigger();
     EXPECT_EQ(document.project(), original);
+}
+
+TEST_F(WorkbenchTest, TheCreaseEditorsControlsRebuildEveryPane) {
+    const auto before = shownVertices();
+    CreaseCanvas* canvas = window->creaseEditor()->canvas();
+    // A bend of the crease shows in the 3D view while dragging (here: after the last move).
+    QTest::mousePress(canvas, Qt::LeftButton, Qt::NoModifier,
+                      canvas->controlPointPosition(0).toPoint());
+    QTest::mouseMove(canvas, canvas->controlPointPosition(0).toPoint() + QPoint(0, -5));
+    EXPECT_GT(largestMove(before, shownVertices()), 0.01) << "no live 3D update";
+    QTest::mouseRelease(canvas, Qt::LeftButton, Qt::NoModifier,
+                        canvas->controlPointPosition(0).toPoint());
+    window->action("UndoAction")->trigger();
+    // N from the spin box: the 3D view shows that many copies, the sheet that many segments.
+    window->creaseEditor()->segmentCount()->setValue(8);
+    EXPECT_EQ(document.project().pattern.segmentCount, 8);
+    EXPECT_EQ(window->viewport()->shownCopyCount(), 8);
+    window->action("UndoAction")->trigger();
+    EXPECT_EQ(window->viewport()->shownCopyCount(), 6);
+    EXPECT_EQ(window->creaseEditor()->segmentCount()->value(), 6) << "the spin box follows undo";
+}
+
+TEST_F(WorkbenchTest, EditingTheControlPanelsTableAndPoseIsUndoable) {
+    document.setCurrentFrame(81);
+    QTest::qWait(20);
+    const Project original = document.project();
+    const int key = document.currentKeyFrame();
+    QTableWidget* table = window->controlPanel()->profileTable();
+    ASSERT_EQ(table->rowCount(), 5);
+    table->item(2, 0)->setText("95.5");
+    EXPECT_NEAR(document.project().keyFrames[key].fold.foldAngle[2], 95.5 * std::numbers::pi / 180,
+                1e-12);
+    table->item(3, 1)->setText("0.004");
+    EXPECT_EQ(document.project().keyFrames[key].fold.torsion[3], 0.004);
+    table->item(3, 1)->setText("not a number");
+    EXPECT_EQ(document.project().keyFrames[key].fold.torsion[3], 0.004) << "refused, unchanged";
+    window->controlPanel()->poseField(3)->setValue(5.0);  // the shift x′ of §5.3
+    EXPECT_NEAR(reducedFromPose(document.project().keyFrames[key].pose).tx, 5.0, 1e-9);
+    EXPECT_EQ(document.undoStack()->count(), 3);
+    for (int k = 0; k < 3; ++k) {
+        window->action("UndoAction")->trigger();
+    }
+    EXPECT_EQ(document.project(), original);
+    // At an interpolated frame the edit makes the frame a key frame, in the same step.
+    document.setCurrentFrame(64);
+    QTest::qWait(20);
+    window->controlPanel()->profileTable()->item(0, 0)->setText("90");
+    EXPECT_GE(document.currentKeyFrame(), 0);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+}
+
+TEST_F(WorkbenchTest, WithTheAskPreferenceDecliningLeavesTheFrameInterpolated) {
+    QSettings().setValue("editing/askBeforeNewKeyFrame", true);
+    document.setCurrentFrame(64);
+    QTest::qWait(20);
+    const Project original = document.project();
+    int asked = 0;
+    // Answer the question when it appears: first No, then Yes.
+    auto answer = [&](QMessageBox::StandardButton button) {
+        QTimer::singleShot(50, [&asked, button] {
+            if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+                ++asked;
+                box->button(button)->click();
+            }
+        });
+    };
+    QWidget* chart = window->parameterGraphs()->chartView(Profile::FoldAngle)->viewport();
+    const QPoint point =
+        window->parameterGraphs()->controlPointPosition(Profile::FoldAngle, 0).toPoint();
+    answer(QMessageBox::No);
+    drag(chart, point, QPoint(0, -15));
+    EXPECT_EQ(asked, 1);
+    EXPECT_EQ(document.project(), original);
+    answer(QMessageBox::Yes);
+    drag(chart, point, QPoint(0, -15));
+    EXPECT_EQ(asked, 2);
+    EXPECT_EQ(document.keyFrameCount(), static_cast<int>(original.keyFrames.size()) + 1);
+    QSettings().remove("editing/askBeforeNewKeyFrame");
 }
 
 TEST_F(WorkbenchTest, ClickingTheMetricsChartJumpsToThatFrame) {

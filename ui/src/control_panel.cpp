@@ -108,7 +108,8 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     // The pose in the reduced form of math.md §5.3.
     auto* poseBox = new QGroupBox(tr("Pose of segment 0"));
     auto* poseGrid = new QGridLayout(poseBox);
-    const QStringList names = {tr("tilt a"), tr("tilt b"), tr("turn ψ"), tr("x"), tr("y"), tr("z")};
+    const QStringList names = {tr("tilt a"), tr("tilt b"), tr("turn ψ"),
+                               tr("shift x′"), tr("shift y′"), tr("lift z")};
     for (int k = 0; k < 6; ++k) {
         m_pose[k] = k < 3 ? makeField(360.0, 3, tr(" °")) : makeField(10000.0, 3, tr(" mm"));
         m_pose[k]->setObjectName(QString("Pose%1").arg(k));
@@ -118,8 +119,9 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     }
     poseGrid->setColumnStretch(1, 1);
     poseGrid->setColumnStretch(3, 1);
-    poseBox->setToolTip(tr("R = Rz(ψ)·Rx(a)·Ry(b); the apex at (x, y, z). ψ and z only turn and "
-                           "lift the whole model; a, b, x, y change how segments meet."));
+    poseBox->setToolTip(tr("R = Rz(ψ)·Rx(a)·Ry(b), t = Rz(ψ)·(x′, y′, 0) + (0, 0, z) (MATH.md "
+                           "§5.3). ψ and z only turn and lift the whole model; a, b, x′, y′ "
+                           "change how the segments meet."));
     layout->addWidget(poseBox);
 
     // Motion settings.
