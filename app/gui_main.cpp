@@ -4,6 +4,7 @@
 #include <QDir>
 #include <QDeadlineTimer>
 #include <QDockWidget>
+#include <QScrollArea>
 #include <QWindow>
 #include <QCommandLineParser>
 #include <QLocale>
@@ -104,7 +105,11 @@ int saveScreenshots(rotafold::ui::MainWindow& window, rotafold::model::Document&
         if (dock->isVisible()) {
             QString name = dock->objectName();
             name.remove("Dock");
-            ok = dock->grab().save(folder + "/pane-" + name.toLower() + ".png") && ok;
+            // A scrolled pane (the control panel) is shown whole, not just its visible part.
+            const auto* scroll = dock->findChild<QScrollArea*>();
+            const QPixmap picture = scroll && scroll->widget() ? scroll->widget()->grab()
+                                                               : dock->grab();
+            ok = picture.save(folder + "/pane-" + name.toLower() + ".png") && ok;
         }
     }
     if (!ok) {
