@@ -65,4 +65,9 @@ if(ROTAFOLD_BUILD_GUI)
                    $<TARGET_FILE:rotafold> ${ROTAFOLD_EXAMPLES_DIR}/origami-sphere-6.rfold)
   set_tests_properties(ui.no_display PROPERTIES LABELS ui
                        PASS_REGULAR_EXPRESSION "no display found.*xvfb-run")
+  # Without a file the application opens the bundled example (a resource of the ui library):
+  # the pictures of every pane are written and it exits 0. An error dialog would hang: timeout.
+  add_test(NAME ui.opens_bundled_example
+           COMMAND rotafold --frame 64 --screenshots ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
+  set_tests_properties(ui.opens_bundled_example PROPERTIES LABELS ui TIMEOUT 90)
 endif()

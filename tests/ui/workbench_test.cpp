@@ -338,6 +338,34 @@ TEST_F(WorkbenchTest, WithTheAskPreferenceDecliningLeavesTheFrameInterpolated) {
     QSettings().remove("editing/askBeforeNewKeyFrame");
 }
 
+// Unsaved changes are never dropped without asking: closing, New from Example and opening ask
+// Save / Discard / Cancel.
+TEST_F(WorkbenchTest, UnsavedChangesAreKeptUnlessTheUserDiscardsThem) {
+    document.setCurrentFrame(81);
+    document.setTorsion(document.currentKeyFrame(), 0, 0.002);
+    const Project edited = document.project();
+    auto answer = [](QMessageBox::StandardButton button) {
+        QTimer::singleShot(50, [button] {
+            if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+                box->button(button)->click();
+            }
+        });
+    };
+    answer(QMessageBox::Cancel);
+    EXPECT_FALSE(window->close());
+    EXPECT_TRUE(window->isVisible());
+    answer(QMessageBox::Cancel);
+    window->action("NewFromExampleAction")->trigger();
+    EXPECT_EQ(document.project(), edited);
+    EXPECT_TRUE(document.isModified());
+    answer(QMessageBox::Discard);
+    window->action("NewFromExampleAction")->trigger();
+    EXPECT_FALSE(document.isModified());
+    // The bundled example (a resource of the ui library) replaced the edited project.
+    EXPECT_EQ(document.project(), readProjectFile(ROTAFOLD_EXAMPLE_FILE));
+    EXPECT_TRUE(document.filePath().isEmpty());
+}
+
 TEST_F(WorkbenchTest, ClickingTheMetricsChartJumpsToThatFrame) {
     MetricsChart* chart = window->metricsChart();
     const QPoint at = chart->framePosition(30).toPoint();

@@ -26,10 +26,7 @@ BackgroundTask::BackgroundTask(QStatusBar* statusBar, QObject* parent) : QObject
     statusBar->addPermanentWidget(m_label);
     statusBar->addPermanentWidget(m_bar);
     statusBar->addPermanentWidget(m_cancelButton);
-    for (QWidget* w : {static_cast<QWidget*>(m_label), static_cast<QWidget*>(m_bar),
-                       static_cast<QWidget*>(m_cancelButton)}) {
-        w->hide();
-    }
+    showWidgets(false);
 }
 
 BackgroundTask::~BackgroundTask() {
@@ -48,10 +45,7 @@ bool BackgroundTask::start(const QString& title, Work work, Done done) {
     m_title = title;
     m_label->setText(title);
     m_bar->setRange(0, 0);  // busy until the first progress report
-    for (QWidget* w : {static_cast<QWidget*>(m_label), static_cast<QWidget*>(m_bar),
-                       static_cast<QWidget*>(m_cancelButton)}) {
-        w->show();
-    }
+    showWidgets(true);
     m_cancelButton->setEnabled(true);
     m_worker = std::thread([this, work = std::move(work)] {
         QString error;
@@ -91,6 +85,12 @@ bool BackgroundTask::wait(int timeoutMilliseconds) {
     return !running();
 }
 
+void BackgroundTask::showWidgets(bool visible) {
+    for (QWidget* w : std::initializer_list<QWidget*>{m_label, m_bar, m_cancelButton}) {
+        w->setVisible(visible);
+    }
+}
+
 void BackgroundTask::showProgress(int done, int total) {
     if (total > 0) {
         m_bar->setRange(0, total);
@@ -102,10 +102,7 @@ void BackgroundTask::showProgress(int done, int total) {
 
 void BackgroundTask::finish(bool cancelled, const QString& error) {
     m_worker.join();
-    for (QWidget* w : {static_cast<QWidget*>(m_label), static_cast<QWidget*>(m_bar),
-                       static_cast<QWidget*>(m_cancelButton)}) {
-        w->hide();
-    }
+    showWidgets(false);
     Done done = std::move(m_done);
     m_done = nullptr;
     if (done) {

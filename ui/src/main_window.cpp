@@ -43,6 +43,12 @@
 #include "rotafold/ui/timeline.h"
 #include "rotafold/ui/viewport_3d.h"
 
+// The bundled resources live in this static library: without registering them the linker may
+// drop them, and ":/examples/…" does not exist (Q_INIT_RESOURCE must be outside a namespace).
+static void registerBundledResources() {
+    Q_INIT_RESOURCE(rotafold);
+}
+
 namespace rotafold::ui {
 
 namespace {
@@ -54,6 +60,7 @@ constexpr int kLayoutVersion = 2;
 
 MainWindow::MainWindow(model::Document* document, QWidget* parent)
     : QMainWindow(parent), m_document(document) {
+    registerBundledResources();
     setObjectName("MainWindow");
     setDockNestingEnabled(true);
     setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks |
@@ -246,15 +253,15 @@ void MainWindow::createActions() {
     QMenu* file = menuBar()->addMenu(tr("&File"));
     make(file, tr("&New from Example"), "NewFromExampleAction", QKeySequence::New,
          tr("Start from the bundled origami sphere (6 segments)"), [this] {
-             if (!m_document->isModified() ||
-                 QMessageBox::question(this, tr("Unsaved changes"),
-                                       tr("Discard the changes to %1?")
-                                           .arg(m_document->displayName())) == QMessageBox::Yes) {
+             if (maybeSave()) {
                  newFromExample();
              }
          });
     QAction* open = make(file, tr("&Open…"), "OpenAction", QKeySequence::Open,
                          tr("Open a Rotafold project"), [this] {
+                             if (!maybeSave()) {
+                                 return;
+                             }
                              const QString path = QFileDialog::getOpenFileName(
                                  this, tr("Open Rotafold project"), QString(),
                                  tr("Rotafold projects (*.rfold);;All files (*)"));
@@ -706,11 +713,7 @@ void MainWindow::refreshRecentFiles() {
     for (const QString& path : files) {
         QAction* a = m_recentMenu->addAction(
             tr("&%1 %2").arg(number++).arg(QFileInfo(path).fileName()), this, [this, path] {
-                if (!m_document->isModified() ||
-                    QMessageBox::question(this, tr("Unsaved changes"),
-                                          tr("Discard the changes to %1?")
-                                              .arg(m_document->displayName())) ==
-                        QMessageBox::Yes) {
+                if (maybeSave()) {
                     openFile(path);
                 }
             });
@@ -840,16 +843,21 @@ void MainWindow::frameWholeMotion() {
     m_viewport->resetCamera();
 }
 
+bool MainWindow::maybeSave() {
+    if (!m_document->isModified()) {
+        return true;
+    }
+    const auto answer = QMessageBox::question(
+        this, tr("Unsaved changes"),
+        tr("Save the changes to %1 first?").arg(m_document->displayName()),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    return answer == QMessageBox::Discard || (answer == QMessageBox::Save && saveProject(false));
+}
+
 void MainWindow::closeEvent(QCloseEvent* event) {
-    if (m_document->isModified()) {
-        const auto answer = QMessageBox::question(
-            this, tr("Unsaved changes"),
-            tr("Save the changes to %1 before closing?").arg(m_document->displayName()),
-            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
-        if (answer == QMessageBox::Cancel || (answer == QMessageBox::Save && !saveProject(false))) {
-            event->ignore();
-            return;
-        }
+    if (!maybeSave()) {
+        event->ignore();
+        return;
     }
     m_timeline->pause();
     m_task->cancel();

@@ -43,6 +43,7 @@ signals:
     void finished();
 
 private:
+    void showWidgets(bool visible);  // the label, the progress bar and Cancel
     void showProgress(int done, int total);
     void finish(bool cancelled, const QString& error);
 

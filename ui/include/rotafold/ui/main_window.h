@@ -89,6 +89,8 @@ private:
     void exportProject();
     void openUserGuide();
     void optimisePoseOfCurrentFrame();
+    // With unsaved changes: asks Save / Discard / Cancel; true when the caller may go on.
+    bool maybeSave();
     // Asks (when the preference says so) before an interpolated frame becomes a key frame.
     bool confirmNewKeyFrame(int frame);
     // Saves to the document's file (asking for one when it has none, or when `askForPath`);
