@@ -301,14 +301,20 @@ void ControlPanel::refresh() {
     for (int j = 0; j < rows; ++j) {
         for (int column = 0; column < 2; ++column) {
             const auto& values = column == 0 ? fold.foldAngle : fold.torsion;
-            auto* item = new QTableWidgetItem;
+            // Items are reused, not replaced: this runs inside the table's own itemChanged.
+            QTableWidgetItem* item = m_table->item(j, column);
+            if (item == nullptr) {
+                item = new QTableWidgetItem;
+                m_table->setItem(j, column, item);
+            }
             if (j < static_cast<int>(values.size())) {
+                item->setFlags(Qt::ItemIsSelectable | Qt::ItemIsEditable | Qt::ItemIsEnabled);
                 item->setText(column == 0 ? QString::number(values[j] * kDegreesPerRadian, 'f', 3)
                                           : QString::number(values[j], 'g', 6));
             } else {
                 item->setFlags(Qt::NoItemFlags);  // this profile has fewer control points
+                item->setText(QString());
             }
-            m_table->setItem(j, column, item);
         }
     }
     double psi = 0.0, tz = 0.0;

@@ -153,9 +153,9 @@ void MainWindow::createDocks() {
 
     auto confirm = [this](int frame) { return confirmNewKeyFrame(frame); };
     m_graphs->setConfirmNewKeyFrame(confirm);
-    for (auto* source : {static_cast<QObject*>(m_graphs), static_cast<QObject*>(m_creaseEditor->canvas())}) {
-        connect(source, SIGNAL(statusMessage(QString)), this, SLOT(showStatusMessage(QString)));
-    }
+    connect(m_graphs, &ParameterGraphs::statusMessage, this, &MainWindow::showStatusMessage);
+    connect(m_creaseEditor->canvas(), &CreaseCanvas::statusMessage, this,
+            &MainWindow::showStatusMessage);
 
     // Pose dragging in the 3D view: one gesture, one undo step (with the new key frame when the
     // frame was interpolated); the clones follow because they are drawn from the one pose.
@@ -372,7 +372,7 @@ void MainWindow::createActions() {
     // The control panel needs the Motion actions.
     m_controlPanel = new ControlPanel(m_document, {optimise, optimiseAll, high, addKey});
     m_controlPanel->setConfirmNewKeyFrame([this](int frame) { return confirmNewKeyFrame(frame); });
-    connect(m_controlPanel, SIGNAL(statusMessage(QString)), this, SLOT(showStatusMessage(QString)));
+    connect(m_controlPanel, &ControlPanel::statusMessage, this, &MainWindow::showStatusMessage);
     addPane(m_controlPanel, tr("Control panel"), "ControlPanelDock");
 
     // View

@@ -712,10 +712,6 @@ bool Viewport3D::poseDragMode() const {
     return d->poseMode;
 }
 
-bool Viewport3D::poseDragging() const {
-    return d->drag != Impl::Drag::None;
-}
-
 Eigen::Vector3d Viewport3D::shownVertex(int copy, int vertex) const {
     if (copy < 0 || copy >= static_cast<int>(d->shownPoints.size()) || vertex < 0 ||
         vertex >= d->shownPoints[copy]->GetNumberOfPoints()) {

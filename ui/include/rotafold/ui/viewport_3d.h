@@ -69,7 +69,6 @@ public:
     // and the wheel. The view only reports the new pose; the owner pushes it as an edit.
     void setPoseDragMode(bool enabled);
     bool poseDragMode() const;
-    bool poseDragging() const;
     // The upper end of the gap legend after the last showSegments() [mm]; 0 without a legend.
     double gapLegendMaximum() const;
     // The region the camera frames: the whole motion, so that switching frames keeps the view.
