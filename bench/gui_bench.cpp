@@ -6,6 +6,9 @@
 
 #include <QApplication>
 #include <QChartView>
+#include <QElapsedTimer>
+#include <QTimer>
+#include <algorithm>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
@@ -17,6 +20,7 @@
 #include <memory>
 
 #include "rotafold/model/document.h"
+#include "rotafold/ui/background_task.h"
 #include "rotafold/ui/main_window.h"
 #include "rotafold/ui/parameter_graphs.h"
 #include "rotafold/ui/viewport_3d.h"
@@ -116,6 +120,36 @@ void scrubToRepaint(benchmark::State& state) {
     }
 }
 BENCHMARK(scrubToRepaint)->Unit(benchmark::kMillisecond);
+
+// How long the GUI thread is unresponsive while a long task runs in the background: the largest
+// gap between the ticks of a 1 ms timer during Motion ▸ Evaluate at High Sampling (120 frames at
+// n = 161, pose re-optimised, collisions measured). Target: below one 60 Hz frame (16 ms).
+void guiStallDuringHighSamplingEvaluation(benchmark::State& state) {
+    Workbench bench(64, 41);
+    double largestStall = 0.0, seconds = 0.0;
+    for (auto _ : state) {
+        QElapsedTimer clock;
+        clock.start();
+        qint64 last = clock.nsecsElapsed();
+        QTimer tick;
+        tick.setInterval(1);
+        QObject::connect(&tick, &QTimer::timeout, [&] {
+            const qint64 now = clock.nsecsElapsed();
+            largestStall = std::max(largestStall, (now - last) * 1e-6);
+            last = now;
+        });
+        tick.start();
+        if (!bench.window.evaluateAtHighSampling()) {
+            state.SkipWithError("the task did not start");
+            break;
+        }
+        bench.window.backgroundTask()->wait(600000);
+        seconds = clock.nsecsElapsed() * 1e-9;
+    }
+    state.counters["max_stall_ms"] = largestStall;
+    state.counters["task_s"] = seconds;
+}
+BENCHMARK(guiStallDuringHighSamplingEvaluation)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

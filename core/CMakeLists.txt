@@ -1,6 +1,7 @@
 # rotafold::core — Qt-free geometry, motion and file formats (Eigen, nlopt, nlohmann-json).
 add_library(rotafold_core STATIC
     src/atomic_file.cpp
+    src/thread_priority.cpp
     src/collision.cpp
     src/crease_pattern.cpp
     src/error.cpp

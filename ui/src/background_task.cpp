@@ -1,7 +1,8 @@
 #include "rotafold/ui/background_task.h"
 
 #include <QCoreApplication>
-#include <QDeadlineTimer>
+#include <QEventLoop>
+#include <QTimer>
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
@@ -9,6 +10,7 @@
 #include <exception>
 
 #include "rotafold/error.h"
+#include "rotafold/thread_priority.h"
 
 namespace rotafold::ui {
 
@@ -45,9 +47,11 @@ bool BackgroundTask::start(const QString& title, Work work, Done done) {
     m_title = title;
     m_label->setText(title);
     m_bar->setRange(0, 0);  // busy until the first progress report
+    m_sinceUpdate.invalidate();
     showWidgets(true);
     m_cancelButton->setEnabled(true);
     m_worker = std::thread([this, work = std::move(work)] {
+        lowerThisThreadPriority();  // and the threads the work starts: the GUI stays responsive
         QString error;
         try {
             work(m_cancel, [this](int finished, int total) {
@@ -78,9 +82,13 @@ void BackgroundTask::cancel() {
 }
 
 bool BackgroundTask::wait(int timeoutMilliseconds) {
-    const QDeadlineTimer deadline(timeoutMilliseconds);
-    while (running() && !deadline.hasExpired()) {
-        QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    if (running()) {
+        // An event loop that sleeps until the task reports back (a polling loop would take a
+        // core from the task).
+        QEventLoop loop;
+        connect(this, &BackgroundTask::finished, &loop, &QEventLoop::quit);
+        QTimer::singleShot(timeoutMilliseconds, &loop, &QEventLoop::quit);
+        loop.exec();
     }
     return !running();
 }
@@ -92,6 +100,13 @@ void BackgroundTask::showWidgets(bool visible) {
 }
 
 void BackgroundTask::showProgress(int done, int total) {
+    // Repainting the status bar recomposes the whole window (it holds an OpenGL view), which
+    // costs milliseconds with software OpenGL: ten updates a second are enough for the eye.
+    constexpr qint64 kUpdateInterval = 100;  // [ms]
+    if (done < total && m_sinceUpdate.isValid() && m_sinceUpdate.elapsed() < kUpdateInterval) {
+        return;
+    }
+    m_sinceUpdate.start();
     if (total > 0) {
         m_bar->setRange(0, total);
         m_bar->setValue(done);

@@ -17,6 +17,7 @@
 #include "commands.h"
 #include "rotafold/error.h"
 #include "rotafold/project_file.h"
+#include "rotafold/thread_priority.h"
 
 namespace rotafold::model {
 
@@ -315,6 +316,7 @@ void Document::startMotionEvaluation() {
     }
     const quint64 revision = m_revision;
     m_worker = std::thread([this, project = m_project, options = editOptions(), revision] {
+        lowerThisThreadPriority();  // the GUI thread keeps its core while the motion is evaluated
         auto frames = std::make_shared<std::vector<FrameResult>>();
         bool finished = false;
         QString failure;

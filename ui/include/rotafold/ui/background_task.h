@@ -3,6 +3,7 @@
 // time, with progress and Cancel in the status bar. The work gets a snapshot of what it needs and
 // never touches the document; its result is applied on the GUI thread when it finishes.
 
+#include <QElapsedTimer>
 #include <QObject>
 #include <QString>
 #include <atomic>
@@ -39,6 +40,7 @@ public:
     QPushButton* cancelButton() const { return m_cancelButton; }
 
 signals:
+    // At most ten times a second, and always for the last step.
     void progressChanged(int done, int total);
     void finished();
 
@@ -51,6 +53,7 @@ private:
     std::atomic<bool> m_cancel{false};
     Done m_done;
     QString m_title;
+    QElapsedTimer m_sinceUpdate;  // since the progress bar was last updated
     QLabel* m_label = nullptr;
     QProgressBar* m_bar = nullptr;
     QPushButton* m_cancelButton = nullptr;
