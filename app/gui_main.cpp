@@ -1,15 +1,15 @@
 // rotafold: the desktop application. Checks for a display before Qt tries to open one.
 #include <QApplication>
 #include <QComboBox>
-#include <QDir>
-#include <QDeadlineTimer>
-#include <QDockWidget>
-#include <QScrollArea>
-#include <QWindow>
 #include <QCommandLineParser>
+#include <QDeadlineTimer>
+#include <QDir>
+#include <QDockWidget>
 #include <QLocale>
 #include <QMessageBox>
+#include <QScrollArea>
 #include <QSettings>
+#include <QWindow>
 #include <cstdio>
 #include <cstdlib>
 #include <string_view>
@@ -95,7 +95,8 @@ int saveScreenshots(rotafold::ui::MainWindow& window, rotafold::model::Document&
         }
     };
     const QDeadlineTimer exposed(10000);
-    while (!(window.windowHandle() && window.windowHandle()->isExposed()) && !exposed.hasExpired()) {
+    while (!(window.windowHandle() && window.windowHandle()->isExposed()) &&
+           !exposed.hasExpired()) {
         QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
     }
     document.waitForMotionEvaluation();
@@ -107,8 +108,8 @@ int saveScreenshots(rotafold::ui::MainWindow& window, rotafold::model::Document&
             name.remove("Dock");
             // A scrolled pane (the control panel) is shown whole, not just its visible part.
             const auto* scroll = dock->findChild<QScrollArea*>();
-            const QPixmap picture = scroll && scroll->widget() ? scroll->widget()->grab()
-                                                               : dock->grab();
+            const QPixmap picture =
+                scroll && scroll->widget() ? scroll->widget()->grab() : dock->grab();
             ok = picture.save(folder + "/pane-" + name.toLower() + ".png") && ok;
         }
     }

@@ -7,14 +7,14 @@
 #include <QApplication>
 #include <QChartView>
 #include <QElapsedTimer>
-#include <QTimer>
-#include <algorithm>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTest>
+#include <QTimer>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>

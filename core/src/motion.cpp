@@ -495,8 +495,8 @@ std::vector<bool> poseOnlyKeyFrames(const Project& project) {
         // The motion without this key: what would it interpolate at the key's frame?
         Project without = project;
         without.keyFrames.erase(without.keyFrames.begin() + k);
-        const MotionInterpolator interpolator(
-            without, std::vector<SegmentPose>(without.keyFrames.size()));
+        const MotionInterpolator interpolator(without,
+                                              std::vector<SegmentPose>(without.keyFrames.size()));
         const FoldParameters expected =
             interpolator.frame(project.keyFrames[k].frame, project.motion.interpolation).fold;
         const FoldParameters& actual = project.keyFrames[k].fold;
@@ -532,7 +532,8 @@ std::vector<std::optional<PoseOptimization>> optimiseKeyFramePoses(
     std::atomic<int> done{0};
     parallelFor(count, threads, cancel, [&](int k, int worker) {
         const SegmentShape shape = buildKeyFrame(builder, project, k);
-        results[k] = optimizers[worker].optimize(shape, builder.pattern(), project.keyFrames[k].pose);
+        results[k] =
+            optimizers[worker].optimize(shape, builder.pattern(), project.keyFrames[k].pose);
         if (progress) {
             progress(done.fetch_add(1) + 1, count);
         }

@@ -325,11 +325,11 @@ TEST(OptimiseKeyFramePoses, EachKeyFrameGetsItsOptimisedPoseAndCancelLeavesTheRe
     const int dome = project.keyFrameAt(60);
     project.keyFrames[dome].pose.translation.x() += 2.0;
     std::atomic<int> reported{0};
-    const auto results = optimiseKeyFramePoses(project, project.editSampling, nullptr,
-                                               [&](int, int total) {
-                                                   EXPECT_EQ(total, 8);
-                                                   ++reported;
-                                               });
+    const auto results =
+        optimiseKeyFramePoses(project, project.editSampling, nullptr, [&](int, int total) {
+            EXPECT_EQ(total, 8);
+            ++reported;
+        });
     ASSERT_EQ(results.size(), project.keyFrames.size());
     EXPECT_EQ(reported.load(), 8);
     for (const auto& result : results) {
@@ -344,9 +344,8 @@ TEST(OptimiseKeyFramePoses, EachKeyFrameGetsItsOptimisedPoseAndCancelLeavesTheRe
     options.gapSamples = project.editSampling.gapSamples;
     PoseOptimizer optimizer(options);
     const SegmentBuilder builder = makeBuilder(project, project.editSampling);
-    const PoseOptimization alone = optimizer.optimize(buildKeyFrame(builder, project, dome),
-                                                      builder.pattern(),
-                                                      project.keyFrames[dome].pose);
+    const PoseOptimization alone = optimizer.optimize(
+        buildKeyFrame(builder, project, dome), builder.pattern(), project.keyFrames[dome].pose);
     EXPECT_EQ(alone.pose, results[dome]->pose);
     // Cancelled before the start: nothing is optimised.
     const std::atomic<bool> cancel{true};

@@ -237,8 +237,8 @@ TEST_F(DocumentTest, OptimisingPosesIsUndoable) {
     document.setOptimisePoseEveryFrame(false);
     document.setPose(dome, pose);
     const int before = document.undoStack()->count();
-    document.applyOptimisedPoses(optimiseKeyFramePoses(document.project(),
-                                                       document.project().editSampling));
+    document.applyOptimisedPoses(
+        optimiseKeyFramePoses(document.project(), document.project().editSampling));
     EXPECT_EQ(document.undoStack()->count(), before + 1);
     EXPECT_EQ(document.undoStack()->undoText(), "Optimise the pose in all frames");
     EXPECT_TRUE(document.project().motion.optimisePoseEveryFrame);

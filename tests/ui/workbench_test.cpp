@@ -7,20 +7,20 @@
 #include <QChartView>
 #include <QDir>
 #include <QDockWidget>
+#include <QFile>
+#include <QFileInfo>
 #include <QImage>
-#include <QSettings>
-#include <QTemporaryDir>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QSettings>
 #include <QSpinBox>
 #include <QTableWidget>
-#include <QTimer>
+#include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 #include <QUndoView>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <QFile>
-#include <QFileInfo>
 #include <numbers>
 
 #include "rotafold/model/document.h"
@@ -99,8 +99,8 @@ protected:
 };
 
 TEST_F(WorkbenchTest, EveryPaneIsADockWithAViewMenuToggle) {
-    const QStringList expected = {"Viewport3DDock",      "CreaseEditorDock", "ParameterGraphsDock",
-                                  "TimelineDock",        "MetricsDock",      "UndoHistoryDock",
+    const QStringList expected = {"Viewport3DDock",  "CreaseEditorDock", "ParameterGraphsDock",
+                                  "TimelineDock",    "MetricsDock",      "UndoHistoryDock",
                                   "ControlPanelDock"};
     QStringList names;
     for (QDockWidget* dock : window->docks()) {
@@ -127,7 +127,8 @@ TEST_F(WorkbenchTest, ScrubbingTheTimelineShowsThatFrame) {
     const auto before = shownVertices();
     const QPoint at(static_cast<int>(std::lround(track->frameX(64))), track->height() / 2);
     QTest::mousePress(track, Qt::LeftButton, Qt::NoModifier, at);
-    QTest::mouseMove(track, at + QPoint(static_cast<int>(track->frameX(66) - track->frameX(64)), 0));
+    QTest::mouseMove(track,
+                     at + QPoint(static_cast<int>(track->frameX(66) - track->frameX(64)), 0));
     QTest::mouseRelease(track, Qt::LeftButton, Qt::NoModifier,
                         at + QPoint(static_cast<int>(track->frameX(66) - track->frameX(64)), 0));
     EXPECT_EQ(document.currentFrame(), 66);
@@ -404,8 +405,8 @@ TEST_F(WorkbenchTest, OptimisePoseInAllFramesRunsInTheBackgroundAsOneUndoStep) {
     EXPECT_EQ(document.undoStack()->count(), commands + 1);
     EXPECT_NE(document.project(), disturbed);
     ASSERT_TRUE(document.waitForMotionEvaluation());
-    EXPECT_LT(document.motionFrames()[60].evaluation.gap.mean,
-              0.6) << "the dome key frame's gap is closed again";
+    EXPECT_LT(document.motionFrames()[60].evaluation.gap.mean, 0.6)
+        << "the dome key frame's gap is closed again";
     window->action("UndoAction")->trigger();
     EXPECT_EQ(document.project(), disturbed);
 }
@@ -456,11 +457,11 @@ TEST_F(WorkbenchTest, ExportingTheAnimationRunsInTheBackgroundAndWritesEveryFram
     // Cancelled while the frames are evaluated: stops early and writes nothing.
     int progressReports = 0;
     QObject::connect(window->backgroundTask(), &BackgroundTask::progressChanged, window.get(),
-            [&](int, int) {
-                if (++progressReports == 2) {
-                    window->backgroundTask()->cancel();
-                }
-            });
+                     [&](int, int) {
+                         if (++progressReports == 2) {
+                             window->backgroundTask()->cancel();
+                         }
+                     });
     const QString cancelled = folder.filePath("cancelled.fold");
     ASSERT_TRUE(window->startExport(cancelled, MainWindow::ExportKind::FoldAnimation));
     ASSERT_TRUE(window->backgroundTask()->wait(120000));
@@ -472,8 +473,8 @@ TEST_F(WorkbenchTest, APoseDragAtAnInterpolatedFrameAddsTheKeyFrameInTheSameStep
     document.setCurrentFrame(90);
     QTest::qWait(20);
     const Project original = document.project();
-    drag(window->viewport(), window->viewport()->rect().center(), QPoint(0, 25), 6,
-         Qt::LeftButton, Qt::ControlModifier);
+    drag(window->viewport(), window->viewport()->rect().center(), QPoint(0, 25), 6, Qt::LeftButton,
+         Qt::ControlModifier);
     ASSERT_EQ(document.keyFrameCount(), static_cast<int>(original.keyFrames.size()) + 1);
     EXPECT_EQ(document.undoStack()->count(), 1);
     EXPECT_EQ(document.undoStack()->undoText(), "Edit frame 90 (made a key frame)");
@@ -512,8 +513,8 @@ TEST_F(WorkbenchTest, TheHistoryListsEveryEditAndSelectingAnEntryGoesBackThere) 
          QPoint(0, -20));
     document.setCurrentFrame(90);
     window->action("AddKeyFrameAction")->trigger();
-    drag(window->viewport(), window->viewport()->rect().center(), QPoint(15, 5), 5,
-         Qt::LeftButton, Qt::ControlModifier);
+    drag(window->viewport(), window->viewport()->rect().center(), QPoint(15, 5), 5, Qt::LeftButton,
+         Qt::ControlModifier);
     window->action("OptimisePoseAction")->trigger();
     const Project edited = document.project();
     QUndoView* history = window->undoView();

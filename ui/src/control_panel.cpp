@@ -108,7 +108,7 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     // The pose in the reduced form of math.md §5.3.
     auto* poseBox = new QGroupBox(tr("Pose of segment 0"));
     auto* poseGrid = new QGridLayout(poseBox);
-    const QStringList names = {tr("tilt a"), tr("tilt b"), tr("turn ψ"),
+    const QStringList names = {tr("tilt a"),   tr("tilt b"),   tr("turn ψ"),
                                tr("shift x′"), tr("shift y′"), tr("lift z")};
     for (int k = 0; k < 6; ++k) {
         m_pose[k] = k < 3 ? makeField(360.0, 3, tr(" °")) : makeField(10000.0, 3, tr(" mm"));
@@ -119,9 +119,10 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     }
     poseGrid->setColumnStretch(1, 1);
     poseGrid->setColumnStretch(3, 1);
-    poseBox->setToolTip(tr("R = Rz(ψ)·Rx(a)·Ry(b), t = Rz(ψ)·(x′, y′, 0) + (0, 0, z) (MATH.md "
-                           "§5.3). ψ and z only turn and lift the whole model; a, b, x′, y′ "
-                           "change how the segments meet."));
+    poseBox->setToolTip(
+        tr("R = Rz(ψ)·Rx(a)·Ry(b), t = Rz(ψ)·(x′, y′, 0) + (0, 0, z) (MATH.md "
+           "§5.3). ψ and z only turn and lift the whole model; a, b, x′, y′ "
+           "change how the segments meet."));
     layout->addWidget(poseBox);
 
     // Motion settings.
@@ -139,8 +140,9 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     m_samples->setObjectName("EditSamples");
     m_samples->setRange(11, 2001);
     m_samples->setKeyboardTracking(false);
-    m_samples->setToolTip(tr("Crease samples n while editing (exports use the project's export "
-                             "sampling)"));
+    m_samples->setToolTip(
+        tr("Crease samples n while editing (exports use the project's export "
+           "sampling)"));
     motionForm->addRow(tr("Interpolation"), m_interpolation);
     motionForm->addRow(m_optimiseEveryFrame);
     motionForm->addRow(tr("Frames"), m_frameCount);
@@ -319,9 +321,12 @@ void ControlPanel::refresh() {
     }
     double psi = 0.0, tz = 0.0;
     const ReducedPose reduced = reducedFromPose(result.pose, &psi, &tz);
-    const double values[6] = {reduced.a * kDegreesPerRadian, reduced.b * kDegreesPerRadian,
-                              psi * kDegreesPerRadian,       reduced.tx,
-                              reduced.ty,                    tz};
+    const double values[6] = {reduced.a * kDegreesPerRadian,
+                              reduced.b * kDegreesPerRadian,
+                              psi * kDegreesPerRadian,
+                              reduced.tx,
+                              reduced.ty,
+                              tz};
     for (int k = 0; k < 6; ++k) {
         const QSignalBlocker block(m_pose[k]);
         m_pose[k]->setValue(values[k]);

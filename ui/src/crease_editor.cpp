@@ -168,7 +168,8 @@ void CreaseCanvas::paintEvent(QPaintEvent*) {
                          bad ? 1.6 : 0.7);
                 pen.setCosmetic(true);  // widths in pixels, whatever the zoom
                 painter.setPen(pen);
-                painter.drawLine(toQt(shape.vertices2d[i]), toQt(shape.vertices2d[ruling.endVertex]));
+                painter.drawLine(toQt(shape.vertices2d[i]),
+                                 toQt(shape.vertices2d[ruling.endVertex]));
             }
         }
         // Creases with their fold colours, the paper edge dark.
@@ -176,9 +177,9 @@ void CreaseCanvas::paintEvent(QPaintEvent*) {
             if (edge.kind == EdgeKind::Ruling) {
                 continue;
             }
-            QPen pen(edge.kind == EdgeKind::PaperEdge ? QColor(40, 40, 40)
-                                                      : foldColour(edge.foldAngle),
-                     edge.kind == EdgeKind::PaperEdge ? 1.0 : 2.2);
+            QPen pen(
+                edge.kind == EdgeKind::PaperEdge ? QColor(40, 40, 40) : foldColour(edge.foldAngle),
+                edge.kind == EdgeKind::PaperEdge ? 1.0 : 2.2);
             pen.setCosmetic(true);
             painter.setPen(pen);
             painter.drawLine(toQt(shape.vertices2d[edge.a]), toQt(shape.vertices2d[edge.b]));
@@ -316,12 +317,10 @@ CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
             refresh();
         }
     };
-    connect(m_segments, &QSpinBox::valueChanged, this, [this, apply](int n) {
-        apply([this, n] { m_document->setSegmentCount(n); });
-    });
-    connect(m_boundaryCurvature, &QDoubleSpinBox::valueChanged, this, [this, apply](double k) {
-        apply([this, k] { m_document->setBoundaryCurvature(k); });
-    });
+    connect(m_segments, &QSpinBox::valueChanged, this,
+            [this, apply](int n) { apply([this, n] { m_document->setSegmentCount(n); }); });
+    connect(m_boundaryCurvature, &QDoubleSpinBox::valueChanged, this,
+            [this, apply](double k) { apply([this, k] { m_document->setBoundaryCurvature(k); }); });
     connect(m_wholeSheet, &QCheckBox::toggled, m_canvas, &CreaseCanvas::setWholeSheet);
     connect(m_canvas, &CreaseCanvas::statusMessage, m_status, &QLabel::setText);
     for (auto signal : {&model::Document::projectReplaced, &model::Document::patternChanged}) {

@@ -161,8 +161,8 @@ void MainWindow::createDocks() {
     // frame was interpolated); the clones follow because they are drawn from the one pose.
     connect(m_viewport, &Viewport3D::poseDragStarted, this, [this] {
         m_poseDragKey = -1;
-        if (m_document->keyFrameCount() == 0 ||
-            (m_document->currentKeyFrame() < 0 && !confirmNewKeyFrame(m_document->currentFrame()))) {
+        if (m_document->keyFrameCount() == 0 || (m_document->currentKeyFrame() < 0 &&
+                                                 !confirmNewKeyFrame(m_document->currentFrame()))) {
             return;
         }
         m_document->beginGesture();
@@ -188,8 +188,8 @@ void MainWindow::createDocks() {
         if (m_poseDragKey >= 0) {
             m_document->endGesture();
             const FrameEvaluation& e = m_document->currentEvaluation();
-            statusBar()->showMessage(
-                tr("Segment moved: mean gap %1 mm").arg(e.gap.mean, 0, 'f', 3), 5000);
+            statusBar()->showMessage(tr("Segment moved: mean gap %1 mm").arg(e.gap.mean, 0, 'f', 3),
+                                     5000);
         }
         m_poseDragKey = -1;
     });
@@ -306,17 +306,15 @@ void MainWindow::createActions() {
 
     // Motion (before the docks' control panel, which shows some of these as buttons).
     QMenu* motion = menuBar()->addMenu(tr("&Motion"));
-    QAction* addKey = make(motion, tr("&Add Key Frame"), "AddKeyFrameAction",
-                           QKeySequence(Qt::CTRL | Qt::Key_K),
-                           tr("Make the current frame a key frame (its shape and pose as shown)"),
-                           [this] {
-                               try {
-                                   m_document->addFrameAsKeyFrame(m_document->currentFrame());
-                               } catch (const Error& error) {
-                                   showError(tr("Cannot add a key frame here."),
-                                             QString::fromStdString(error.what()));
-                               }
-                           });
+    QAction* addKey = make(
+        motion, tr("&Add Key Frame"), "AddKeyFrameAction", QKeySequence(Qt::CTRL | Qt::Key_K),
+        tr("Make the current frame a key frame (its shape and pose as shown)"), [this] {
+            try {
+                m_document->addFrameAsKeyFrame(m_document->currentFrame());
+            } catch (const Error& error) {
+                showError(tr("Cannot add a key frame here."), QString::fromStdString(error.what()));
+            }
+        });
     make(motion, tr("&Remove Key Frame"), "RemoveKeyFrameAction",
          QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_K),
          tr("Remove the current key frame; its frames are interpolated again"), [this] {
@@ -328,25 +326,25 @@ void MainWindow::createActions() {
              }
          });
     motion->addSeparator();
-    QAction* optimise = make(motion, tr("&Optimise Pose"), "OptimisePoseAction",
-                             QKeySequence(Qt::CTRL | Qt::Key_J),
-                             tr("Move the segment so that it meets its neighbours (this frame)"),
-                             [this] { optimisePoseOfCurrentFrame(); });
-    QAction* optimiseAll = make(
-        motion, tr("Optimise Pose in A&ll Frames"), "OptimiseAllPosesAction",
-        QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_J),
-        tr("Optimise every key frame's pose and re-optimise every interpolated frame's"),
-        [this] { optimisePoseInAllFrames(); });
+    QAction* optimise =
+        make(motion, tr("&Optimise Pose"), "OptimisePoseAction", QKeySequence(Qt::CTRL | Qt::Key_J),
+             tr("Move the segment so that it meets its neighbours (this frame)"),
+             [this] { optimisePoseOfCurrentFrame(); });
+    QAction* optimiseAll =
+        make(motion, tr("Optimise Pose in A&ll Frames"), "OptimiseAllPosesAction",
+             QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_J),
+             tr("Optimise every key frame's pose and re-optimise every interpolated frame's"),
+             [this] { optimisePoseInAllFrames(); });
     QAction* high = make(motion, tr("Evaluate at &High Sampling"), "HighSamplingAction",
                          QKeySequence(Qt::CTRL | Qt::Key_R),
                          tr("Measure every frame at the export sampling (metrics chart)"),
                          [this] { evaluateAtHighSampling(); });
-    m_poseModeAction = make(motion, tr("&Drag Moves Segment"), "PoseModeAction",
-                            QKeySequence(Qt::Key_M),
-                            tr("Mouse drags in the 3D view move the segment instead of the camera "
-                               "(or hold Ctrl): left rotates, right translates, Shift for the "
-                               "third axis"),
-                            [] {});
+    m_poseModeAction =
+        make(motion, tr("&Drag Moves Segment"), "PoseModeAction", QKeySequence(Qt::Key_M),
+             tr("Mouse drags in the 3D view move the segment instead of the camera "
+                "(or hold Ctrl): left rotates, right translates, Shift for the "
+                "third axis"),
+             [] {});
     m_poseModeAction->setCheckable(true);
     connect(m_poseModeAction, &QAction::toggled, m_viewport, &Viewport3D::setPoseDragMode);
     motion->addSeparator();
@@ -361,9 +359,8 @@ void MainWindow::createActions() {
          tr("Step one frame back"), [this] { m_timeline->stepFrames(-1); });
     make(motion, tr("Next &Key Frame"), "NextKeyFrameAction", QKeySequence(Qt::Key_PageDown),
          tr("Jump to the next key frame"), [this] { m_timeline->jumpToKeyFrame(1); });
-    make(motion, tr("Previous K&ey Frame"), "PreviousKeyFrameAction",
-         QKeySequence(Qt::Key_PageUp), tr("Jump to the previous key frame"),
-         [this] { m_timeline->jumpToKeyFrame(-1); });
+    make(motion, tr("Previous K&ey Frame"), "PreviousKeyFrameAction", QKeySequence(Qt::Key_PageUp),
+         tr("Jump to the previous key frame"), [this] { m_timeline->jumpToKeyFrame(-1); });
     make(motion, tr("&First Frame"), "FirstFrameAction", QKeySequence(Qt::Key_Home),
          tr("Jump to the first frame"), [this] { m_timeline->jumpToEnd(-1); });
     make(motion, tr("&Last Frame"), "LastFrameAction", QKeySequence(Qt::Key_End),
@@ -390,11 +387,11 @@ void MainWindow::createActions() {
     make(view, tr("&Reset Camera"), "ResetCameraAction", QKeySequence(Qt::CTRL | Qt::Key_0),
          tr("Look at the whole model from the default direction"),
          [this] { m_viewport->resetCamera(); });
-    m_gapColoursAction = make(
-        view, tr("&Gap Colours"), "GapColoursAction", QKeySequence(Qt::CTRL | Qt::Key_G),
-        tr("Colour the boundary creases by the gap to the neighbouring segment (legend in mm) "
-           "instead of mountain/valley"),
-        [] {});
+    m_gapColoursAction =
+        make(view, tr("&Gap Colours"), "GapColoursAction", QKeySequence(Qt::CTRL | Qt::Key_G),
+             tr("Colour the boundary creases by the gap to the neighbouring segment (legend in mm) "
+                "instead of mountain/valley"),
+             [] {});
     m_gapColoursAction->setCheckable(true);
     m_gapColoursAction->setChecked(true);
     connect(m_gapColoursAction, &QAction::toggled, this, [this] { showCurrentFrame(); });
@@ -467,9 +464,10 @@ bool MainWindow::confirmNewKeyFrame(int frame) {
     if (!QSettings().value("editing/askBeforeNewKeyFrame", false).toBool()) {
         return true;
     }
-    return QMessageBox::question(this, tr("Edit an interpolated frame"),
-                                 tr("Frame %1 is interpolated. Make it a key frame to edit it?")
-                                     .arg(frame)) == QMessageBox::Yes;
+    return QMessageBox::question(
+               this, tr("Edit an interpolated frame"),
+               tr("Frame %1 is interpolated. Make it a key frame to edit it?").arg(frame)) ==
+           QMessageBox::Yes;
 }
 
 void MainWindow::optimisePoseOfCurrentFrame() {
@@ -543,7 +541,8 @@ bool MainWindow::evaluateAtHighSampling() {
             MotionEvaluator evaluator;
             MotionEvaluationOptions options;
             options.sampling = snapshot->exportSampling;
-            const MotionEvaluationReport report = evaluator.evaluate(*snapshot, options, &cancel, p);
+            const MotionEvaluationReport report =
+                evaluator.evaluate(*snapshot, options, &cancel, p);
             if (!report.cancelled) {
                 for (const FrameResult& frame : evaluator.frames()) {
                     gaps->push_back(frame.evaluation.gap.mean);
@@ -799,7 +798,8 @@ void MainWindow::showCurrentFrame() {
     diagnostics.showGap = m_gapColoursAction->isChecked();
     DisplayOptions display;
     display.rulingsOnAll = m_rulingsOnAllAction->isChecked();
-    const int mode = static_cast<int>(m_othersGroup->actions().indexOf(m_othersGroup->checkedAction()));
+    const int mode =
+        static_cast<int>(m_othersGroup->actions().indexOf(m_othersGroup->checkedAction()));
     display.others = static_cast<DisplayOptions::OtherSegments>(std::max(0, mode));
     m_viewport->showSegments(m_document->editBuilder().pattern(), frame.shape, result.pose,
                              diagnostics, display);

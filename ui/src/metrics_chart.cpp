@@ -1,13 +1,13 @@
 #include "rotafold/ui/metrics_chart.h"
 
 #include <QChart>
-#include <QGraphicsLayout>
 #include <QChartView>
+#include <QGraphicsLayout>
 #include <QLineSeries>
 #include <QMouseEvent>
 #include <QScatterSeries>
-#include <QValueAxis>
 #include <QVBoxLayout>
+#include <QValueAxis>
 #include <algorithm>
 #include <cmath>
 
@@ -59,8 +59,8 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     m_chart->addAxis(m_frames, Qt::AlignBottom);
     m_chart->addAxis(m_gapAxis, Qt::AlignLeft);
     m_chart->addAxis(m_flatnessAxis, Qt::AlignRight);
-    for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{
-             m_gap, m_highSampling, m_keys, m_current}) {
+    for (QAbstractSeries* s :
+         std::initializer_list<QAbstractSeries*>{m_gap, m_highSampling, m_keys, m_current}) {
         m_chart->addSeries(s);
         s->attachAxis(m_frames);
         s->attachAxis(m_gapAxis);
@@ -143,9 +143,8 @@ void MetricsChart::refresh() {
     m_keys->replace(keys);
     m_frames->setRange(0, std::max(1, m_document->frameCount() - 1));
     // About ten labelled ticks at round frame numbers, whatever the motion's length.
-    const double step = std::max(1.0, std::pow(10.0, std::floor(std::log10(
-                                                        std::max(1, m_document->frameCount()) /
-                                                        5.0))));
+    const double step = std::max(
+        1.0, std::pow(10.0, std::floor(std::log10(std::max(1, m_document->frameCount()) / 5.0))));
     m_frames->setTickInterval(m_document->frameCount() / step > 12 ? 2 * step : step);
     m_gapAxis->setRange(0.0, gapTop > 0.0 ? 1.15 * gapTop : 1.0);
     m_flatnessAxis->setRange(0.0, flatTop > 0.0 ? 1.15 * flatTop : 1e-6);
@@ -165,8 +164,8 @@ int MetricsChart::frameAt(const QPointF& position) const {
 }
 
 QPointF MetricsChart::framePosition(int frame) const {
-    const QPointF scene = m_chart->mapToPosition(
-        QPointF(frame, 0.5 * (m_gapAxis->min() + m_gapAxis->max())), m_gap);
+    const QPointF scene =
+        m_chart->mapToPosition(QPointF(frame, 0.5 * (m_gapAxis->min() + m_gapAxis->max())), m_gap);
     return m_view->mapFromScene(scene);
 }
 

@@ -1,16 +1,16 @@
 #include "rotafold/ui/parameter_graphs.h"
 
 #include <QChart>
-#include <QGraphicsLayout>
 #include <QChartView>
 #include <QComboBox>
+#include <QGraphicsLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineSeries>
 #include <QMouseEvent>
 #include <QScatterSeries>
-#include <QValueAxis>
 #include <QVBoxLayout>
+#include <QValueAxis>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -38,8 +38,9 @@ ParameterGraphs::ParameterGraphs(model::Document* document, QWidget* parent)
     connect(m_xAxis, &QComboBox::currentIndexChanged, this, &ParameterGraphs::refresh);
 
     auto* axisRow = new QHBoxLayout;
-    auto* caption = new QLabel(tr("Solid: this frame (dots: control points) · dashed: previous "
-                                  "key frame · dotted: next key frame"));
+    auto* caption =
+        new QLabel(tr("Solid: this frame (dots: control points) · dashed: previous "
+                      "key frame · dotted: next key frame"));
     caption->setWordWrap(true);
     axisRow->addWidget(caption, 1);
     axisRow->addWidget(new QLabel(tr("x:")));
@@ -90,8 +91,8 @@ ParameterGraphs::Chart ParameterGraphs::makeChart(Profile profile, const QString
         QPen pen(QColor(150, 150, 150), 1.2, faint == c.previous ? Qt::DashLine : Qt::DotLine);
         faint->setPen(pen);
     }
-    for (QAbstractSeries* series : std::initializer_list<QAbstractSeries*>{
-             c.previous, c.next, c.curve, c.points}) {
+    for (QAbstractSeries* series :
+         std::initializer_list<QAbstractSeries*>{c.previous, c.next, c.curve, c.points}) {
         c.chart->addSeries(series);
     }
     c.x = new QValueAxis;
@@ -118,8 +119,9 @@ ParameterGraphs::Chart ParameterGraphs::makeChart(Profile profile, const QString
     c.view->setMinimumHeight(100);
     c.view->viewport()->installEventFilter(this);
     c.view->viewport()->setMouseTracking(true);
-    c.view->setToolTip(tr("Drag a control point up or down to edit it (at an interpolated frame "
-                          "the frame becomes a key frame)"));
+    c.view->setToolTip(
+        tr("Drag a control point up or down to edit it (at an interpolated frame "
+           "the frame becomes a key frame)"));
     return c;
 }
 
@@ -180,8 +182,8 @@ void ParameterGraphs::fill(Chart& c) {
             const Pchip pchip(values, 1.0);
             for (int k = 0; k <= kCurveSamples; ++k) {
                 const double u = static_cast<double>(k) / kCurveSamples;
-                const double x = controlX(0, count) + u * (controlX(count - 1, count) -
-                                                           controlX(0, count));
+                const double x =
+                    controlX(0, count) + u * (controlX(count - 1, count) - controlX(0, count));
                 line.append(QPointF(x, pchip.value(u)));
             }
         }
@@ -230,8 +232,8 @@ void ParameterGraphs::fill(Chart& c) {
     const double span = std::max(hi - lo, minimumSpan);
     c.y->setRange(lo - 0.15 * span, hi + 0.15 * span);
     const int count = static_cast<int>(c.points->count());
-    c.x->setRange(controlX(0, std::max(count, 2)), controlX(std::max(count, 2) - 1,
-                                                             std::max(count, 2)));
+    c.x->setRange(controlX(0, std::max(count, 2)),
+                  controlX(std::max(count, 2) - 1, std::max(count, 2)));
 }
 
 bool ParameterGraphs::eventFilter(QObject* watched, QEvent* event) {
@@ -269,8 +271,8 @@ bool ParameterGraphs::eventFilter(QObject* watched, QEvent* event) {
             m_drag = {index, nearest, m_document->editableKeyFrame()};
         } catch (const Error& error) {
             m_document->endGesture();
-            emit statusMessage(tr("Cannot edit this frame: %1")
-                                   .arg(QString::fromStdString(error.what())));
+            emit statusMessage(
+                tr("Cannot edit this frame: %1").arg(QString::fromStdString(error.what())));
             return true;
         }
         if (m_document->keyFrameCount() > keysBefore) {
@@ -279,16 +281,17 @@ bool ParameterGraphs::eventFilter(QObject* watched, QEvent* event) {
         return true;
     }
     if (event->type() == QEvent::MouseMove && m_drag.point >= 0 && m_drag.chart == index) {
-        const double value = c.chart->mapToValue(c.view->mapToScene(mouse->position().toPoint()),
-                                                 c.points)
-                                 .y();
+        const double value =
+            c.chart->mapToValue(c.view->mapToScene(mouse->position().toPoint()), c.points).y();
         try {
             if (c.profile == Profile::FoldAngle) {
                 m_document->setFoldAngle(m_drag.keyIndex, m_drag.point, value / kDegreesPerRadian);
-                emit statusMessage(tr("Fold angle at point %1: %2°").arg(m_drag.point + 1).arg(value, 0, 'f', 2));
+                emit statusMessage(
+                    tr("Fold angle at point %1: %2°").arg(m_drag.point + 1).arg(value, 0, 'f', 2));
             } else {
                 m_document->setTorsion(m_drag.keyIndex, m_drag.point, value);
-                emit statusMessage(tr("Torsion at point %1: %2 /mm").arg(m_drag.point + 1).arg(value, 0, 'g', 4));
+                emit statusMessage(
+                    tr("Torsion at point %1: %2 /mm").arg(m_drag.point + 1).arg(value, 0, 'g', 4));
             }
         } catch (const Error& error) {
             emit statusMessage(tr("Not applied: %1").arg(QString::fromStdString(error.what())));

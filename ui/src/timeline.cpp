@@ -22,9 +22,9 @@
 namespace rotafold::ui {
 
 namespace {
-constexpr int kMargin = 12;        // left/right space so that end markers are not cut [px]
-constexpr int kMarkerRadius = 6;   // [px]
-constexpr int kStripHeight = 6;    // the gap colour strip [px]
+constexpr int kMargin = 12;       // left/right space so that end markers are not cut [px]
+constexpr int kMarkerRadius = 6;  // [px]
+constexpr int kStripHeight = 6;   // the gap colour strip [px]
 }  // namespace
 
 TimelineTrack::TimelineTrack(model::Document* document, QWidget* parent)
@@ -32,8 +32,9 @@ TimelineTrack::TimelineTrack(model::Document* document, QWidget* parent)
     setObjectName("TimelineTrack");
     setMouseTracking(true);
     setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
-    setToolTip(tr("Click or drag to scrub. Circles: key frames with shape and pose; squares: key "
-                  "frames that pin only the pose. The strip shows each frame's mean gap."));
+    setToolTip(
+        tr("Click or drag to scrub. Circles: key frames with shape and pose; squares: key "
+           "frames that pin only the pose. The strip shows each frame's mean gap."));
 }
 
 QSize TimelineTrack::sizeHint() const {
@@ -103,8 +104,8 @@ void TimelineTrack::paintEvent(QPaintEvent*) {
         const QPointF centre(frameX(project.keyFrames[k].frame), trackY);
         painter.setPen(QPen(QColor(30, 30, 30), 1.2));
         painter.setBrush(QColor(250, 250, 250));
-        const QRectF box(centre.x() - kMarkerRadius, centre.y() - kMarkerRadius,
-                         2 * kMarkerRadius, 2 * kMarkerRadius);
+        const QRectF box(centre.x() - kMarkerRadius, centre.y() - kMarkerRadius, 2 * kMarkerRadius,
+                         2 * kMarkerRadius);
         if (k < static_cast<int>(m_poseOnly.size()) && m_poseOnly[k]) {
             painter.drawRect(box.adjusted(1, 1, -1, -1));
         } else {
@@ -168,20 +169,20 @@ Timeline::Timeline(model::Document* document, QWidget* parent)
         connect(b, &QToolButton::clicked, this, slot);
         return b;
     };
-    auto* first = button(QStyle::SP_MediaSkipBackward, tr("First frame (Home)"),
-                         [this] { jumpToEnd(-1); });
+    auto* first =
+        button(QStyle::SP_MediaSkipBackward, tr("First frame (Home)"), [this] { jumpToEnd(-1); });
     auto* previousKey = button(QStyle::SP_MediaSeekBackward, tr("Previous key frame (Page Up)"),
                                [this] { jumpToKeyFrame(-1); });
-    auto* back = button(QStyle::SP_ArrowLeft, tr("Previous frame (Left)"),
-                        [this] { stepFrames(-1); });
+    auto* back =
+        button(QStyle::SP_ArrowLeft, tr("Previous frame (Left)"), [this] { stepFrames(-1); });
     m_playButton = button(QStyle::SP_MediaPlay, tr("Play/Pause (Space)"), [this] { togglePlay(); });
     m_playButton->setObjectName("PlayButton");
-    auto* forward = button(QStyle::SP_ArrowRight, tr("Next frame (Right)"),
-                           [this] { stepFrames(1); });
+    auto* forward =
+        button(QStyle::SP_ArrowRight, tr("Next frame (Right)"), [this] { stepFrames(1); });
     auto* nextKey = button(QStyle::SP_MediaSeekForward, tr("Next key frame (Page Down)"),
                            [this] { jumpToKeyFrame(1); });
-    auto* last = button(QStyle::SP_MediaSkipForward, tr("Last frame (End)"),
-                        [this] { jumpToEnd(1); });
+    auto* last =
+        button(QStyle::SP_MediaSkipForward, tr("Last frame (End)"), [this] { jumpToEnd(1); });
 
     m_frame = new QSpinBox;
     m_frame->setObjectName("FrameSpinBox");
@@ -196,9 +197,8 @@ Timeline::Timeline(model::Document* document, QWidget* parent)
     m_rate->setValue(24);
     m_rate->setSuffix(tr(" fps"));
     m_rate->setToolTip(tr("Playback frame rate"));
-    connect(m_rate, &QSpinBox::valueChanged, this, [this](int fps) {
-        m_timer->setInterval(1000 / fps);
-    });
+    connect(m_rate, &QSpinBox::valueChanged, this,
+            [this](int fps) { m_timer->setInterval(1000 / fps); });
     m_timer->setInterval(1000 / m_rate->value());
     m_loop = new QCheckBox(tr("Loop"));
     m_loop->setChecked(true);

@@ -727,8 +727,7 @@ int Viewport3D::shownCopyCount() const {
 }
 
 void Viewport3D::mousePressEvent(QMouseEvent* event) {
-    const bool poseButton =
-        event->button() == Qt::LeftButton || event->button() == Qt::RightButton;
+    const bool poseButton = event->button() == Qt::LeftButton || event->button() == Qt::RightButton;
     if (d->drag == Impl::Drag::None && poseButton && !d->shownPoints.empty() &&
         (d->poseMode || (event->modifiers() & Qt::ControlModifier))) {
         d->startPoseDrag(event);

@@ -588,8 +588,8 @@ PoseOptimization Document::optimisePose(int keyIndex) {
 void Document::applyOptimisedPoses(const std::vector<std::optional<PoseOptimization>>& poses) {
     if (static_cast<int>(poses.size()) != keyFrameCount()) {
         throw InvalidInputError("the optimised poses are for " + std::to_string(poses.size()) +
-                                " key frames, the motion has " +
-                                std::to_string(keyFrameCount()) + "; optimise again");
+                                " key frames, the motion has " + std::to_string(keyFrameCount()) +
+                                "; optimise again");
     }
     bool changes = !m_project.motion.optimisePoseEveryFrame;
     for (int k = 0; k < keyFrameCount(); ++k) {

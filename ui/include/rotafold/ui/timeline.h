@@ -57,7 +57,7 @@ public:
     void play();
     void pause();
     void togglePlay();
-    void stepFrames(int delta);     // clamped to the motion
+    void stepFrames(int delta);          // clamped to the motion
     void jumpToKeyFrame(int direction);  // the next (+1) or previous (−1) key frame
     void jumpToEnd(int direction);       // the first (−1) or last (+1) frame
 

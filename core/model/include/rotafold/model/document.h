@@ -172,7 +172,7 @@ private:
     QString m_filePath;
     QUndoStack m_undoStack;
     int m_currentFrame = 0;
-    int m_gesture = 0;  // 0: no gesture; otherwise the id of the running one
+    int m_gesture = 0;            // 0: no gesture; otherwise the id of the running one
     bool m_gestureMacro = false;  // the gesture made a key frame: its commands form a macro
     int m_nextGesture = 1;
     mutable std::unique_ptr<SegmentBuilder> m_builder;  // built on demand after a pattern edit
