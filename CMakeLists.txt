@@ -42,7 +42,7 @@ if(ROTAFOLD_BUILD_GUI)
   # Always name the components: a bare find_package(VTK) looks for Qt5 and fails.
   find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
                FiltersSources FiltersGeneral RenderingCore RenderingOpenGL2 RenderingUI
-               RenderingAnnotation InteractionStyle IOImage)
+               RenderingAnnotation InteractionStyle IOImage IOGeometry IOPLY)
 endif()
 
 set(CMAKE_AUTOMOC ON)

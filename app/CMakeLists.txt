@@ -2,7 +2,7 @@
 add_library(rotafold_cli_lib STATIC cli.cpp)
 target_include_directories(rotafold_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rotafold_cli_lib PRIVATE ROTAFOLD_VERSION="${PROJECT_VERSION}")
-target_link_libraries(rotafold_cli_lib PUBLIC rotafold::core
+target_link_libraries(rotafold_cli_lib PUBLIC rotafold::core rotafold::model
                       PRIVATE nlohmann_json::nlohmann_json rotafold_warnings)
 
 add_executable(rotafold-cli cli_main.cpp)

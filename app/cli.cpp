@@ -1,5 +1,9 @@
 #include "cli.h"
 
+#include <QGuiApplication>
+#include <algorithm>
+#include <cctype>
+
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -9,9 +13,14 @@
 #include <optional>
 #include <sstream>
 
+#include "rotafold/crease_pattern_print.h"
+#include "rotafold/data_export.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
+#include "rotafold/fold_format.h"
 #include "rotafold/mesh_export.h"
+#include "rotafold/metrics_chart_page.h"
+#include "rotafold/model/page_painter.h"
 #include "rotafold/motion.h"
 #include "rotafold/pose_optimizer.h"
 #include "rotafold/project_file.h"
@@ -44,11 +53,24 @@ const char* const kUsageText =
     "  add-keyframe FILE --frame K [-o OUT]\n"
     "                                 turn interpolated frame K into a key frame (its shape and\n"
     "                                 its evaluated pose); writes FILE back, or OUT\n"
-    "  export FILE --format fold|obj [--frame K | --all-frames] [--samples N] -o OUT\n"
-    "                                 FOLD 1.2 with the key frames (default), frame K, or every\n"
-    "                                 frame of the motion (--all-frames, an animation); OBJ of\n"
-    "                                 key frame K, or one file per key frame\n"
-    "                                 (OUT-<index>-<name>.obj) without --frame\n"
+    "  export FILE -o OUT [--format F] [--frame K | --frames all|keys] [--samples N]\n"
+    "                                 F (default: from OUT's extension):\n"
+    "                                 fold  FOLD 1.2: the key frames (default), frame K, or\n"
+    "                                       every frame (--frames all: an animation)\n"
+    "                                 obj, ply, stl, gltf, glb  the folded mesh of frame K, or a\n"
+    "                                       numbered series OUT-FFFF.ext (default: key frames)\n"
+    "                                 svg, pdf  the crease pattern at 1:1 with the rulings of\n"
+    "                                       frame K (default: the last key frame):\n"
+    "                                       [--page A4|A3|Letter|…|fit|WxH] [--landscape]\n"
+    "                                       [--margin MM] [--overlap MM] [--rulings]\n"
+    "                                       [--style colour|dashes]; several pages when the\n"
+    "                                       sheet is larger (SVG: OUT-NNNN.svg)\n"
+    "                                 metrics-csv, parameters-csv  a table of every frame\n"
+    "                                 chart-svg, chart-png  the metrics chart\n"
+    "                                       [--size WxH (mm, default 160x90)] [--dpi D]\n"
+    "\n"
+    "FILE is a project (.rfold) or a FOLD file that Rotafold exported (.fold: its project is\n"
+    "imported; commands that change the project then need -o OUT.rfold).\n"
     "\n"
     "Options:\n"
     "  --samples N    crease samples (default: the project's export sampling)\n"
@@ -77,6 +99,14 @@ struct Options {
     bool apexOnAxis = false;
     bool materialGap = false;
     double contactTolerance = CollisionOptions{}.contactTolerance;
+    // Printed crease pattern and charts.
+    std::optional<std::string> page;
+    std::optional<double> margin, overlap;
+    bool landscape = false;
+    std::optional<std::string> style;
+    bool rulings = false;
+    std::optional<std::string> size;
+    std::optional<double> dpi;
 };
 
 double parseLength(const std::string& text, const std::string& option) {
@@ -141,6 +171,22 @@ Options parse(const std::vector<std::string>& arguments) {
             options.contactTolerance = parseLength(value(), a);
         } else if (a == "--material-gap") {
             options.materialGap = true;
+        } else if (a == "--page") {
+            options.page = value();
+        } else if (a == "--margin") {
+            options.margin = parseLength(value(), a);
+        } else if (a == "--overlap") {
+            options.overlap = parseLength(value(), a);
+        } else if (a == "--landscape") {
+            options.landscape = true;
+        } else if (a == "--style") {
+            options.style = value();
+        } else if (a == "--rulings") {
+            options.rulings = true;
+        } else if (a == "--size") {
+            options.size = value();
+        } else if (a == "--dpi") {
+            options.dpi = parseLength(value(), a);
         } else if (!a.empty() && a[0] == '-') {
             throw UsageError("unknown option '" + a + "'");
         } else {
@@ -164,6 +210,28 @@ Options parse(const std::vector<std::string>& arguments) {
             "--all-frames");
     }
     return options;
+}
+
+bool isFoldFile(const std::string& path) {
+    std::string extension = std::filesystem::path(path).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return extension == ".fold";
+}
+
+// A project file, or the FOLD file Rotafold exported from one (its project is imported).
+Project loadProject(const std::string& path) {
+    return isFoldFile(path) ? readFoldFile(path) : readProjectFile(path);
+}
+
+// Where a command that changes the project writes it: OUT, or FILE itself unless FILE is a FOLD
+// export (a project file must not overwrite it).
+std::string projectTarget(const Options& options) {
+    if (!options.output && isFoldFile(options.file)) {
+        throw UsageError("'" + options.file +
+                         "' is a FOLD export: give -o OUT.rfold to write the project");
+    }
+    return options.output.value_or(options.file);
 }
 
 // A frame of the motion by number, or a key frame's by its name.
@@ -238,7 +306,7 @@ Sampling samplingFor(const Project& project, const Options& options) {
 }
 
 int info(const Options& options, std::ostream& out) {
-    const Project project = readProjectFile(options.file);
+    const Project project = loadProject(options.file);
     const CreasePattern pattern(project.pattern, project.exportSampling.curveSegments);
     const CreasePatternSpec& spec = project.pattern;
     out << "Project      " << (project.title.empty() ? "(untitled)" : project.title) << '\n';
@@ -369,7 +437,7 @@ void printDetail(const FrameEvaluation& e, std::ostream& out) {
 }
 
 int evaluate(const Options& options, std::ostream& out) {
-    const Project project = readProjectFile(options.file);
+    const Project project = loadProject(options.file);
     const Sampling sampling = samplingFor(project, options);
     const std::vector<int> frames = selectedFrames(project, options);
     MotionEvaluationOptions evaluation;
@@ -424,13 +492,13 @@ int addKeyFrame(const Options& options, std::ostream& out) {
     if (!options.frame) {
         throw UsageError("add-keyframe needs the frame: --frame K");
     }
-    Project project = readProjectFile(options.file);
+    Project project = loadProject(options.file);
     const int frame = findFrame(project, *options.frame);
     // The editing sampling, as the GUI's "add current frame as key frame".
     const KeyFrame key = keyFrameFromFrame(project, frame, project.editSampling);
     const int index = project.keyFrameInsertionIndex(frame);
     project.keyFrames.insert(project.keyFrames.begin() + index, key);
-    const std::string target = options.output.value_or(options.file);
+    const std::string target = projectTarget(options);
     writeProjectFile(target, project);
     out << "frame " << frame << " is now key frame " << index << " ('" << key.name << "'); wrote "
         << target << '\n';
@@ -438,7 +506,7 @@ int addKeyFrame(const Options& options, std::ostream& out) {
 }
 
 int optimizePose(const Options& options, std::ostream& out) {
-    Project project = readProjectFile(options.file);
+    Project project = loadProject(options.file);
     const Sampling sampling = samplingFor(project, options);
     const SegmentBuilder builder = makeBuilder(project, sampling);
     PoseOptimizerOptions optimizerOptions;
@@ -473,66 +541,205 @@ int optimizePose(const Options& options, std::ostream& out) {
             << toString(result.start) << " / " << toString(result.stopReason) << '\n'
             << std::defaultfloat << std::setprecision(6);
     }
-    const std::string target = options.output.value_or(options.file);
+    const std::string target = projectTarget(options);
     writeProjectFile(target, project);
     out << "wrote " << target << '\n';
     return kOk;
 }
 
-std::string safeName(const std::string& name) {
-    std::string result;
-    for (char c : name) {
-        result += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+// What to export, from --format or else from the output file's extension.
+std::string exportFormat(const Options& options) {
+    if (options.format) {
+        return *options.format;
     }
-    return result.empty() ? "frame" : result;
+    std::string extension = std::filesystem::path(*options.output).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    for (const char* known : {".fold", ".obj", ".ply", ".stl", ".gltf", ".glb", ".svg", ".pdf"}) {
+        if (extension == known) {
+            return extension.substr(1);
+        }
+    }
+    if (extension == ".csv") {
+        throw UsageError(
+            "a .csv file can hold the metrics or the parameters: give --format "
+            "metrics-csv or --format parameters-csv");
+    }
+    throw UsageError("cannot tell the format from '" + *options.output +
+                     "': give --format (fold, obj, ply, stl, gltf, glb, svg, pdf, metrics-csv, "
+                     "parameters-csv, chart-svg, chart-png)");
+}
+
+// The frames a FOLD or mesh export writes: --frame K, --frames all|keys (--all-frames), or
+// by default the key frames.
+void selectExportFrames(const Project& project, const Options& options, ExportOptions& exported) {
+    if (options.allFrames || options.frames) {
+        exported.frames = selectedFrames(project, options);
+    } else if (options.frame && project.keyFrameAt(findFrame(project, *options.frame)) < 0) {
+        exported.frames = {findFrame(project, *options.frame)};
+    } else {
+        exported.keyFrames = selectedKeyFrames(project, options);
+    }
+}
+
+// Two numbers "WxH" (sizes of a chart in mm).
+std::pair<double, double> parseSize(const std::string& text, const std::string& option) {
+    const std::size_t x = text.find('x');
+    if (x != std::string::npos) {
+        try {
+            return {parseLength(text.substr(0, x), option),
+                    parseLength(text.substr(x + 1), option)};
+        } catch (const UsageError&) {
+        }
+    }
+    throw UsageError(option + " needs WIDTHxHEIGHT, e.g. 160x90 (got '" + text + "')");
+}
+
+// QPainter needs a QGuiApplication (fonts); without a display it runs on Qt's offscreen platform.
+void ensureGuiApplication() {
+    if (QGuiApplication::instance()) {
+        return;
+    }
+    if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY") &&
+        qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+    }
+    // Qt's note that it picked a runtime folder is noise on a command line.
+    static const QtMessageHandler previous = qInstallMessageHandler(
+        [](QtMsgType type, const QMessageLogContext& context, const QString& message) {
+            if (message.startsWith(QLatin1String("QStandardPaths:"))) {
+                return;
+            }
+            if (previous) {
+                previous(type, context, message);
+            } else {
+                std::cerr << message.toStdString() << '\n';
+            }
+        });
+    static int argc = 1;
+    static char name[] = "rotafold-cli";
+    static char* argv[] = {name, nullptr};
+    // Lives until the process ends: Qt's objects must not be torn down by static destructors.
+    static QGuiApplication* application = new QGuiApplication(argc, argv);
+    (void)application;
+}
+
+MotionEvaluator& evaluateAll(const Project& project, const Sampling& sampling,
+                             MotionEvaluator& evaluator) {
+    MotionEvaluationOptions evaluation;
+    evaluation.sampling = sampling;
+    evaluator.evaluate(project, evaluation);
+    return evaluator;
 }
 
 int exportCommand(const Options& options, std::ostream& out) {
-    if (!options.format) {
-        throw UsageError("export needs --format fold or --format obj");
-    }
-    if (*options.format != "fold" && *options.format != "obj") {
-        throw UsageError("unknown export format '" + *options.format + "' (use fold or obj)");
-    }
     if (!options.output) {
         throw UsageError("export needs an output file: -o OUT");
     }
-    const Project project = readProjectFile(options.file);
+    const std::string format = exportFormat(options);
+    const Project project = loadProject(options.file);
     const Sampling sampling = samplingFor(project, options);
-    if (*options.format == "fold") {
-        ExportOptions exportOptions;
-        if (options.allFrames) {
-            exportOptions.frames = selectedFrames(project, options);
-        } else if (options.frame && project.keyFrameAt(findFrame(project, *options.frame)) < 0) {
-            exportOptions.frames = {findFrame(project, *options.frame)};
-        } else {
-            exportOptions.keyFrames = selectedKeyFrames(project, options);
-        }
-        exportOptions.sampling = sampling;
-        exportOptions.creator = "Rotafold " ROTAFOLD_VERSION;
-        writeTextFileAtomically(*options.output, exportFold(project, exportOptions));
-        out << "wrote " << *options.output << " (FOLD 1.2, "
+    const std::filesystem::path target(*options.output);
+    ExportOptions exportOptions;
+    exportOptions.sampling = sampling;
+    exportOptions.creator = "Rotafold " ROTAFOLD_VERSION;
+
+    if (format == "fold") {
+        selectExportFrames(project, options, exportOptions);
+        writeTextFileAtomically(target, exportFold(project, exportOptions));
+        out << "wrote " << target.string() << " (FOLD 1.2, "
             << exportOptions.frames.size() + exportOptions.keyFrames.size()
             << " folded frame(s))\n";
         return kOk;
     }
-    if (options.allFrames) {
-        throw UsageError("--all-frames is for --format fold (an animation in one file)");
-    }
-    const std::vector<int> frames = selectedKeyFrames(project, options);
-    const std::filesystem::path target(*options.output);
-    for (int index : frames) {
-        std::filesystem::path path = target;
-        if (!options.frame) {
-            path = target.parent_path() /
-                   (target.stem().string() + "-" + std::to_string(index) + "-" +
-                    safeName(project.keyFrames[index].name) +
-                    (target.has_extension() ? target.extension().string() : ".obj"));
+    if (format == "obj" || format == "ply" || format == "stl" || format == "gltf" ||
+        format == "glb") {
+        selectExportFrames(project, options, exportOptions);
+        for (const auto& path :
+             exportMeshFiles(project, exportOptions, meshFormatFromName(format), target)) {
+            out << "wrote " << path.string() << '\n';
         }
-        writeTextFileAtomically(path, exportObj(project, index, sampling));
-        out << "wrote " << path.string() << '\n';
+        return kOk;
     }
-    return kOk;
+    if (format == "svg" || format == "pdf") {
+        if (options.frames || options.allFrames) {
+            throw UsageError("a crease pattern shows one frame's rulings: use --frame K");
+        }
+        PageSetup setup = pageSetupFromName(options.page.value_or("A4"));
+        if (options.landscape) {
+            std::swap(setup.widthMm, setup.heightMm);
+        }
+        setup.marginMm = options.margin.value_or(setup.marginMm);
+        setup.overlapMm = options.overlap.value_or(setup.overlapMm);
+        PrintStyle style;
+        const std::string styleName = options.style.value_or("colour");
+        if (styleName == "dashes") {
+            style.mountainValley = MountainValleyStyle::Dashes;
+        } else if (styleName != "colour" && styleName != "color") {
+            throw UsageError("--style takes colour or dashes (got '" + styleName + "')");
+        }
+        // The rulings of --frame K, by default of the last key frame (the folded target).
+        if (options.frame) {
+            exportOptions.frames = {findFrame(project, *options.frame)};
+        } else {
+            exportOptions.keyFrames = {static_cast<int>(project.keyFrames.size()) - 1};
+        }
+        const ExportedFrame frame = collectExportFrames(project, exportOptions).front();
+        const CreasePatternDrawing drawing =
+            creasePatternDrawing(project, frame, sampling, options.rulings);
+        const std::vector<VectorPage> pages = composePrintPages(drawing, setup, style);
+        const std::string title = project.title + " — crease pattern";
+        if (format == "pdf") {
+            ensureGuiApplication();
+            model::writeVectorPagesPdf(target, pages, QString::fromStdString(title),
+                                       QStringLiteral("Rotafold " ROTAFOLD_VERSION));
+            out << "wrote " << target.string() << " (PDF, " << pages.size() << " page(s) of "
+                << pages.front().widthMm << " x " << pages.front().heightMm << " mm)\n";
+            return kOk;
+        }
+        std::vector<int> numbers;
+        for (std::size_t k = 0; k < pages.size(); ++k) {
+            numbers.push_back(static_cast<int>(k) + 1);
+        }
+        const auto paths = seriesPaths(target, numbers, static_cast<int>(pages.size()) + 1);
+        for (std::size_t k = 0; k < pages.size(); ++k) {
+            writeTextFileAtomically(paths[k], vectorPageToSvg(pages[k], title));
+            out << "wrote " << paths[k].string() << '\n';
+        }
+        return kOk;
+    }
+    if (format == "metrics-csv" || format == "parameters-csv" || format == "chart-svg" ||
+        format == "chart-png") {
+        if (options.frame || options.frames || options.allFrames) {
+            throw UsageError(
+                "tables and charts cover every frame of the motion: drop --frame "
+                "and --frames");
+        }
+        MotionEvaluator evaluator;
+        evaluateAll(project, sampling, evaluator);
+        if (format == "metrics-csv") {
+            writeTextFileAtomically(target, metricsCsv(project, evaluator.frames()));
+        } else if (format == "parameters-csv") {
+            const CreasePattern pattern(project.pattern, sampling.curveSegments);
+            writeTextFileAtomically(
+                target, parametersCsv(project, evaluator.frames(), pattern.creaseLength()));
+        } else {
+            const auto [width, height] = parseSize(options.size.value_or("160x90"), "--size");
+            const VectorPage chart = metricsChartPage(project, evaluator.frames(), width, height);
+            if (format == "chart-svg") {
+                writeTextFileAtomically(target,
+                                        vectorPageToSvg(chart, project.title + " — metrics"));
+            } else {
+                ensureGuiApplication();
+                model::writeVectorPagePng(target, chart, options.dpi.value_or(150.0) / 25.4);
+            }
+        }
+        out << "wrote " << target.string() << " (" << project.motion.frameCount << " frames)\n";
+        return kOk;
+    }
+    throw UsageError("unknown export format '" + format +
+                     "' (use fold, obj, ply, stl, gltf, glb, svg, pdf, metrics-csv, "
+                     "parameters-csv, chart-svg or chart-png)");
 }
 
 }  // namespace

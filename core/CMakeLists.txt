@@ -10,7 +10,13 @@ add_library(rotafold_core STATIC
     src/boundary_fold.cpp
     src/evaluation.cpp
     src/gap.cpp
+    src/export_frames.cpp
+    src/fold_format.cpp
     src/mesh_export.cpp
+    src/crease_pattern_print.cpp
+    src/data_export.cpp
+    src/vector_page.cpp
+    src/metrics_chart_page.cpp
     src/project.cpp
     src/project_file.cpp
     src/metrics.cpp

@@ -27,6 +27,7 @@ add_executable(rotafold_core_tests
     core/curved_pattern_test.cpp
     core/keyframe_validity_test.cpp
     core/motion_test.cpp
+    core/export_test.cpp
 )
 set_target_properties(rotafold_core_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_core_tests PRIVATE rotafold_test_support GTest::gtest_main
@@ -52,7 +53,21 @@ target_link_libraries(rotafold_model_tests PRIVATE rotafold_test_support rotafol
                       GTest::gtest_main rotafold_warnings)
 gtest_discover_tests(rotafold_model_tests PROPERTIES LABELS model DISCOVERY_TIMEOUT 60)
 
+# PDF and PNG pages need a QGuiApplication: its main runs it on the offscreen platform.
+add_executable(rotafold_page_tests model/page_export_test.cpp)
+target_link_libraries(rotafold_page_tests PRIVATE rotafold_test_support rotafold::model
+                      GTest::gtest rotafold_warnings)
+gtest_discover_tests(rotafold_page_tests PROPERTIES LABELS model DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+
 if(ROTAFOLD_BUILD_GUI)
+  # Mesh exports read back by VTK's readers (no display needed).
+  add_executable(rotafold_mesh_readback_tests core/mesh_readback_test.cpp)
+  set_target_properties(rotafold_mesh_readback_tests PROPERTIES AUTOMOC OFF)
+  target_link_libraries(rotafold_mesh_readback_tests PRIVATE rotafold_test_support
+                        VTK::IOGeometry VTK::IOPLY GTest::gtest_main rotafold_warnings)
+  gtest_discover_tests(rotafold_mesh_readback_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
   add_executable(rotafold_ui_tests ui/ui_test_main.cpp ui/viewport_test.cpp ui/workbench_test.cpp)
   target_link_libraries(rotafold_ui_tests PRIVATE rotafold_test_support rotafold::ui Qt6::Test
                         GTest::gtest rotafold_warnings)

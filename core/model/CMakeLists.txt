@@ -4,6 +4,8 @@ add_library(rotafold_model STATIC
     include/rotafold/model/document.h
     src/commands.h
     src/document.cpp
+    include/rotafold/model/page_painter.h
+    src/page_painter.cpp
 )
 add_library(rotafold::model ALIAS rotafold_model)
 target_include_directories(rotafold_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,280 +1,383 @@
 #include "rotafold/mesh_export.h"
 
-#include <array>
-#include <cmath>
-#include <cstdio>
-#include <fstream>
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cstdint>
+#include <cstring>
+#include <iomanip>
+#include <limits>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <sstream>
 
-#include "rotafold/boundary_fold.h"
+#include "rotafold/atomic_file.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
-#include "rotafold/motion.h"
-#include "rotafold/segment_edges.h"
 
 namespace rotafold {
 
 namespace {
 
-// ordered_json keeps FOLD's keys in a readable order: file_ first, then frame_, then arrays.
-using json = nlohmann::ordered_json;
-constexpr double kDegrees = 180.0 / std::numbers::pi;
+static_assert(std::endian::native == std::endian::little,
+              "the binary mesh writers assume a little-endian machine");
 
-struct FrameMesh {
-    std::vector<std::vector<int>> faces;  // whole sheet, segment-major
-    std::vector<std::array<int, 2>> edges;
-    std::vector<EdgeKind> edgeKinds;
-    std::vector<double> edgeFoldAngles;  // [rad]
-    std::vector<Eigen::Vector2d> flat;
-    std::vector<Eigen::Vector3d> folded;
-    std::vector<int> vertexSegment;
+// Little-endian binary output (PLY, STL, glTF buffers).
+struct Bytes {
+    std::string data;
+    template <typename T>
+    void put(T value) {
+        char raw[sizeof(T)];
+        std::memcpy(raw, &value, sizeof(T));
+        data.append(raw, sizeof(T));
+    }
+    void putVector(const Eigen::Vector3d& v) {
+        put(static_cast<float>(v.x()));
+        put(static_cast<float>(v.y()));
+        put(static_cast<float>(v.z()));
+    }
+    void pad(std::size_t multiple, char fill) {
+        while (data.size() % multiple != 0) {
+            data.push_back(fill);
+        }
+    }
 };
 
-FrameMesh sheetMesh(const SegmentShape& shape, const CreasePattern& pattern,
-                    const SegmentPose& pose) {
-    const int segments = pattern.segmentCount();
-    const auto perSegment = static_cast<int>(shape.vertices2d.size());
-    const std::vector<SegmentEdge> edges = segmentEdges(shape, pattern, pose);
-    FrameMesh mesh;
-    for (int k = 0; k < segments; ++k) {
-        const double angle = pattern.segmentAngle() * k;
-        const Eigen::Matrix2d spin = Eigen::Rotation2Dd(angle).toRotationMatrix();
-        const Eigen::Isometry3d transform = segmentCopyTransform(pose, k, segments);
-        for (int v = 0; v < perSegment; ++v) {
-            mesh.flat.push_back(spin * shape.vertices2d[v]);
-            mesh.folded.push_back(transform * shape.vertices3d[v]);
-            mesh.vertexSegment.push_back(k);
+// Texture coordinates: the flat sheet in its bounding square, v upwards (OBJ, glTF flips below).
+std::vector<Eigen::Vector2d> textureCoordinates(const SheetMesh& mesh) {
+    Eigen::AlignedBox2d box;
+    for (const Eigen::Vector2d& p : mesh.flat) {
+        box.extend(p);
+    }
+    const double size = std::max(box.sizes().maxCoeff(), std::numeric_limits<double>::min());
+    std::vector<Eigen::Vector2d> uv;
+    uv.reserve(mesh.flat.size());
+    for (const Eigen::Vector2d& p : mesh.flat) {
+        uv.emplace_back((p - box.min()) / size);
+    }
+    return uv;
+}
+
+std::string describe(const MeshHeader& header) {
+    return "'" + header.title + "', " + header.frameTitle + " (frame " +
+           std::to_string(header.frame) + "), units mm";
+}
+
+std::string writeObj(const SheetMesh& mesh, const MeshHeader& header) {
+    std::ostringstream out;
+    out.precision(10);
+    out << "# " << header.creator << " OBJ export: " << describe(header) << "\n";
+    out << "# " << mesh.segmentCount << " segments, " << mesh.verticesPerSegment << " vertices and "
+        << mesh.faces.size() / std::max(1, mesh.segmentCount)
+        << " faces each; vt maps the flat sheet (its bounding square) to [0, 1]\n";
+    const std::vector<Eigen::Vector2d> uv = textureCoordinates(mesh);
+    for (std::size_t v = 0; v < mesh.folded.size(); ++v) {
+        const Eigen::Vector3d& p = mesh.folded[v];
+        out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    }
+    for (const Eigen::Vector2d& t : uv) {
+        out << "vt " << t.x() << ' ' << t.y() << '\n';
+    }
+    for (const Eigen::Vector3d& n : mesh.faceNormals) {
+        out << "vn " << n.x() << ' ' << n.y() << ' ' << n.z() << '\n';
+    }
+    int segment = -1;
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+        if (mesh.faceSegment[f] != segment) {
+            segment = mesh.faceSegment[f];
+            out << "g segment_" << segment << '\n';
         }
-        const int offset = k * perSegment;
-        for (const Face& face : shape.faces) {
-            std::vector<int> indices;
-            indices.reserve(face.vertexCount);
-            for (int v : shape.vertices(face)) {
-                indices.push_back(v + offset);
+        out << 'f';
+        for (int v : mesh.faces[f]) {
+            out << ' ' << v + 1 << '/' << v + 1 << '/' << f + 1;
+        }
+        out << '\n';
+    }
+    return out.str();
+}
+
+std::string writePly(const SheetMesh& mesh, const MeshHeader& header) {
+    std::ostringstream text;
+    text << "ply\nformat binary_little_endian 1.0\n";
+    text << "comment " << header.creator << " PLY export: " << describe(header) << '\n';
+    text << "element vertex " << mesh.folded.size() << '\n'
+         << "property float x\nproperty float y\nproperty float z\n"
+         << "property float texture_u\nproperty float texture_v\nproperty int segment\n";
+    text << "element face " << mesh.faces.size() << '\n'
+         << "property list uchar int vertex_indices\nproperty int segment\nend_header\n";
+    Bytes bytes;
+    bytes.data = text.str();
+    const std::vector<Eigen::Vector2d> uv = textureCoordinates(mesh);
+    for (std::size_t v = 0; v < mesh.folded.size(); ++v) {
+        bytes.putVector(mesh.folded[v]);
+        bytes.put(static_cast<float>(uv[v].x()));
+        bytes.put(static_cast<float>(uv[v].y()));
+        bytes.put(static_cast<std::int32_t>(mesh.vertexSegment[v]));
+    }
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+        ROTAFOLD_ASSERT(mesh.faces[f].size() <= 255, "a PLY face lists at most 255 vertices");
+        bytes.put(static_cast<std::uint8_t>(mesh.faces[f].size()));
+        for (int v : mesh.faces[f]) {
+            bytes.put(static_cast<std::int32_t>(v));
+        }
+        bytes.put(static_cast<std::int32_t>(mesh.faceSegment[f]));
+    }
+    return bytes.data;
+}
+
+std::string writeStl(const SheetMesh& mesh, const MeshHeader& header) {
+    Bytes bytes;
+    std::string title = header.creator + " STL export: " + describe(header);
+    title.resize(80, ' ');
+    if (title.rfind("solid", 0) == 0) {
+        title[0] = 'S';  // a binary STL must not start with "solid" (readers take it for ASCII)
+    }
+    bytes.data = title;
+    bytes.put(static_cast<std::uint32_t>(mesh.triangles.size()));
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const Eigen::Vector3i& tri = mesh.triangles[t];
+        const Eigen::Vector3d& a = mesh.folded[tri[0]];
+        const Eigen::Vector3d& b = mesh.folded[tri[1]];
+        const Eigen::Vector3d& c = mesh.folded[tri[2]];
+        const Eigen::Vector3d cross = (b - a).cross(c - a);
+        // The facet's own normal; a degenerate sliver takes its face's.
+        bytes.putVector(cross.norm() > 0.0 ? cross.normalized().eval()
+                                           : mesh.faceNormals[mesh.triangleFace[t]]);
+        bytes.putVector(a);
+        bytes.putVector(b);
+        bytes.putVector(c);
+        bytes.put(static_cast<std::uint16_t>(0));
+    }
+    return bytes.data;
+}
+
+std::string base64(const std::string& data) {
+    static const char* const kAlphabet =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((data.size() + 2) / 3 * 4);
+    for (std::size_t i = 0; i < data.size(); i += 3) {
+        const auto byte = [&](std::size_t k) {
+            return k < data.size() ? static_cast<unsigned char>(data[k]) : 0u;
+        };
+        const unsigned value = (byte(i) << 16) | (byte(i + 1) << 8) | byte(i + 2);
+        out.push_back(kAlphabet[(value >> 18) & 63]);
+        out.push_back(kAlphabet[(value >> 12) & 63]);
+        out.push_back(i + 1 < data.size() ? kAlphabet[(value >> 6) & 63] : '=');
+        out.push_back(i + 2 < data.size() ? kAlphabet[value & 63] : '=');
+    }
+    return out;
+}
+
+std::string writeGltf(const SheetMesh& mesh, const MeshHeader& header, bool binary) {
+    using json = nlohmann::ordered_json;
+    constexpr int kFloat = 5126, kUnsignedInt = 5125;
+    constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+    const std::vector<Eigen::Vector2d> uv = textureCoordinates(mesh);
+    Bytes buffer;
+    json bufferViews = json::array(), accessors = json::array(), meshes = json::array(),
+         nodes = json::array();
+    auto view = [&](std::size_t offset, int target) {
+        bufferViews.push_back({{"buffer", 0},
+                               {"byteOffset", offset},
+                               {"byteLength", buffer.data.size() - offset},
+                               {"target", target}});
+        return static_cast<int>(bufferViews.size()) - 1;
+    };
+    json children = json::array();
+    const int perSegment = mesh.verticesPerSegment;
+    for (int k = 0; k < mesh.segmentCount; ++k) {
+        const int first = k * perSegment;
+        Eigen::AlignedBox3d box;
+        std::size_t offset = buffer.data.size();
+        for (int v = first; v < first + perSegment; ++v) {
+            buffer.putVector(mesh.folded[v]);
+            box.extend(mesh.folded[v].cast<float>().cast<double>());
+        }
+        const int positionView = view(offset, kArrayBuffer);
+        offset = buffer.data.size();
+        for (int v = first; v < first + perSegment; ++v) {
+            buffer.put(static_cast<float>(uv[v].x()));
+            buffer.put(static_cast<float>(1.0 - uv[v].y()));  // glTF's v runs downwards
+        }
+        const int uvView = view(offset, kArrayBuffer);
+        offset = buffer.data.size();
+        std::size_t indexCount = 0;
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+            if (mesh.faceSegment[mesh.triangleFace[t]] != k) {
+                continue;
             }
-            mesh.faces.push_back(std::move(indices));
+            for (int c = 0; c < 3; ++c) {
+                buffer.put(static_cast<std::uint32_t>(mesh.triangles[t][c] - first));
+            }
+            indexCount += 3;
         }
-        for (const SegmentEdge& edge : edges) {
-            mesh.edges.push_back({edge.a + offset, edge.b + offset});
-            mesh.edgeKinds.push_back(edge.kind);
-            mesh.edgeFoldAngles.push_back(edge.foldAngle);
-        }
+        const int indexView = view(offset, kElementArrayBuffer);
+        const auto base = static_cast<int>(accessors.size());
+        accessors.push_back({{"bufferView", positionView},
+                             {"componentType", kFloat},
+                             {"count", perSegment},
+                             {"type", "VEC3"},
+                             {"min", {box.min().x(), box.min().y(), box.min().z()}},
+                             {"max", {box.max().x(), box.max().y(), box.max().z()}}});
+        accessors.push_back({{"bufferView", uvView},
+                             {"componentType", kFloat},
+                             {"count", perSegment},
+                             {"type", "VEC2"}});
+        accessors.push_back({{"bufferView", indexView},
+                             {"componentType", kUnsignedInt},
+                             {"count", indexCount},
+                             {"type", "SCALAR"}});
+        const std::string name = "segment_" + std::to_string(k);
+        meshes.push_back({{"name", name},
+                          {"primitives",
+                           {{{"attributes", {{"POSITION", base}, {"TEXCOORD_0", base + 1}}},
+                             {"indices", base + 2},
+                             {"material", 0},
+                             {"mode", 4}}}}});
+        nodes.push_back({{"name", name}, {"mesh", k}});
+        children.push_back(k);
     }
-    return mesh;
-}
-
-json coordinates2d(const std::vector<Eigen::Vector2d>& points) {
-    json array = json::array();
-    for (const Eigen::Vector2d& p : points) {
-        array.push_back({p.x(), p.y()});
+    // Millimetres to metres, and the model's z axis (the symmetry axis) up as glTF's y.
+    const double halfSqrt2 = std::sqrt(0.5);
+    nodes.push_back({{"name", header.title.empty() ? "Rotafold" : header.title},
+                     {"children", children},
+                     {"rotation", {-halfSqrt2, 0.0, 0.0, halfSqrt2}},
+                     {"scale", {0.001, 0.001, 0.001}}});
+    json root;
+    root["asset"] = {{"version", "2.0"},
+                     {"generator", header.creator},
+                     {"extras",
+                      {{"title", header.title},
+                       {"frame_title", header.frameTitle},
+                       {"frame", header.frame},
+                       {"units", "mm (scene scaled to m)"}}}};
+    root["scene"] = 0;
+    root["scenes"] = json::array({{{"nodes", {mesh.segmentCount}}}});
+    root["nodes"] = nodes;
+    root["meshes"] = meshes;
+    root["materials"] = json::array({{{"name", "paper"},
+                                      {"doubleSided", true},
+                                      {"pbrMetallicRoughness",
+                                       {{"baseColorFactor", {0.93, 0.90, 0.82, 1.0}},
+                                        {"metallicFactor", 0.0},
+                                        {"roughnessFactor", 0.9}}}}});
+    root["accessors"] = accessors;
+    root["bufferViews"] = bufferViews;
+    json bufferEntry = {{"byteLength", buffer.data.size()}};
+    if (!binary) {
+        bufferEntry["uri"] = "data:application/octet-stream;base64," + base64(buffer.data);
+        root["buffers"] = json::array({bufferEntry});
+        return root.dump(1) + "\n";
     }
-    return array;
-}
-
-json coordinates3d(const std::vector<Eigen::Vector3d>& points) {
-    json array = json::array();
-    for (const Eigen::Vector3d& p : points) {
-        array.push_back({p.x(), p.y(), p.z()});
-    }
-    return array;
-}
-
-// Assignments and fold angles [deg] with consistent signs: valley +, mountain −. The two signs
-// give each crease kind its assignment where the angle does not decide it (flat, or wrapped
-// past ±180° by a small penetration between segments).
-void assignEdges(const FrameMesh& mesh, double centralSign, double boundarySign, json& assignment,
-                 json& foldAngle) {
-    assignment = json::array();
-    foldAngle = json::array();
-    for (std::size_t e = 0; e < mesh.edges.size(); ++e) {
-        const EdgeKind kind = mesh.edgeKinds[e];
-        if (kind == EdgeKind::PaperEdge || kind == EdgeKind::Ruling) {
-            assignment.push_back(kind == EdgeKind::PaperEdge ? "B" : "F");
-            foldAngle.push_back(0.0);
-            continue;
-        }
-        const double expected = kind == EdgeKind::CentralCrease ? centralSign : boundarySign;
-        double degrees = mesh.edgeFoldAngles[e] * kDegrees;
-        if (degrees * expected < 0.0 && std::abs(degrees) > 90.0) {
-            degrees = 180.0 * expected;  // wrapped: the crease is folded flat (±180°)
-        }
-        const double sign = degrees != 0.0 ? (degrees > 0.0 ? 1.0 : -1.0) : expected;
-        assignment.push_back(sign > 0.0 ? "V" : "M");
-        foldAngle.push_back(degrees);
-    }
-}
-
-double signOf(double x, double fallback) {
-    return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : fallback);
+    root["buffers"] = json::array({bufferEntry});
+    // GLB: header, a JSON chunk padded with spaces, a BIN chunk padded with zeros.
+    Bytes jsonChunk;
+    jsonChunk.data = root.dump();
+    jsonChunk.pad(4, ' ');
+    buffer.pad(4, '\0');
+    Bytes glb;
+    glb.put(static_cast<std::uint32_t>(0x46546C67));  // "glTF"
+    glb.put(static_cast<std::uint32_t>(2));
+    glb.put(static_cast<std::uint32_t>(12 + 8 + jsonChunk.data.size() + 8 + buffer.data.size()));
+    glb.put(static_cast<std::uint32_t>(jsonChunk.data.size()));
+    glb.put(static_cast<std::uint32_t>(0x4E4F534A));  // "JSON"
+    glb.data += jsonChunk.data;
+    glb.put(static_cast<std::uint32_t>(buffer.data.size()));
+    glb.put(static_cast<std::uint32_t>(0x004E4942));  // "BIN\0"
+    glb.data += buffer.data;
+    return glb.data;
 }
 
 }  // namespace
 
-std::string exportFold(const Project& project, const ExportOptions& options) {
-    project.validate();
-    if (options.keyFrames.empty() && options.frames.empty()) {
-        throw InvalidInputError("nothing to export: no frame selected");
+MeshFormat meshFormatFromName(std::string name) {
+    if (!name.empty() && name.front() == '.') {
+        name.erase(0, 1);
     }
-    const SegmentBuilder builder = makeBuilder(project, options.sampling);
-    // What each exported frame is: a key frame as stored, or a frame of the evaluated motion
-    // (interpolated, its pose re-optimised when the project says so).
-    struct Exported {
-        std::string title;
-        int keyIndex = -1;
-        int frame = 0;
-        FoldParameters fold;
-        SegmentPose pose;
-        SegmentShape shape;
-    };
-    std::vector<Exported> exported;
-    if (!options.frames.empty()) {
-        MotionEvaluationOptions evaluation;
-        evaluation.sampling = options.sampling;
-        evaluation.measureCollisions = false;
-        evaluation.onlyFrames = options.frames;
-        MotionEvaluator evaluator;
-        if (evaluator.evaluate(project, evaluation, options.cancel, options.progress).cancelled) {
-            throw CancelledError();
-        }
-        for (int f : options.frames) {
-            const FrameResult& result = evaluator.frames()[f];
-            const int key = result.state.keyIndex;
-            exported.push_back(
-                {key >= 0 ? project.keyFrames[key].name : "frame " + std::to_string(f), key, f,
-                 result.state.fold, result.pose, result.evaluation.shape});
-        }
-    } else {
-        for (int index : options.keyFrames) {
-            const KeyFrame& key = project.keyFrames.at(index);
-            exported.push_back({key.name, index, key.frame, key.fold, key.pose,
-                                buildKeyFrame(builder, project, index)});
-        }
-    }
-    const CreasePattern& pattern = builder.pattern();
-    const int last = static_cast<int>(project.keyFrames.size()) - 1;
-
-    // Mountain/valley of each crease from the motion: the central crease by the final fold, the
-    // boundary creases by the first key frame where they are clearly folded but not flat-folded.
-    double centralSign = 0.0;
-    for (double rho : project.keyFrames[last].fold.foldAngle) {
-        centralSign += rho;
-    }
-    centralSign = signOf(centralSign, 1.0);
-    double boundarySign = 0.0;
-    const double middle = 0.5 * project.pattern.boundaryLength;
-    for (int k = 0; k <= last && boundarySign == 0.0; ++k) {
-        const SegmentShape shape = buildKeyFrame(builder, project, k);
-        const double fold =
-            boundaryFoldAngle(shape, project.keyFrames[k].pose, pattern.segmentCount(), middle);
-        if (std::abs(fold) * kDegrees > 1.0 && std::abs(fold) * kDegrees < 150.0) {
-            boundarySign = signOf(fold, -1.0);
-        }
-    }
-    if (boundarySign == 0.0) {
-        boundarySign = -centralSign;
-    }
-
-    std::vector<FrameMesh> meshes;
-    for (const Exported& frame : exported) {
-        meshes.push_back(sheetMesh(frame.shape, pattern, frame.pose));
-    }
-    // The crease pattern is meshed as the last exported frame (the folded target).
-    const FrameMesh& top = meshes.back();
-    json root;
-    root["file_spec"] = 1.2;
-    root["file_creator"] = options.creator;
-    root["file_title"] = project.title;
-    root["file_classes"] = json::array({exported.size() > 1 ? "animation" : "singleModel"});
-    root["frame_title"] = "crease pattern";
-    root["frame_classes"] = json::array({"creasePattern"});
-    root["frame_attributes"] = json::array({"2D"});
-    root["frame_unit"] = "mm";
-    root["vertices_coords"] = coordinates2d(top.flat);
-    root["faces_vertices"] = top.faces;
-    root["edges_vertices"] = top.edges;
-    json assignment, foldAngle;
-    assignEdges(top, centralSign, boundarySign, assignment, foldAngle);
-    root["edges_assignment"] = assignment;
-    root["edges_foldAngle"] = foldAngle;
-    root["rotafold:vertices_segment"] = top.vertexSegment;
-    root["rotafold:segments"] = project.pattern.segmentCount;
-
-    json frames = json::array();
-    for (std::size_t f = 0; f < meshes.size(); ++f) {
-        const FrameMesh& mesh = meshes[f];
-        const Exported& key = exported[f];
-        json frame;
-        frame["frame_title"] = key.title;
-        frame["frame_inherit"] = true;
-        frame["frame_parent"] = 0;
-        frame["frame_classes"] = json::array({"foldedForm"});
-        frame["frame_attributes"] = json::array({"3D"});
-        frame["vertices_coords"] = coordinates3d(mesh.folded);
-        if (mesh.faces != top.faces || mesh.edges != top.edges) {
-            // Rulings end elsewhere in this frame, so its mesh has its own vertices and faces.
-            frame["faces_vertices"] = mesh.faces;
-            frame["edges_vertices"] = mesh.edges;
-            frame["rotafold:vertices_flatCoords"] = coordinates2d(mesh.flat);
-            frame["rotafold:vertices_segment"] = mesh.vertexSegment;
-        }
-        assignEdges(mesh, centralSign, boundarySign, assignment, foldAngle);
-        frame["edges_assignment"] = assignment;
-        frame["edges_foldAngle"] = foldAngle;
-        if (key.keyIndex >= 0) {
-            frame["rotafold:key_frame_index"] = key.keyIndex;
-        }
-        frame["rotafold:frame"] = key.frame;
-        frame["rotafold:time"] = project.frameTime(key.frame);
-        const Eigen::Quaterniond& q = key.pose.rotation;
-        frame["rotafold:pose"] =
-            json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                 {"translation_mm",
-                  {key.pose.translation.x(), key.pose.translation.y(), key.pose.translation.z()}}};
-        frame["rotafold:fold_angle_rad"] = key.fold.foldAngle;
-        frame["rotafold:torsion_per_mm"] = key.fold.torsion;
-        frames.push_back(std::move(frame));
-    }
-    root["file_frames"] = frames;
-    // Compact: a pretty-printed file puts every coordinate on a line of its own.
-    return root.dump() + "\n";
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (name == "obj")
+        return MeshFormat::Obj;
+    if (name == "ply")
+        return MeshFormat::Ply;
+    if (name == "stl")
+        return MeshFormat::Stl;
+    if (name == "gltf")
+        return MeshFormat::Gltf;
+    if (name == "glb")
+        return MeshFormat::Glb;
+    throw InvalidInputError("unknown mesh format '" + name + "' (use obj, ply, stl, gltf or glb)");
 }
 
-std::string exportObj(const Project& project, int keyFrame, const Sampling& sampling) {
-    project.validate();
-    const SegmentBuilder builder = makeBuilder(project, sampling);
-    const SegmentShape shape = buildKeyFrame(builder, project, keyFrame);
-    const KeyFrame& key = project.keyFrames[keyFrame];
-    const int segments = project.pattern.segmentCount;
-    std::ostringstream out;
-    out.precision(10);
-    out << "# Rotafold OBJ export: '" << project.title << "', key frame '" << key.name
-        << "', units mm\n";
-    out << "# " << segments << " segments, " << shape.vertices3d.size() << " vertices and "
-        << shape.faces.size() << " faces each\n";
-    const auto perSegment = static_cast<int>(shape.vertices3d.size());
-    for (int k = 0; k < segments; ++k) {
-        const Eigen::Isometry3d transform = segmentCopyTransform(key.pose, k, segments);
-        out << "g segment_" << k << "\n";
-        for (const Eigen::Vector3d& v : shape.vertices3d) {
-            const Eigen::Vector3d p = transform * v;
-            out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-        }
-        for (const Face& face : shape.faces) {
-            const Eigen::Vector3d normal = transform.linear() * faceNormal(shape, face);
-            out << "vn " << normal.x() << ' ' << normal.y() << ' ' << normal.z() << '\n';
-        }
-        for (std::size_t f = 0; f < shape.faces.size(); ++f) {
-            out << 'f';
-            const auto normalIndex = k * shape.faces.size() + f + 1;
-            for (int v : shape.vertices(shape.faces[f])) {
-                out << ' ' << (k * perSegment + v + 1) << "//" << normalIndex;
-            }
-            out << '\n';
-        }
+const char* meshFormatExtension(MeshFormat format) {
+    switch (format) {
+        case MeshFormat::Obj:
+            return ".obj";
+        case MeshFormat::Ply:
+            return ".ply";
+        case MeshFormat::Stl:
+            return ".stl";
+        case MeshFormat::Gltf:
+            return ".gltf";
+        case MeshFormat::Glb:
+            return ".glb";
     }
-    return out.str();
+    return ".obj";
+}
+
+std::string writeMesh(const SheetMesh& mesh, MeshFormat format, const MeshHeader& header) {
+    switch (format) {
+        case MeshFormat::Obj:
+            return writeObj(mesh, header);
+        case MeshFormat::Ply:
+            return writePly(mesh, header);
+        case MeshFormat::Stl:
+            return writeStl(mesh, header);
+        case MeshFormat::Gltf:
+            return writeGltf(mesh, header, false);
+        case MeshFormat::Glb:
+            return writeGltf(mesh, header, true);
+    }
+    return {};
+}
+
+std::vector<std::filesystem::path> seriesPaths(const std::filesystem::path& path,
+                                               const std::vector<int>& frames, int frameCount) {
+    if (frames.size() <= 1) {
+        return {path};
+    }
+    const int width = static_cast<int>(std::to_string(std::max(1, frameCount - 1)).size());
+    std::vector<std::filesystem::path> paths;
+    for (int frame : frames) {
+        std::ostringstream name;
+        name << path.stem().string() << '-' << std::setw(std::max(4, width)) << std::setfill('0')
+             << frame << path.extension().string();
+        paths.push_back(path.parent_path() / name.str());
+    }
+    return paths;
+}
+
+std::vector<std::filesystem::path> exportMeshFiles(const Project& project,
+                                                   const ExportOptions& options, MeshFormat format,
+                                                   const std::filesystem::path& path) {
+    const std::vector<ExportedFrame> frames = collectExportFrames(project, options);
+    const CreasePattern pattern(project.pattern, options.sampling.curveSegments);
+    std::vector<int> numbers;
+    for (const ExportedFrame& frame : frames) {
+        numbers.push_back(frame.frame);
+    }
+    const std::vector<std::filesystem::path> paths =
+        seriesPaths(path, numbers, project.motion.frameCount);
+    // Everything is built before the first file is written: a failure leaves no partial series.
+    std::vector<std::string> files;
+    for (const ExportedFrame& frame : frames) {
+        const MeshHeader header{options.creator, project.title, frame.title, frame.frame};
+        files.push_back(writeMesh(sheetMesh(frame.shape, pattern, frame.pose), format, header));
+    }
+    for (std::size_t k = 0; k < files.size(); ++k) {
+        writeFileAtomically(paths[k], files[k]);
+    }
+    return paths;
 }
 
 }  // namespace rotafold

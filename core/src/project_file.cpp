@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "rotafold/error.h"
-#include "rotafold/mesh_export.h"
+#include "rotafold/atomic_file.h"
 
 namespace rotafold {
 

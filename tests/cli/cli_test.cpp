@@ -211,13 +211,24 @@ TEST(Cli, ExportFoldAllFramesIsAnAnimation) {
     EXPECT_EQ(frames[60]["frame_title"], "dome");
     EXPECT_EQ(frames[61]["frame_title"], "frame 61");
     EXPECT_EQ(frames[61].count("rotafold:key_frame_index"), 0u);
-    // One interpolated frame alone; --all-frames is for FOLD only.
+    // The FOLD file opens as the project it came from; changing it needs a project file.
+    const Result info = run({"info", out.string()});
+    ASSERT_EQ(info.code, 0) << info.err;
+    EXPECT_NE(info.out.find("Key frames   8"), std::string::npos);
+    EXPECT_EQ(run({"add-keyframe", out.string(), "--frame", "30"}).code, 2);
+    // One interpolated frame alone.
     const fs::path one = scratch("frame-30.fold");
     ASSERT_EQ(
         run({"export", kExample, "--format", "fold", "--frame", "30", "-o", one.string()}).code, 0);
     EXPECT_EQ(readJsonFile(one)["file_frames"].size(), 1u);
-    EXPECT_EQ(run({"export", kExample, "--format", "obj", "--all-frames", "-o", one.string()}).code,
-              2);
+    // Meshes of several frames are a numbered series.
+    const fs::path series = scratch("series.ply");
+    ASSERT_EQ(
+        run({"export", kExample, "--frames", "keys", "--samples", "9", "-o", series.string()}).code,
+        0);
+    for (const char* name : {"series-0000.ply", "series-0060.ply", "series-0119.ply"}) {
+        EXPECT_TRUE(fs::exists(series.parent_path() / name)) << name;
+    }
 }
 
 TEST(Cli, AddKeyframeTurnsAnInterpolatedFrameIntoAKeyFrame) {
@@ -246,7 +257,7 @@ TEST(Cli, ExportObjWritesOneFilePerKeyFrame) {
     const fs::path out = scratch("sphere.obj");
     const Result r = run({"export", kExample, "--format", "obj", "-o", out.string()});
     ASSERT_EQ(r.code, 0) << r.err;
-    for (const char* name : {"sphere-0-flat.obj", "sphere-1-dome.obj", "sphere-7-closed.obj"}) {
+    for (const char* name : {"sphere-0000.obj", "sphere-0060.obj", "sphere-0119.obj"}) {
         std::ifstream in(out.parent_path() / name);
         ASSERT_TRUE(in) << name;
         int vertices = 0, normals = 0, faces = 0, groups = 0;
@@ -356,7 +367,10 @@ TEST(Cli, ExitCodes) {
     EXPECT_EQ(run({"info"}).code, 2);
     EXPECT_EQ(run({"evaluate", kExample, "--bogus"}).code, 2);
     EXPECT_EQ(run({"evaluate", kExample, "--samples", "zero"}).code, 2);
-    EXPECT_EQ(run({"export", kExample, "--format", "stl", "-o", "x"}).code, 2);
+    EXPECT_EQ(run({"export", kExample, "--format", "3ds", "-o", "x"}).code, 2);
+    EXPECT_EQ(run({"export", kExample, "-o", "table.csv"}).code, 2);  // which table?
+    EXPECT_EQ(run({"export", kExample, "-o", "x.svg", "--page", "B7"}).code, 1);
+    EXPECT_EQ(run({"export", kExample, "-o", "x.svg", "--style", "wavy"}).code, 2);
     const Result missing = run({"info", "/nonexistent/file.rfold"});
     EXPECT_EQ(missing.code, 1);
     EXPECT_NE(missing.err.find("cannot open"), std::string::npos);
@@ -372,4 +386,42 @@ TEST(Cli, ExitCodes) {
 }
 
 }  // namespace
+TEST(Cli, ExportsTheCreasePatternTablesAndChart) {
+    // The crease pattern: tiled SVG pages, a one-page PDF of the sheet's size.
+    const fs::path svg = scratch("pattern.svg");
+    Result r = run(
+        {"export", kExample, "-o", svg.string(), "--page", "A4", "--rulings", "--samples", "21"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* name : {"pattern-0001.svg", "pattern-0004.svg"}) {
+        EXPECT_TRUE(fs::exists(svg.parent_path() / name)) << name;
+    }
+    const fs::path pdf = scratch("pattern.pdf");
+    r = run({"export", kExample, "-o", pdf.string(), "--page", "fit", "--style", "dashes",
+             "--samples", "21"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("1 page(s) of 366.41 x 430 mm"), std::string::npos) << r.out;
+    std::ifstream in(pdf, std::ios::binary);
+    std::string head(5, '\0');
+    in.read(head.data(), 5);
+    EXPECT_EQ(head, "%PDF-");
+    // Tables and the chart cover every frame.
+    const fs::path metrics = scratch("metrics.csv");
+    r = run(
+        {"export", kExample, "--format", "metrics-csv", "--samples", "21", "-o", metrics.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream table(metrics);
+    int lines = 0;
+    for (std::string line; std::getline(table, line);) {
+        ++lines;
+    }
+    EXPECT_EQ(lines, 121);
+    const fs::path chart = scratch("chart.png");
+    r = run({"export", kExample, "--format", "chart-png", "--samples", "21", "--dpi", "96", "-o",
+             chart.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_GT(fs::file_size(chart), 1000u);
+    EXPECT_EQ(
+        run({"export", kExample, "--format", "chart-svg", "--frame", "3", "-o", "c.svg"}).code, 2);
+}
+
 }  // namespace rotafold

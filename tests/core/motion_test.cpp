@@ -7,7 +7,7 @@
 
 #include "core/test_support.h"
 #include "rotafold/error.h"
-#include "rotafold/mesh_export.h"
+#include "rotafold/fold_format.h"
 #include "rotafold/motion.h"
 #include "rotafold/project_file.h"
 

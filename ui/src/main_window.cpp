@@ -31,6 +31,7 @@
 #include "rotafold/atomic_file.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
+#include "rotafold/fold_format.h"
 #include "rotafold/mesh_export.h"
 #include "rotafold/model/document.h"
 #include "rotafold/motion.h"
@@ -604,7 +605,11 @@ bool MainWindow::startExport(const QString& path, ExportKind kind) {
                                            const BackgroundTask::Progress& progress) {
             std::string text;
             if (kind == ExportKind::ObjCurrentKeyFrame) {
-                text = exportObj(*snapshot, currentKey, snapshot->exportSampling);
+                ExportOptions options;
+                options.sampling = snapshot->exportSampling;
+                options.keyFrames = {currentKey};
+                exportMeshFiles(*snapshot, options, MeshFormat::Obj, path.toStdString());
+                return;
             } else {
                 ExportOptions options;
                 options.sampling = snapshot->exportSampling;
