@@ -5,6 +5,12 @@ target_compile_definitions(rotafold_cli_lib PRIVATE ROTAFOLD_VERSION="${PROJECT_
 target_link_libraries(rotafold_cli_lib PUBLIC rotafold::core rotafold::model
                       PRIVATE nlohmann_json::nlohmann_json rotafold_warnings)
 
+if(ROTAFOLD_BUILD_GUI)
+  # Animations render offscreen through VTK; a build without it says so.
+  target_link_libraries(rotafold_cli_lib PRIVATE rotafold::render)
+  target_compile_definitions(rotafold_cli_lib PRIVATE ROTAFOLD_HAVE_RENDER=1)
+endif()
+
 add_executable(rotafold-cli cli_main.cpp)
 target_link_libraries(rotafold-cli PRIVATE rotafold_cli_lib rotafold_warnings)
 install(TARGETS rotafold-cli RUNTIME DESTINATION bin COMPONENT applications)

@@ -21,6 +21,9 @@
 #include "rotafold/mesh_export.h"
 #include "rotafold/metrics_chart_page.h"
 #include "rotafold/model/page_painter.h"
+#ifdef ROTAFOLD_HAVE_RENDER
+#include "rotafold/render/animation_export.h"
+#endif
 #include "rotafold/motion.h"
 #include "rotafold/pose_optimizer.h"
 #include "rotafold/project_file.h"
@@ -68,6 +71,11 @@ const char* const kUsageText =
     "                                 metrics-csv, parameters-csv  a table of every frame\n"
     "                                 chart-svg, chart-png  the metrics chart\n"
     "                                       [--size WxH (mm, default 160x90)] [--dpi D]\n"
+    "                                 png (a numbered sequence), gif, video (.mp4, .mkv,\n"
+    "                                       .webm, .ogv)  the motion rendered from the default\n"
+    "                                       view [--resolution WxH (pixels, default 960x720)]\n"
+    "                                       [--fps F (default 24)] [--frames all|keys];\n"
+    "                                       needs a display: run under xvfb-run -a\n"
     "\n"
     "FILE is a project (.rfold) or a FOLD file that Rotafold exported (.fold: its project is\n"
     "imported; commands that change the project then need -o OUT.rfold).\n"
@@ -107,6 +115,9 @@ struct Options {
     bool rulings = false;
     std::optional<std::string> size;
     std::optional<double> dpi;
+    // Animations.
+    std::optional<std::string> resolution;
+    std::optional<double> fps;
 };
 
 double parseLength(const std::string& text, const std::string& option) {
@@ -187,6 +198,10 @@ Options parse(const std::vector<std::string>& arguments) {
             options.size = value();
         } else if (a == "--dpi") {
             options.dpi = parseLength(value(), a);
+        } else if (a == "--resolution") {
+            options.resolution = value();
+        } else if (a == "--fps") {
+            options.fps = parseLength(value(), a);
         } else if (!a.empty() && a[0] == '-') {
             throw UsageError("unknown option '" + a + "'");
         } else {
@@ -560,6 +575,16 @@ std::string exportFormat(const Options& options) {
             return extension.substr(1);
         }
     }
+    for (const char* video : {".gif", ".mp4", ".mkv", ".webm", ".ogv"}) {
+        if (extension == video) {
+            return extension == ".gif" ? "gif" : "video";
+        }
+    }
+    if (extension == ".png") {
+        throw UsageError(
+            "a .png file can be the animation (a numbered sequence) or the metrics "
+            "chart: give --format png or --format chart-png");
+    }
     if (extension == ".csv") {
         throw UsageError(
             "a .csv file can hold the metrics or the parameters: give --format "
@@ -630,6 +655,50 @@ MotionEvaluator& evaluateAll(const Project& project, const Sampling& sampling,
     evaluation.sampling = sampling;
     evaluator.evaluate(project, evaluation);
     return evaluator;
+}
+
+int exportAnimationCommand(const Project& project, const Sampling& sampling, const Options& options,
+                           const std::string& format, const std::filesystem::path& target,
+                           std::ostream& out) {
+#ifdef ROTAFOLD_HAVE_RENDER
+    render::AnimationOptions animation;
+    if (options.resolution) {
+        const auto [width, height] = parseSize(*options.resolution, "--resolution");
+        animation.width = static_cast<int>(width);
+        animation.height = static_cast<int>(height);
+        if (animation.width != width || animation.height != height) {
+            throw UsageError("--resolution takes whole pixels, e.g. 960x720");
+        }
+    }
+    animation.framesPerSecond = options.fps.value_or(animation.framesPerSecond);
+    if (options.frame) {
+        throw UsageError("an animation shows several frames: use --frames all|keys");
+    }
+    animation.frames = selectedFrames(project, options);
+    const render::AnimationFormat kind = format == "png"   ? render::AnimationFormat::PngSequence
+                                         : format == "gif" ? render::AnimationFormat::Gif
+                                                           : render::AnimationFormat::Video;
+    if (kind == render::AnimationFormat::Video) {
+        render::animationFormatFor(target);  // a video container the extension names
+    }
+    const auto paths = render::exportAnimation(project, kind, target, sampling, animation);
+    out << "wrote "
+        << (paths.size() == 1 ? paths.front().string()
+                              : paths.front().string() + " … " + paths.back().string())
+        << " (" << animation.frames.size() << " frames, " << animation.width << " x "
+        << animation.height << " pixels, " << animation.framesPerSecond << " fps)\n";
+    return kOk;
+#else
+    (void)project;
+    (void)sampling;
+    (void)options;
+    (void)format;
+    (void)target;
+    (void)out;
+    throw Error(
+        "this build of rotafold-cli has no renderer (it was built without VTK): "
+        "animations cannot be exported");
+#endif
 }
 
 int exportCommand(const Options& options, std::ostream& out) {
@@ -737,9 +806,12 @@ int exportCommand(const Options& options, std::ostream& out) {
         out << "wrote " << target.string() << " (" << project.motion.frameCount << " frames)\n";
         return kOk;
     }
+    if (format == "png" || format == "gif" || format == "video") {
+        return exportAnimationCommand(project, sampling, options, format, target, out);
+    }
     throw UsageError("unknown export format '" + format +
                      "' (use fold, obj, ply, stl, gltf, glb, svg, pdf, metrics-csv, "
-                     "parameters-csv, chart-svg or chart-png)");
+                     "parameters-csv, chart-svg, chart-png, png, gif or video)");
 }
 
 }  // namespace

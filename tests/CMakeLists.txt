@@ -68,6 +68,23 @@ if(ROTAFOLD_BUILD_GUI)
                         VTK::IOGeometry VTK::IOPLY GTest::gtest_main rotafold_warnings)
   gtest_discover_tests(rotafold_mesh_readback_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
+  # Animations render offscreen: they need a display (Xvfb), like the GUI tests.
+  find_package(GIF REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(TEST_FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+  add_executable(rotafold_render_tests ui/animation_test.cpp)
+  set_target_properties(rotafold_render_tests PROPERTIES AUTOMOC OFF)
+  target_link_libraries(rotafold_render_tests PRIVATE rotafold_test_support rotafold::render
+                        GIF::GIF PkgConfig::TEST_FFMPEG GTest::gtest_main rotafold_warnings)
+  gtest_discover_tests(rotafold_render_tests PROPERTIES LABELS ui DISCOVERY_TIMEOUT 60 TIMEOUT 120)
+  # Without a display the CLI says what to do instead of failing somewhere in OpenGL.
+  add_test(NAME cli.animation_without_display
+           COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY
+                   $<TARGET_FILE:rotafold-cli> export ${ROTAFOLD_TEST_DATA_DIR}/export/tiny-sphere.rfold
+                   -o ${CMAKE_CURRENT_BINARY_DIR}/no-display.gif)
+  set_tests_properties(cli.animation_without_display PROPERTIES LABELS cli WILL_FAIL FALSE
+                       PASS_REGULAR_EXPRESSION "needs a display.*xvfb-run")
+
   add_executable(rotafold_ui_tests ui/ui_test_main.cpp ui/viewport_test.cpp ui/workbench_test.cpp)
   target_link_libraries(rotafold_ui_tests PRIVATE rotafold_test_support rotafold::ui Qt6::Test
                         GTest::gtest rotafold_warnings)

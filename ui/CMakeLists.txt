@@ -24,7 +24,7 @@ add_library(rotafold::ui ALIAS rotafold_ui)
 target_include_directories(rotafold_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(rotafold_ui PRIVATE ROTAFOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(rotafold_ui
-    PUBLIC rotafold::model Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
+    PUBLIC rotafold::model rotafold::render Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
     PRIVATE Qt6::OpenGL ${VTK_LIBRARIES} rotafold_warnings)
 # Without autoinit VTK's OpenGL factories are missing and the view renders all black.
 vtk_module_autoinit(TARGETS rotafold_ui MODULES ${VTK_LIBRARIES})

@@ -11,6 +11,7 @@
 
 #include "rotafold/crease_pattern.h"
 #include "rotafold/metrics.h"
+#include "rotafold/render/segment_scene.h"
 #include "rotafold/segment_pose.h"
 #include "rotafold/segment_shape.h"
 
@@ -20,23 +21,8 @@ namespace rotafold::ui {
 // buffered, RGBA8, depth 24, no multisampling). Call before the QApplication is created.
 void setDefaultSurfaceFormat();
 
-// What is wrong with a frame, drawn over the paper: crossing rulings, colliding faces, and the
-// boundary creases coloured by the local gap to the neighbouring segment.
-struct FrameDiagnostics {
-    std::vector<RulingCrossing> crossings;
-    std::vector<int> collidingFaces;   // faces of the segment (every copy, by symmetry)
-    std::vector<double> gapArcLength;  // u of each gap sample along B+ [mm]
-    std::vector<double> gapDistance;   // the gap there [mm]
-    bool showGap = true;               // colour B+ by gap (with a legend) instead of by fold
-};
-
-// How the segments are drawn (View ▸ display options).
-struct DisplayOptions {
-    enum class OtherSegments { Solid, Wireframe, Hidden };  // Hidden: the paper's "ONE" mode
-    int highlighted = 0;  // the segment drawn with its rulings (and tinted)
-    OtherSegments others = OtherSegments::Solid;
-    bool rulingsOnAll = false;  // draw the rulings of every copy, not only the highlighted one
-};
+using FrameDiagnostics = render::FrameDiagnostics;
+using DisplayOptions = render::DisplayOptions;
 
 class Viewport3D : public QOpenGLWidget {
     Q_OBJECT
@@ -77,6 +63,9 @@ public:
     // Fits the camera to the scene, looking from the default direction.
     void resetCamera();
     void setViewDirection(const Eigen::Vector3d& towardsViewer, const Eigen::Vector3d& up);
+    // The camera as it is now (the animation export renders from it), and setting it back.
+    render::CameraView cameraView() const;
+    void setCameraView(const render::CameraView& view);
 
     // The segment under a widget position, or -1 (a ray cast: no rendering needed).
     int pickSegment(const QPoint& position) const;
