@@ -5,6 +5,7 @@
 #include <QDeadlineTimer>
 #include <QDir>
 #include <QDockWidget>
+#include <QFileInfo>
 #include <QLocale>
 #include <QMessageBox>
 #include <QScrollArea>
@@ -15,6 +16,7 @@
 #include <string_view>
 
 #include "rotafold/model/document.h"
+#include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/main_window.h"
 #include "rotafold/ui/viewport_3d.h"
 
@@ -113,6 +115,17 @@ int saveScreenshots(rotafold::ui::MainWindow& window, rotafold::model::Document&
             ok = picture.save(folder + "/pane-" + name.toLower() + ".png") && ok;
         }
     }
+    // File ▸ Export… as it opens for a printed crease pattern.
+    rotafold::ui::ExportDialog dialog(
+        QDir::homePath(), QFileInfo(document.displayName()).completeBaseName(), &window);
+    rotafold::ui::ExportRequest print;
+    print.kind = rotafold::ui::ExportRequest::Kind::CreasePattern;
+    print.rulings = true;
+    dialog.setRequest(print);
+    dialog.show();
+    processEventsFor(200);
+    ok = dialog.grab().save(folder + "/export-dialog.png") && ok;
+    dialog.hide();
     if (!ok) {
         std::fprintf(stderr, "rotafold: could not write the pictures into %s\n",
                      qPrintable(folder));

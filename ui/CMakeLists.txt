@@ -5,6 +5,7 @@ add_library(rotafold_ui STATIC
     include/rotafold/ui/background_task.h
     include/rotafold/ui/control_panel.h
     include/rotafold/ui/crease_editor.h
+    include/rotafold/ui/export_dialog.h
     include/rotafold/ui/main_window.h
     include/rotafold/ui/metrics_chart.h
     include/rotafold/ui/parameter_graphs.h
@@ -13,6 +14,7 @@ add_library(rotafold_ui STATIC
     src/background_task.cpp
     src/control_panel.cpp
     src/crease_editor.cpp
+    src/export_dialog.cpp
     src/main_window.cpp
     src/metrics_chart.cpp
     src/parameter_graphs.cpp
@@ -22,7 +24,8 @@ add_library(rotafold_ui STATIC
 )
 add_library(rotafold::ui ALIAS rotafold_ui)
 target_include_directories(rotafold_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(rotafold_ui PRIVATE ROTAFOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(rotafold_ui PRIVATE ROTAFOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           ROTAFOLD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(rotafold_ui
     PUBLIC rotafold::model rotafold::render Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
     PRIVATE Qt6::OpenGL ${VTK_LIBRARIES} rotafold_warnings)

@@ -5,14 +5,20 @@
 
 #include <QAction>
 #include <QChartView>
+#include <QCheckBox>
+#include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
+#include <QImageReader>
+#include <QLineEdit>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSettings>
+#include <QSignalSpy>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -23,12 +29,14 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "rotafold/fold_format.h"
 #include "rotafold/model/document.h"
 #include "rotafold/motion.h"
 #include "rotafold/project_file.h"
 #include "rotafold/ui/background_task.h"
 #include "rotafold/ui/control_panel.h"
 #include "rotafold/ui/crease_editor.h"
+#include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/main_window.h"
 #include "rotafold/ui/metrics_chart.h"
 #include "rotafold/ui/parameter_graphs.h"
@@ -435,25 +443,34 @@ TEST_F(WorkbenchTest, SavingAndReopeningGivesTheSameProject) {
     EXPECT_TRUE(window->windowTitle().startsWith("edited.rfold"));
 }
 
+ExportRequest exportRequest(ExportRequest::Kind kind, const QString& path,
+                            ExportRequest::Frames frames = ExportRequest::Frames::KeyFrames) {
+    ExportRequest request;
+    request.kind = kind;
+    request.path = path;
+    request.frames = frames;
+    return request;
+}
+
 TEST_F(WorkbenchTest, ExportingTheAnimationRunsInTheBackgroundAndWritesEveryFrame) {
     QTemporaryDir folder;
     const QString path = folder.filePath("motion.fold");
-    ASSERT_TRUE(window->startExport(path, MainWindow::ExportKind::FoldAnimation));
+    ASSERT_TRUE(window->startExport(
+        exportRequest(ExportRequest::Kind::Fold, path, ExportRequest::Frames::All)));
     EXPECT_TRUE(window->backgroundTask()->running());
     ASSERT_TRUE(window->backgroundTask()->wait(120000));
     QFile file(path);
     ASSERT_TRUE(file.open(QIODevice::ReadOnly));
-    const auto fold = nlohmann::json::parse(file.readAll().toStdString());
+    const std::string text = file.readAll().toStdString();
+    EXPECT_TRUE(foldSpecViolations(text).empty());
+    const auto fold = nlohmann::json::parse(text);
     EXPECT_EQ(fold["file_frames"].size(), static_cast<std::size_t>(document.frameCount()));
-    // OBJ needs a key frame: at an interpolated frame it does not start.
+    // A mesh of the current frame, interpolated or not.
     document.setCurrentFrame(64);
-    EXPECT_FALSE(window->startExport(folder.filePath("frame.obj"),
-                                     MainWindow::ExportKind::ObjCurrentKeyFrame));
-    document.setCurrentFrame(60);
-    ASSERT_TRUE(window->startExport(folder.filePath("dome.obj"),
-                                    MainWindow::ExportKind::ObjCurrentKeyFrame));
+    ASSERT_TRUE(window->startExport(exportRequest(
+        ExportRequest::Kind::Mesh, folder.filePath("frame.obj"), ExportRequest::Frames::Current)));
     ASSERT_TRUE(window->backgroundTask()->wait());
-    EXPECT_GT(QFileInfo(folder.filePath("dome.obj")).size(), 10000);
+    EXPECT_GT(QFileInfo(folder.filePath("frame.obj")).size(), 10000);
     // Cancelled while the frames are evaluated: stops early and writes nothing.
     int progressReports = 0;
     QObject::connect(window->backgroundTask(), &BackgroundTask::progressChanged, window.get(),
@@ -463,10 +480,108 @@ TEST_F(WorkbenchTest, ExportingTheAnimationRunsInTheBackgroundAndWritesEveryFram
                          }
                      });
     const QString cancelled = folder.filePath("cancelled.fold");
-    ASSERT_TRUE(window->startExport(cancelled, MainWindow::ExportKind::FoldAnimation));
+    ASSERT_TRUE(window->startExport(
+        exportRequest(ExportRequest::Kind::Fold, cancelled, ExportRequest::Frames::All)));
     ASSERT_TRUE(window->backgroundTask()->wait(120000));
     EXPECT_GE(progressReports, 2);
     EXPECT_FALSE(QFileInfo::exists(cancelled));
+}
+
+// Every kind of File ▸ Export… writes its files from the workbench, read back here.
+TEST_F(WorkbenchTest, EveryExportKindWritesItsFiles) {
+    QTemporaryDir folder;
+    QSignalSpy finished(window.get(), &MainWindow::exportFinished);
+    auto run = [&](const ExportRequest& request) {
+        QString why;
+        EXPECT_TRUE(window->startExport(request, &why)) << why.toStdString();
+        EXPECT_TRUE(window->backgroundTask()->wait(120000));
+        return finished.isEmpty() ? 0 : finished.takeLast().at(0).toInt();
+    };
+    document.setCurrentFrame(119);
+    EXPECT_EQ(run(exportRequest(ExportRequest::Kind::Mesh, folder.filePath("keys.glb"))), 8);
+    EXPECT_TRUE(QFileInfo::exists(folder.filePath("keys-0119.glb")));
+    ExportRequest pdf =
+        exportRequest(ExportRequest::Kind::CreasePattern, folder.filePath("cp.pdf"));
+    pdf.rulings = true;
+    EXPECT_EQ(run(pdf), 1);
+    QFile pdfFile(pdf.path);
+    ASSERT_TRUE(pdfFile.open(QIODevice::ReadOnly));
+    const QByteArray pdfBytes = pdfFile.readAll();
+    EXPECT_TRUE(pdfBytes.startsWith("%PDF-"));
+    EXPECT_EQ(QString::fromLatin1(pdfBytes).count(QRegularExpression(R"(/Type\s*/Page\b(?!s))")),
+              4);
+    ExportRequest svg =
+        exportRequest(ExportRequest::Kind::CreasePattern, folder.filePath("cp.svg"));
+    svg.page.fitToDrawing = true;
+    EXPECT_EQ(run(svg), 1);
+    EXPECT_EQ(run(exportRequest(ExportRequest::Kind::MetricsTable, folder.filePath("m.csv"))), 1);
+    QFile csv(folder.filePath("m.csv"));
+    ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
+    EXPECT_EQ(csv.readAll().count('\n'), document.frameCount() + 1);
+    EXPECT_EQ(run(exportRequest(ExportRequest::Kind::ParametersTable, folder.filePath("p.csv"))),
+              1);
+    EXPECT_EQ(run(exportRequest(ExportRequest::Kind::MetricsChart, folder.filePath("c.png"))), 1);
+    EXPECT_EQ(QImage(folder.filePath("c.png")).width(), qRound(160.0 * 150.0 / 25.4));
+    // The animation: evaluated in the background, rendered from the view's camera.
+    ExportRequest gif = exportRequest(ExportRequest::Kind::Animation, folder.filePath("a.gif"));
+    gif.width = 160;
+    gif.height = 120;
+    EXPECT_EQ(run(gif), 1);
+    QImageReader reader(gif.path);
+    EXPECT_EQ(reader.imageCount(), 8);
+    EXPECT_EQ(reader.size(), QSize(160, 120));
+    // Refused before any work, with the reason.
+    QString why;
+    EXPECT_FALSE(window->startExport(
+        exportRequest(ExportRequest::Kind::Mesh, folder.filePath("mesh.fold")), &why));
+    EXPECT_TRUE(why.contains(".obj")) << why.toStdString();
+    ExportRequest odd = exportRequest(ExportRequest::Kind::Animation, folder.filePath("odd.mp4"));
+    odd.width = 161;
+    EXPECT_FALSE(window->startExport(odd, &why));
+    EXPECT_TRUE(why.contains("even")) << why.toStdString();
+    ExportRequest margins =
+        exportRequest(ExportRequest::Kind::CreasePattern, folder.filePath("x.pdf"));
+    margins.page.marginMm = 200.0;
+    EXPECT_FALSE(window->startExport(margins, &why));
+    EXPECT_FALSE(QFileInfo::exists(folder.filePath("x.pdf")));
+}
+
+TEST_F(WorkbenchTest, TheExportDialogDescribesTheExport) {
+    ExportDialog dialog("/tmp/out", "sphere");
+    EXPECT_EQ(dialog.pathEdit()->text(), "/tmp/out/sphere.fold");
+    dialog.kindBox()->setCurrentIndex(
+        dialog.kindBox()->findData(static_cast<int>(ExportRequest::Kind::CreasePattern)));
+    EXPECT_EQ(dialog.pathEdit()->text(), "/tmp/out/sphere.pdf");
+    dialog.formatBox()->setCurrentIndex(dialog.formatBox()->findData("svg"));
+    EXPECT_EQ(dialog.pathEdit()->text(), "/tmp/out/sphere.svg");
+    auto* page = dialog.findChild<QComboBox*>("ExportPageSize");
+    page->setCurrentIndex(page->findData("A3"));
+    dialog.findChild<QCheckBox*>("ExportLandscape")->setChecked(true);
+    dialog.findChild<QComboBox*>("ExportStyle")->setCurrentIndex(1);
+    dialog.findChild<QCheckBox*>("ExportRulings")->setChecked(true);
+    ExportRequest request = dialog.request();
+    EXPECT_EQ(request.kind, ExportRequest::Kind::CreasePattern);
+    EXPECT_DOUBLE_EQ(request.page.widthMm, 420.0);
+    EXPECT_DOUBLE_EQ(request.page.heightMm, 297.0);
+    EXPECT_EQ(request.style.mountainValley, MountainValleyStyle::Dashes);
+    EXPECT_TRUE(request.rulings);
+    // An animation is never of the current frame alone.
+    dialog.kindBox()->setCurrentIndex(
+        dialog.kindBox()->findData(static_cast<int>(ExportRequest::Kind::Animation)));
+    EXPECT_EQ(dialog.request().frames, ExportRequest::Frames::All);
+    EXPECT_EQ(dialog.pathEdit()->text(), "/tmp/out/sphere.gif");
+    // Round trip through setRequest and the remembered settings.
+    request.path = "/tmp/out/other.svg";
+    ExportDialog::remember(request);
+    const ExportRequest remembered = ExportDialog::remembered("/tmp/out", "sphere");
+    EXPECT_EQ(remembered.path, "/tmp/out/sphere.svg");
+    ExportDialog again("/tmp/out", "sphere");
+    again.setRequest(remembered);
+    const ExportRequest shown = again.request();
+    EXPECT_EQ(shown.kind, request.kind);
+    EXPECT_DOUBLE_EQ(shown.page.widthMm, 420.0);
+    EXPECT_EQ(shown.style.mountainValley, MountainValleyStyle::Dashes);
+    EXPECT_TRUE(shown.rulings);
 }
 
 TEST_F(WorkbenchTest, APoseDragAtAnInterpolatedFrameAddsTheKeyFrameInTheSameStep) {

@@ -18,6 +18,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QProgressDialog>
 #include <QSettings>
 #include <QSignalBlocker>
 #include <QSpinBox>
@@ -29,16 +30,22 @@
 #include <memory>
 
 #include "rotafold/atomic_file.h"
+#include "rotafold/crease_pattern_print.h"
+#include "rotafold/data_export.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
 #include "rotafold/fold_format.h"
 #include "rotafold/mesh_export.h"
+#include "rotafold/metrics_chart_page.h"
 #include "rotafold/model/document.h"
+#include "rotafold/model/page_painter.h"
 #include "rotafold/motion.h"
 #include "rotafold/project_file.h"
+#include "rotafold/render/animation_export.h"
 #include "rotafold/ui/background_task.h"
 #include "rotafold/ui/control_panel.h"
 #include "rotafold/ui/crease_editor.h"
+#include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/metrics_chart.h"
 #include "rotafold/ui/parameter_graphs.h"
 #include "rotafold/ui/timeline.h"
@@ -279,7 +286,8 @@ void MainWindow::createActions() {
          tr("Save the project under a new name"), [this] { saveProject(true); });
     file->addSeparator();
     make(file, tr("&Export…"), "ExportAction", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E),
-         tr("Export the motion (FOLD) or the current key frame (OBJ)"),
+         tr("Export FOLD, meshes, the printable crease pattern, an animation, tables or the "
+            "metrics chart"),
          [this] { exportProject(); });
     file->addSeparator();
     QAction* quit = make(file, tr("&Quit"), "QuitAction", QKeySequence::Quit, tr("Quit Rotafold"),
@@ -568,78 +576,277 @@ void MainWindow::exportProject() {
     if (m_document->keyFrameCount() == 0) {
         return;
     }
-    const QString animation = tr("FOLD animation, every frame (*.fold)");
-    const QString keys = tr("FOLD, key frames only (*.fold)");
-    const QString obj = tr("OBJ mesh of the current key frame (*.obj)");
-    QString filter = animation;
+    const QString filePath = m_document->filePath();
+    const QString folder =
+        filePath.isEmpty() ? QDir::homePath() : QFileInfo(filePath).absolutePath();
     const QString base = QFileInfo(m_document->displayName()).completeBaseName();
-    const QString path = QFileDialog::getSaveFileName(
-        this, tr("Export"), base + ".fold", animation + ";;" + keys + ";;" + obj, &filter);
-    if (path.isEmpty()) {
+    ExportDialog dialog(folder, base, this);
+    dialog.setRequest(ExportDialog::remembered(folder, base));
+    if (dialog.exec() != QDialog::Accepted) {
         return;
     }
-    const ExportKind kind = filter == obj    ? ExportKind::ObjCurrentKeyFrame
-                            : filter == keys ? ExportKind::FoldKeyFrames
-                                             : ExportKind::FoldAnimation;
-    if (kind == ExportKind::ObjCurrentKeyFrame && m_document->currentKeyFrame() < 0) {
-        showError(tr("OBJ export needs a key frame."),
-                  tr("Go to a key frame (Page Up/Down) or make this frame one (Ctrl+K)."));
-        return;
-    }
-    if (!startExport(path, kind)) {
-        showError(tr("The export cannot start now."),
-                  tr("Another long task is running; wait for it or cancel it."));
+    const ExportRequest request = dialog.request();
+    ExportDialog::remember(request);
+    QString why;
+    if (!startExport(request, &why)) {
+        showError(tr("The export cannot start."), why);
     }
 }
 
-bool MainWindow::startExport(const QString& path, ExportKind kind) {
-    const int currentKey = m_document->currentKeyFrame();
-    if (m_document->keyFrameCount() == 0 ||
-        (kind == ExportKind::ObjCurrentKeyFrame && currentKey < 0)) {
+DisplayOptions MainWindow::displayOptions() const {
+    DisplayOptions display;
+    display.rulingsOnAll = m_rulingsOnAllAction->isChecked();
+    const int mode =
+        static_cast<int>(m_othersGroup->actions().indexOf(m_othersGroup->checkedAction()));
+    display.others = static_cast<DisplayOptions::OtherSegments>(std::max(0, mode));
+    return display;
+}
+
+namespace {
+
+// The frames an export covers, as the core's options take them.
+void selectFrames(const Project& project, ExportRequest::Frames frames, int current,
+                  ExportOptions& options) {
+    switch (frames) {
+        case ExportRequest::Frames::Current:
+            options.frames = {current};
+            break;
+        case ExportRequest::Frames::KeyFrames:
+            for (int k = 0; k < static_cast<int>(project.keyFrames.size()); ++k) {
+                options.keyFrames.push_back(k);
+            }
+            break;
+        case ExportRequest::Frames::All:
+            for (int f = 0; f < project.motion.frameCount; ++f) {
+                options.frames.push_back(f);
+            }
+            break;
+    }
+}
+
+std::vector<int> motionFrames(const Project& project, ExportRequest::Frames frames, int current) {
+    ExportOptions options;
+    selectFrames(project, frames, current, options);
+    for (int key : options.keyFrames) {
+        options.frames.push_back(project.keyFrames[key].frame);
+    }
+    return options.frames;
+}
+
+}  // namespace
+
+bool MainWindow::startExport(const ExportRequest& request, QString* why) {
+    auto refuse = [why](const QString& reason) {
+        if (why) {
+            *why = reason;
+        }
         return false;
+    };
+    if (m_document->keyFrameCount() == 0) {
+        return refuse(tr("The project has no key frames."));
+    }
+    if (m_task->running()) {
+        return refuse(tr("Another long task is running; wait for it or cancel it."));
+    }
+    if (request.path.isEmpty()) {
+        return refuse(tr("Choose a file to export to."));
+    }
+    const QString extension = QFileInfo(request.path).suffix().toLower();
+    if (!exportExtensions(request.kind).contains(extension)) {
+        return refuse(tr("A %1 file cannot hold this export; use %2.")
+                          .arg(extension.isEmpty() ? tr("nameless") : "." + extension,
+                               "." + exportExtensions(request.kind).join(", .")));
+    }
+    try {
+        if (request.kind == ExportRequest::Kind::CreasePattern) {
+            request.page.validate();
+        }
+        if (request.kind == ExportRequest::Kind::Animation) {
+            // Size, rate and (for a video) even dimensions, before any work.
+            if ((extension != "gif" && extension != "png") &&
+                (request.width % 2 != 0 || request.height % 2 != 0)) {
+                throw InvalidInputError("a video needs an even width and height");
+            }
+            if (!(request.framesPerSecond >= 1.0 && request.framesPerSecond <= 120.0)) {
+                throw InvalidInputError("the frame rate must be from 1 to 120 frames per second");
+            }
+        }
+    } catch (const Error& error) {
+        return refuse(QString::fromStdString(error.what()));
     }
     auto snapshot = std::make_shared<Project>(m_document->project());
-    return m_task->start(
-        tr("Exporting %1").arg(QFileInfo(path).fileName()),
-        [snapshot, path, kind, currentKey](const std::atomic<bool>& cancel,
-                                           const BackgroundTask::Progress& progress) {
-            std::string text;
-            if (kind == ExportKind::ObjCurrentKeyFrame) {
-                ExportOptions options;
-                options.sampling = snapshot->exportSampling;
-                options.keyFrames = {currentKey};
-                exportMeshFiles(*snapshot, options, MeshFormat::Obj, path.toStdString());
-                return;
-            } else {
-                ExportOptions options;
-                options.sampling = snapshot->exportSampling;
-                options.cancel = &cancel;
-                options.progress = progress;
-                if (kind == ExportKind::FoldAnimation) {
-                    for (int f = 0; f < snapshot->motion.frameCount; ++f) {
-                        options.frames.push_back(f);
-                    }
+    const int current = m_document->currentFrame();
+    const std::filesystem::path path = request.path.toStdString();
+    auto written = std::make_shared<std::vector<std::filesystem::path>>();
+    auto evaluated = std::make_shared<std::vector<FrameResult>>();
+    const QString creator = QStringLiteral("Rotafold " ROTAFOLD_VERSION);
+    BackgroundTask::Work work = [snapshot, request, current, path, written, evaluated, creator](
+                                    const std::atomic<bool>& cancel,
+                                    const BackgroundTask::Progress& progress) {
+        const Project& project = *snapshot;
+        ExportOptions options;
+        options.sampling = project.exportSampling;
+        options.cancel = &cancel;
+        options.progress = progress;
+        options.creator = creator.toStdString();
+        // Every frame measured at the export sampling (tables, chart, animation).
+        auto evaluateFrames = [&](std::vector<int> frames) {
+            MotionEvaluator evaluator;
+            MotionEvaluationOptions evaluation;
+            evaluation.sampling = project.exportSampling;
+            evaluation.onlyFrames = std::move(frames);
+            if (evaluator.evaluate(project, evaluation, &cancel, progress).cancelled) {
+                throw CancelledError();
+            }
+            return std::vector<FrameResult>(evaluator.frames());
+        };
+        switch (request.kind) {
+            case ExportRequest::Kind::Fold: {
+                selectFrames(project, request.frames, current, options);
+                const std::string text = exportFold(project, options);
+                writeFileAtomically(path, text);
+                written->push_back(path);
+                break;
+            }
+            case ExportRequest::Kind::Mesh:
+                selectFrames(project, request.frames, current, options);
+                *written = exportMeshFiles(project, options,
+                                           meshFormatFromName(path.extension().string()), path);
+                break;
+            case ExportRequest::Kind::CreasePattern: {
+                options.frames = {current};
+                const ExportedFrame frame = collectExportFrames(project, options).front();
+                const std::vector<VectorPage> pages = composePrintPages(
+                    creasePatternDrawing(project, frame, options.sampling, request.rulings),
+                    request.page, request.style);
+                const std::string title = project.title + " — crease pattern";
+                if (path.extension() == ".pdf") {
+                    model::writeVectorPagesPdf(path, pages, QString::fromStdString(title), creator);
+                    written->push_back(path);
                 } else {
-                    for (int k = 0; k < static_cast<int>(snapshot->keyFrames.size()); ++k) {
-                        options.keyFrames.push_back(k);
+                    std::vector<int> numbers;
+                    for (std::size_t k = 0; k < pages.size(); ++k) {
+                        numbers.push_back(static_cast<int>(k) + 1);
+                    }
+                    *written = seriesPaths(path, numbers, static_cast<int>(pages.size()) + 1);
+                    for (std::size_t k = 0; k < pages.size(); ++k) {
+                        writeTextFileAtomically((*written)[k], vectorPageToSvg(pages[k], title));
                     }
                 }
-                text = exportFold(*snapshot, options);
+                break;
             }
-            // A cancelled export writes nothing (the motion's evaluation stops between frames).
-            if (!cancel) {
-                writeFileAtomically(path.toStdString(), text);
+            case ExportRequest::Kind::MetricsTable:
+                writeTextFileAtomically(path, metricsCsv(project, evaluateFrames({})));
+                written->push_back(path);
+                break;
+            case ExportRequest::Kind::ParametersTable: {
+                const CreasePattern pattern(project.pattern, options.sampling.curveSegments);
+                writeTextFileAtomically(
+                    path, parametersCsv(project, evaluateFrames({}), pattern.creaseLength()));
+                written->push_back(path);
+                break;
             }
-        },
-        [this, path](bool cancelled, const QString& error) {
+            case ExportRequest::Kind::MetricsChart: {
+                const VectorPage chart = metricsChartPage(
+                    project, evaluateFrames({}), request.chartWidthMm, request.chartHeightMm);
+                if (path.extension() == ".svg") {
+                    writeTextFileAtomically(path, vectorPageToSvg(chart, project.title));
+                } else {
+                    model::writeVectorPagePng(path, chart, request.dotsPerInch / 25.4);
+                }
+                written->push_back(path);
+                break;
+            }
+            case ExportRequest::Kind::Animation:
+                // Evaluated here; rendered on the GUI thread afterwards (OpenGL lives there).
+                *evaluated = evaluateFrames(motionFrames(project, request.frames, current));
+                break;
+        }
+    };
+    const render::CameraView camera = m_viewport->cameraView();
+    const DisplayOptions display = displayOptions();
+    const bool gapColours = m_gapColoursAction->isChecked();
+    return m_task->start(
+        tr("Exporting %1").arg(QFileInfo(request.path).fileName()), std::move(work),
+        [this, request, snapshot, current, path, written, evaluated, camera, display, gapColours](
+            bool cancelled, const QString& error) {
             if (!error.isEmpty()) {
-                showError(tr("The export failed."), error);
-            } else {
-                statusBar()->showMessage(cancelled ? tr("Export cancelled: nothing written")
-                                                   : tr("Exported %1").arg(path),
-                                         10000);
+                showError(tr("The export failed; nothing was written."), error);
+                return;
             }
+            if (cancelled) {
+                statusBar()->showMessage(tr("Export cancelled: nothing written"), 10000);
+                return;
+            }
+            if (request.kind == ExportRequest::Kind::Animation) {
+                renderAnimation(request, *snapshot,
+                                motionFrames(*snapshot, request.frames, current), *evaluated,
+                                camera, display, gapColours);
+                return;
+            }
+            const QString shown = QString::fromStdString(written->front().string());
+            statusBar()->showMessage(written->size() == 1 ? tr("Exported %1").arg(shown)
+                                                          : tr("Exported %n files: %1 …", nullptr,
+                                                               static_cast<int>(written->size()))
+                                                                .arg(shown),
+                                     10000);
+            emit exportFinished(static_cast<int>(written->size()));
         });
+}
+
+void MainWindow::renderAnimation(const ExportRequest& request, const Project& project,
+                                 const std::vector<int>& frames,
+                                 const std::vector<FrameResult>& results,
+                                 const render::CameraView& camera, const DisplayOptions& display,
+                                 bool gapColours) {
+    const std::filesystem::path path = request.path.toStdString();
+    QProgressDialog progress(tr("Rendering %1…").arg(QFileInfo(request.path).fileName()),
+                             tr("Cancel"), 0, static_cast<int>(frames.size()), this);
+    progress.setObjectName("AnimationProgress");
+    progress.setWindowModality(Qt::WindowModal);
+    progress.setMinimumDuration(300);
+    try {
+        render::OffscreenRenderer renderer(request.width, request.height);
+        if (request.fromCurrentView) {
+            renderer.setCameraView(camera);
+        } else {
+            std::vector<FrameResult> shown;
+            for (int f : frames) {
+                shown.push_back(results[f]);
+            }
+            renderer.frameCamera(render::motionBounds(shown, project.pattern.segmentCount),
+                                 render::defaultViewDirection(), Eigen::Vector3d::UnitZ());
+        }
+        const QString extension = QFileInfo(request.path).suffix().toLower();
+        const auto format = render::animationFormatFor(path);
+        Q_UNUSED(extension);
+        render::AnimationWriter writer(format, path, request.width, request.height,
+                                       request.framesPerSecond, frames, project.motion.frameCount);
+        const CreasePattern pattern(project.pattern, project.exportSampling.curveSegments);
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+            progress.setValue(static_cast<int>(k));
+            if (progress.wasCanceled()) {
+                statusBar()->showMessage(tr("Export cancelled: nothing written"), 10000);
+                return;  // the writer removes what it began
+            }
+            const FrameResult& frame = results[frames[k]];
+            renderer.scene().show(pattern, frame.evaluation.shape, frame.pose,
+                                  render::frameDiagnostics(frame, gapColours), display);
+            writer.add(renderer.render());
+        }
+        const auto files = writer.finish();
+        progress.setValue(static_cast<int>(frames.size()));
+        statusBar()->showMessage(
+            tr("Exported %1 (%n frame(s))", nullptr, static_cast<int>(frames.size()))
+                .arg(QString::fromStdString(files.front().string())),
+            10000);
+        emit exportFinished(static_cast<int>(files.size()));
+    } catch (const Error& error) {
+        progress.cancel();
+        showError(tr("The animation could not be written; nothing was written."),
+                  QString::fromStdString(error.what()));
+    }
+    m_viewport->update();  // the 3D view's context was not current while rendering
 }
 
 void MainWindow::showPreferences() {
@@ -795,19 +1002,10 @@ void MainWindow::showCurrentFrame() {
     const QString frameName =
         keyIndex >= 0 ? QString::fromStdString(m_document->project().keyFrames[keyIndex].name)
                       : tr("frame %1").arg(m_document->currentFrame());
-    FrameDiagnostics diagnostics;
-    diagnostics.crossings = frame.metrics.crossings;
-    diagnostics.collidingFaces = frame.collisions.collidingFaces;
-    diagnostics.gapArcLength = frame.gap.arcLength;
-    diagnostics.gapDistance = frame.gap.distance;
-    diagnostics.showGap = m_gapColoursAction->isChecked();
-    DisplayOptions display;
-    display.rulingsOnAll = m_rulingsOnAllAction->isChecked();
-    const int mode =
-        static_cast<int>(m_othersGroup->actions().indexOf(m_othersGroup->checkedAction()));
-    display.others = static_cast<DisplayOptions::OtherSegments>(std::max(0, mode));
+    const FrameDiagnostics diagnostics =
+        render::frameDiagnostics(result, m_gapColoursAction->isChecked());
     m_viewport->showSegments(m_document->editBuilder().pattern(), frame.shape, result.pose,
-                             diagnostics, display);
+                             diagnostics, displayOptions());
     const SegmentMetrics& m = frame.metrics;
     const QString collisions = frame.collisions.empty()
                                    ? tr("no collisions")

@@ -6,6 +6,11 @@
 
 #include <QMainWindow>
 #include <QStringList>
+#include <vector>
+
+#include "rotafold/motion.h"
+#include "rotafold/ui/export_dialog.h"
+#include "rotafold/ui/viewport_3d.h"
 
 class QAction;
 class QActionGroup;
@@ -63,10 +68,14 @@ public:
     bool optimisePoseInAllFrames();
     // Starts the evaluation of every frame at the export sampling (metrics chart, high curve).
     bool evaluateAtHighSampling();
-    enum class ExportKind { FoldAnimation, FoldKeyFrames, ObjCurrentKeyFrame };
-    // Starts writing an export in the background (File ▸ Export… asks for the path and kind);
-    // false when it cannot start (another task runs, or OBJ at an interpolated frame).
-    bool startExport(const QString& path, ExportKind kind);
+    // Starts an export (File ▸ Export… asks for it): the work in the background with progress
+    // and Cancel; an animation's frames are then rendered with a progress dialog. False, with
+    // the reason in `why`, when it cannot start (another task runs, a bad file or option).
+    bool startExport(const ExportRequest& request, QString* why = nullptr);
+
+signals:
+    // An export finished and wrote `files` files (tests, scripting).
+    void exportFinished(int files);
 
 public slots:
     void showStatusMessage(const QString& message);
@@ -87,6 +96,11 @@ private:
     void refreshRecentFiles();
     void showPreferences();
     void exportProject();
+    void renderAnimation(const ExportRequest& request, const Project& project,
+                         const std::vector<int>& frames, const std::vector<FrameResult>& results,
+                         const render::CameraView& camera, const DisplayOptions& display,
+                         bool gapColours);
+    DisplayOptions displayOptions() const;
     void openUserGuide();
     void optimisePoseOfCurrentFrame();
     // With unsaved changes: asks Save / Discard / Cancel; true when the caller may go on.

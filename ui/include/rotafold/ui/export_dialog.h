@@ -1,0 +1,101 @@
+#pragma once
+// File ▸ Export…: what to export (FOLD, a 3D mesh, the printable crease pattern, an animation,
+// the tables, the metrics chart), its options and the file. The dialog only describes the
+// export (ExportRequest); MainWindow::startExport runs it with progress and Cancel.
+
+#include <QDialog>
+#include <QString>
+
+#include "rotafold/crease_pattern_print.h"
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLineEdit;
+class QSpinBox;
+class QStackedWidget;
+
+namespace rotafold::ui {
+
+struct ExportRequest {
+    enum class Kind {
+        Fold,             // FOLD 1.2: crease pattern + frames
+        Mesh,             // OBJ, PLY, STL, glTF, GLB (by the file's extension)
+        CreasePattern,    // PDF or SVG at 1:1 (by the extension)
+        Animation,        // GIF, video (.mp4, .webm, .mkv, .ogv) or a PNG sequence (.png)
+        MetricsTable,     // CSV
+        ParametersTable,  // CSV
+        MetricsChart,     // PNG or SVG (by the extension)
+    };
+    enum class Frames { Current, KeyFrames, All };
+
+    Kind kind = Kind::Fold;
+    QString path;
+    Frames frames = Frames::KeyFrames;  // FOLD, meshes and animations
+    // The printed crease pattern (with the rulings of the current frame when asked).
+    PageSetup page;  // orientation already applied
+    PrintStyle style;
+    bool rulings = false;
+    // Animations.
+    int width = 960, height = 720;  // pixels
+    double framesPerSecond = 24.0;
+    bool fromCurrentView = true;  // the 3D view's camera; otherwise the default view
+    // The chart.
+    double chartWidthMm = 160.0, chartHeightMm = 90.0, dotsPerInch = 150.0;
+};
+
+// The extensions a kind writes, the first the default ("fold"; "obj", "ply", …).
+QStringList exportExtensions(ExportRequest::Kind kind);
+
+class ExportDialog : public QDialog {
+    Q_OBJECT
+
+public:
+    // `baseName`: the project's file name without extension (the default file name).
+    explicit ExportDialog(const QString& folder, const QString& baseName,
+                          QWidget* parent = nullptr);
+
+    ExportRequest request() const;
+    void setRequest(const ExportRequest& request);
+
+    QComboBox* kindBox() const { return m_kind; }
+    QComboBox* formatBox() const { return m_format; }
+    QLineEdit* pathEdit() const { return m_path; }
+
+    // The last choices, kept between sessions (QSettings "export/…").
+    static ExportRequest remembered(const QString& folder, const QString& baseName);
+    static void remember(const ExportRequest& request);
+
+private:
+    void kindChanged();
+    void formatChanged();
+    void browse();
+
+    QComboBox* m_kind = nullptr;
+    QComboBox* m_format = nullptr;
+    QComboBox* m_frames = nullptr;
+    QStackedWidget* m_pages = nullptr;
+    QLineEdit* m_path = nullptr;
+    // Crease pattern.
+    QComboBox* m_pageSize = nullptr;
+    QDoubleSpinBox* m_pageWidth = nullptr;
+    QDoubleSpinBox* m_pageHeight = nullptr;
+    QCheckBox* m_landscape = nullptr;
+    QDoubleSpinBox* m_margin = nullptr;
+    QDoubleSpinBox* m_overlap = nullptr;
+    QComboBox* m_style = nullptr;
+    QCheckBox* m_rulings = nullptr;
+    // Animation.
+    QSpinBox* m_width = nullptr;
+    QSpinBox* m_height = nullptr;
+    QDoubleSpinBox* m_fps = nullptr;
+    QCheckBox* m_currentView = nullptr;
+    // Chart.
+    QDoubleSpinBox* m_chartWidth = nullptr;
+    QDoubleSpinBox* m_chartHeight = nullptr;
+    QDoubleSpinBox* m_dpi = nullptr;
+    QString m_folder;
+    QString m_baseName;
+};
+
+}  // namespace rotafold::ui

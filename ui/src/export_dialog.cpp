@@ -1,0 +1,452 @@
+#include "rotafold/ui/export_dialog.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSettings>
+#include <QSpinBox>
+#include <QStackedWidget>
+#include <QVBoxLayout>
+
+namespace rotafold::ui {
+
+namespace {
+
+using Kind = ExportRequest::Kind;
+
+struct KindInfo {
+    Kind kind;
+    const char* title;
+    int page;  // 0 none, 1 crease pattern, 2 animation, 3 chart
+    bool frames;
+};
+
+const KindInfo kKinds[] = {
+    {Kind::Fold, QT_TRANSLATE_NOOP("ExportDialog", "FOLD 1.2 (crease pattern and folded frames)"),
+     0, true},
+    {Kind::Mesh, QT_TRANSLATE_NOOP("ExportDialog", "3D mesh of the folded paper"), 0, true},
+    {Kind::CreasePattern, QT_TRANSLATE_NOOP("ExportDialog", "Crease pattern to print or cut (1:1)"),
+     1, false},
+    {Kind::Animation, QT_TRANSLATE_NOOP("ExportDialog", "Animation of the motion"), 2, true},
+    {Kind::MetricsTable,
+     QT_TRANSLATE_NOOP("ExportDialog", "Table of the metrics of every frame (CSV)"), 0, false},
+    {Kind::ParametersTable,
+     QT_TRANSLATE_NOOP("ExportDialog", "Table of fold angle and torsion per control point (CSV)"),
+     0, false},
+    {Kind::MetricsChart, QT_TRANSLATE_NOOP("ExportDialog", "Metrics chart (image)"), 3, false},
+};
+
+const KindInfo& infoOf(Kind kind) {
+    for (const KindInfo& info : kKinds) {
+        if (info.kind == kind) {
+            return info;
+        }
+    }
+    return kKinds[0];
+}
+
+QString formatTitle(const QString& extension) {
+    static const QHash<QString, QString> titles = {
+        {"fold", "FOLD (.fold)"},        {"obj", "Wavefront OBJ (.obj)"},
+        {"ply", "PLY, binary (.ply)"},   {"stl", "STL, binary (.stl)"},
+        {"gltf", "glTF 2.0 (.gltf)"},    {"glb", "glTF 2.0 binary (.glb)"},
+        {"pdf", "PDF (.pdf)"},           {"svg", "SVG (.svg)"},
+        {"gif", "Animated GIF (.gif)"},  {"mp4", "Video, H.264 (.mp4)"},
+        {"webm", "Video, VP9 (.webm)"},  {"mkv", "Video, H.264 in Matroska (.mkv)"},
+        {"ogv", "Video, Theora (.ogv)"}, {"png", "PNG"},
+        {"csv", "CSV (.csv)"},
+    };
+    return titles.value(extension, extension);
+}
+
+struct PageChoice {
+    const char* name;  // as pageSetupFromName takes it
+    const char* title;
+};
+const PageChoice kPages[] = {
+    {"A4", "A4"},        {"A3", "A3"},           {"A2", "A2"},
+    {"A1", "A1"},        {"A0", "A0"},           {"Letter", "Letter"},
+    {"Legal", "Legal"},  {"Tabloid", "Tabloid"}, {"fit", "Fit to the sheet"},
+    {"custom", "Custom"}};
+
+QString withExtension(const QString& path, const QString& extension) {
+    const QFileInfo info(path);
+    return QDir(info.path()).filePath(info.completeBaseName() + "." + extension);
+}
+
+}  // namespace
+
+QStringList exportExtensions(Kind kind) {
+    switch (kind) {
+        case Kind::Fold:
+            return {"fold"};
+        case Kind::Mesh:
+            return {"obj", "ply", "stl", "gltf", "glb"};
+        case Kind::CreasePattern:
+            return {"pdf", "svg"};
+        case Kind::Animation:
+            return {"gif", "mp4", "webm", "mkv", "ogv", "png"};
+        case Kind::MetricsTable:
+        case Kind::ParametersTable:
+            return {"csv"};
+        case Kind::MetricsChart:
+            return {"png", "svg"};
+    }
+    return {"fold"};
+}
+
+ExportDialog::ExportDialog(const QString& folder, const QString& baseName, QWidget* parent)
+    : QDialog(parent), m_folder(folder), m_baseName(baseName) {
+    setObjectName("ExportDialog");
+    setWindowTitle(tr("Export"));
+    auto* layout = new QVBoxLayout(this);
+    auto* form = new QFormLayout;
+    m_kind = new QComboBox;
+    m_kind->setObjectName("ExportKind");
+    for (const KindInfo& info : kKinds) {
+        m_kind->addItem(tr(info.title), static_cast<int>(info.kind));
+    }
+    form->addRow(tr("&Export:"), m_kind);
+    m_format = new QComboBox;
+    m_format->setObjectName("ExportFormat");
+    form->addRow(tr("&Format:"), m_format);
+    m_frames = new QComboBox;
+    m_frames->setObjectName("ExportFrames");
+    m_frames->addItem(tr("The current frame"), static_cast<int>(ExportRequest::Frames::Current));
+    m_frames->addItem(tr("The key frames"), static_cast<int>(ExportRequest::Frames::KeyFrames));
+    m_frames->addItem(tr("Every frame of the motion"),
+                      static_cast<int>(ExportRequest::Frames::All));
+    m_frames->setToolTip(
+        tr("Meshes and PNG sequences of several frames are numbered files "
+           "(name-0060.obj …)"));
+    form->addRow(tr("F&rames:"), m_frames);
+    layout->addLayout(form);
+
+    m_pages = new QStackedWidget;
+    m_pages->addWidget(new QWidget);
+    // Crease pattern.
+    auto* print = new QWidget;
+    auto* printForm = new QFormLayout(print);
+    printForm->setContentsMargins(0, 0, 0, 0);
+    m_pageSize = new QComboBox;
+    m_pageSize->setObjectName("ExportPageSize");
+    for (const PageChoice& page : kPages) {
+        m_pageSize->addItem(tr(page.title), QString(page.name));
+    }
+    auto makeLength = [](double value, double maximum, const QString& name) {
+        auto* box = new QDoubleSpinBox;
+        box->setObjectName(name);
+        box->setRange(0.0, maximum);
+        box->setDecimals(1);
+        box->setSuffix(" mm");
+        box->setValue(value);
+        return box;
+    };
+    m_pageWidth = makeLength(210.0, 5000.0, "ExportPageWidth");
+    m_pageHeight = makeLength(297.0, 5000.0, "ExportPageHeight");
+    auto* custom = new QHBoxLayout;
+    custom->addWidget(m_pageWidth);
+    custom->addWidget(new QLabel("×"));
+    custom->addWidget(m_pageHeight);
+    m_landscape = new QCheckBox(tr("&Landscape"));
+    m_landscape->setObjectName("ExportLandscape");
+    m_margin = makeLength(10.0, 100.0, "ExportMargin");
+    m_overlap = makeLength(10.0, 100.0, "ExportOverlap");
+    m_overlap->setToolTip(
+        tr("When the sheet needs several pages, each repeats this much of its "
+           "neighbours, to trim and tape them edge to edge"));
+    m_style = new QComboBox;
+    m_style->setObjectName("ExportStyle");
+    m_style->addItem(tr("Mountain red, valley blue"),
+                     static_cast<int>(MountainValleyStyle::Colour));
+    m_style->addItem(tr("Black: valley dashed, mountain dash-dot-dot"),
+                     static_cast<int>(MountainValleyStyle::Dashes));
+    m_rulings = new QCheckBox(tr("Draw the &rulings of the current frame"));
+    m_rulings->setObjectName("ExportRulings");
+    printForm->addRow(tr("&Page:"), m_pageSize);
+    printForm->addRow(tr("Size:"), custom);
+    printForm->addRow(QString(), m_landscape);
+    printForm->addRow(tr("&Margins:"), m_margin);
+    printForm->addRow(tr("&Overlap:"), m_overlap);
+    printForm->addRow(tr("&Creases:"), m_style);
+    printForm->addRow(QString(), m_rulings);
+    m_pages->addWidget(print);
+    // Animation.
+    auto* animation = new QWidget;
+    auto* animationForm = new QFormLayout(animation);
+    animationForm->setContentsMargins(0, 0, 0, 0);
+    m_width = new QSpinBox;
+    m_width->setObjectName("ExportWidth");
+    m_height = new QSpinBox;
+    m_height->setObjectName("ExportHeight");
+    for (QSpinBox* box : {m_width, m_height}) {
+        box->setRange(16, 8192);
+        box->setSuffix(tr(" px"));
+    }
+    m_width->setValue(960);
+    m_height->setValue(720);
+    auto* size = new QHBoxLayout;
+    size->addWidget(m_width);
+    size->addWidget(new QLabel("×"));
+    size->addWidget(m_height);
+    m_fps = new QDoubleSpinBox;
+    m_fps->setObjectName("ExportFps");
+    m_fps->setRange(1.0, 120.0);
+    m_fps->setDecimals(1);
+    m_fps->setSuffix(tr(" frames/s"));
+    m_fps->setValue(24.0);
+    m_currentView = new QCheckBox(tr("From the 3D view's &camera (otherwise the default view)"));
+    m_currentView->setObjectName("ExportCurrentView");
+    m_currentView->setChecked(true);
+    animationForm->addRow(tr("&Size:"), size);
+    animationForm->addRow(tr("Frame &rate:"), m_fps);
+    animationForm->addRow(QString(), m_currentView);
+    animationForm->addRow(
+        new QLabel(tr("The view's display options (other segments, rulings, "
+                      "gap colours) apply. A video needs an even size.")));
+    m_pages->addWidget(animation);
+    // Chart.
+    auto* chart = new QWidget;
+    auto* chartForm = new QFormLayout(chart);
+    chartForm->setContentsMargins(0, 0, 0, 0);
+    m_chartWidth = makeLength(160.0, 2000.0, "ExportChartWidth");
+    m_chartHeight = makeLength(90.0, 2000.0, "ExportChartHeight");
+    m_chartWidth->setMinimum(60.0);
+    m_chartHeight->setMinimum(40.0);
+    auto* chartSize = new QHBoxLayout;
+    chartSize->addWidget(m_chartWidth);
+    chartSize->addWidget(new QLabel("×"));
+    chartSize->addWidget(m_chartHeight);
+    m_dpi = new QDoubleSpinBox;
+    m_dpi->setObjectName("ExportDpi");
+    m_dpi->setRange(30.0, 1200.0);
+    m_dpi->setDecimals(0);
+    m_dpi->setSuffix(tr(" dpi (PNG)"));
+    m_dpi->setValue(150.0);
+    chartForm->addRow(tr("&Size:"), chartSize);
+    chartForm->addRow(tr("&Resolution:"), m_dpi);
+    m_pages->addWidget(chart);
+    layout->addWidget(m_pages);
+
+    auto* fileRow = new QHBoxLayout;
+    m_path = new QLineEdit;
+    m_path->setObjectName("ExportPath");
+    auto* browseButton = new QPushButton(tr("&Browse…"));
+    fileRow->addWidget(m_path, 1);
+    fileRow->addWidget(browseButton);
+    auto* fileForm = new QFormLayout;
+    auto* fileLabel = new QLabel(tr("F&ile:"));
+    fileLabel->setBuddy(m_path);
+    fileForm->addRow(fileLabel, fileRow);
+    layout->addLayout(fileForm);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+    buttons->button(QDialogButtonBox::Ok)->setText(tr("Export"));
+    layout->addWidget(buttons);
+
+    connect(m_kind, &QComboBox::currentIndexChanged, this, [this] { kindChanged(); });
+    connect(m_format, &QComboBox::currentIndexChanged, this, [this] { formatChanged(); });
+    connect(m_pageSize, &QComboBox::currentIndexChanged, this, [this] {
+        const QString name = m_pageSize->currentData().toString();
+        const bool customSize = name == "custom";
+        m_pageWidth->setEnabled(customSize);
+        m_pageHeight->setEnabled(customSize);
+        m_landscape->setEnabled(name != "fit");
+        m_overlap->setEnabled(name != "fit");
+        if (!customSize && name != "fit") {
+            const PageSetup setup = pageSetupFromName(name.toStdString());
+            m_pageWidth->setValue(setup.widthMm);
+            m_pageHeight->setValue(setup.heightMm);
+        }
+    });
+    connect(browseButton, &QPushButton::clicked, this, [this] { browse(); });
+    connect(buttons, &QDialogButtonBox::accepted, this, [this] {
+        if (!m_path->text().trimmed().isEmpty()) {
+            accept();
+        }
+    });
+    connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+    m_path->setText(QDir(folder).filePath(baseName + ".fold"));
+    kindChanged();
+    emit m_pageSize->currentIndexChanged(0);
+}
+
+void ExportDialog::kindChanged() {
+    const auto kind = static_cast<Kind>(m_kind->currentData().toInt());
+    const KindInfo& info = infoOf(kind);
+    m_pages->setCurrentIndex(info.page);
+    m_frames->setEnabled(info.frames);
+    // An animation of the current frame alone would be a still picture.
+    if (kind == Kind::Animation && m_frames->currentIndex() == 0) {
+        m_frames->setCurrentIndex(2);
+    }
+    const QSignalBlocker blocker(m_format);
+    m_format->clear();
+    for (const QString& extension : exportExtensions(kind)) {
+        QString title = formatTitle(extension);
+        if (extension == "png") {
+            title = kind == Kind::Animation ? tr("PNG sequence (.png, numbered)")
+                                            : tr("PNG image (.png)");
+        }
+        m_format->addItem(title, extension);
+    }
+    formatChanged();
+}
+
+void ExportDialog::formatChanged() {
+    const QString extension = m_format->currentData().toString();
+    if (!extension.isEmpty()) {
+        m_path->setText(withExtension(m_path->text(), extension));
+    }
+}
+
+void ExportDialog::browse() {
+    const QString extension = m_format->currentData().toString();
+    const QString path =
+        QFileDialog::getSaveFileName(this, tr("Export to"), m_path->text(),
+                                     QString("%1 (*.%2)").arg(m_format->currentText(), extension));
+    if (!path.isEmpty()) {
+        m_path->setText(QFileInfo(path).suffix().isEmpty() ? path + "." + extension : path);
+    }
+}
+
+ExportRequest ExportDialog::request() const {
+    ExportRequest request;
+    request.kind = static_cast<Kind>(m_kind->currentData().toInt());
+    request.path = m_path->text().trimmed();
+    request.frames = static_cast<ExportRequest::Frames>(m_frames->currentData().toInt());
+    const QString page = m_pageSize->currentData().toString();
+    if (page == "fit") {
+        request.page.fitToDrawing = true;
+    } else {
+        request.page.widthMm = m_pageWidth->value();
+        request.page.heightMm = m_pageHeight->value();
+        if (m_landscape->isChecked()) {
+            std::swap(request.page.widthMm, request.page.heightMm);
+        }
+    }
+    request.page.marginMm = m_margin->value();
+    request.page.overlapMm = m_overlap->value();
+    request.style.mountainValley = static_cast<MountainValleyStyle>(m_style->currentData().toInt());
+    request.rulings = m_rulings->isChecked();
+    request.width = m_width->value();
+    request.height = m_height->value();
+    request.framesPerSecond = m_fps->value();
+    request.fromCurrentView = m_currentView->isChecked();
+    request.chartWidthMm = m_chartWidth->value();
+    request.chartHeightMm = m_chartHeight->value();
+    request.dotsPerInch = m_dpi->value();
+    return request;
+}
+
+void ExportDialog::setRequest(const ExportRequest& request) {
+    m_kind->setCurrentIndex(m_kind->findData(static_cast<int>(request.kind)));
+    kindChanged();
+    const QString extension = QFileInfo(request.path).suffix().toLower();
+    const int format = m_format->findData(extension);
+    if (format >= 0) {
+        m_format->setCurrentIndex(format);
+    }
+    if (!request.path.isEmpty()) {
+        m_path->setText(request.path);
+    }
+    m_frames->setCurrentIndex(m_frames->findData(static_cast<int>(request.frames)));
+    if (request.page.fitToDrawing) {
+        m_pageSize->setCurrentIndex(m_pageSize->findData(QString("fit")));
+    } else {
+        const bool landscape = request.page.widthMm > request.page.heightMm;
+        const double w = std::min(request.page.widthMm, request.page.heightMm);
+        const double h = std::max(request.page.widthMm, request.page.heightMm);
+        int match = m_pageSize->findData(QString("custom"));
+        for (const PageChoice& choice : kPages) {
+            const QString name = choice.name;
+            if (name == "fit" || name == "custom") {
+                continue;
+            }
+            const PageSetup setup = pageSetupFromName(choice.name);
+            if (std::abs(setup.widthMm - w) < 0.05 && std::abs(setup.heightMm - h) < 0.05) {
+                match = m_pageSize->findData(name);
+            }
+        }
+        m_pageSize->setCurrentIndex(match);
+        m_pageWidth->setValue(w);
+        m_pageHeight->setValue(h);
+        m_landscape->setChecked(landscape);
+    }
+    m_margin->setValue(request.page.marginMm);
+    m_overlap->setValue(request.page.overlapMm);
+    m_style->setCurrentIndex(m_style->findData(static_cast<int>(request.style.mountainValley)));
+    m_rulings->setChecked(request.rulings);
+    m_width->setValue(request.width);
+    m_height->setValue(request.height);
+    m_fps->setValue(request.framesPerSecond);
+    m_currentView->setChecked(request.fromCurrentView);
+    m_chartWidth->setValue(request.chartWidthMm);
+    m_chartHeight->setValue(request.chartHeightMm);
+    m_dpi->setValue(request.dotsPerInch);
+}
+
+ExportRequest ExportDialog::remembered(const QString& folder, const QString& baseName) {
+    QSettings settings;
+    ExportRequest request;
+    settings.beginGroup("export");
+    request.kind = static_cast<Kind>(
+        std::clamp(settings.value("kind", 0).toInt(), 0, static_cast<int>(Kind::MetricsChart)));
+    const QStringList extensions = exportExtensions(request.kind);
+    QString extension = settings.value("extension", extensions.front()).toString();
+    if (!extensions.contains(extension)) {
+        extension = extensions.front();
+    }
+    request.path = QDir(folder).filePath(baseName + "." + extension);
+    request.frames =
+        static_cast<ExportRequest::Frames>(std::clamp(settings.value("frames", 1).toInt(), 0, 2));
+    request.page.fitToDrawing = settings.value("page/fit", false).toBool();
+    request.page.widthMm = settings.value("page/width", 210.0).toDouble();
+    request.page.heightMm = settings.value("page/height", 297.0).toDouble();
+    request.page.marginMm = settings.value("page/margin", 10.0).toDouble();
+    request.page.overlapMm = settings.value("page/overlap", 10.0).toDouble();
+    request.style.mountainValley = settings.value("page/dashes", false).toBool()
+                                       ? MountainValleyStyle::Dashes
+                                       : MountainValleyStyle::Colour;
+    request.rulings = settings.value("page/rulings", false).toBool();
+    request.width = settings.value("animation/width", 960).toInt();
+    request.height = settings.value("animation/height", 720).toInt();
+    request.framesPerSecond = settings.value("animation/fps", 24.0).toDouble();
+    request.fromCurrentView = settings.value("animation/currentView", true).toBool();
+    request.chartWidthMm = settings.value("chart/width", 160.0).toDouble();
+    request.chartHeightMm = settings.value("chart/height", 90.0).toDouble();
+    request.dotsPerInch = settings.value("chart/dpi", 150.0).toDouble();
+    return request;
+}
+
+void ExportDialog::remember(const ExportRequest& request) {
+    QSettings settings;
+    settings.beginGroup("export");
+    settings.setValue("kind", static_cast<int>(request.kind));
+    settings.setValue("extension", QFileInfo(request.path).suffix().toLower());
+    settings.setValue("frames", static_cast<int>(request.frames));
+    settings.setValue("page/fit", request.page.fitToDrawing);
+    settings.setValue("page/width", request.page.widthMm);
+    settings.setValue("page/height", request.page.heightMm);
+    settings.setValue("page/margin", request.page.marginMm);
+    settings.setValue("page/overlap", request.page.overlapMm);
+    settings.setValue("page/dashes", request.style.mountainValley == MountainValleyStyle::Dashes);
+    settings.setValue("page/rulings", request.rulings);
+    settings.setValue("animation/width", request.width);
+    settings.setValue("animation/height", request.height);
+    settings.setValue("animation/fps", request.framesPerSecond);
+    settings.setValue("animation/currentView", request.fromCurrentView);
+    settings.setValue("chart/width", request.chartWidthMm);
+    settings.setValue("chart/height", request.chartHeightMm);
+    settings.setValue("chart/dpi", request.dotsPerInch);
+}
+
+}  // namespace rotafold::ui
