@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
@@ -621,9 +622,11 @@ std::pair<double, double> parseSize(const std::string& text, const std::string& 
 }
 
 // QPainter needs a QGuiApplication (fonts); without a display it runs on Qt's offscreen platform.
-void ensureGuiApplication() {
+// Returns the application it created (none when one exists); it must outlive the painting, and
+// is destroyed with the returned pointer so that Qt and fontconfig release what they hold.
+std::unique_ptr<QGuiApplication> guiApplication() {
     if (QGuiApplication::instance()) {
-        return;
+        return nullptr;
     }
     if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY") &&
         qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
@@ -644,9 +647,7 @@ void ensureGuiApplication() {
     static int argc = 1;
     static char name[] = "rotafold-cli";
     static char* argv[] = {name, nullptr};
-    // Lives until the process ends: Qt's objects must not be torn down by static destructors.
-    static QGuiApplication* application = new QGuiApplication(argc, argv);
-    (void)application;
+    return std::make_unique<QGuiApplication>(argc, argv);
 }
 
 MotionEvaluator& evaluateAll(const Project& project, const Sampling& sampling,
@@ -759,7 +760,7 @@ int exportCommand(const Options& options, std::ostream& out) {
         const std::vector<VectorPage> pages = composePrintPages(drawing, setup, style);
         const std::string title = project.title + " — crease pattern";
         if (format == "pdf") {
-            ensureGuiApplication();
+            const auto gui = guiApplication();
             model::writeVectorPagesPdf(target, pages, QString::fromStdString(title),
                                        QStringLiteral("Rotafold " ROTAFOLD_VERSION));
             out << "wrote " << target.string() << " (PDF, " << pages.size() << " page(s) of "
@@ -799,7 +800,7 @@ int exportCommand(const Options& options, std::ostream& out) {
                 writeTextFileAtomically(target,
                                         vectorPageToSvg(chart, project.title + " — metrics"));
             } else {
-                ensureGuiApplication();
+                const auto gui = guiApplication();
                 model::writeVectorPagePng(target, chart, options.dpi.value_or(150.0) / 25.4);
             }
         }

@@ -18,6 +18,12 @@ PACKAGES=(
   libeigen3-dev        # Eigen 3.4: vectors, frames, Kabsch fits
   libnlopt-cxx-dev     # nlopt 2.7 C++ API: pose optimisation
   nlohmann-json3-dev   # JSON for the project file and FOLD export
+  libgif-dev           # giflib: animated GIF export
+  libavformat-dev      # FFmpeg's libraries: video export (and reading it back in the tests)
+  libavcodec-dev
+  libswscale-dev
+  libavutil-dev
+  libx11-dev           # the offscreen renderer checks that an X display can be opened
   libgtest-dev         # GoogleTest: unit tests
   libgmock-dev         # GoogleMock, shipped with GoogleTest's CMake package
   libbenchmark-dev     # Google Benchmark: speed targets
