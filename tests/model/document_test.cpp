@@ -13,6 +13,7 @@
 #include <random>
 
 #include "rotafold/error.h"
+#include "rotafold/fold_format.h"
 #include "rotafold/model/document.h"
 #include "rotafold/project_file.h"
 
@@ -44,6 +45,12 @@ private:
     QTemporaryDir m_scratch;
 };
 
+Sampling samplingWith41() {
+    Sampling sampling;
+    sampling.creaseSamples = 41;
+    return sampling;
+}
+
 TEST_F(DocumentTest, OpensTheExampleOnTheFinalKeyFrame) {
     QSignalSpy replaced(&document, &Document::projectReplaced);
     QSignalSpy current(&document, &Document::currentFrameChanged);
@@ -71,6 +78,30 @@ TEST_F(DocumentTest, OpensTheExampleOnTheFinalKeyFrame) {
     EXPECT_LE(document.currentEvaluation().gap.mean, 0.5);
     document.setCurrentFrame(700);  // out of range: ignored
     EXPECT_EQ(document.currentFrame(), 90);
+}
+
+TEST_F(DocumentTest, OpensAFoldExportAsItsProjectUntitled) {
+    const Project example = readProjectFile(ROTAFOLD_EXAMPLE_FILE);
+    ExportOptions options;
+    options.sampling = samplingWith41();
+    options.keyFrames = {0, 7};
+    QTemporaryDir folder;
+    const QString path = folder.filePath("sphere.fold");
+    writeTextFileAtomically(path.toStdString(), exportFold(example, options));
+    document.open(path);
+    EXPECT_EQ(document.project(), example);
+    EXPECT_TRUE(document.filePath().isEmpty());  // Save asks for a project file
+    EXPECT_FALSE(document.isModified());
+    // A FOLD file changed by another program is refused; the open project stays.
+    QFile file(path);
+    ASSERT_TRUE(file.open(QIODevice::ReadWrite));
+    QByteArray bytes = file.readAll();
+    bytes.replace("\"frame_unit\":\"mm\"", "\"frame_unit\":\"furlong\"");
+    file.seek(0);
+    file.write(bytes);
+    file.close();
+    EXPECT_THROW(document.open(path), FileFormatError);
+    EXPECT_EQ(document.project(), example);
 }
 
 TEST_F(DocumentTest, ABadFileLeavesTheOpenProjectAlone) {

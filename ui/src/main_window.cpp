@@ -272,7 +272,9 @@ void MainWindow::createActions() {
                              }
                              const QString path = QFileDialog::getOpenFileName(
                                  this, tr("Open Rotafold project"), QString(),
-                                 tr("Rotafold projects (*.rfold);;All files (*)"));
+                                 tr("Rotafold projects and FOLD exports (*.rfold *.fold);;"
+                                    "Rotafold projects (*.rfold);;"
+                                    "FOLD files exported by Rotafold (*.fold);;All files (*)"));
                              if (!path.isEmpty()) {
                                  openFile(path);
                              }

@@ -16,6 +16,7 @@
 
 #include "commands.h"
 #include "rotafold/error.h"
+#include "rotafold/fold_format.h"
 #include "rotafold/project_file.h"
 #include "rotafold/thread_priority.h"
 
@@ -66,6 +67,12 @@ QString Document::displayName() const {
 // ---- Files ------------------------------------------------------------------------------------
 
 void Document::open(const QString& path) {
+    if (QFileInfo(path).suffix().compare("fold", Qt::CaseInsensitive) == 0) {
+        // A FOLD export: its project comes back untitled, so that saving asks for a project
+        // file instead of overwriting the FOLD file with another format.
+        setProject(readFoldFile(path.toStdString()), QString());
+        return;
+    }
     Project project = readProjectFile(path.toStdString());
     setProject(std::move(project), QFileInfo(path).absoluteFilePath());
 }

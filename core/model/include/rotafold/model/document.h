@@ -44,8 +44,10 @@ public:
     bool isModified() const { return !m_undoStack.isClean(); }
 
     // ---- Files -------------------------------------------------------------------------------
-    // Reads a project file (any supported version). Throws rotafold::Error (FileFormatError,
-    // GeometryError) and leaves the current project untouched when the file cannot be used.
+    // Reads a project file (any supported version), or the project a FOLD file that Rotafold
+    // exported carries (.fold: opened untitled, so that Save asks for a project file). Throws
+    // rotafold::Error (FileFormatError, GeometryError) and leaves the current project untouched
+    // when the file cannot be used.
     void open(const QString& path);
     // Replaces the project (validated first; throws InvalidInputError and changes nothing). The
     // undo history is cleared; the project counts as unmodified.
