@@ -755,27 +755,15 @@ int exportCommand(const Options& options, std::ostream& out) {
             exportOptions.keyFrames = {static_cast<int>(project.keyFrames.size()) - 1};
         }
         const ExportedFrame frame = collectExportFrames(project, exportOptions).front();
-        const CreasePatternDrawing drawing =
-            creasePatternDrawing(project, frame, sampling, options.rulings);
-        const std::vector<VectorPage> pages = composePrintPages(drawing, setup, style);
-        const std::string title = project.title + " — crease pattern";
-        if (format == "pdf") {
-            const auto gui = guiApplication();
-            model::writeVectorPagesPdf(target, pages, QString::fromStdString(title),
-                                       QStringLiteral("Rotafold " ROTAFOLD_VERSION));
-            out << "wrote " << target.string() << " (PDF, " << pages.size() << " page(s) of "
-                << pages.front().widthMm << " x " << pages.front().heightMm << " mm)\n";
-            return kOk;
+        const auto gui = format == "pdf" ? guiApplication() : nullptr;
+        const model::CreasePatternFiles written = model::writeCreasePatternFiles(
+            target, project, frame, sampling, setup, style, options.rulings,
+            QStringLiteral("Rotafold " ROTAFOLD_VERSION));
+        for (const auto& path : written.files) {
+            out << "wrote " << path.string() << '\n';
         }
-        std::vector<int> numbers;
-        for (std::size_t k = 0; k < pages.size(); ++k) {
-            numbers.push_back(static_cast<int>(k) + 1);
-        }
-        const auto paths = seriesPaths(target, numbers, static_cast<int>(pages.size()) + 1);
-        for (std::size_t k = 0; k < pages.size(); ++k) {
-            writeTextFileAtomically(paths[k], vectorPageToSvg(pages[k], title));
-            out << "wrote " << paths[k].string() << '\n';
-        }
+        out << "(" << written.pages << " page(s) of " << written.pageWidthMm << " x "
+            << written.pageHeightMm << " mm)\n";
         return kOk;
     }
     if (format == "metrics-csv" || format == "parameters-csv" || format == "chart-svg" ||

@@ -718,23 +718,10 @@ bool MainWindow::startExport(const ExportRequest& request, QString* why) {
             case ExportRequest::Kind::CreasePattern: {
                 options.frames = {current};
                 const ExportedFrame frame = collectExportFrames(project, options).front();
-                const std::vector<VectorPage> pages = composePrintPages(
-                    creasePatternDrawing(project, frame, options.sampling, request.rulings),
-                    request.page, request.style);
-                const std::string title = project.title + " — crease pattern";
-                if (path.extension() == ".pdf") {
-                    model::writeVectorPagesPdf(path, pages, QString::fromStdString(title), creator);
-                    written->push_back(path);
-                } else {
-                    std::vector<int> numbers;
-                    for (std::size_t k = 0; k < pages.size(); ++k) {
-                        numbers.push_back(static_cast<int>(k) + 1);
-                    }
-                    *written = seriesPaths(path, numbers, static_cast<int>(pages.size()) + 1);
-                    for (std::size_t k = 0; k < pages.size(); ++k) {
-                        writeTextFileAtomically((*written)[k], vectorPageToSvg(pages[k], title));
-                    }
-                }
+                *written = model::writeCreasePatternFiles(path, project, frame, options.sampling,
+                                                          request.page, request.style,
+                                                          request.rulings, creator)
+                               .files;
                 break;
             }
             case ExportRequest::Kind::MetricsTable:

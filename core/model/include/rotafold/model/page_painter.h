@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "rotafold/crease_pattern_print.h"
 #include "rotafold/vector_page.h"
 
 class QPainter;
@@ -32,5 +33,22 @@ void writeVectorPagesPdf(const std::filesystem::path& path,
                          const QString& creator);
 void writeVectorPagePng(const std::filesystem::path& path, const rotafold::VectorPage& page,
                         double dotsPerMm);
+
+struct CreasePatternFiles {
+    std::vector<std::filesystem::path> files;
+    int pages = 0;
+    double pageWidthMm = 0.0, pageHeightMm = 0.0;
+};
+
+// The printed crease pattern of `frame` in files: one PDF of every page (.pdf), or one SVG per
+// page (.svg; OUT-0001.svg … when there are several). Throws like composePrintPages,
+// InvalidInputError for another extension, Error when a file cannot be written.
+CreasePatternFiles writeCreasePatternFiles(const std::filesystem::path& path,
+                                           const rotafold::Project& project,
+                                           const rotafold::ExportedFrame& frame,
+                                           const rotafold::Sampling& sampling,
+                                           const rotafold::PageSetup& setup,
+                                           const rotafold::PrintStyle& style, bool rulings,
+                                           const QString& creator);
 
 }  // namespace rotafold::model
