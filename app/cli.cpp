@@ -650,12 +650,10 @@ std::unique_ptr<QGuiApplication> guiApplication() {
     return std::make_unique<QGuiApplication>(argc, argv);
 }
 
-MotionEvaluator& evaluateAll(const Project& project, const Sampling& sampling,
-                             MotionEvaluator& evaluator) {
+void evaluateAll(const Project& project, const Sampling& sampling, MotionEvaluator& evaluator) {
     MotionEvaluationOptions evaluation;
     evaluation.sampling = sampling;
     evaluator.evaluate(project, evaluation);
-    return evaluator;
 }
 
 int exportAnimationCommand(const Project& project, const Sampling& sampling, const Options& options,

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "rotafold/error.h"
 #include "rotafold/atomic_file.h"
+#include "rotafold/error.h"
 
 namespace rotafold {
 

@@ -806,9 +806,7 @@ void MainWindow::renderAnimation(const ExportRequest& request, const Project& pr
             renderer.frameCamera(render::motionBounds(shown, project.pattern.segmentCount),
                                  render::defaultViewDirection(), Eigen::Vector3d::UnitZ());
         }
-        const QString extension = QFileInfo(request.path).suffix().toLower();
         const auto format = render::animationFormatFor(path);
-        Q_UNUSED(extension);
         render::AnimationWriter writer(format, path, request.width, request.height,
                                        request.framesPerSecond, frames, project.motion.frameCount);
         const CreasePattern pattern(project.pattern, project.exportSampling.curveSegments);
