@@ -27,6 +27,7 @@ add_library(rotafold_core STATIC
     src/segment_builder.cpp
     src/segment_edges.cpp
     src/segment_pose.cpp
+    src/shape_optimizer.cpp
 )
 add_library(rotafold::core ALIAS rotafold_core)
 set_target_properties(rotafold_core PROPERTIES AUTOMOC OFF AUTORCC OFF)
