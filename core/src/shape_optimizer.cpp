@@ -141,6 +141,10 @@ public:
 
     double evaluate(const std::vector<double>& x) {
         ++m_evaluations;
+        if (m_options.progress) {
+            m_options.progress(std::min(m_evaluations, m_options.maxEvaluations),
+                               m_options.maxEvaluations);
+        }
         if ((m_cancel && m_cancel->load()) ||
             std::chrono::duration<double>(Clock::now() - m_began).count() > m_options.maxSeconds) {
             throw nlopt::forced_stop();

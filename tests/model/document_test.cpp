@@ -10,6 +10,7 @@
 #include <QJsonObject>
 #include <QSignalSpy>
 #include <QTemporaryDir>
+#include <cmath>
 #include <random>
 
 #include "rotafold/error.h"
@@ -241,6 +242,48 @@ TEST_F(DocumentTest, EditingAnInterpolatedFrameInAGestureIsOneUndoStepWithItsNew
     document.setCurrentFrame(81);
     EXPECT_EQ(document.editableKeyFrame(), document.currentKeyFrame());
     EXPECT_EQ(document.undoStack()->count(), 1);
+}
+
+TEST_F(DocumentTest, AnOptimisedShapeIsOneUndoStep) {
+    document.setBackgroundEvaluation(false);
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    const std::string opened = text();
+    document.setCurrentFrame(64);
+    const FrameResult& frame = document.currentFrameResult();
+    ShapeOptimizerOptions options;
+    options.maxEvaluations = 120;
+    const ShapeOptimization result =
+        optimiseShape(document.editBuilder(), frame.state.fold, frame.pose, options);
+    ASSERT_LT(result.gapAfter, result.gapBefore);
+    // At an interpolated frame: a new key frame with the optimised shape and pose, one step.
+    const int keys = document.keyFrameCount();
+    ASSERT_TRUE(document.applyOptimisedShape(64, result));
+    EXPECT_EQ(document.keyFrameCount(), keys + 1);
+    const int key = document.project().keyFrameAt(64);
+    ASSERT_GE(key, 0);
+    EXPECT_EQ(document.project().keyFrames[key].fold, result.fold);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    EXPECT_TRUE(document.undoStack()->undoText().startsWith("Optimise the shape of frame 64"));
+    EXPECT_NEAR(document.currentEvaluation().gap.mean, result.gapAfter, 1e-9);
+    // At a key frame: its shape and pose change, one step.
+    ShapeOptimization second = result;
+    second.fold.torsion[0] += 1e-4;
+    ASSERT_TRUE(document.applyOptimisedShape(64, second));
+    EXPECT_EQ(document.keyFrameCount(), keys + 1);
+    EXPECT_EQ(document.project().keyFrames[key].fold, second.fold);
+    EXPECT_EQ(document.undoStack()->count(), 2);
+    // No improvement: nothing pushed. A result that does not fit is refused.
+    ShapeOptimization none = result;
+    none.gapAfter = none.gapBefore;
+    EXPECT_FALSE(document.applyOptimisedShape(30, none));
+    ShapeOptimization broken = result;
+    broken.fold.foldAngle[0] = std::nan("");
+    EXPECT_THROW(document.applyOptimisedShape(30, broken), InvalidInputError);
+    EXPECT_EQ(document.undoStack()->count(), 2);
+    while (document.undoStack()->canUndo()) {
+        document.undoStack()->undo();
+    }
+    EXPECT_EQ(text(), opened);
 }
 
 TEST_F(DocumentTest, OptimisingPosesIsUndoable) {

@@ -33,6 +33,7 @@
 #include "rotafold/model/document.h"
 #include "rotafold/motion.h"
 #include "rotafold/project_file.h"
+#include "rotafold/shape_optimizer.h"
 #include "rotafold/ui/background_task.h"
 #include "rotafold/ui/control_panel.h"
 #include "rotafold/ui/crease_editor.h"
@@ -544,6 +545,27 @@ TEST_F(WorkbenchTest, EveryExportKindWritesItsFiles) {
     margins.page.marginMm = 200.0;
     EXPECT_FALSE(window->startExport(margins, &why));
     EXPECT_FALSE(QFileInfo::exists(folder.filePath("x.pdf")));
+}
+
+TEST_F(WorkbenchTest, OptimisingTheShapeOfAFrameRunsInTheBackgroundAndIsOneStep) {
+    ASSERT_NE(window->action("OptimiseShapeAction"), nullptr);
+    EXPECT_EQ(window->action("OptimiseShapeAction")->shortcut(),
+              QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_J));
+    document.setCurrentFrame(64);
+    QTest::qWait(20);
+    const double before = document.currentEvaluation().gap.mean;
+    const int keys = document.keyFrameCount();
+    ShapeOptimizerOptions options;
+    options.maxEvaluations = 100;
+    ASSERT_TRUE(window->optimiseShapeOfCurrentFrame(options));
+    EXPECT_FALSE(window->optimiseShapeOfCurrentFrame(options));  // one task at a time
+    ASSERT_TRUE(window->backgroundTask()->wait(120000));
+    EXPECT_EQ(document.keyFrameCount(), keys + 1);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    EXPECT_TRUE(document.undoStack()->undoText().startsWith("Optimise the shape of frame 64"));
+    EXPECT_LT(document.currentEvaluation().gap.mean, before - 0.05);
+    document.undoStack()->undo();
+    EXPECT_EQ(document.keyFrameCount(), keys);
 }
 
 TEST_F(WorkbenchTest, TheExportDialogDescribesTheExport) {

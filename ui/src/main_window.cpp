@@ -11,6 +11,7 @@
 #include <QDialogButtonBox>
 #include <QDir>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -19,6 +20,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressDialog>
+#include <QPushButton>
 #include <QSettings>
 #include <QSignalBlocker>
 #include <QSpinBox>
@@ -28,6 +30,7 @@
 #include <QUndoView>
 #include <QUrl>
 #include <memory>
+#include <numbers>
 
 #include "rotafold/atomic_file.h"
 #include "rotafold/crease_pattern_print.h"
@@ -341,6 +344,18 @@ void MainWindow::createActions() {
         make(motion, tr("&Optimise Pose"), "OptimisePoseAction", QKeySequence(Qt::CTRL | Qt::Key_J),
              tr("Move the segment so that it meets its neighbours (this frame)"),
              [this] { optimisePoseOfCurrentFrame(); });
+    QAction* optimiseShape = make(
+        motion, tr("Optimise &Shape of This Frame…"), "OptimiseShapeAction",
+        QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_J),
+        tr("Adjust the fold angle and torsion (and the pose) so that the segments meet, within "
+           "bounds, keeping the rulings valid and the frame's mean fold"),
+        [this] {
+            ShapeOptimizerOptions options = rememberedShapeOptions();
+            if (askShapeOptions(options) && !optimiseShapeOfCurrentFrame(options)) {
+                showError(tr("The shape optimisation cannot start now."),
+                          tr("Another long task is running; wait for it or cancel it."));
+            }
+        });
     QAction* optimiseAll =
         make(motion, tr("Optimise Pose in A&ll Frames"), "OptimiseAllPosesAction",
              QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_J),
@@ -378,7 +393,8 @@ void MainWindow::createActions() {
          tr("Jump to the last frame"), [this] { m_timeline->jumpToEnd(1); });
 
     // The control panel needs the Motion actions.
-    m_controlPanel = new ControlPanel(m_document, {optimise, optimiseAll, high, addKey});
+    m_controlPanel =
+        new ControlPanel(m_document, {optimise, optimiseShape, optimiseAll, high, addKey});
     m_controlPanel->setConfirmNewKeyFrame([this](int frame) { return confirmNewKeyFrame(frame); });
     connect(m_controlPanel, &ControlPanel::statusMessage, this, &MainWindow::showStatusMessage);
     addPane(m_controlPanel, tr("Control panel"), "ControlPanelDock");
@@ -534,6 +550,146 @@ bool MainWindow::optimisePoseInAllFrames() {
                 m_document->applyOptimisedPoses(*results);
             } catch (const Error& e) {
                 showError(tr("The poses could not be applied."), QString::fromStdString(e.what()));
+            }
+        });
+}
+
+ShapeOptimizerOptions MainWindow::rememberedShapeOptions() {
+    QSettings settings;
+    settings.beginGroup("shapeOptimisation");
+    ShapeOptimizerOptions options;
+    constexpr double kDeg = std::numbers::pi / 180.0;
+    options.foldAngleMin = settings.value("foldAngleMinDeg", 1.0).toDouble() * kDeg;
+    options.foldAngleMax = settings.value("foldAngleMaxDeg", 176.0).toDouble() * kDeg;
+    options.torsionBound = settings.value("torsionBound", 0.02).toDouble();
+    options.smoothnessWeight = settings.value("smoothnessWeight", 1e-3).toDouble();
+    options.targetGap = settings.value("targetGap", 0.0).toDouble();
+    options.maxEvaluations = settings.value("maxEvaluations", 1500).toInt();
+    options.avoidCollisions = settings.value("avoidCollisions", true).toBool();
+    try {
+        options.validate();
+    } catch (const Error&) {
+        options = ShapeOptimizerOptions{};  // a hand-edited setting out of range
+    }
+    return options;
+}
+
+bool MainWindow::askShapeOptions(ShapeOptimizerOptions& options) {
+    constexpr double kDeg = std::numbers::pi / 180.0;
+    QDialog dialog(this);
+    dialog.setObjectName("ShapeOptimisationDialog");
+    dialog.setWindowTitle(tr("Optimise Shape of This Frame"));
+    auto* form = new QFormLayout(&dialog);
+    auto number = [&](double value, double lo, double hi, int decimals, const QString& suffix) {
+        auto* box = new QDoubleSpinBox;
+        box->setRange(lo, hi);
+        box->setDecimals(decimals);
+        box->setSuffix(suffix);
+        box->setValue(value);
+        return box;
+    };
+    auto* foldMin = number(options.foldAngleMin / kDeg, -179.0, 179.0, 1, tr(" °"));
+    auto* foldMax = number(options.foldAngleMax / kDeg, -179.0, 179.0, 1, tr(" °"));
+    auto* torsion = number(options.torsionBound, 0.0001, 1.0, 4, tr(" /mm"));
+    auto* smooth = number(options.smoothnessWeight, 0.0, 100.0, 4, QString());
+    smooth->setToolTip(
+        tr("Weight of the bending of the fold-angle and torsion profiles: larger "
+           "keeps them smoother, smaller lets the gap close further"));
+    auto* target = number(options.targetGap, 0.0, 100.0, 3, tr(" mm"));
+    target->setToolTip(tr("Stop as soon as the mean gap is this small (0: as small as possible)"));
+    auto* evaluations = new QSpinBox;
+    evaluations->setRange(10, 100000);
+    evaluations->setValue(options.maxEvaluations);
+    auto* collisions = new QCheckBox(tr("No collisions between the segments"));
+    collisions->setChecked(options.avoidCollisions);
+    form->addRow(tr("Fold angle from:"), foldMin);
+    form->addRow(tr("Fold angle to:"), foldMax);
+    form->addRow(tr("Torsion within ±:"), torsion);
+    form->addRow(tr("Smoothness weight:"), smooth);
+    form->addRow(tr("Stop at mean gap:"), target);
+    form->addRow(tr("At most evaluations:"), evaluations);
+    form->addRow(QString(), collisions);
+    form->addRow(
+        new QLabel(tr("The frame's mean fold angle is held and its rulings must stay "
+                      "valid at the export sampling.")));
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+    buttons->button(QDialogButtonBox::Ok)->setText(tr("Optimise"));
+    form->addRow(buttons);
+    connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    if (dialog.exec() != QDialog::Accepted) {
+        return false;
+    }
+    ShapeOptimizerOptions chosen = options;
+    chosen.foldAngleMin = foldMin->value() * kDeg;
+    chosen.foldAngleMax = foldMax->value() * kDeg;
+    chosen.torsionBound = torsion->value();
+    chosen.smoothnessWeight = smooth->value();
+    chosen.targetGap = target->value();
+    chosen.maxEvaluations = evaluations->value();
+    chosen.avoidCollisions = collisions->isChecked();
+    try {
+        chosen.validate();
+    } catch (const Error& error) {
+        showError(tr("These options cannot be used."), QString::fromStdString(error.what()));
+        return false;
+    }
+    options = chosen;
+    QSettings settings;
+    settings.beginGroup("shapeOptimisation");
+    settings.setValue("foldAngleMinDeg", foldMin->value());
+    settings.setValue("foldAngleMaxDeg", foldMax->value());
+    settings.setValue("torsionBound", chosen.torsionBound);
+    settings.setValue("smoothnessWeight", chosen.smoothnessWeight);
+    settings.setValue("targetGap", chosen.targetGap);
+    settings.setValue("maxEvaluations", chosen.maxEvaluations);
+    settings.setValue("avoidCollisions", chosen.avoidCollisions);
+    return true;
+}
+
+bool MainWindow::optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& options) {
+    if (m_document->keyFrameCount() == 0 || m_task->running()) {
+        return false;
+    }
+    auto snapshot = std::make_shared<Project>(m_document->project());
+    const int frame = m_document->currentFrame();
+    const FrameResult start = m_document->currentFrameResult();
+    auto result = std::make_shared<ShapeOptimization>();
+    return m_task->start(
+        tr("Optimising the shape of frame %1").arg(frame),
+        [snapshot, start, options, result](const std::atomic<bool>& cancel,
+                                           const BackgroundTask::Progress& progress) {
+            ShapeOptimizerOptions run = options;
+            run.progress = progress;
+            const SegmentBuilder search = makeBuilder(*snapshot, snapshot->editSampling);
+            const SegmentBuilder verification = makeBuilder(*snapshot, snapshot->exportSampling);
+            *result =
+                optimiseShape(search, start.state.fold, start.pose, run, &cancel, &verification);
+        },
+        [this, snapshot, frame, result](bool cancelled, const QString& error) {
+            if (!error.isEmpty()) {
+                showError(tr("The shape could not be optimised."), error);
+                return;
+            }
+            if (m_document->project() != *snapshot) {
+                statusBar()->showMessage(tr("The project changed during the shape optimisation: "
+                                            "nothing applied; run it again"),
+                                         10000);
+                return;
+            }
+            try {
+                const bool applied = m_document->applyOptimisedShape(frame, *result);
+                const QString summary = QString::fromStdString(result->summary());
+                statusBar()->showMessage(
+                    applied ? tr("Frame %1 optimised%2: %3")
+                                  .arg(frame)
+                                  .arg(cancelled ? tr(" (cancelled, the best so far)") : QString(),
+                                       summary)
+                            : tr("No better shape found for frame %1: %2").arg(frame).arg(summary),
+                    20000);
+            } catch (const Error& e) {
+                showError(tr("The optimised shape could not be applied."),
+                          QString::fromStdString(e.what()));
             }
         });
 }

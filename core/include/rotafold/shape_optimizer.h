@@ -12,6 +12,7 @@
 // status the result reports.
 
 #include <atomic>
+#include <functional>
 #include <string>
 
 #include "rotafold/fold_parameters.h"
@@ -37,6 +38,8 @@ struct ShapeOptimizerOptions {
     double targetGap = 0.0;
     int maxEvaluations = 1500;
     double maxSeconds = 60.0;
+    // Called after every evaluation with the count so far and maxEvaluations.
+    std::function<void(int evaluations, int maxEvaluations)> progress;
     PoseOptimizerOptions pose = [] {
         PoseOptimizerOptions options;
         options.maxSeconds = 600.0;  // iteration limits bound the work: reproducible

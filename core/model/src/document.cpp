@@ -664,6 +664,65 @@ void Document::removeKeyFrame(int keyIndex) {
         tr("Remove key frame %1").arg(m_project.keyFrames[keyIndex].frame)));
 }
 
+void Document::setKeyFrameShape(int keyIndex, const FoldParameters& fold) {
+    checkIndex(keyIndex, keyFrameCount(), "key frame");
+    fold.validate();
+    pushValue<FoldParameters>(
+        *this, {CommandId::Shape, keyIndex, m_gesture, Change::KeyFrame, keyIndex}, fold,
+        [keyIndex](Project& p) -> FoldParameters& { return p.keyFrames[keyIndex].fold; },
+        tr("Change the shape of key frame %1").arg(m_project.keyFrames[keyIndex].frame),
+        [this, keyIndex](const Project& p) {
+            p.validateMotion();
+            buildKeyFrame(editBuilder(), p, keyIndex);
+        });
+}
+
+bool Document::applyOptimisedShape(int frame, const ShapeOptimization& result) {
+    checkIndex(frame, frameCount(), "frame");
+    constexpr double kImprovement = 1e-9;  // [mm]
+    if (!(result.gapAfter < result.gapBefore - kImprovement)) {
+        return false;  // an undo step that changes nothing useful would only confuse
+    }
+    const QString text = tr("Optimise the shape of frame %1 (gap %2 → %3 mm)")
+                             .arg(frame)
+                             .arg(result.gapBefore, 0, 'f', 3)
+                             .arg(result.gapAfter, 0, 'f', 3);
+    const int key = m_project.keyFrameAt(frame);
+    if (key < 0) {
+        KeyFrame added;
+        added.name = "frame " + std::to_string(frame);
+        added.frame = frame;
+        added.fold = result.fold;
+        added.pose = result.pose;
+        added.pose.rotation.normalize();
+        Project candidate = m_project;
+        const int index = candidate.keyFrameInsertionIndex(frame);
+        candidate.keyFrames.insert(candidate.keyFrames.begin() + index, added);
+        candidate.validateMotion();
+        buildKeyFrame(editBuilder(), candidate, index);
+        push(std::make_unique<KeyFrameListCommand>(*this, index, added, true, text));
+        return true;
+    }
+    // Checked whole before anything is pushed, so that the step is never half done.
+    Project candidate = m_project;
+    candidate.keyFrames[key].fold = result.fold;
+    candidate.keyFrames[key].pose = result.pose;
+    candidate.keyFrames[key].pose.rotation.normalize();
+    result.fold.validate();
+    candidate.validateMotion();
+    buildKeyFrame(editBuilder(), candidate, key);
+    m_undoStack.beginMacro(text);
+    try {
+        setKeyFrameShape(key, result.fold);
+        setPose(key, result.pose);
+    } catch (...) {
+        m_undoStack.endMacro();
+        throw;
+    }
+    m_undoStack.endMacro();
+    return true;
+}
+
 int Document::addFrameAsKeyFrame(int frame) {
     const KeyFrame key = keyFrameFromFrame(m_project, frame, m_project.editSampling);
     Project candidate = m_project;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rotafold/motion.h"
+#include "rotafold/shape_optimizer.h"
 #include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/viewport_3d.h"
 
@@ -66,6 +67,13 @@ public:
     // Starts the background optimisation of every key frame's pose (Motion menu); false while
     // another long task runs.
     bool optimisePoseInAllFrames();
+    // Starts the shape optimisation of the current frame in the background (Motion ▸ Optimise
+    // Shape of This Frame…): searched at the editing sampling, checked at the export sampling;
+    // the result is applied as one undo step. False while another long task runs.
+    bool optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& options);
+    // The options of the last shape optimisation (QSettings), and asking for them.
+    static ShapeOptimizerOptions rememberedShapeOptions();
+    bool askShapeOptions(ShapeOptimizerOptions& options);
     // Starts the evaluation of every frame at the export sampling (metrics chart, high curve).
     bool evaluateAtHighSampling();
     // Starts an export (File ▸ Export… asks for it): the work in the background with progress

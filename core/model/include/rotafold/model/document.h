@@ -16,6 +16,7 @@
 
 #include "rotafold/motion.h"
 #include "rotafold/project.h"
+#include "rotafold/shape_optimizer.h"
 
 namespace rotafold::model {
 
@@ -129,6 +130,13 @@ public:
     // Sets the poses of several key frames as one undo step (Motion ▸ Optimise Pose in All Frames:
     // also switches on the per-frame pose optimisation of the interpolated frames).
     void applyOptimisedPoses(const std::vector<std::optional<PoseOptimization>>& poses);
+    // Every fold angle and torsion of a key frame at once (the profiles' lengths may change).
+    void setKeyFrameShape(int keyIndex, const FoldParameters& fold);
+    // Applies a shape optimisation of `frame` (Motion ▸ Optimise Shape of This Frame) as one
+    // undo step: an interpolated frame becomes a key frame with the optimised shape and pose, a
+    // key frame gets them. Returns false and pushes nothing when the gap did not improve.
+    // Throws InvalidInputError when the result does not fit the project.
+    bool applyOptimisedShape(int frame, const ShapeOptimization& result);
     void addKeyFrame(const KeyFrame& key);
     void removeKeyFrame(int keyIndex);
     void moveKeyFrame(int keyIndex, int frame);
