@@ -26,6 +26,7 @@
 #include "rotafold/render/animation_export.h"
 #endif
 #include "rotafold/motion.h"
+#include "rotafold/motion_generator.h"
 #include "rotafold/pose_optimizer.h"
 #include "rotafold/project_file.h"
 
@@ -54,6 +55,13 @@ const char* const kUsageText =
     "                                 key frame) to close the gaps (the paper's metric, or the\n"
     "                                 distance of the same point of paper seen from both\n"
     "                                 segments); writes the project back to FILE, or to OUT\n"
+    "  optimize-motion FILE [--tolerance MM] [--max-tolerance MM] [--max-key-frames N]\n"
+    "                  [--evaluations N] [--contact-tolerance MM] [-o OUT]\n"
+    "                                 generate the motion from the flat and the final key frame:\n"
+    "                                 key frames with optimised shapes are added where frames\n"
+    "                                 exceed the mean gap (default 0.25 mm) or the largest gap\n"
+    "                                 (1 mm), have invalid rulings or collide; writes FILE back,\n"
+    "                                 or OUT; exit code 1 when the tolerances are not reached\n"
     "  add-keyframe FILE --frame K [-o OUT]\n"
     "                                 turn interpolated frame K into a key frame (its shape and\n"
     "                                 its evaluated pose); writes FILE back, or OUT\n"
@@ -116,6 +124,10 @@ struct Options {
     bool rulings = false;
     std::optional<std::string> size;
     std::optional<double> dpi;
+    // Motion generation.
+    std::optional<double> tolerance, maxTolerance;
+    std::optional<int> maxKeyFrames, evaluations;
+    bool contactToleranceGiven = false;
     // Animations.
     std::optional<std::string> resolution;
     std::optional<double> fps;
@@ -181,6 +193,15 @@ Options parse(const std::vector<std::string>& arguments) {
             options.apexOnAxis = true;
         } else if (a == "--contact-tolerance") {
             options.contactTolerance = parseLength(value(), a);
+            options.contactToleranceGiven = true;
+        } else if (a == "--tolerance") {
+            options.tolerance = parseLength(value(), a);
+        } else if (a == "--max-tolerance") {
+            options.maxTolerance = parseLength(value(), a);
+        } else if (a == "--max-key-frames") {
+            options.maxKeyFrames = parsePositiveInt(value(), a);
+        } else if (a == "--evaluations") {
+            options.evaluations = parsePositiveInt(value(), a);
         } else if (a == "--material-gap") {
             options.materialGap = true;
         } else if (a == "--page") {
@@ -521,6 +542,31 @@ int addKeyFrame(const Options& options, std::ostream& out) {
     return kOk;
 }
 
+int optimizeMotion(const Options& options, std::ostream& out) {
+    const Project project = loadProject(options.file);
+    MotionGenerationOptions generation;
+    generation.meanGapTolerance = options.tolerance.value_or(generation.meanGapTolerance);
+    generation.maxGapTolerance = options.maxTolerance.value_or(generation.maxGapTolerance);
+    generation.maxKeyFrames = options.maxKeyFrames.value_or(generation.maxKeyFrames);
+    generation.shape.maxEvaluations = options.evaluations.value_or(generation.shape.maxEvaluations);
+    if (options.contactToleranceGiven) {
+        generation.contactTolerance = options.contactTolerance;
+    }
+    const std::string target = projectTarget(options);
+    const MotionGeneration result = generateMotion(
+        project, generation, nullptr, [&out](const std::string& stage) { out << stage << '\n'; });
+    for (const MotionGenerationStep& step : result.steps) {
+        out << "  frame " << step.frame << " (" << step.why << "): mean gap " << step.gapBefore
+            << " -> " << step.gapAfter << " mm\n";
+    }
+    out << result.summary() << '\n';
+    writeProjectFile(target, result.project);
+    out << "wrote " << target << '\n';
+    // The motion is written either way (it is better than the start); the exit code says whether
+    // it meets the tolerances.
+    return result.stop == MotionGenerationStop::WithinTolerance ? kOk : kBadInput;
+}
+
 int optimizePose(const Options& options, std::ostream& out) {
     Project project = loadProject(options.file);
     const Sampling sampling = samplingFor(project, options);
@@ -827,6 +873,9 @@ int run(const std::vector<std::string>& arguments, std::ostream& out, std::ostre
         }
         if (options.command == "add-keyframe") {
             return addKeyFrame(options, out);
+        }
+        if (options.command == "optimize-motion") {
+            return optimizeMotion(options, out);
         }
         if (options.command == "optimize-pose") {
             return optimizePose(options, out);

@@ -21,6 +21,7 @@ add_library(rotafold_core STATIC
     src/project_file.cpp
     src/metrics.cpp
     src/motion.cpp
+    src/motion_generator.cpp
     src/pchip.cpp
     src/pose_optimizer.cpp
     src/sampling.cpp

@@ -29,6 +29,7 @@ add_executable(rotafold_core_tests
     core/motion_test.cpp
     core/export_test.cpp
     core/shape_optimizer_test.cpp
+    core/motion_generator_test.cpp
 )
 set_target_properties(rotafold_core_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_core_tests PRIVATE rotafold_test_support GTest::gtest_main

@@ -24,7 +24,7 @@ constexpr double kPerCrossing = 0.1;
 constexpr double kFocalMarginWeight = 20.0;
 constexpr double kBoundWeight = 10.0;  // per degree outside the fold bounds
 constexpr double kCollision = 2.0;
-constexpr double kCollisionDepthWeight = 10.0;
+constexpr double kCollisionDepthWeight = 200.0;
 constexpr double kUnbuildable = 1e3;
 
 using Clock = std::chrono::steady_clock;
@@ -176,8 +176,8 @@ public:
             }
         }
         if (cost < m_best.cost && m_options.avoidCollisions) {
-            const CollisionReport collisions =
-                findCollisions(*checked, pose.pose, m_builder.pattern().segmentCount());
+            const CollisionReport collisions = findCollisions(
+                *checked, pose.pose, m_builder.pattern().segmentCount(), m_options.collisions);
             if (!collisions.empty()) {
                 cost += kCollision + kCollisionDepthWeight * collisions.maxDepth;
             }
@@ -234,6 +234,7 @@ void ShapeOptimizerOptions::validate() const {
         throw InvalidInputError("the evaluation and time limits must be positive");
     }
     pose.validate();
+    collisions.validate();
 }
 
 std::string toString(ShapeStopReason reason) {
@@ -371,8 +372,9 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
     result.rulingsValid = metrics.valid();
     result.focalMargin = metrics.focal.margin;
     if (options.avoidCollisions) {
-        result.collisionDepth =
-            findCollisions(shape, result.pose, builder.pattern().segmentCount()).maxDepth;
+        const CollisionReport collisions = findCollisions(
+            shape, result.pose, builder.pattern().segmentCount(), options.collisions);
+        result.collisionDepth = collisions.empty() ? 0.0 : collisions.maxDepth;
     }
     result.evaluations = problem.evaluations();
     result.seconds = std::chrono::duration<double>(Clock::now() - began).count();

@@ -424,4 +424,18 @@ TEST(Cli, ExportsTheCreasePatternTablesAndChart) {
         run({"export", kExample, "--format", "chart-svg", "--frame", "3", "-o", "c.svg"}).code, 2);
 }
 
+TEST(Cli, OptimizeMotionWritesAGeneratedMotion) {
+    const fs::path out = scratch("generated.rfold");
+    const Result r = run({"optimize-motion", test::dataPath("export/tiny-sphere.rfold"),
+                          "--evaluations", "40", "--max-key-frames", "4", "-o", out.string()});
+    // 0 within tolerance, 1 when the tolerances were not reached: the motion is written anyway.
+    EXPECT_TRUE(r.code == 0 || r.code == 1) << r.err;
+    EXPECT_NE(r.out.find("key frames"), std::string::npos) << r.out;
+    const Project generated = readProjectFile(out);
+    EXPECT_LE(generated.keyFrames.size(), 4u);
+    EXPECT_GE(generated.keyFrames.size(), 2u);
+    EXPECT_EQ(run({"optimize-motion", kExample, "--tolerance", "0", "-o", out.string()}).code, 1);
+    EXPECT_EQ(run({"optimize-motion", kExample, "--tolerance", "abc"}).code, 2);
+}
+
 }  // namespace rotafold

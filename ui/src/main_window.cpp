@@ -661,6 +661,7 @@ bool MainWindow::optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& option
                                            const BackgroundTask::Progress& progress) {
             ShapeOptimizerOptions run = options;
             run.progress = progress;
+            run.pose.gapSamples = snapshot->editSampling.gapSamples;  // as the frame is measured
             const SegmentBuilder search = makeBuilder(*snapshot, snapshot->editSampling);
             const SegmentBuilder verification = makeBuilder(*snapshot, snapshot->exportSampling);
             *result =

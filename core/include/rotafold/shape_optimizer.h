@@ -15,6 +15,7 @@
 #include <functional>
 #include <string>
 
+#include "rotafold/collision.h"
 #include "rotafold/fold_parameters.h"
 #include "rotafold/pose_optimizer.h"
 #include "rotafold/segment_builder.h"
@@ -34,6 +35,7 @@ struct ShapeOptimizerOptions {
     // Rulings must stop this fraction of their length before their focal point (math.md §2).
     double focalMargin = 0.06;
     bool avoidCollisions = true;
+    CollisionOptions collisions;  // what counts as a collision (contact tolerance)
     // Stop when the mean gap is below this [mm] (0: keep improving until converged).
     double targetGap = 0.0;
     int maxEvaluations = 1500;

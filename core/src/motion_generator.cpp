@@ -1,0 +1,236 @@
+#include "rotafold/motion_generator.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "rotafold/error.h"
+#include "rotafold/evaluation.h"
+#include "rotafold/motion.h"
+
+namespace rotafold {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// How far a frame is from acceptable, and why; 0 when it is acceptable.
+struct Violation {
+    double severity = 0.0;
+    std::string why;
+};
+
+Violation violation(const FrameResult& frame, const MotionGenerationOptions& options) {
+    const FrameEvaluation& e = frame.evaluation;
+    // Broken rulings and collisions first: no gap makes up for them.
+    if (!frame.valid()) {
+        return {1000.0 + e.metrics.rulingCrossingCount(), "rulings"};
+    }
+    if (!e.collisions.empty()) {
+        return {100.0 + e.collisions.maxDepth, "collisions"};
+    }
+    const double mean = e.gap.mean / options.meanGapTolerance;
+    const double max = e.gap.max / options.maxGapTolerance;
+    if (mean <= 1.0 && max <= 1.0) {
+        return {};
+    }
+    return mean >= max ? Violation{mean, "gap"} : Violation{max, "max gap"};
+}
+
+}  // namespace
+
+void MotionGenerationOptions::validate() const {
+    if (!(meanGapTolerance > 0.0 && maxGapTolerance > 0.0 && std::isfinite(meanGapTolerance) &&
+          std::isfinite(maxGapTolerance))) {
+        throw InvalidInputError("the gap tolerances must be positive millimetres");
+    }
+    if (maxKeyFrames < 2) {
+        throw InvalidInputError("a motion needs at least 2 key frames (flat and final)");
+    }
+    if (!(contactTolerance >= 0.0 && std::isfinite(contactTolerance))) {
+        throw InvalidInputError("the contact tolerance must be 0 mm or more");
+    }
+    shape.validate();
+}
+
+std::string toString(MotionGenerationStop stop) {
+    switch (stop) {
+        case MotionGenerationStop::WithinTolerance:
+            return "every frame within tolerance";
+        case MotionGenerationStop::KeyFrameLimit:
+            return "key-frame limit reached";
+        case MotionGenerationStop::NoProgress:
+            return "no progress on the worst frame";
+        case MotionGenerationStop::Cancelled:
+            return "cancelled";
+    }
+    return "every frame within tolerance";
+}
+
+std::string MotionGeneration::summary() const {
+    std::ostringstream out;
+    out.precision(4);
+    out << project.keyFrames.size() << " key frames (" << steps.size() << " added, "
+        << removedKeyFrames.size() << " removed again); worst mean gap " << worstMeanGap
+        << " mm (frame " << worstMeanGapFrame << "), worst max gap " << worstMaxGap << " mm, "
+        << invalidFrames << " invalid and " << collidingFrames << " colliding frame(s); " << seconds
+        << " s; " << toString(stop);
+    return out.str();
+}
+
+MotionGeneration generateMotion(const Project& project, const MotionGenerationOptions& options,
+                                const std::atomic<bool>* cancel,
+                                const std::function<void(const std::string&)>& report) {
+    options.validate();
+    project.validate();
+    if (project.keyFrames.size() < 2) {
+        throw InvalidInputError("the motion needs its flat and its final key frame to start from");
+    }
+    const auto began = Clock::now();
+    auto say = [&](const std::string& stage) {
+        if (report) {
+            report(stage);
+        }
+    };
+    auto cancelled = [&] { return cancel && cancel->load(); };
+    MotionGeneration result;
+    Project& motion = result.project;
+    motion = project;
+    if (options.fromFlatAndFinal) {
+        motion.keyFrames = {project.keyFrames.front(), project.keyFrames.back()};
+    }
+    motion.motion.optimisePoseEveryFrame = true;
+    const SegmentBuilder search = makeBuilder(motion, motion.editSampling);
+    const SegmentBuilder verification = makeBuilder(motion, motion.exportSampling);
+    const SegmentBuilder* verify = options.verifyAtExportSampling ? &verification : nullptr;
+    ShapeOptimizerOptions shapeOptions = options.shape;
+    shapeOptions.collisions.contactTolerance = options.contactTolerance;
+    shapeOptions.pose.gapSamples = motion.editSampling.gapSamples;  // as the frames are measured
+
+    if (options.optimiseFinal && !motion.keyFrames.back().fold.isFlat()) {
+        say("optimising the final key frame");
+        KeyFrame& last = motion.keyFrames.back();
+        const ShapeOptimization final =
+            optimiseShape(search, last.fold, last.pose, shapeOptions, cancel, verify);
+        if (final.stopReason != ShapeStopReason::NoImprovement &&
+            final.stopReason != ShapeStopReason::Cancelled) {
+            result.steps.push_back({last.frame, final.gapBefore, final.gapAfter, "final"});
+            last.fold = final.fold;
+            last.pose = final.pose;
+        }
+    }
+
+    MotionEvaluationOptions evaluation;
+    evaluation.sampling = motion.editSampling;
+    evaluation.collisions.contactTolerance = options.contactTolerance;
+    auto worstFrame = [&](const MotionEvaluator& evaluator, Violation& worst) {
+        int frame = -1;
+        worst = {};
+        for (int f = 0; f < motion.motion.frameCount; ++f) {
+            const FrameResult& r = evaluator.frames()[f];
+            if (r.state.keyIndex >= 0) {
+                continue;  // a key frame is what it is; its neighbours are what can change
+            }
+            const Violation v = violation(r, options);
+            if (v.severity > worst.severity) {
+                worst = v;
+                frame = f;
+            }
+        }
+        return frame;
+    };
+    auto acceptable = [&](const Project& candidate) {
+        MotionEvaluator evaluator;
+        evaluator.evaluate(candidate, evaluation, cancel);
+        for (const FrameResult& r : evaluator.frames()) {
+            if (violation(r, options).severity > 0.0) {
+                return false;
+            }
+        }
+        return true;
+    };
+
+    result.stop = MotionGenerationStop::WithinTolerance;
+    for (;;) {
+        if (cancelled()) {
+            result.stop = MotionGenerationStop::Cancelled;
+            break;
+        }
+        MotionEvaluator evaluator;
+        evaluator.evaluate(motion, evaluation, cancel);
+        Violation worst;
+        const int frame = worstFrame(evaluator, worst);
+        if (frame < 0) {
+            break;
+        }
+        if (static_cast<int>(motion.keyFrames.size()) >= options.maxKeyFrames) {
+            result.stop = MotionGenerationStop::KeyFrameLimit;
+            break;
+        }
+        // Continuation: the new key starts from what its neighbouring solutions interpolate.
+        const FrameResult& start = evaluator.frames()[frame];
+        std::ostringstream stage;
+        stage << "key frame " << motion.keyFrames.size() + 1 << ": frame " << frame << " ("
+              << worst.why << ")";
+        say(stage.str());
+        const ShapeOptimization shape =
+            optimiseShape(search, start.state.fold, start.pose, shapeOptions, cancel, verify);
+        if (shape.stopReason == ShapeStopReason::Cancelled) {
+            result.stop = MotionGenerationStop::Cancelled;
+            break;
+        }
+        KeyFrame key;
+        key.name = "frame " + std::to_string(frame);
+        key.frame = frame;
+        key.fold = shape.fold;
+        key.pose = shape.pose;
+        motion.keyFrames.insert(motion.keyFrames.begin() + motion.keyFrameInsertionIndex(frame),
+                                key);
+        result.steps.push_back({frame, start.evaluation.gap.mean, shape.gapAfter, worst.why});
+        if (shape.stopReason == ShapeStopReason::NoImprovement && worst.why != "gap" &&
+            worst.why != "max gap") {
+            // Even as a key frame of its own the frame stays broken: more keys will not help.
+            result.stop = MotionGenerationStop::NoProgress;
+            break;
+        }
+    }
+
+    // Fewer key frames: drop each added one whose absence keeps every frame acceptable.
+    if (result.stop == MotionGenerationStop::WithinTolerance) {
+        for (std::size_t k = 1; k + 1 < motion.keyFrames.size() && !cancelled();) {
+            Project without = motion;
+            without.keyFrames.erase(without.keyFrames.begin() + static_cast<std::ptrdiff_t>(k));
+            say("trying without key frame " + motion.keyFrames[k].name);
+            if (acceptable(without)) {
+                result.removedKeyFrames.push_back(motion.keyFrames[k].frame);
+                motion = std::move(without);
+            } else {
+                ++k;
+            }
+        }
+    }
+
+    // The result, measured: key frames included (an optimised key may still miss the
+    // tolerance, and then the motion does too).
+    MotionEvaluator evaluator;
+    evaluator.evaluate(motion, evaluation);
+    bool withinTolerance = true;
+    for (int f = 0; f < motion.motion.frameCount; ++f) {
+        const FrameResult& r = evaluator.frames()[f];
+        withinTolerance = withinTolerance && violation(r, options).severity == 0.0;
+        if (r.evaluation.gap.mean > result.worstMeanGap) {
+            result.worstMeanGap = r.evaluation.gap.mean;
+            result.worstMeanGapFrame = f;
+        }
+        result.worstMaxGap = std::max(result.worstMaxGap, r.evaluation.gap.max);
+        result.invalidFrames += r.valid() ? 0 : 1;
+        result.collidingFrames += r.evaluation.collisions.empty() ? 0 : 1;
+    }
+    if (!withinTolerance && result.stop == MotionGenerationStop::WithinTolerance) {
+        result.stop = MotionGenerationStop::NoProgress;
+    }
+    result.seconds = std::chrono::duration<double>(Clock::now() - began).count();
+    return result;
+}
+
+}  // namespace rotafold
