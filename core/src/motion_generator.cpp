@@ -1,11 +1,13 @@
 #include "rotafold/motion_generator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
+#include "rotafold/metrics.h"
 #include "rotafold/motion.h"
 
 namespace rotafold {
@@ -173,8 +175,54 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         stage << "key frame " << motion.keyFrames.size() + 1 << ": frame " << frame << " ("
               << worst.why << ")";
         say(stage.str());
+        // The frames between the new key and its neighbours are interpolated from it: their
+        // rulings must stay valid too (keys optimised onto their own constraints otherwise
+        // leave invalid frames between them).
+        const int after = motion.keyFrameInsertionIndex(frame);
+        const KeyFrame& previous = motion.keyFrames[after - 1];
+        const KeyFrame& next = motion.keyFrames[after];
+        ShapeOptimizerOptions keyOptions = shapeOptions;
+        SegmentShape between;
+        keyOptions.candidatePenalty = [&](const FoldParameters& candidate) {
+            constexpr int kMaxSamples = 12;  // frames checked per side
+            double penalty = 0.0;
+            for (const KeyFrame* neighbour : {&previous, &next}) {
+                if (neighbour->fold.foldAngle.size() != candidate.foldAngle.size() ||
+                    neighbour->fold.torsion.size() != candidate.torsion.size() ||
+                    neighbour->fold.isFlat()) {
+                    continue;  // near the flat key the path tangent sets the rulings (§2.3)
+                }
+                // The frames in between as the linear interpolation makes them (every one, or
+                // evenly spaced ones on a long interval).
+                const int span = std::abs(neighbour->frame - frame);
+                const int samples = std::min(span - 1, kMaxSamples);
+                for (int k = 1; k <= samples; ++k) {
+                    const double t = static_cast<double>(k) / (samples + 1);
+                    FoldParameters mixed = candidate;
+                    for (std::size_t j = 0; j < mixed.foldAngle.size(); ++j) {
+                        mixed.foldAngle[j] =
+                            (1.0 - t) * candidate.foldAngle[j] + t * neighbour->fold.foldAngle[j];
+                    }
+                    for (std::size_t j = 0; j < mixed.torsion.size(); ++j) {
+                        mixed.torsion[j] =
+                            (1.0 - t) * candidate.torsion[j] + t * neighbour->fold.torsion[j];
+                    }
+                    try {
+                        search.build(mixed, {}, between);
+                    } catch (const Error&) {
+                        penalty += 5.0;
+                        continue;
+                    }
+                    const SegmentMetrics metrics = measureSegment(between);
+                    if (!metrics.valid()) {
+                        penalty += 5.0 + 0.1 * metrics.rulingCrossingCount();
+                    }
+                }
+            }
+            return penalty;
+        };
         const ShapeOptimization shape =
-            optimiseShape(search, start.state.fold, start.pose, shapeOptions, cancel, verify);
+            optimiseShape(search, start.state.fold, start.pose, keyOptions, cancel, verify);
         if (shape.stopReason == ShapeStopReason::Cancelled) {
             result.stop = MotionGenerationStop::Cancelled;
             break;

@@ -175,6 +175,9 @@ public:
                 cost += kUnbuildable;
             }
         }
+        if (cost < m_best.cost && m_options.candidatePenalty) {
+            cost += m_options.candidatePenalty(foldOf(y));
+        }
         if (cost < m_best.cost && m_options.avoidCollisions) {
             const CollisionReport collisions = findCollisions(
                 *checked, pose.pose, m_builder.pattern().segmentCount(), m_options.collisions);

@@ -40,6 +40,10 @@ struct ShapeOptimizerOptions {
     double targetGap = 0.0;
     int maxEvaluations = 1500;
     double maxSeconds = 60.0;
+    // An extra constraint on a candidate that would become the best, as a penalty in mm of gap
+    // (0: satisfied), e.g. that the frames interpolated towards the neighbouring key frames keep
+    // valid rulings (the motion generator's).
+    std::function<double(const FoldParameters& fold)> candidatePenalty;
     // Called after every evaluation with the count so far and maxEvaluations.
     std::function<void(int evaluations, int maxEvaluations)> progress;
     PoseOptimizerOptions pose = [] {
