@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "rotafold/error.h"
@@ -105,7 +106,17 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     const SegmentBuilder search = makeBuilder(motion, motion.editSampling);
     const SegmentBuilder verification = makeBuilder(motion, motion.exportSampling);
     const SegmentBuilder* verify = options.verifyAtExportSampling ? &verification : nullptr;
+    // Progress in parts of a thousand per key search.
+    constexpr int kPart = 1000;
+    const int total = kPart * std::max(1, options.maxKeyFrames - 1);
+    int searchesDone = 0;
     ShapeOptimizerOptions shapeOptions = options.shape;
+    if (options.progress) {
+        shapeOptions.progress = [&](int evaluations, int maxEvaluations) {
+            const int done = searchesDone * kPart + kPart * evaluations / std::max(1, maxEvaluations);
+            options.progress(std::min(done, total - 1), total);
+        };
+    }
     shapeOptions.collisions.contactTolerance = options.contactTolerance;
     shapeOptions.pose.gapSamples = motion.editSampling.gapSamples;  // as the frames are measured
 
@@ -114,6 +125,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         KeyFrame& last = motion.keyFrames.back();
         const ShapeOptimization final =
             optimiseShape(search, last.fold, last.pose, shapeOptions, cancel, verify);
+        ++searchesDone;
         if (final.stopReason != ShapeStopReason::NoImprovement &&
             final.stopReason != ShapeStopReason::Cancelled) {
             result.steps.push_back({last.frame, final.gapBefore, final.gapAfter, "final"});
@@ -123,7 +135,9 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     }
 
     MotionEvaluationOptions evaluation;
-    evaluation.sampling = motion.editSampling;
+    // Every frame is judged at the sampling the motion is exported at when the keys are verified
+    // there: coarse meshes miss collisions between faces that the fine one has.
+    evaluation.sampling = options.verifyAtExportSampling ? motion.exportSampling : motion.editSampling;
     evaluation.collisions.contactTolerance = options.contactTolerance;
     auto worstFrame = [&](const MotionEvaluator& evaluator, Violation& worst) {
         int frame = -1;
@@ -141,6 +155,15 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         }
         return frame;
     };
+    // How far the whole motion is from acceptable: the sum of its frames' severities (an invalid
+    // frame outweighs any number of colliding ones, a colliding one any gap).
+    auto score = [&](const MotionEvaluator& evaluator) {
+        double sum = 0.0;
+        for (const FrameResult& r : evaluator.frames()) {
+            sum += violation(r, options).severity;
+        }
+        return sum;
+    };
     auto acceptable = [&](const Project& candidate) {
         MotionEvaluator evaluator;
         evaluator.evaluate(candidate, evaluation, cancel);
@@ -152,6 +175,41 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         return true;
     };
 
+    // At the key-frame limit an added key that no longer helps (later keys took over its work)
+    // is removed to make room for one where it is needed; the best motion seen is kept, and the
+    // number of such exchanges is bounded.
+    Project best = motion;
+    double bestScore = std::numeric_limits<double>::infinity();
+    std::vector<MotionGenerationStep> bestSteps;
+    int exchanges = 0;
+    double scoreAtLastExchange = std::numeric_limits<double>::infinity();
+    int lastAddedFrame = -1;
+    auto freeOneKey = [&](double current) {
+        std::size_t chosen = 0;
+        double chosenScore = current;
+        for (std::size_t k = 1; k + 1 < motion.keyFrames.size() && !cancelled(); ++k) {
+            if (motion.keyFrames[k].frame == lastAddedFrame) {
+                continue;  // it was just added where it was needed most
+            }
+            Project without = motion;
+            without.keyFrames.erase(without.keyFrames.begin() + static_cast<std::ptrdiff_t>(k));
+            MotionEvaluator evaluator;
+            evaluator.evaluate(without, evaluation, cancel);
+            const double value = score(evaluator);
+            if (value <= chosenScore) {
+                chosen = k;
+                chosenScore = value;
+            }
+        }
+        if (chosen == 0 || cancelled()) {
+            return false;
+        }
+        say("key frame " + motion.keyFrames[chosen].name + " is no longer needed: removed");
+        result.removedKeyFrames.push_back(motion.keyFrames[chosen].frame);
+        motion.keyFrames.erase(motion.keyFrames.begin() + static_cast<std::ptrdiff_t>(chosen));
+        return true;
+    };
+
     result.stop = MotionGenerationStop::WithinTolerance;
     for (;;) {
         if (cancelled()) {
@@ -160,12 +218,25 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         }
         MotionEvaluator evaluator;
         evaluator.evaluate(motion, evaluation, cancel);
+        const double current = score(evaluator);
+        if (current < bestScore) {
+            best = motion;
+            bestScore = current;
+            bestSteps = result.steps;
+        }
         Violation worst;
         const int frame = worstFrame(evaluator, worst);
         if (frame < 0) {
             break;
         }
         if (static_cast<int>(motion.keyFrames.size()) >= options.maxKeyFrames) {
+            // An exchange must pay off: the next one only after the best motion improved.
+            if (exchanges < options.maxKeyFrames && bestScore < scoreAtLastExchange &&
+                freeOneKey(current)) {
+                ++exchanges;
+                scoreAtLastExchange = bestScore;
+                continue;
+            }
             result.stop = MotionGenerationStop::KeyFrameLimit;
             break;
         }
@@ -177,7 +248,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         say(stage.str());
         // The frames between the new key and its neighbours are interpolated from it: their
         // rulings must stay valid too (keys optimised onto their own constraints otherwise
-        // leave invalid frames between them).
+        // leave invalid frames between them), at the sampling the frames are judged at.
         const int after = motion.keyFrameInsertionIndex(frame);
         const KeyFrame& previous = motion.keyFrames[after - 1];
         const KeyFrame& next = motion.keyFrames[after];
@@ -186,11 +257,22 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         keyOptions.candidatePenalty = [&](const FoldParameters& candidate) {
             constexpr int kMaxSamples = 12;  // frames checked per side
             double penalty = 0.0;
+            auto check = [&](const FoldParameters& fold, const BuildOptions& build) {
+                try {
+                    (verify ? *verify : search).build(fold, build, between);
+                } catch (const Error&) {
+                    penalty += 5.0;
+                    return;
+                }
+                const SegmentMetrics metrics = measureSegment(between);
+                if (!metrics.valid()) {
+                    penalty += 5.0 + 0.1 * metrics.rulingCrossingCount();
+                }
+            };
             for (const KeyFrame* neighbour : {&previous, &next}) {
                 if (neighbour->fold.foldAngle.size() != candidate.foldAngle.size() ||
-                    neighbour->fold.torsion.size() != candidate.torsion.size() ||
-                    neighbour->fold.isFlat()) {
-                    continue;  // near the flat key the path tangent sets the rulings (§2.3)
+                    neighbour->fold.torsion.size() != candidate.torsion.size()) {
+                    continue;
                 }
                 // The frames in between as the linear interpolation makes them (every one, or
                 // evenly spaced ones on a long interval).
@@ -207,22 +289,21 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
                         mixed.torsion[j] =
                             (1.0 - t) * candidate.torsion[j] + t * neighbour->fold.torsion[j];
                     }
-                    try {
-                        search.build(mixed, {}, between);
-                    } catch (const Error&) {
-                        penalty += 5.0;
-                        continue;
-                    }
-                    const SegmentMetrics metrics = measureSegment(between);
-                    if (!metrics.valid()) {
-                        penalty += 5.0 + 0.1 * metrics.rulingCrossingCount();
-                    }
+                    check(mixed, {});
+                }
+                if (neighbour->fold.isFlat()) {
+                    // The flat key's rulings are the limit along the path towards this key
+                    // (§2.3): the candidate sets them.
+                    BuildOptions limit;
+                    limit.flatLimitDirection = candidate;
+                    check(neighbour->fold, limit);
                 }
             }
             return penalty;
         };
         const ShapeOptimization shape =
             optimiseShape(search, start.state.fold, start.pose, keyOptions, cancel, verify);
+        ++searchesDone;
         if (shape.stopReason == ShapeStopReason::Cancelled) {
             result.stop = MotionGenerationStop::Cancelled;
             break;
@@ -234,6 +315,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         key.pose = shape.pose;
         motion.keyFrames.insert(motion.keyFrames.begin() + motion.keyFrameInsertionIndex(frame),
                                 key);
+        lastAddedFrame = frame;
         result.steps.push_back({frame, start.evaluation.gap.mean, shape.gapAfter, worst.why});
         if (shape.stopReason == ShapeStopReason::NoImprovement && worst.why != "gap" &&
             worst.why != "max gap") {
@@ -241,6 +323,12 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             result.stop = MotionGenerationStop::NoProgress;
             break;
         }
+    }
+
+    if (result.stop != MotionGenerationStop::WithinTolerance && result.stop !=
+        MotionGenerationStop::Cancelled) {
+        motion = best;  // the exchanges may have ended on a worse motion
+        result.steps = bestSteps;
     }
 
     // Fewer key frames: drop each added one whose absence keeps every frame acceptable.
@@ -278,6 +366,9 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         result.stop = MotionGenerationStop::NoProgress;
     }
     result.seconds = std::chrono::duration<double>(Clock::now() - began).count();
+    if (options.progress) {
+        options.progress(total, total);
+    }
     return result;
 }
 

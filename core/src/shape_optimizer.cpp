@@ -39,10 +39,16 @@ double secondDifferences(const double* values, std::size_t count) {
 }
 
 struct Candidate {
+    // Gap, regulariser and every penalty but the collisions', which are kept apart because the
+    // search runs without them first (see optimiseShape).
     double cost = std::numeric_limits<double>::infinity();
-    std::vector<double> y;  // ρ [deg] then τ [1e-3/mm], the mean held
+    double collisionPenalty = 0.0;
+    bool collisionFree = false;  // checked (or not asked for) and none found
+    std::vector<double> y;       // ρ [deg] then τ [1e-3/mm], the mean held
     SegmentPose pose;
     double gap = 0.0, maxGap = 0.0;
+
+    double total() const { return cost + collisionPenalty; }
 };
 
 class Problem {
@@ -71,7 +77,16 @@ public:
     std::size_t foldCount() const { return m_foldCount; }
     int evaluations() const { return m_evaluations; }
     bool targetReached() const { return m_targetReached; }
+    // The best candidate of the current phase's objective, and the best free of collisions.
     const Candidate& best() const { return m_best; }
+    const Candidate& bestCollisionFree() const { return m_bestFree; }
+    // Phase 2: collisions count in the objective; the search goes on from the best so far.
+    void countCollisions() {
+        m_countCollisions = true;
+        if (std::isfinite(m_bestFree.cost) && m_bestFree.total() <= m_best.total()) {
+            m_best = m_bestFree;
+        }
+    }
 
     double meanFold(const std::vector<double>& x) const {
         double sum = 0.0;
@@ -157,16 +172,20 @@ public:
             return kUnbuildable + cost;
         }
         cost += rulingPenalty(measureSegment(m_shape));
-        if (cost >= m_best.cost) {
+        // The objective this phase compares: collisions count only in phase 2.
+        auto objective = [&](const Candidate& c) {
+            return m_countCollisions ? c.total() : c.cost;
+        };
+        if (cost >= objective(m_best)) {
             return cost;  // cannot win even with no gap: skip the pose optimisation
         }
         const PoseOptimization pose =
             m_poseOptimizer.optimize(m_shape, m_builder.pattern(), m_startPose);
-        cost += pose.gapAfter;
+        cost += pose.gapAfter + m_options.maxGapWeight * pose.maxGapAfter;
         // A candidate that would be the best is checked in full: its rulings at the verification
-        // sampling, its collisions.
+        // sampling, the caller's constraint, its collisions.
         const SegmentShape* checked = &m_shape;
-        if (cost < m_best.cost && m_verification) {
+        if (cost < objective(m_best) && m_verification) {
             try {
                 m_verification->build(foldOf(y), {}, m_verifiedShape);
                 checked = &m_verifiedShape;
@@ -175,25 +194,36 @@ public:
                 cost += kUnbuildable;
             }
         }
-        if (cost < m_best.cost && m_options.candidatePenalty) {
+        if (cost < objective(m_best) && m_options.candidatePenalty) {
             cost += m_options.candidatePenalty(foldOf(y));
         }
-        if (cost < m_best.cost && m_options.avoidCollisions) {
+        if (cost >= objective(m_best)) {
+            return cost;
+        }
+        Candidate candidate{cost, 0.0, true, y, pose.pose, pose.gapAfter, pose.maxGapAfter};
+        if (m_options.avoidCollisions) {
             const CollisionReport collisions = findCollisions(
                 *checked, pose.pose, m_builder.pattern().segmentCount(), m_options.collisions);
             if (!collisions.empty()) {
-                cost += kCollision + kCollisionDepthWeight * collisions.maxDepth;
+                candidate.collisionFree = false;
+                candidate.collisionPenalty = kCollision + kCollisionDepthWeight * collisions.maxDepth;
             }
         }
-        if (cost < m_best.cost) {
-            m_best = {cost, y, pose.pose, pose.gapAfter, pose.maxGapAfter};
-            if (m_options.targetGap > 0.0 && pose.gapAfter <= m_options.targetGap &&
-                cost - regulariser(y) <= pose.gapAfter + 1e-12) {
+        if (candidate.collisionFree && candidate.cost < m_bestFree.cost) {
+            m_bestFree = candidate;
+        }
+        const double value = objective(candidate);
+        if (value < objective(m_best)) {
+            m_best = candidate;
+            if (candidate.collisionFree && m_options.targetGap > 0.0 &&
+                pose.gapAfter <= m_options.targetGap &&
+                cost - regulariser(y) <=
+                    pose.gapAfter + m_options.maxGapWeight * pose.maxGapAfter + 1e-12) {
                 m_targetReached = true;  // constraints met (no penalty) and the gap small enough
                 throw nlopt::forced_stop();
             }
         }
-        return cost;
+        return value;
     }
 
 private:
@@ -208,7 +238,8 @@ private:
     std::vector<double> m_x0;
     double m_targetMean = 0.0;
     SegmentShape m_shape, m_verifiedShape;
-    Candidate m_best;
+    Candidate m_best, m_bestFree;
+    bool m_countCollisions = false;
     int m_evaluations = 0;
     bool m_targetReached = false;
 };
@@ -226,11 +257,11 @@ void ShapeOptimizerOptions::validate() const {
     if (!(torsionBound > 0.0 && torsionBound <= 1.0)) {
         throw InvalidInputError("the torsion bound must be in (0, 1] /mm");
     }
-    for (double weight : {smoothnessWeight, stayNearWeight, focalMargin, targetGap}) {
+    for (double weight : {smoothnessWeight, stayNearWeight, maxGapWeight, focalMargin, targetGap}) {
         if (!(std::isfinite(weight) && weight >= 0.0)) {
             throw InvalidInputError(
-                "the smoothness and stay-near weights, the focal margin and the target gap must "
-                "be finite and not negative");
+                "the smoothness, stay-near and largest-gap weights, the focal margin and the "
+                "target gap must be finite and not negative");
         }
     }
     if (maxEvaluations < 1 || !(maxSeconds > 0.0)) {
@@ -297,17 +328,17 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
     Problem problem(builder, verification, start, startPose, options, cancel);
     const std::vector<double>& x0 = problem.start();
     // The start, measured like every candidate: the reference the result must beat.
-    double startCost = 0.0;
     ShapeStopReason stop = ShapeStopReason::Converged;
     bool search = true;
     try {
-        startCost = problem.evaluate(x0);
+        problem.evaluate(x0);
     } catch (const nlopt::forced_stop&) {
         stop =
             problem.targetReached() ? ShapeStopReason::TargetReached : ShapeStopReason::Cancelled;
         search = false;
     }
     const Candidate startBest = problem.best();
+    const double startCost = startBest.total();
     result.gapBefore = startBest.gap;
     result.maxGapBefore = startBest.maxGap;
     if (stop == ShapeStopReason::Cancelled && !std::isfinite(startBest.cost)) {
@@ -317,29 +348,29 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
         result.stopReason = stop;
         return result;
     }
-    if (search && startBest.maxGap > 0.0) {
-        nlopt::opt solver(nlopt::LN_SBPLX, static_cast<unsigned>(x0.size()));
-        std::vector<double> lower(x0.size(), -HUGE_VAL), upper(x0.size(), HUGE_VAL);
-        std::vector<double> step(x0.size());
-        for (std::size_t j = 0; j < x0.size(); ++j) {
-            const bool fold = j < problem.foldCount();
-            step[j] = fold ? 2.0 : 0.5;  // 2°, 0.5e-3 /mm
-            if (!fold) {
-                lower[j] = -options.torsionBound / kTorsionUnit;
-                upper[j] = options.torsionBound / kTorsionUnit;
-            }
+    std::vector<double> lower(x0.size(), -HUGE_VAL), upper(x0.size(), HUGE_VAL);
+    std::vector<double> step(x0.size());
+    for (std::size_t j = 0; j < x0.size(); ++j) {
+        const bool fold = j < problem.foldCount();
+        step[j] = fold ? 2.0 : 0.5;  // 2°, 0.5e-3 /mm
+        if (!fold) {
+            lower[j] = -options.torsionBound / kTorsionUnit;
+            upper[j] = options.torsionBound / kTorsionUnit;
         }
+    }
+    // One Subplex run from x with at most `evaluations` evaluations; false when it was stopped.
+    auto runPhase = [&](std::vector<double> x, int evaluations) {
+        nlopt::opt solver(nlopt::LN_SBPLX, static_cast<unsigned>(x0.size()));
         solver.set_lower_bounds(lower);
         solver.set_upper_bounds(upper);
         solver.set_initial_step(step);
         solver.set_xtol_abs(1e-4);
-        solver.set_maxeval(options.maxEvaluations);
+        solver.set_maxeval(std::max(1, evaluations));
         solver.set_min_objective(
-            [](const std::vector<double>& x, std::vector<double>&, void* data) {
-                return static_cast<Problem*>(data)->evaluate(x);
+            [](const std::vector<double>& v, std::vector<double>&, void* data) {
+                return static_cast<Problem*>(data)->evaluate(v);
             },
             &problem);
-        std::vector<double> x = x0;
         for (std::size_t j = problem.foldCount(); j < x.size(); ++j) {
             x[j] = std::clamp(x[j], lower[j], upper[j]);
         }
@@ -352,23 +383,46 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
             stop = problem.targetReached()      ? ShapeStopReason::TargetReached
                    : (cancel && cancel->load()) ? ShapeStopReason::Cancelled
                                                 : ShapeStopReason::TimeLimit;
+            return false;
         } catch (const nlopt::roundoff_limited&) {
             stop = ShapeStopReason::Converged;
         }
+        return true;
+    };
+    if (search && startBest.maxGap > 0.0) {
+        // Phase 1 ignores collisions: their penalty is a cliff the simplex does not cross, and
+        // shapes on the far side of a colliding region are often free again (frame 100 of the
+        // example: 0.62 → 0.55 mm with collisions in the objective, 0.051 mm collision-free
+        // without). Phase 2 counts them, from phase 1's best, when that best still collides.
+        const int phase1 = options.avoidCollisions ? options.maxEvaluations * 2 / 3
+                                                   : options.maxEvaluations;
+        const bool completed = runPhase(x0, phase1);
+        if (completed && options.avoidCollisions && !problem.best().collisionFree) {
+            const std::vector<double> from = problem.best().y;
+            problem.countCollisions();
+            runPhase(from, options.maxEvaluations - problem.evaluations());
+        }
     }
-    const Candidate& best = problem.best();
-    const bool improved = best.cost < startCost - 1e-12;
+    // The result: the best free of collisions unless a colliding one is better in total (it
+    // then carries the other penalties' cost too, e.g. nothing free had valid rulings).
+    const Candidate& phaseBest = problem.best();
+    const Candidate& free = problem.bestCollisionFree();
+    const Candidate& best =
+        std::isfinite(free.cost) && free.total() <= phaseBest.total() + 1e-12 ? free : phaseBest;
+    const bool improved = best.total() < startCost - 1e-12;
     if (!improved && stop != ShapeStopReason::Cancelled && stop != ShapeStopReason::TargetReached) {
         stop = ShapeStopReason::NoImprovement;
     }
     // The result, measured once more in full (the start itself when nothing beat it).
+    const Candidate& chosen = improved ? best : startBest;
+    const std::vector<double>& chosenY = chosen.y.empty() ? x0 : chosen.y;  // start unbuildable
     result.fold = improved ? problem.foldOf(best.y) : start;
-    result.pose = best.pose;
-    result.gapAfter = best.gap;
-    result.maxGapAfter = best.maxGap;
+    result.pose = chosen.pose;
+    result.gapAfter = chosen.gap;
+    result.maxGapAfter = chosen.maxGap;
     result.meanFoldBefore = problem.meanFold(x0) / kDegrees;
-    result.meanFoldAfter = problem.meanFold(best.y) / kDegrees;
-    result.foldWithinBounds = problem.boundViolation(best.y) == 0.0;
+    result.meanFoldAfter = problem.meanFold(chosenY) / kDegrees;
+    result.foldWithinBounds = problem.boundViolation(chosenY) == 0.0;
     const SegmentShape shape = (verification ? *verification : builder).build(result.fold);
     const SegmentMetrics metrics = measureSegment(shape);
     result.rulingCrossings = metrics.rulingCrossingCount();

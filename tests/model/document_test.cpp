@@ -244,6 +244,40 @@ TEST_F(DocumentTest, EditingAnInterpolatedFrameInAGestureIsOneUndoStepWithItsNew
     EXPECT_EQ(document.undoStack()->count(), 1);
 }
 
+TEST_F(DocumentTest, AGeneratedMotionReplacesTheKeyFramesInOneUndoStep) {
+    document.setBackgroundEvaluation(false);
+    document.open(ROTAFOLD_EXAMPLE_FILE);
+    const std::string opened = text();
+    const Project before = document.project();
+    // A generated motion as generateMotion returns it: other keys between flat and final.
+    Project generated = before;
+    generated.keyFrames = {before.keyFrames.front(), before.keyFrames[2], before.keyFrames.back()};
+    generated.keyFrames[1].frame = 50;
+    generated.keyFrames[1].name = "frame 50";
+    generated.keyFrames.back().fold.torsion[1] += 1e-4;
+    generated.keyFrames.back().pose.translation.x() += 0.01;
+    ASSERT_TRUE(document.applyGeneratedMotion(generated, "Generate the motion"));
+    EXPECT_EQ(document.project().keyFrames, generated.keyFrames);
+    EXPECT_TRUE(document.project().motion.optimisePoseEveryFrame);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    EXPECT_EQ(document.undoStack()->undoText(), "Generate the motion");
+    document.undoStack()->undo();
+    EXPECT_EQ(text(), opened);
+    document.undoStack()->redo();
+    EXPECT_EQ(document.project().keyFrames, generated.keyFrames);
+    // The same motion again pushes nothing; one of another pattern is refused, nothing pushed.
+    EXPECT_FALSE(document.applyGeneratedMotion(generated, "again"));
+    Project other = generated;
+    other.pattern.segmentCount = 5;
+    EXPECT_THROW(document.applyGeneratedMotion(other, "other"), InvalidInputError);
+    Project empty = generated;
+    empty.keyFrames.clear();
+    EXPECT_THROW(document.applyGeneratedMotion(empty, "empty"), InvalidInputError);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    document.undoStack()->undo();
+    EXPECT_EQ(text(), opened);
+}
+
 TEST_F(DocumentTest, AnOptimisedShapeIsOneUndoStep) {
     document.setBackgroundEvaluation(false);
     document.open(ROTAFOLD_EXAMPLE_FILE);

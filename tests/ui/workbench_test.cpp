@@ -6,9 +6,12 @@
 #include <QAction>
 #include <QChartView>
 #include <QCheckBox>
+#include <QApplication>
 #include <QComboBox>
+#include <QDialogButtonBox>
 #include <QDir>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
@@ -32,6 +35,7 @@
 #include "rotafold/fold_format.h"
 #include "rotafold/model/document.h"
 #include "rotafold/motion.h"
+#include "rotafold/motion_generator.h"
 #include "rotafold/project_file.h"
 #include "rotafold/shape_optimizer.h"
 #include "rotafold/ui/background_task.h"
@@ -566,6 +570,61 @@ TEST_F(WorkbenchTest, OptimisingTheShapeOfAFrameRunsInTheBackgroundAndIsOneStep)
     EXPECT_LT(document.currentEvaluation().gap.mean, before - 0.05);
     document.undoStack()->undo();
     EXPECT_EQ(document.keyFrameCount(), keys);
+}
+
+TEST_F(WorkbenchTest, GeneratingTheMotionRunsInTheBackgroundAndIsOneStep) {
+    ASSERT_NE(window->action("GenerateMotionAction"), nullptr);
+    EXPECT_EQ(window->action("GenerateMotionAction")->shortcut(),
+              QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_G));
+    const Project before = document.project();
+    MotionGenerationOptions options;
+    options.maxKeyFrames = 3;  // one key between flat and final: enough to see it work
+    options.shape.maxEvaluations = 60;
+    options.verifyAtExportSampling = false;
+    ASSERT_TRUE(window->generateMotion(options));
+    EXPECT_FALSE(window->generateMotion(options));  // one task at a time
+    ASSERT_TRUE(window->backgroundTask()->wait(240000));
+    EXPECT_NE(document.project().keyFrames, before.keyFrames);
+    EXPECT_LE(document.keyFrameCount(), 3);
+    EXPECT_EQ(document.project().keyFrames.front().frame, 0);
+    EXPECT_EQ(document.project().keyFrames.back().frame, before.keyFrames.back().frame);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    EXPECT_TRUE(document.undoStack()->undoText().startsWith("Generate the motion"));
+    // The chart keeps the motion from before as its reference curve.
+    EXPECT_EQ(window->findChild<MetricsChart*>()->comparisonFrameCount(), before.motion.frameCount);
+    document.undoStack()->undo();
+    EXPECT_EQ(document.project(), before);
+}
+
+TEST_F(WorkbenchTest, CancellingTheMotionGenerationChangesNothing) {
+    const Project before = document.project();
+    MotionGenerationOptions options;
+    options.shape.maxEvaluations = 100000;
+    ASSERT_TRUE(window->generateMotion(options));
+    QTest::qWait(300);
+    window->backgroundTask()->cancel();
+    ASSERT_TRUE(window->backgroundTask()->wait(60000));
+    EXPECT_EQ(document.project(), before);
+    EXPECT_EQ(document.undoStack()->count(), 0);
+}
+
+TEST_F(WorkbenchTest, TheGenerationDialogRemembersItsOptions) {
+    MotionGenerationOptions options = MainWindow::rememberedGenerationOptions();
+    QTimer::singleShot(0, [] {
+        auto* dialog = QApplication::activeModalWidget();
+        ASSERT_NE(dialog, nullptr);
+        EXPECT_EQ(dialog->objectName(), "MotionGenerationDialog");
+        dialog->findChild<QDoubleSpinBox*>("MeanGapTolerance")->setValue(0.2);
+        dialog->findChild<QSpinBox*>("MaxKeyFrames")->setValue(6);
+        dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok)->click();
+    });
+    ASSERT_TRUE(window->askGenerationOptions(options));
+    EXPECT_DOUBLE_EQ(options.meanGapTolerance, 0.2);
+    EXPECT_EQ(options.maxKeyFrames, 6);
+    const MotionGenerationOptions remembered = MainWindow::rememberedGenerationOptions();
+    EXPECT_DOUBLE_EQ(remembered.meanGapTolerance, 0.2);
+    EXPECT_EQ(remembered.maxKeyFrames, 6);
+    EXPECT_EQ(remembered.shape.maxEvaluations, options.shape.maxEvaluations);
 }
 
 TEST_F(WorkbenchTest, TheExportDialogDescribesTheExport) {

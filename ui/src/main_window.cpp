@@ -356,6 +356,18 @@ void MainWindow::createActions() {
                           tr("Another long task is running; wait for it or cancel it."));
             }
         });
+    QAction* generate = make(
+        motion, tr("&Generate Motion…"), "GenerateMotionAction",
+        QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_G),
+        tr("Propose the whole motion from the flat and the final key frame: key frames with "
+           "optimised shapes where frames miss the gap tolerances, break rulings or collide"),
+        [this] {
+            MotionGenerationOptions options = rememberedGenerationOptions();
+            if (askGenerationOptions(options) && !generateMotion(options)) {
+                showError(tr("The motion generation cannot start now."),
+                          tr("It needs two key frames, and no other long task running."));
+            }
+        });
     QAction* optimiseAll =
         make(motion, tr("Optimise Pose in A&ll Frames"), "OptimiseAllPosesAction",
              QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_J),
@@ -394,7 +406,7 @@ void MainWindow::createActions() {
 
     // The control panel needs the Motion actions.
     m_controlPanel =
-        new ControlPanel(m_document, {optimise, optimiseShape, optimiseAll, high, addKey});
+        new ControlPanel(m_document, {optimise, optimiseShape, generate, optimiseAll, high, addKey});
     m_controlPanel->setConfirmNewKeyFrame([this](int frame) { return confirmNewKeyFrame(frame); });
     connect(m_controlPanel, &ControlPanel::statusMessage, this, &MainWindow::showStatusMessage);
     addPane(m_controlPanel, tr("Control panel"), "ControlPanelDock");
@@ -554,18 +566,112 @@ bool MainWindow::optimisePoseInAllFrames() {
         });
 }
 
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+// The shape-search options as QSettings keys of the current group (Optimise Shape of This
+// Frame and Generate Motion keep theirs apart).
+ShapeOptimizerOptions readShapeOptions(const QSettings& settings, ShapeOptimizerOptions options) {
+    options.foldAngleMin =
+        settings.value("foldAngleMinDeg", options.foldAngleMin / kDegree).toDouble() * kDegree;
+    options.foldAngleMax =
+        settings.value("foldAngleMaxDeg", options.foldAngleMax / kDegree).toDouble() * kDegree;
+    options.torsionBound = settings.value("torsionBound", options.torsionBound).toDouble();
+    options.smoothnessWeight =
+        settings.value("smoothnessWeight", options.smoothnessWeight).toDouble();
+    options.targetGap = settings.value("targetGap", options.targetGap).toDouble();
+    options.maxEvaluations = settings.value("maxEvaluations", options.maxEvaluations).toInt();
+    options.avoidCollisions = settings.value("avoidCollisions", options.avoidCollisions).toBool();
+    return options;
+}
+
+void writeShapeOptions(QSettings& settings, const ShapeOptimizerOptions& options) {
+    settings.setValue("foldAngleMinDeg", options.foldAngleMin / kDegree);
+    settings.setValue("foldAngleMaxDeg", options.foldAngleMax / kDegree);
+    settings.setValue("torsionBound", options.torsionBound);
+    settings.setValue("smoothnessWeight", options.smoothnessWeight);
+    settings.setValue("targetGap", options.targetGap);
+    settings.setValue("maxEvaluations", options.maxEvaluations);
+    settings.setValue("avoidCollisions", options.avoidCollisions);
+}
+
+QDoubleSpinBox* numberBox(double value, double lo, double hi, int decimals, const QString& suffix) {
+    auto* box = new QDoubleSpinBox;
+    box->setRange(lo, hi);
+    box->setDecimals(decimals);
+    box->setSuffix(suffix);
+    box->setValue(value);
+    return box;
+}
+
+// The rows of a form that edit the shape-search options; read() gives them back.
+class ShapeOptionRows {
+public:
+    ShapeOptionRows(QFormLayout* form, const ShapeOptimizerOptions& options, bool withTarget)
+        : m_options(options) {
+        m_foldMin = numberBox(options.foldAngleMin / kDegree, -179.0, 179.0, 1, " °");
+        m_foldMax = numberBox(options.foldAngleMax / kDegree, -179.0, 179.0, 1, " °");
+        m_torsion = numberBox(options.torsionBound, 0.0001, 1.0, 4, " /mm");
+        m_smooth = numberBox(options.smoothnessWeight, 0.0, 100.0, 4, QString());
+        m_smooth->setToolTip(
+            QObject::tr("Weight of the bending of the fold-angle and torsion profiles: larger "
+                        "keeps them smoother, smaller lets the gap close further"));
+        m_evaluations = new QSpinBox;
+        m_evaluations->setRange(10, 100000);
+        m_evaluations->setValue(options.maxEvaluations);
+        m_collisions = new QCheckBox(QObject::tr("No collisions between the segments"));
+        m_collisions->setChecked(options.avoidCollisions);
+        form->addRow(QObject::tr("Fold angle from:"), m_foldMin);
+        form->addRow(QObject::tr("Fold angle to:"), m_foldMax);
+        form->addRow(QObject::tr("Torsion within ±:"), m_torsion);
+        form->addRow(QObject::tr("Smoothness weight:"), m_smooth);
+        if (withTarget) {
+            m_target = numberBox(options.targetGap, 0.0, 100.0, 3, " mm");
+            m_target->setToolTip(
+                QObject::tr("Stop as soon as the mean gap is this small (0: as small as possible)"));
+            form->addRow(QObject::tr("Stop at mean gap:"), m_target);
+        }
+        form->addRow(QObject::tr("At most evaluations:"), m_evaluations);
+        form->addRow(QString(), m_collisions);
+    }
+
+    ShapeOptimizerOptions read() const {
+        ShapeOptimizerOptions chosen = m_options;
+        chosen.foldAngleMin = m_foldMin->value() * kDegree;
+        chosen.foldAngleMax = m_foldMax->value() * kDegree;
+        chosen.torsionBound = m_torsion->value();
+        chosen.smoothnessWeight = m_smooth->value();
+        if (m_target) {
+            chosen.targetGap = m_target->value();
+        }
+        chosen.maxEvaluations = m_evaluations->value();
+        chosen.avoidCollisions = m_collisions->isChecked();
+        return chosen;
+    }
+
+private:
+    ShapeOptimizerOptions m_options;
+    QDoubleSpinBox *m_foldMin, *m_foldMax, *m_torsion, *m_smooth, *m_target = nullptr;
+    QSpinBox* m_evaluations;
+    QCheckBox* m_collisions;
+};
+
+// OK (named `okText`) and Cancel at the bottom of `form`, wired to `dialog`.
+void addDialogButtons(QDialog& dialog, QFormLayout* form, const QString& okText) {
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+    buttons->button(QDialogButtonBox::Ok)->setText(okText);
+    form->addRow(buttons);
+    QObject::connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+    QObject::connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+}
+
+}  // namespace
+
 ShapeOptimizerOptions MainWindow::rememberedShapeOptions() {
     QSettings settings;
     settings.beginGroup("shapeOptimisation");
-    ShapeOptimizerOptions options;
-    constexpr double kDeg = std::numbers::pi / 180.0;
-    options.foldAngleMin = settings.value("foldAngleMinDeg", 1.0).toDouble() * kDeg;
-    options.foldAngleMax = settings.value("foldAngleMaxDeg", 176.0).toDouble() * kDeg;
-    options.torsionBound = settings.value("torsionBound", 0.02).toDouble();
-    options.smoothnessWeight = settings.value("smoothnessWeight", 1e-3).toDouble();
-    options.targetGap = settings.value("targetGap", 0.0).toDouble();
-    options.maxEvaluations = settings.value("maxEvaluations", 1500).toInt();
-    options.avoidCollisions = settings.value("avoidCollisions", true).toBool();
+    ShapeOptimizerOptions options = readShapeOptions(settings, ShapeOptimizerOptions{});
     try {
         options.validate();
     } catch (const Error&) {
@@ -575,59 +681,19 @@ ShapeOptimizerOptions MainWindow::rememberedShapeOptions() {
 }
 
 bool MainWindow::askShapeOptions(ShapeOptimizerOptions& options) {
-    constexpr double kDeg = std::numbers::pi / 180.0;
     QDialog dialog(this);
     dialog.setObjectName("ShapeOptimisationDialog");
     dialog.setWindowTitle(tr("Optimise Shape of This Frame"));
     auto* form = new QFormLayout(&dialog);
-    auto number = [&](double value, double lo, double hi, int decimals, const QString& suffix) {
-        auto* box = new QDoubleSpinBox;
-        box->setRange(lo, hi);
-        box->setDecimals(decimals);
-        box->setSuffix(suffix);
-        box->setValue(value);
-        return box;
-    };
-    auto* foldMin = number(options.foldAngleMin / kDeg, -179.0, 179.0, 1, tr(" °"));
-    auto* foldMax = number(options.foldAngleMax / kDeg, -179.0, 179.0, 1, tr(" °"));
-    auto* torsion = number(options.torsionBound, 0.0001, 1.0, 4, tr(" /mm"));
-    auto* smooth = number(options.smoothnessWeight, 0.0, 100.0, 4, QString());
-    smooth->setToolTip(
-        tr("Weight of the bending of the fold-angle and torsion profiles: larger "
-           "keeps them smoother, smaller lets the gap close further"));
-    auto* target = number(options.targetGap, 0.0, 100.0, 3, tr(" mm"));
-    target->setToolTip(tr("Stop as soon as the mean gap is this small (0: as small as possible)"));
-    auto* evaluations = new QSpinBox;
-    evaluations->setRange(10, 100000);
-    evaluations->setValue(options.maxEvaluations);
-    auto* collisions = new QCheckBox(tr("No collisions between the segments"));
-    collisions->setChecked(options.avoidCollisions);
-    form->addRow(tr("Fold angle from:"), foldMin);
-    form->addRow(tr("Fold angle to:"), foldMax);
-    form->addRow(tr("Torsion within ±:"), torsion);
-    form->addRow(tr("Smoothness weight:"), smooth);
-    form->addRow(tr("Stop at mean gap:"), target);
-    form->addRow(tr("At most evaluations:"), evaluations);
-    form->addRow(QString(), collisions);
+    const ShapeOptionRows rows(form, options, true);
     form->addRow(
         new QLabel(tr("The frame's mean fold angle is held and its rulings must stay "
                       "valid at the export sampling.")));
-    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
-    buttons->button(QDialogButtonBox::Ok)->setText(tr("Optimise"));
-    form->addRow(buttons);
-    connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
-    connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    addDialogButtons(dialog, form, tr("Optimise"));
     if (dialog.exec() != QDialog::Accepted) {
         return false;
     }
-    ShapeOptimizerOptions chosen = options;
-    chosen.foldAngleMin = foldMin->value() * kDeg;
-    chosen.foldAngleMax = foldMax->value() * kDeg;
-    chosen.torsionBound = torsion->value();
-    chosen.smoothnessWeight = smooth->value();
-    chosen.targetGap = target->value();
-    chosen.maxEvaluations = evaluations->value();
-    chosen.avoidCollisions = collisions->isChecked();
+    const ShapeOptimizerOptions chosen = rows.read();
     try {
         chosen.validate();
     } catch (const Error& error) {
@@ -637,14 +703,155 @@ bool MainWindow::askShapeOptions(ShapeOptimizerOptions& options) {
     options = chosen;
     QSettings settings;
     settings.beginGroup("shapeOptimisation");
-    settings.setValue("foldAngleMinDeg", foldMin->value());
-    settings.setValue("foldAngleMaxDeg", foldMax->value());
-    settings.setValue("torsionBound", chosen.torsionBound);
-    settings.setValue("smoothnessWeight", chosen.smoothnessWeight);
-    settings.setValue("targetGap", chosen.targetGap);
-    settings.setValue("maxEvaluations", chosen.maxEvaluations);
-    settings.setValue("avoidCollisions", chosen.avoidCollisions);
+    writeShapeOptions(settings, chosen);
     return true;
+}
+
+MotionGenerationOptions MainWindow::rememberedGenerationOptions() {
+    QSettings settings;
+    settings.beginGroup("motionGeneration");
+    MotionGenerationOptions options;
+    options.meanGapTolerance =
+        settings.value("meanGapTolerance", options.meanGapTolerance).toDouble();
+    options.maxGapTolerance = settings.value("maxGapTolerance", options.maxGapTolerance).toDouble();
+    options.maxKeyFrames = settings.value("maxKeyFrames", options.maxKeyFrames).toInt();
+    options.contactTolerance =
+        settings.value("contactTolerance", options.contactTolerance).toDouble();
+    options.verifyAtExportSampling =
+        settings.value("verifyAtExportSampling", options.verifyAtExportSampling).toBool();
+    options.shape = readShapeOptions(settings, options.shape);
+    try {
+        options.validate();
+    } catch (const Error&) {
+        options = MotionGenerationOptions{};
+    }
+    return options;
+}
+
+bool MainWindow::askGenerationOptions(MotionGenerationOptions& options) {
+    QDialog dialog(this);
+    dialog.setObjectName("MotionGenerationDialog");
+    dialog.setWindowTitle(tr("Generate Motion"));
+    auto* form = new QFormLayout(&dialog);
+    form->addRow(new QLabel(
+        tr("From the flat and the final key frame, key frames with optimised shapes are added "
+           "where frames miss these tolerances; the motion replaces the key frames in one undo "
+           "step.")));
+    auto* mean = numberBox(options.meanGapTolerance, 0.001, 100.0, 3, " mm");
+    mean->setObjectName("MeanGapTolerance");
+    auto* max = numberBox(options.maxGapTolerance, 0.001, 100.0, 3, " mm");
+    max->setObjectName("MaxGapTolerance");
+    auto* keys = new QSpinBox;
+    keys->setObjectName("MaxKeyFrames");
+    keys->setRange(2, 64);
+    keys->setValue(options.maxKeyFrames);
+    auto* contact = numberBox(options.contactTolerance, 0.0, 10.0, 3, " mm");
+    contact->setToolTip(
+        tr("Faces piercing each other by less than this touch rather than collide: the paper's "
+           "thickness"));
+    auto* exportSampling = new QCheckBox(tr("Check every frame at the export sampling"));
+    exportSampling->setChecked(options.verifyAtExportSampling);
+    form->addRow(tr("Mean gap of every frame at most:"), mean);
+    form->addRow(tr("Largest gap at most:"), max);
+    form->addRow(tr("At most key frames:"), keys);
+    form->addRow(tr("Contact tolerance:"), contact);
+    form->addRow(QString(), exportSampling);
+    form->addRow(new QLabel(tr("Each key frame's shape search:")));
+    const ShapeOptionRows rows(form, options.shape, false);
+    addDialogButtons(dialog, form, tr("Generate"));
+    if (dialog.exec() != QDialog::Accepted) {
+        return false;
+    }
+    MotionGenerationOptions chosen = options;
+    chosen.meanGapTolerance = mean->value();
+    chosen.maxGapTolerance = max->value();
+    chosen.maxKeyFrames = keys->value();
+    chosen.contactTolerance = contact->value();
+    chosen.verifyAtExportSampling = exportSampling->isChecked();
+    chosen.shape = rows.read();
+    try {
+        chosen.validate();
+    } catch (const Error& error) {
+        showError(tr("These options cannot be used."), QString::fromStdString(error.what()));
+        return false;
+    }
+    options = chosen;
+    QSettings settings;
+    settings.beginGroup("motionGeneration");
+    settings.setValue("meanGapTolerance", chosen.meanGapTolerance);
+    settings.setValue("maxGapTolerance", chosen.maxGapTolerance);
+    settings.setValue("maxKeyFrames", chosen.maxKeyFrames);
+    settings.setValue("contactTolerance", chosen.contactTolerance);
+    settings.setValue("verifyAtExportSampling", chosen.verifyAtExportSampling);
+    writeShapeOptions(settings, chosen.shape);
+    return true;
+}
+
+bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
+    if (m_document->keyFrameCount() < 2 || m_task->running()) {
+        return false;
+    }
+    auto snapshot = std::make_shared<Project>(m_document->project());
+    // The curve the chart compares with afterwards: the motion as it is now.
+    auto before = std::make_shared<std::vector<double>>();
+    for (const FrameResult& frame : m_document->motionFrames()) {
+        before->push_back(frame.evaluation.gap.mean);
+    }
+    auto result = std::make_shared<MotionGeneration>();
+    return m_task->start(
+        tr("Generating the motion"),
+        [snapshot, options, result](const std::atomic<bool>& cancel,
+                                    const BackgroundTask::Progress& progress) {
+            MotionGenerationOptions run = options;
+            run.progress = progress;
+            *result = rotafold::generateMotion(*snapshot, run, &cancel);
+        },
+        [this, snapshot, before, result](bool cancelled, const QString& error) {
+            if (!error.isEmpty()) {
+                showError(tr("The motion could not be generated."), error);
+                return;
+            }
+            if (cancelled || result->stop == MotionGenerationStop::Cancelled) {
+                statusBar()->showMessage(tr("Motion generation cancelled: nothing changed"), 10000);
+                return;
+            }
+            if (m_document->project() != *snapshot) {
+                statusBar()->showMessage(tr("The project changed during the motion generation: "
+                                            "nothing applied; run it again"),
+                                         10000);
+                return;
+            }
+            const QString summary = QString::fromStdString(result->summary());
+            try {
+                const QString text =
+                    tr("Generate the motion (%1 key frames, worst mean gap %2 mm)")
+                        .arg(result->project.keyFrames.size())
+                        .arg(result->worstMeanGap, 0, 'f', 3);
+                if (m_document->applyGeneratedMotion(result->project, text)) {
+                    if (static_cast<int>(before->size()) == snapshot->motion.frameCount) {
+                        m_metricsChart->setComparisonGaps(*before,
+                                                          tr("mean gap before generation [mm]"));
+                    }
+                }
+                statusBar()->showMessage(tr("Motion generated: %1").arg(summary), 30000);
+                if (result->stop != MotionGenerationStop::WithinTolerance) {
+                    // Not blocking: the motion is there to look at while the note is read.
+                    auto* note = new QMessageBox(
+                        QMessageBox::Information, tr("Generate Motion"),
+                        tr("The generated motion does not meet every tolerance. It is applied "
+                           "as the best found; refine it by hand or generate again with other "
+                           "options (Edit ▸ Undo restores the motion from before).\n\n%1")
+                            .arg(summary),
+                        QMessageBox::Ok, this);
+                    note->setObjectName("MotionGenerationNote");
+                    note->setAttribute(Qt::WA_DeleteOnClose);
+                    note->open();
+                }
+            } catch (const Error& e) {
+                showError(tr("The generated motion could not be applied."),
+                          QString::fromStdString(e.what()));
+            }
+        });
 }
 
 bool MainWindow::optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& options) {

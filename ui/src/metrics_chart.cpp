@@ -30,6 +30,9 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     m_highSampling = new QLineSeries;
     m_highSampling->setName(tr("mean gap, high sampling [mm]"));
     m_highSampling->setPen(QPen(QColor(20, 40, 110), 1.4, Qt::DashLine));
+    m_comparison = new QLineSeries;
+    m_comparison->setPen(QPen(QColor(120, 120, 120), 1.4, Qt::DotLine));
+    m_comparison->setVisible(false);
     m_flatness = new QLineSeries;
     m_flatness->setName(tr("max quad flatness [mm] (right)"));
     m_flatness->setPen(QPen(QColor(200, 110, 20), 1.4));
@@ -60,7 +63,8 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     m_chart->addAxis(m_gapAxis, Qt::AlignLeft);
     m_chart->addAxis(m_flatnessAxis, Qt::AlignRight);
     for (QAbstractSeries* s :
-         std::initializer_list<QAbstractSeries*>{m_gap, m_highSampling, m_keys, m_current}) {
+         std::initializer_list<QAbstractSeries*>{m_gap, m_highSampling, m_comparison, m_keys,
+                                                 m_current}) {
         m_chart->addSeries(s);
         s->attachAxis(m_frames);
         s->attachAxis(m_gapAxis);
@@ -82,6 +86,7 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     connect(m_document, &model::Document::motionEvaluationReady, this, &MetricsChart::refresh);
     connect(m_document, &model::Document::projectReplaced, this, [this] {
         setHighSamplingGaps({}, 0);
+        setComparisonGaps({}, QString());
         refresh();
     });
     connect(m_document, &model::Document::currentFrameChanged, this,
@@ -120,6 +125,21 @@ void MetricsChart::setHighSamplingGaps(const std::vector<double>& gaps, int crea
     }
 }
 
+void MetricsChart::setComparisonGaps(const std::vector<double>& gaps, const QString& name) {
+    QList<QPointF> points;
+    for (std::size_t f = 0; f < gaps.size(); ++f) {
+        points.append(QPointF(static_cast<double>(f), gaps[f]));
+    }
+    m_comparison->replace(points);
+    m_comparison->setName(name);
+    m_comparison->setVisible(!gaps.empty());
+    refresh();
+}
+
+int MetricsChart::comparisonFrameCount() const {
+    return m_comparison->isVisible() ? static_cast<int>(m_comparison->count()) : 0;
+}
+
 void MetricsChart::refresh() {
     const auto& frames = m_document->motionFrames();
     if (m_document->keyFrameCount() == 0 || frames.empty() ||
@@ -146,6 +166,11 @@ void MetricsChart::refresh() {
     const double step = std::max(
         1.0, std::pow(10.0, std::floor(std::log10(std::max(1, m_document->frameCount()) / 5.0))));
     m_frames->setTickInterval(m_document->frameCount() / step > 12 ? 2 * step : step);
+    if (m_comparison->isVisible()) {
+        for (const QPointF& point : m_comparison->points()) {
+            gapTop = std::max(gapTop, point.y());
+        }
+    }
     m_gapAxis->setRange(0.0, gapTop > 0.0 ? 1.15 * gapTop : 1.0);
     m_flatnessAxis->setRange(0.0, flatTop > 0.0 ? 1.15 * flatTop : 1e-6);
     m_chart->setTitle(tr("Per frame — largest mean gap %1 mm").arg(gapTop, 0, 'f', 3));

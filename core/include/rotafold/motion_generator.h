@@ -25,13 +25,25 @@ struct MotionGenerationOptions {
     bool fromFlatAndFinal = true;
     // Optimise the final key frame's shape too (its mean fold held), e.g. to clear collisions.
     bool optimiseFinal = true;
-    // Penetrations shallower than this count as contact, not collision (the paper's thickness
-    // is larger) [mm].
-    double contactTolerance = 1e-6;
-    ShapeOptimizerOptions shape;
-    // The sampling the search and the per-frame checks run at (the editing sampling by default)
-    // and the one every inserted key's rulings are verified at (the export sampling).
+    // Penetrations shallower than this count as contact, not collision [mm]: the model's
+    // surfaces have no thickness, and where layers are folded flat onto each other (the closed
+    // fins) they touch; real paper is about this thick (80 g/m² office paper: 0.1 mm).
+    double contactTolerance = 0.1;
+    // Each key's search (its collision contact tolerance and gap sampling are set from the
+    // above and the project); more evaluations than for one frame by default: a key serves the
+    // frames on both sides of it.
+    ShapeOptimizerOptions shape = [] {
+        ShapeOptimizerOptions options;
+        options.maxEvaluations = 3000;
+        return options;
+    }();
+    // The search runs at the editing sampling; every candidate key's rulings and collisions and
+    // every frame of the motion are checked at the export sampling (when true) or at the
+    // editing sampling (faster, coarser).
     bool verifyAtExportSampling = true;
+    // Called with the work done so far out of `total` (a key's shape search is one part; the
+    // exchanges at the key-frame limit may hold it near the end for a while).
+    std::function<void(int done, int total)> progress;
 
     void validate() const;  // throws InvalidInputError
 };

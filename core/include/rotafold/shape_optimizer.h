@@ -30,6 +30,8 @@ struct ShapeOptimizerOptions {
     bool holdMeanFoldAngle = true;
     // Weight of Σ (Δ²ρ [deg])² + Σ (Δ²τ [1e-3/mm])² in mm of gap per unit.
     double smoothnessWeight = 1e-3;
+    // Weight of the largest gap added to the mean gap in the objective (0: the mean alone).
+    double maxGapWeight = 0.0;
     // Weight of the distance from the start, in the same units (keeps the frame recognisable).
     double stayNearWeight = 1e-4;
     // Rulings must stop this fraction of their length before their focal point (math.md §2).

@@ -723,6 +723,54 @@ bool Document::applyOptimisedShape(int frame, const ShapeOptimization& result) {
     return true;
 }
 
+bool Document::applyGeneratedMotion(const Project& generated, const QString& text) {
+    if (generated.pattern != m_project.pattern ||
+        generated.motion.frameCount != m_project.motion.frameCount) {
+        throw InvalidInputError(
+            "the generated motion belongs to another crease pattern or frame count: generate it "
+            "again");
+    }
+    if (generated.keyFrames.empty()) {
+        throw InvalidInputError("the generated motion has no key frames");
+    }
+    generated.validateMotion();
+    if (generated.keyFrames == m_project.keyFrames && m_project.motion.optimisePoseEveryFrame) {
+        return false;
+    }
+    if (generated.keyFrames.size() < 2 ||
+        generated.keyFrames.front().frame != m_project.keyFrames.front().frame ||
+        generated.keyFrames.back().frame != m_project.keyFrames.back().frame) {
+        throw InvalidInputError(
+            "a generated motion starts and ends where the motion does (its first and last key "
+            "frames): generate it again");
+    }
+    // Built from the existing commands, so that every view hears of each change and one undo
+    // restores the motion exactly: the inner keys go, the first and the last change in place,
+    // the generated inner keys come in.
+    m_undoStack.beginMacro(text);
+    try {
+        setOptimisePoseEveryFrame(true);
+        while (keyFrameCount() > 2) {
+            removeKeyFrame(1);
+        }
+        for (int end : {0, 1}) {
+            const KeyFrame& key = end == 0 ? generated.keyFrames.front() : generated.keyFrames.back();
+            setKeyFrameShape(end, key.fold);
+            setPose(end, key.pose);
+            renameKeyFrame(end, QString::fromStdString(key.name));
+        }
+        for (std::size_t k = 1; k + 1 < generated.keyFrames.size(); ++k) {
+            addKeyFrame(generated.keyFrames[k]);
+        }
+    } catch (...) {
+        m_undoStack.endMacro();
+        m_undoStack.undo();  // never leave half a motion behind
+        throw;
+    }
+    m_undoStack.endMacro();
+    return true;
+}
+
 int Document::addFrameAsKeyFrame(int frame) {
     const KeyFrame key = keyFrameFromFrame(m_project, frame, m_project.editSampling);
     Project candidate = m_project;

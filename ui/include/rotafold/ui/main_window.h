@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rotafold/motion.h"
+#include "rotafold/motion_generator.h"
 #include "rotafold/shape_optimizer.h"
 #include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/viewport_3d.h"
@@ -74,6 +75,12 @@ public:
     // The options of the last shape optimisation (QSettings), and asking for them.
     static ShapeOptimizerOptions rememberedShapeOptions();
     bool askShapeOptions(ShapeOptimizerOptions& options);
+    // Starts Motion ▸ Generate Motion… in the background (progress, Cancel); the result replaces
+    // the key frames as one undo step and the metrics chart keeps the gaps from before as a
+    // reference curve. False when there are not two key frames or another long task runs.
+    bool generateMotion(const MotionGenerationOptions& options);
+    static MotionGenerationOptions rememberedGenerationOptions();
+    bool askGenerationOptions(MotionGenerationOptions& options);
     // Starts the evaluation of every frame at the export sampling (metrics chart, high curve).
     bool evaluateAtHighSampling();
     // Starts an export (File ▸ Export… asks for it): the work in the background with progress

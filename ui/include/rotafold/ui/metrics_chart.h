@@ -31,6 +31,10 @@ public:
     QPointF framePosition(int frame) const;
     // The mean gap per frame of an evaluation at another sampling (empty clears it).
     void setHighSamplingGaps(const std::vector<double>& gaps, int creaseSamples);
+    // A reference curve of the mean gap per frame, e.g. before Generate Motion… (empty clears
+    // it). It stays through edits, until the project is replaced or another one is set.
+    void setComparisonGaps(const std::vector<double>& gaps, const QString& name);
+    int comparisonFrameCount() const;
     int plottedFrameCount() const;
 
 protected:
@@ -46,6 +50,7 @@ private:
     QLineSeries* m_gap;
     QLineSeries* m_flatness;
     QLineSeries* m_highSampling;
+    QLineSeries* m_comparison;
     QScatterSeries* m_keys;
     QLineSeries* m_current;
     QValueAxis* m_frames;

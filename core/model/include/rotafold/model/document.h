@@ -137,6 +137,12 @@ public:
     // key frame gets them. Returns false and pushes nothing when the gap did not improve.
     // Throws InvalidInputError when the result does not fit the project.
     bool applyOptimisedShape(int frame, const ShapeOptimization& result);
+    // Replaces the motion's key frames by a generated motion's (Motion ▸ Generate Motion…) as one
+    // undo step named `text`, and turns on the pose optimisation of every frame, which the
+    // generated keys rely on. Returns false and pushes nothing when they are the same. Throws
+    // InvalidInputError when `generated` has another pattern or frame count, or does not start
+    // and end with key frames where the motion does.
+    bool applyGeneratedMotion(const Project& generated, const QString& text);
     void addKeyFrame(const KeyFrame& key);
     void removeKeyFrame(int keyIndex);
     void moveKeyFrame(int keyIndex, int frame);
