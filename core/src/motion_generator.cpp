@@ -10,6 +10,7 @@
 #include "rotafold/evaluation.h"
 #include "rotafold/metrics.h"
 #include "rotafold/motion.h"
+#include "rotafold/pose_optimizer.h"
 
 namespace rotafold {
 
@@ -17,27 +18,37 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// How far a frame is from acceptable, and why; 0 when it is acceptable.
+// How far a frame is from acceptable, and why; severity 0 when it is acceptable. The severity
+// is in units of "one tolerance": a gap at twice its tolerance and a penetration twice the
+// contact tolerance deep weigh the same in the motion's score. `priority` orders which frame is
+// repaired first: broken rulings, then collisions, then gaps (no gap makes up for them).
 struct Violation {
+    int priority = 0;
     double severity = 0.0;
     std::string why;
+
+    bool worseThan(const Violation& other) const {
+        return priority != other.priority ? priority > other.priority : severity > other.severity;
+    }
 };
 
 Violation violation(const FrameResult& frame, const MotionGenerationOptions& options) {
     const FrameEvaluation& e = frame.evaluation;
-    // Broken rulings and collisions first: no gap makes up for them.
     if (!frame.valid()) {
-        return {1000.0 + e.metrics.rulingCrossingCount(), "rulings"};
+        return {3, 10.0 + 0.1 * e.metrics.rulingCrossingCount(), "rulings"};
     }
     if (!e.collisions.empty()) {
-        return {100.0 + e.collisions.maxDepth, "collisions"};
+        const double depth = options.contactTolerance > 0.0
+                                 ? e.collisions.maxDepth / options.contactTolerance
+                                 : 1.0 + e.collisions.maxDepth;
+        return {2, 1.0 + depth, "collisions"};
     }
     const double mean = e.gap.mean / options.meanGapTolerance;
     const double max = e.gap.max / options.maxGapTolerance;
     if (mean <= 1.0 && max <= 1.0) {
         return {};
     }
-    return mean >= max ? Violation{mean, "gap"} : Violation{max, "max gap"};
+    return mean >= max ? Violation{1, mean, "gap"} : Violation{1, max, "max gap"};
 }
 
 }  // namespace
@@ -113,7 +124,8 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     ShapeOptimizerOptions shapeOptions = options.shape;
     if (options.progress) {
         shapeOptions.progress = [&](int evaluations, int maxEvaluations) {
-            const int done = searchesDone * kPart + kPart * evaluations / std::max(1, maxEvaluations);
+            const int done =
+                searchesDone * kPart + kPart * evaluations / std::max(1, maxEvaluations);
             options.progress(std::min(done, total - 1), total);
         };
     }
@@ -137,7 +149,8 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     MotionEvaluationOptions evaluation;
     // Every frame is judged at the sampling the motion is exported at when the keys are verified
     // there: coarse meshes miss collisions between faces that the fine one has.
-    evaluation.sampling = options.verifyAtExportSampling ? motion.exportSampling : motion.editSampling;
+    evaluation.sampling =
+        options.verifyAtExportSampling ? motion.exportSampling : motion.editSampling;
     evaluation.collisions.contactTolerance = options.contactTolerance;
     auto worstFrame = [&](const MotionEvaluator& evaluator, Violation& worst) {
         int frame = -1;
@@ -148,15 +161,14 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
                 continue;  // a key frame is what it is; its neighbours are what can change
             }
             const Violation v = violation(r, options);
-            if (v.severity > worst.severity) {
+            if (v.severity > 0.0 && v.worseThan(worst)) {
                 worst = v;
                 frame = f;
             }
         }
         return frame;
     };
-    // How far the whole motion is from acceptable: the sum of its frames' severities (an invalid
-    // frame outweighs any number of colliding ones, a colliding one any gap).
+    // How far the whole motion is from acceptable: the sum of its frames' severities.
     auto score = [&](const MotionEvaluator& evaluator) {
         double sum = 0.0;
         for (const FrameResult& r : evaluator.frames()) {
@@ -176,11 +188,12 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     };
 
     // At the key-frame limit an added key that no longer helps (later keys took over its work)
-    // is removed to make room for one where it is needed; the best motion seen is kept, and the
-    // number of such exchanges is bounded.
+    // is removed to make room for one where it is needed; the best motion seen at the limit is
+    // kept, and the number of such exchanges is bounded.
     Project best = motion;
     double bestScore = std::numeric_limits<double>::infinity();
     std::vector<MotionGenerationStep> bestSteps;
+    std::vector<int> bestRemoved;
     int exchanges = 0;
     double scoreAtLastExchange = std::numeric_limits<double>::infinity();
     int lastAddedFrame = -1;
@@ -210,6 +223,132 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         return true;
     };
 
+    // The frames interpolated between a key candidate at `frame` and its neighbouring keys must
+    // keep valid rulings (keys optimised onto their own constraints otherwise leave invalid
+    // frames between them), checked at the sampling the frames are judged at: every frame, or
+    // evenly spaced ones on a long interval, and the flat key's limit rulings, which the
+    // candidate sets (§2.3). With `posesFrom` (the motion's evaluation, for the frames' starting
+    // poses) the nearest frames are also posed and checked for collisions, as in the evaluation.
+    SegmentShape between;
+    PoseOptimizer intervalPoses(shapeOptions.pose);
+    const SegmentBuilder& judge = verify ? *verify : search;
+    auto intervalPenalty = [&](const FoldParameters& candidate, int frame,
+                               const std::vector<KeyFrame>& neighbours,
+                               const MotionEvaluator* posesFrom) {
+        constexpr int kMaxSamples = 12;          // frames checked for their rulings per side
+        constexpr int kMaxCollisionSamples = 6;  // of which checked for collisions
+        double penalty = 0.0;
+        auto check = [&](const FoldParameters& fold, const BuildOptions& build) {
+            try {
+                judge.build(fold, build, between);
+            } catch (const Error&) {
+                penalty += 5.0;
+                return false;
+            }
+            const SegmentMetrics metrics = measureSegment(between);
+            if (!metrics.valid()) {
+                penalty += 5.0 + 0.1 * metrics.rulingCrossingCount();
+                return false;
+            }
+            return true;
+        };
+        for (const KeyFrame& neighbour : neighbours) {
+            if (neighbour.fold.foldAngle.size() != candidate.foldAngle.size() ||
+                neighbour.fold.torsion.size() != candidate.torsion.size()) {
+                continue;
+            }
+            const int span = std::abs(neighbour.frame - frame);
+            const int samples = std::min(span - 1, kMaxSamples);
+            const int direction = neighbour.frame > frame ? 1 : -1;
+            for (int k = 1; k <= samples; ++k) {
+                const double t = static_cast<double>(k) / (samples + 1);
+                FoldParameters mixed = candidate;
+                for (std::size_t j = 0; j < mixed.foldAngle.size(); ++j) {
+                    mixed.foldAngle[j] =
+                        (1.0 - t) * candidate.foldAngle[j] + t * neighbour.fold.foldAngle[j];
+                }
+                for (std::size_t j = 0; j < mixed.torsion.size(); ++j) {
+                    mixed.torsion[j] =
+                        (1.0 - t) * candidate.torsion[j] + t * neighbour.fold.torsion[j];
+                }
+                if (!check(mixed, {}) || !posesFrom || !options.shape.avoidCollisions ||
+                    k > kMaxCollisionSamples) {
+                    continue;
+                }
+                const int at = frame + direction * static_cast<int>(std::lround(t * span));
+                const PoseOptimization pose =
+                    intervalPoses.optimize(between, judge.pattern(), posesFrom->frames()[at].pose);
+                const CollisionReport collisions = findCollisions(
+                    between, pose.pose, judge.pattern().segmentCount(), shapeOptions.collisions);
+                if (!collisions.empty()) {
+                    penalty += 1.0 + 10.0 * collisions.maxDepth;
+                }
+            }
+            if (neighbour.fold.isFlat()) {
+                BuildOptions limit;
+                limit.flatLimitDirection = candidate;
+                check(neighbour.fold, limit);
+            }
+        }
+        return penalty;
+    };
+
+    // At the key-frame limit, a frame that collides between two keys may be repaired by
+    // re-optimising one of them (not the flat one) with the collisions of the frames it
+    // interpolates counted too. Returns true when the motion's score improved.
+    int refinements = 0;
+    auto refineKeyNear = [&](int frame, const MotionEvaluator& evaluator, double current) {
+        const int after = motion.keyFrameInsertionIndex(frame);
+        std::vector<int> keys;  // the nearer key first
+        const int previous = after - 1, next = after;
+        const bool previousFirst =
+            frame - motion.keyFrames[previous].frame <= motion.keyFrames[next].frame - frame;
+        for (int k :
+             previousFirst ? std::vector<int>{previous, next} : std::vector<int>{next, previous}) {
+            const bool last = k + 1 == static_cast<int>(motion.keyFrames.size());
+            if (k > 0 && (!last || options.optimiseFinal) && !motion.keyFrames[k].fold.isFlat()) {
+                keys.push_back(k);
+            }
+        }
+        for (int k : keys) {
+            if (cancelled()) {
+                return false;
+            }
+            KeyFrame& key = motion.keyFrames[k];
+            say("refining key frame " + key.name + " for frame " + std::to_string(frame) +
+                " (collisions)");
+            std::vector<KeyFrame> neighbours{motion.keyFrames[k - 1]};
+            if (k + 1 < static_cast<int>(motion.keyFrames.size())) {
+                neighbours.push_back(motion.keyFrames[k + 1]);
+            }
+            ShapeOptimizerOptions refineOptions = shapeOptions;
+            refineOptions.maxEvaluations = std::max(1, shapeOptions.maxEvaluations / 2);
+            refineOptions.candidatePenalty = [&, at = key.frame](const FoldParameters& candidate) {
+                return intervalPenalty(candidate, at, neighbours, &evaluator);
+            };
+            const ShapeOptimization refined =
+                optimiseShape(search, key.fold, key.pose, refineOptions, cancel, verify);
+            ++searchesDone;
+            if (refined.stopReason == ShapeStopReason::Cancelled ||
+                refined.stopReason == ShapeStopReason::NoImprovement) {
+                continue;
+            }
+            Project candidate = motion;
+            candidate.keyFrames[k].fold = refined.fold;
+            candidate.keyFrames[k].pose = refined.pose;
+            MotionEvaluator check;
+            check.evaluate(candidate, evaluation, cancel);
+            if (score(check) < current) {
+                result.steps.push_back(
+                    {key.frame, refined.gapBefore, refined.gapAfter,
+                     "refined for collisions at frame " + std::to_string(frame)});
+                motion = std::move(candidate);
+                return true;
+            }
+        }
+        return false;
+    };
+
     result.stop = MotionGenerationStop::WithinTolerance;
     for (;;) {
         if (cancelled()) {
@@ -219,22 +358,29 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         MotionEvaluator evaluator;
         evaluator.evaluate(motion, evaluation, cancel);
         const double current = score(evaluator);
-        if (current < bestScore) {
+        const bool atLimit = static_cast<int>(motion.keyFrames.size()) >= options.maxKeyFrames;
+        if (atLimit && current < bestScore) {  // the exchanges' candidates
             best = motion;
             bestScore = current;
             bestSteps = result.steps;
+            bestRemoved = result.removedKeyFrames;
         }
         Violation worst;
         const int frame = worstFrame(evaluator, worst);
         if (frame < 0) {
             break;
         }
-        if (static_cast<int>(motion.keyFrames.size()) >= options.maxKeyFrames) {
+        if (atLimit) {
             // An exchange must pay off: the next one only after the best motion improved.
             if (exchanges < options.maxKeyFrames && bestScore < scoreAtLastExchange &&
                 freeOneKey(current)) {
                 ++exchanges;
                 scoreAtLastExchange = bestScore;
+                continue;
+            }
+            if (worst.why == "collisions" && refinements < options.maxKeyFrames &&
+                refineKeyNear(frame, evaluator, current)) {
+                ++refinements;
                 continue;
             }
             result.stop = MotionGenerationStop::KeyFrameLimit;
@@ -246,61 +392,15 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         stage << "key frame " << motion.keyFrames.size() + 1 << ": frame " << frame << " ("
               << worst.why << ")";
         say(stage.str());
-        // The frames between the new key and its neighbours are interpolated from it: their
-        // rulings must stay valid too (keys optimised onto their own constraints otherwise
-        // leave invalid frames between them), at the sampling the frames are judged at.
         const int after = motion.keyFrameInsertionIndex(frame);
-        const KeyFrame& previous = motion.keyFrames[after - 1];
-        const KeyFrame& next = motion.keyFrames[after];
         ShapeOptimizerOptions keyOptions = shapeOptions;
-        SegmentShape between;
-        keyOptions.candidatePenalty = [&](const FoldParameters& candidate) {
-            constexpr int kMaxSamples = 12;  // frames checked per side
-            double penalty = 0.0;
-            auto check = [&](const FoldParameters& fold, const BuildOptions& build) {
-                try {
-                    (verify ? *verify : search).build(fold, build, between);
-                } catch (const Error&) {
-                    penalty += 5.0;
-                    return;
-                }
-                const SegmentMetrics metrics = measureSegment(between);
-                if (!metrics.valid()) {
-                    penalty += 5.0 + 0.1 * metrics.rulingCrossingCount();
-                }
+        keyOptions.candidatePenalty =
+            [&, frame,
+             neighbours =
+                 std::vector<KeyFrame>{motion.keyFrames[after - 1], motion.keyFrames[after]}](
+                const FoldParameters& candidate) {
+                return intervalPenalty(candidate, frame, neighbours, nullptr);
             };
-            for (const KeyFrame* neighbour : {&previous, &next}) {
-                if (neighbour->fold.foldAngle.size() != candidate.foldAngle.size() ||
-                    neighbour->fold.torsion.size() != candidate.torsion.size()) {
-                    continue;
-                }
-                // The frames in between as the linear interpolation makes them (every one, or
-                // evenly spaced ones on a long interval).
-                const int span = std::abs(neighbour->frame - frame);
-                const int samples = std::min(span - 1, kMaxSamples);
-                for (int k = 1; k <= samples; ++k) {
-                    const double t = static_cast<double>(k) / (samples + 1);
-                    FoldParameters mixed = candidate;
-                    for (std::size_t j = 0; j < mixed.foldAngle.size(); ++j) {
-                        mixed.foldAngle[j] =
-                            (1.0 - t) * candidate.foldAngle[j] + t * neighbour->fold.foldAngle[j];
-                    }
-                    for (std::size_t j = 0; j < mixed.torsion.size(); ++j) {
-                        mixed.torsion[j] =
-                            (1.0 - t) * candidate.torsion[j] + t * neighbour->fold.torsion[j];
-                    }
-                    check(mixed, {});
-                }
-                if (neighbour->fold.isFlat()) {
-                    // The flat key's rulings are the limit along the path towards this key
-                    // (§2.3): the candidate sets them.
-                    BuildOptions limit;
-                    limit.flatLimitDirection = candidate;
-                    check(neighbour->fold, limit);
-                }
-            }
-            return penalty;
-        };
         const ShapeOptimization shape =
             optimiseShape(search, start.state.fold, start.pose, keyOptions, cancel, verify);
         ++searchesDone;
@@ -325,10 +425,10 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         }
     }
 
-    if (result.stop != MotionGenerationStop::WithinTolerance && result.stop !=
-        MotionGenerationStop::Cancelled) {
-        motion = best;  // the exchanges may have ended on a worse motion
+    if (result.stop == MotionGenerationStop::KeyFrameLimit && std::isfinite(bestScore)) {
+        motion = best;  // the exchanges may have ended on a worse motion than one they passed
         result.steps = bestSteps;
+        result.removedKeyFrames = bestRemoved;
     }
 
     // Fewer key frames: drop each added one whose absence keeps every frame acceptable.

@@ -173,9 +173,7 @@ public:
         }
         cost += rulingPenalty(measureSegment(m_shape));
         // The objective this phase compares: collisions count only in phase 2.
-        auto objective = [&](const Candidate& c) {
-            return m_countCollisions ? c.total() : c.cost;
-        };
+        auto objective = [&](const Candidate& c) { return m_countCollisions ? c.total() : c.cost; };
         if (cost >= objective(m_best)) {
             return cost;  // cannot win even with no gap: skip the pose optimisation
         }
@@ -206,7 +204,8 @@ public:
                 *checked, pose.pose, m_builder.pattern().segmentCount(), m_options.collisions);
             if (!collisions.empty()) {
                 candidate.collisionFree = false;
-                candidate.collisionPenalty = kCollision + kCollisionDepthWeight * collisions.maxDepth;
+                candidate.collisionPenalty =
+                    kCollision + kCollisionDepthWeight * collisions.maxDepth;
             }
         }
         if (candidate.collisionFree && candidate.cost < m_bestFree.cost) {
@@ -394,8 +393,8 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
         // shapes on the far side of a colliding region are often free again (frame 100 of the
         // example: 0.62 → 0.55 mm with collisions in the objective, 0.051 mm collision-free
         // without). Phase 2 counts them, from phase 1's best, when that best still collides.
-        const int phase1 = options.avoidCollisions ? options.maxEvaluations * 2 / 3
-                                                   : options.maxEvaluations;
+        const int phase1 =
+            options.avoidCollisions ? options.maxEvaluations * 2 / 3 : options.maxEvaluations;
         const bool completed = runPhase(x0, phase1);
         if (completed && options.avoidCollisions && !problem.best().collisionFree) {
             const std::vector<double> from = problem.best().y;

@@ -23,7 +23,7 @@ Project example() {
 double worstMeanGap(const Project& project) {
     MotionEvaluator evaluator;
     MotionEvaluationOptions options;
-    options.sampling = project.editSampling;
+    options.sampling = project.exportSampling;  // as the generator judges the frames
     options.measureCollisions = false;
     evaluator.evaluate(project, options);
     double worst = 0.0;

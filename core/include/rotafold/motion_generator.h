@@ -35,6 +35,7 @@ struct MotionGenerationOptions {
     ShapeOptimizerOptions shape = [] {
         ShapeOptimizerOptions options;
         options.maxEvaluations = 3000;
+        options.maxSeconds = 600.0;  // the evaluations bound the work: reproducible on any machine
         return options;
     }();
     // The search runs at the editing sampling; every candidate key's rulings and collisions and

@@ -754,7 +754,8 @@ bool Document::applyGeneratedMotion(const Project& generated, const QString& tex
             removeKeyFrame(1);
         }
         for (int end : {0, 1}) {
-            const KeyFrame& key = end == 0 ? generated.keyFrames.front() : generated.keyFrames.back();
+            const KeyFrame& key =
+                end == 0 ? generated.keyFrames.front() : generated.keyFrames.back();
             setKeyFrameShape(end, key.fold);
             setPose(end, key.pose);
             renameKeyFrame(end, QString::fromStdString(key.name));
