@@ -36,6 +36,14 @@ target_link_libraries(rotafold_core_tests PRIVATE rotafold_test_support GTest::g
                       rotafold_warnings)
 gtest_discover_tests(rotafold_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
+# Issue 7's acceptance on the bundled designs (minutes): label acceptance, not in the ASan run.
+add_executable(rotafold_acceptance_tests core/motion_generation_acceptance_test.cpp)
+set_target_properties(rotafold_acceptance_tests PROPERTIES AUTOMOC OFF)
+target_link_libraries(rotafold_acceptance_tests PRIVATE rotafold_test_support GTest::gtest_main
+                      rotafold_warnings)
+gtest_discover_tests(rotafold_acceptance_tests PROPERTIES LABELS acceptance
+                     DISCOVERY_TIMEOUT 60 TIMEOUT 600)
+
 add_executable(rotafold_cli_tests cli/cli_test.cpp)
 set_target_properties(rotafold_cli_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_cli_tests PRIVATE rotafold_test_support rotafold_cli_lib

@@ -1,0 +1,45 @@
+// Time to generate each bundled design's motion from its flat and final key frames (issue 7),
+// with the default options (the acceptance targets, checked at the export sampling). One
+// iteration each: a run takes from half a minute to two; the counters report what it reached.
+//   ./build/release/bench/rotafold_bench --benchmark_filter=motionGeneration
+
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "rotafold/motion_generator.h"
+#include "rotafold/project_file.h"
+
+namespace {
+
+using namespace rotafold;
+
+void motionGeneration(benchmark::State& state, const std::string& file) {
+    const Project design = readProjectFile(std::string(ROTAFOLD_EXAMPLES_DIR) + "/" + file);
+    MotionGeneration generated;
+    for (auto _ : state) {
+        generated = generateMotion(design, MotionGenerationOptions{});
+        benchmark::DoNotOptimize(generated.worstMeanGap);
+    }
+    state.counters["key_frames"] = static_cast<double>(generated.project.keyFrames.size());
+    state.counters["worst_mean_gap_mm"] = generated.worstMeanGap;
+    state.counters["worst_max_gap_mm"] = generated.worstMaxGap;
+    state.counters["colliding_frames"] = generated.collidingFrames;
+    state.counters["within_tolerance"] =
+        generated.stop == MotionGenerationStop::WithinTolerance ? 1.0 : 0.0;
+}
+
+BENCHMARK_CAPTURE(motionGeneration, origami_sphere_6, std::string("origami-sphere-6.rfold"))
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(motionGeneration, lamp_shade_5, std::string("lamp-shade-5.rfold"))
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(motionGeneration, bowl_8, std::string("bowl-8.rfold"))
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+}  // namespace

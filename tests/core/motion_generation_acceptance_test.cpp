@@ -1,0 +1,104 @@
+// Issue 7's acceptance: from each bundled design's flat and final key frames alone, the
+// generated motion has, in every frame and at the export sampling (n = 161, K = 100), a mean gap
+// ≤ 0.25 mm, a largest gap ≤ 1 mm, no ruling crossing, valid rulings and no collision deeper
+// than the paper's thickness (0.1 mm), with at most 8 key frames. Measured again here by an
+// evaluation of its own, not taken from the generator's report. Slow (a generation takes 0.5–2
+// minutes): its own executable and ctest label, left out of the sanitizer run.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iostream>
+#include <string>
+
+#include "core/test_support.h"
+#include "rotafold/motion.h"
+#include "rotafold/motion_generator.h"
+#include "rotafold/project_file.h"
+
+namespace rotafold {
+namespace {
+
+constexpr double kMeanGapTolerance = 0.25;  // [mm]
+constexpr double kMaxGapTolerance = 1.0;    // [mm]
+constexpr double kPaperThickness = 0.1;     // contact, not collision, below this depth [mm]
+constexpr std::size_t kMaxKeyFrames = 8;
+
+struct Worst {
+    double meanGap = 0.0, maxGap = 0.0;
+    int crossings = 0, invalid = 0, colliding = 0;
+};
+
+Worst measure(const Project& project) {
+    MotionEvaluator evaluator;
+    MotionEvaluationOptions options;
+    options.sampling = project.exportSampling;
+    options.collisions.contactTolerance = kPaperThickness;
+    evaluator.evaluate(project, options);
+    Worst worst;
+    for (const FrameResult& frame : evaluator.frames()) {
+        const FrameEvaluation& e = frame.evaluation;
+        worst.meanGap = std::max(worst.meanGap, e.gap.mean);
+        worst.maxGap = std::max(worst.maxGap, e.gap.max);
+        worst.crossings += e.metrics.rulingCrossingCount();
+        worst.invalid += frame.valid() ? 0 : 1;
+        worst.colliding += e.collisions.empty() ? 0 : 1;
+    }
+    return worst;
+}
+
+class GeneratedMotion : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(GeneratedMotion, MeetsTheGapRulingAndCollisionTargetsInEveryFrame) {
+    const Project design = readProjectFile(test::examplePath(GetParam()));
+    Project flatAndFinal = design;
+    flatAndFinal.keyFrames = {design.keyFrames.front(), design.keyFrames.back()};
+    // The start misses the targets: the generation has work to do.
+    const Worst start = measure(flatAndFinal);
+    EXPECT_TRUE(start.meanGap > kMeanGapTolerance && start.maxGap > kMaxGapTolerance)
+        << start.meanGap << " / " << start.maxGap << " mm";
+
+    MotionGenerationOptions options;  // the defaults are the targets
+    ASSERT_DOUBLE_EQ(options.meanGapTolerance, kMeanGapTolerance);
+    ASSERT_DOUBLE_EQ(options.maxGapTolerance, kMaxGapTolerance);
+    ASSERT_DOUBLE_EQ(options.contactTolerance, kPaperThickness);
+    ASSERT_EQ(options.maxKeyFrames, static_cast<int>(kMaxKeyFrames));
+    const MotionGeneration generated = generateMotion(design, options);
+    std::cout << GetParam() << ": " << generated.summary() << '\n';
+    EXPECT_EQ(generated.stop, MotionGenerationStop::WithinTolerance) << generated.summary();
+
+    const Project& motion = generated.project;
+    ASSERT_GE(motion.keyFrames.size(), 2u);
+    EXPECT_LE(motion.keyFrames.size(), kMaxKeyFrames);
+    EXPECT_EQ(motion.keyFrames.front(), design.keyFrames.front());  // the flat key as it was
+    EXPECT_EQ(motion.keyFrames.back().frame, design.keyFrames.back().frame);
+    EXPECT_EQ(motion.pattern, design.pattern);
+
+    const Worst result = measure(motion);
+    std::cout << "  measured at n = " << motion.exportSampling.creaseSamples << ": worst mean gap "
+              << result.meanGap << " mm (start " << start.meanGap << "), worst max gap "
+              << result.maxGap << " mm (start " << start.maxGap << ")\n";
+    EXPECT_LE(result.meanGap, kMeanGapTolerance);
+    EXPECT_LE(result.maxGap, kMaxGapTolerance);
+    EXPECT_EQ(result.crossings, 0);
+    EXPECT_EQ(result.invalid, 0);
+    EXPECT_EQ(result.colliding, 0);
+    // The report agrees with the independent measurement.
+    EXPECT_NEAR(generated.worstMeanGap, result.meanGap, 1e-9);
+
+    // A normal project: it survives the file format unchanged.
+    EXPECT_EQ(parseProject(serializeProject(motion), "generated"), motion);
+}
+
+INSTANTIATE_TEST_SUITE_P(BundledDesigns, GeneratedMotion,
+                         ::testing::Values("origami-sphere-6.rfold", "lamp-shade-5.rfold",
+                                           "bowl-8.rfold"),
+                         [](const ::testing::TestParamInfo<const char*>& design) {
+                             std::string name = design.param;
+                             name = name.substr(0, name.find('.'));
+                             std::replace(name.begin(), name.end(), '-', '_');
+                             return name;
+                         });
+
+}  // namespace
+}  // namespace rotafold
