@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <QAction>
+#include <QApplication>
 #include <QChartView>
 #include <QCheckBox>
-#include <QApplication>
 #include <QComboBox>
 #include <QDialogButtonBox>
 #include <QDir>
@@ -594,6 +594,19 @@ TEST_F(WorkbenchTest, GeneratingTheMotionRunsInTheBackgroundAndIsOneStep) {
     EXPECT_EQ(window->findChild<MetricsChart*>()->comparisonFrameCount(), before.motion.frameCount);
     document.undoStack()->undo();
     EXPECT_EQ(document.project(), before);
+    if (const char* folder = std::getenv("ROTAFOLD_SCREENSHOT_DIR")) {
+        // The guide's picture: the bundled lamp shade (flat and final only), generated with the
+        // defaults (half a minute).
+        ASSERT_TRUE(window->newFromExample("lamp-shade-5.rfold"));
+        document.waitForMotionEvaluation();
+        ASSERT_TRUE(window->generateMotion(MotionGenerationOptions{}));
+        ASSERT_TRUE(window->backgroundTask()->wait(240000));
+        document.waitForMotionEvaluation();
+        QTest::qWait(300);
+        window->findChild<QDockWidget*>("MetricsDock")
+            ->grab()
+            .save(QDir(folder).filePath("metrics-generated.png"));
+    }
 }
 
 TEST_F(WorkbenchTest, CancellingTheMotionGenerationChangesNothing) {

@@ -63,7 +63,7 @@ static void registerBundledResources() {
 namespace rotafold::ui {
 
 namespace {
-const char* const kExampleResource = ":/examples/origami-sphere-6.rfold";
+const char* const kDefaultExample = "origami-sphere-6.rfold";
 constexpr int kMaxRecentFiles = 8;
 // Bumped when the set of docks changes, so that an old saved layout is not half applied.
 constexpr int kLayoutVersion = 2;
@@ -268,6 +268,22 @@ void MainWindow::createActions() {
                  newFromExample();
              }
          });
+    QMenu* examples = file->addMenu(tr("New from Other E&xample"));
+    examples->setObjectName("ExamplesMenu");
+    const std::pair<const char*, QString> bundled[] = {
+        {"origami-sphere-6.rfold", tr("Origami Sphere (6 segments)")},
+        {"lamp-shade-5.rfold", tr("Lamp Shade (5 segments, curved boundary creases)")},
+        {"bowl-8.rfold", tr("Bowl (8 segments, arc rim)")},
+    };
+    for (const auto& [fileName, title] : bundled) {
+        QAction* example = examples->addAction(title);
+        example->setObjectName(QString("Example:") + fileName);
+        connect(example, &QAction::triggered, this, [this, name = QString(fileName)] {
+            if (maybeSave()) {
+                newFromExample(name);
+            }
+        });
+    }
     QAction* open = make(file, tr("&Open…"), "OpenAction", QKeySequence::Open,
                          tr("Open a Rotafold project"), [this] {
                              if (!maybeSave()) {
@@ -356,18 +372,18 @@ void MainWindow::createActions() {
                           tr("Another long task is running; wait for it or cancel it."));
             }
         });
-    QAction* generate = make(
-        motion, tr("&Generate Motion…"), "GenerateMotionAction",
-        QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_G),
-        tr("Propose the whole motion from the flat and the final key frame: key frames with "
-           "optimised shapes where frames miss the gap tolerances, break rulings or collide"),
-        [this] {
-            MotionGenerationOptions options = rememberedGenerationOptions();
-            if (askGenerationOptions(options) && !generateMotion(options)) {
-                showError(tr("The motion generation cannot start now."),
-                          tr("It needs two key frames, and no other long task running."));
-            }
-        });
+    QAction* generate =
+        make(motion, tr("&Generate Motion…"), "GenerateMotionAction",
+             QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_G),
+             tr("Propose the whole motion from the flat and the final key frame: key frames with "
+                "optimised shapes where frames miss the gap tolerances, break rulings or collide"),
+             [this] {
+                 MotionGenerationOptions options = rememberedGenerationOptions();
+                 if (askGenerationOptions(options) && !generateMotion(options)) {
+                     showError(tr("The motion generation cannot start now."),
+                               tr("It needs two key frames, and no other long task running."));
+                 }
+             });
     QAction* optimiseAll =
         make(motion, tr("Optimise Pose in A&ll Frames"), "OptimiseAllPosesAction",
              QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_J),
@@ -405,8 +421,8 @@ void MainWindow::createActions() {
          tr("Jump to the last frame"), [this] { m_timeline->jumpToEnd(1); });
 
     // The control panel needs the Motion actions.
-    m_controlPanel =
-        new ControlPanel(m_document, {optimise, optimiseShape, generate, optimiseAll, high, addKey});
+    m_controlPanel = new ControlPanel(
+        m_document, {optimise, optimiseShape, generate, optimiseAll, high, addKey});
     m_controlPanel->setConfirmNewKeyFrame([this](int frame) { return confirmNewKeyFrame(frame); });
     connect(m_controlPanel, &ControlPanel::statusMessage, this, &MainWindow::showStatusMessage);
     addPane(m_controlPanel, tr("Control panel"), "ControlPanelDock");
@@ -628,8 +644,8 @@ public:
         form->addRow(QObject::tr("Smoothness weight:"), m_smooth);
         if (withTarget) {
             m_target = numberBox(options.targetGap, 0.0, 100.0, 3, " mm");
-            m_target->setToolTip(
-                QObject::tr("Stop as soon as the mean gap is this small (0: as small as possible)"));
+            m_target->setToolTip(QObject::tr(
+                "Stop as soon as the mean gap is this small (0: as small as possible)"));
             form->addRow(QObject::tr("Stop at mean gap:"), m_target);
         }
         form->addRow(QObject::tr("At most evaluations:"), m_evaluations);
@@ -668,6 +684,16 @@ void addDialogButtons(QDialog& dialog, QFormLayout* form, const QString& okText)
 
 }  // namespace
 
+bool MainWindow::optionsUsable(const std::function<void()>& validate) {
+    try {
+        validate();
+        return true;
+    } catch (const Error& error) {
+        showError(tr("These options cannot be used."), QString::fromStdString(error.what()));
+        return false;
+    }
+}
+
 ShapeOptimizerOptions MainWindow::rememberedShapeOptions() {
     QSettings settings;
     settings.beginGroup("shapeOptimisation");
@@ -694,10 +720,7 @@ bool MainWindow::askShapeOptions(ShapeOptimizerOptions& options) {
         return false;
     }
     const ShapeOptimizerOptions chosen = rows.read();
-    try {
-        chosen.validate();
-    } catch (const Error& error) {
-        showError(tr("These options cannot be used."), QString::fromStdString(error.what()));
+    if (!optionsUsable([&chosen] { chosen.validate(); })) {
         return false;
     }
     options = chosen;
@@ -769,10 +792,7 @@ bool MainWindow::askGenerationOptions(MotionGenerationOptions& options) {
     chosen.contactTolerance = contact->value();
     chosen.verifyAtExportSampling = exportSampling->isChecked();
     chosen.shape = rows.read();
-    try {
-        chosen.validate();
-    } catch (const Error& error) {
-        showError(tr("These options cannot be used."), QString::fromStdString(error.what()));
+    if (!optionsUsable([&chosen] { chosen.validate(); })) {
         return false;
     }
     options = chosen;
@@ -823,10 +843,9 @@ bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
             }
             const QString summary = QString::fromStdString(result->summary());
             try {
-                const QString text =
-                    tr("Generate the motion (%1 key frames, worst mean gap %2 mm)")
-                        .arg(result->project.keyFrames.size())
-                        .arg(result->worstMeanGap, 0, 'f', 3);
+                const QString text = tr("Generate the motion (%1 key frames, worst mean gap %2 mm)")
+                                         .arg(result->project.keyFrames.size())
+                                         .arg(result->worstMeanGap, 0, 'f', 3);
                 if (m_document->applyGeneratedMotion(result->project, text)) {
                     if (static_cast<int>(before->size()) == snapshot->motion.frameCount) {
                         m_metricsChart->setComparisonGaps(*before,
@@ -1302,8 +1321,9 @@ bool MainWindow::openFile(const QString& path) {
     }
 }
 
-bool MainWindow::newFromExample() {
-    QFile file(kExampleResource);
+bool MainWindow::newFromExample(const QString& name) {
+    const QString fileName = name.isEmpty() ? QString(kDefaultExample) : name;
+    QFile file(":/examples/" + fileName);
     if (!file.open(QIODevice::ReadOnly)) {
         showError(tr("The bundled example is missing from this build."), file.errorString());
         return false;
@@ -1313,7 +1333,7 @@ bool MainWindow::newFromExample() {
         m_document->setProject(
             parseProject(
                 std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())),
-                "origami-sphere-6.rfold"),
+                fileName.toStdString()),
             QString());
         return true;
     } catch (const Error& error) {

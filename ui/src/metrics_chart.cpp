@@ -62,9 +62,8 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     m_chart->addAxis(m_frames, Qt::AlignBottom);
     m_chart->addAxis(m_gapAxis, Qt::AlignLeft);
     m_chart->addAxis(m_flatnessAxis, Qt::AlignRight);
-    for (QAbstractSeries* s :
-         std::initializer_list<QAbstractSeries*>{m_gap, m_highSampling, m_comparison, m_keys,
-                                                 m_current}) {
+    for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{
+             m_gap, m_highSampling, m_comparison, m_keys, m_current}) {
         m_chart->addSeries(s);
         s->attachAxis(m_frames);
         s->attachAxis(m_gapAxis);
@@ -166,12 +165,13 @@ void MetricsChart::refresh() {
     const double step = std::max(
         1.0, std::pow(10.0, std::floor(std::log10(std::max(1, m_document->frameCount()) / 5.0))));
     m_frames->setTickInterval(m_document->frameCount() / step > 12 ? 2 * step : step);
+    double axisTop = gapTop;  // the reference curve fits too; the title is the motion's own
     if (m_comparison->isVisible()) {
         for (const QPointF& point : m_comparison->points()) {
-            gapTop = std::max(gapTop, point.y());
+            axisTop = std::max(axisTop, point.y());
         }
     }
-    m_gapAxis->setRange(0.0, gapTop > 0.0 ? 1.15 * gapTop : 1.0);
+    m_gapAxis->setRange(0.0, axisTop > 0.0 ? 1.15 * axisTop : 1.0);
     m_flatnessAxis->setRange(0.0, flatTop > 0.0 ? 1.15 * flatTop : 1e-6);
     m_chart->setTitle(tr("Per frame — largest mean gap %1 mm").arg(gapTop, 0, 'f', 3));
     markCurrentFrame();

@@ -6,6 +6,7 @@
 
 #include <QMainWindow>
 #include <QStringList>
+#include <functional>
 #include <vector>
 
 #include "rotafold/motion.h"
@@ -61,8 +62,9 @@ public:
 
     // Opens a project; on failure shows the error and keeps the current project. Returns success.
     bool openFile(const QString& path);
-    // Loads the bundled origami-sphere example as a new, untitled project.
-    bool newFromExample();
+    // Loads a bundled example as a new, untitled project.
+    // `name` is one of the bundled examples' file names (empty: the origami sphere).
+    bool newFromExample(const QString& name = QString());
     // Puts every dock where a new installation has it.
     void resetLayout();
     // Starts the background optimisation of every key frame's pose (Motion menu); false while
@@ -100,6 +102,8 @@ protected:
     void closeEvent(QCloseEvent* event) override;
 
 private:
+    // Runs an options' validate(); on failure shows why and returns false.
+    bool optionsUsable(const std::function<void()>& validate);
     void createDocks();
     void createActions();
     void refreshKeyFrames();
