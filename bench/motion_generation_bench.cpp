@@ -19,7 +19,8 @@ void motionGeneration(benchmark::State& state, const std::string& file) {
     MotionGeneration generated;
     for (auto _ : state) {
         generated = generateMotion(design, MotionGenerationOptions{});
-        benchmark::DoNotOptimize(generated.worstMeanGap);
+        // Not on a double: DoNotOptimize() corrupts one here (see segment_bench.cpp).
+        benchmark::DoNotOptimize(generated.project.keyFrames.data());
     }
     state.counters["key_frames"] = static_cast<double>(generated.project.keyFrames.size());
     state.counters["worst_mean_gap_mm"] = generated.worstMeanGap;
