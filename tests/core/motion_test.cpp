@@ -211,11 +211,11 @@ TEST(MotionEvaluation, ParallelAndSerialGiveTheSameFrames) {
 TEST(MotionEvaluation, CancelKeepsFinishedFramesAndTheNextCallCompletes) {
     MotionEvaluator evaluator;
     std::atomic<bool> cancel{false};
-    int lastDone = 0, reports = 0;
+    // The progress callback runs on the worker threads, concurrently: the counter is atomic.
+    std::atomic<int> reports{0};
     const MotionEvaluationReport cancelled =
         evaluator.evaluate(example(), quickOptions(), &cancel, [&](int done, int total) {
             EXPECT_EQ(total, 120);
-            lastDone = std::max(lastDone, done);
             ++reports;
             if (done >= 10) {
                 cancel = true;
@@ -225,7 +225,7 @@ TEST(MotionEvaluation, CancelKeepsFinishedFramesAndTheNextCallCompletes) {
     EXPECT_FALSE(evaluator.complete());
     EXPECT_GE(cancelled.framesRecomputed, 10);
     EXPECT_LT(cancelled.framesRecomputed, 120);
-    EXPECT_EQ(reports, cancelled.framesRecomputed);
+    EXPECT_EQ(reports.load(), cancelled.framesRecomputed);
     const MotionEvaluationReport resumed = evaluator.evaluate(example(), quickOptions());
     EXPECT_FALSE(resumed.cancelled);
     EXPECT_EQ(resumed.framesRecomputed, 120 - cancelled.framesRecomputed);
