@@ -16,6 +16,7 @@ set(ROTAFOLD_SANITIZER "none" CACHE STRING "Sanitizer: none, address, undefined,
 option(ROTAFOLD_BUILD_GUI "Build the Qt/VTK desktop application" ON)
 option(ROTAFOLD_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(BUILD_TESTING "Build the test suite" ON)
+option(ROTAFOLD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
 
 # Warnings for our own targets only (VTK and Qt headers are system includes).
 add_library(rotafold_warnings INTERFACE)
@@ -29,6 +30,13 @@ if(NOT ROTAFOLD_SANITIZER STREQUAL "none")
   add_compile_options(-fsanitize=${ROTAFOLD_SANITIZER} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${ROTAFOLD_SANITIZER})
+endif()
+if(ROTAFOLD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ROTAFOLD_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  # Coverage feedback from all of our code; the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -55,6 +63,7 @@ if(ROTAFOLD_BUILD_GUI)
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+add_subdirectory(packaging/linux)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -5,11 +5,14 @@
 #include <QDeadlineTimer>
 #include <QDir>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QFileInfo>
+#include <QIcon>
 #include <QLocale>
 #include <QMessageBox>
 #include <QScrollArea>
 #include <QSettings>
+#include <QTimer>
 #include <QWindow>
 #include <cstdio>
 #include <cstdlib>
@@ -60,6 +63,17 @@ void describeApplication() {
     QCoreApplication::setApplicationVersion(ROTAFOLD_VERSION);
 }
 
+// The window and task-bar icon, and the desktop entry the desktop matches the windows to
+// (packaging/linux/).
+void identifyOnTheDesktop(QApplication& app) {
+    QIcon icon;
+    for (int size : {16, 32, 48, 64, 128, 256}) {
+        icon.addFile(QString(":/icons/rotafold-%1.png").arg(size), QSize(size, size));
+    }
+    app.setWindowIcon(icon);
+    QGuiApplication::setDesktopFileName("org.rotafold.Rotafold");
+}
+
 struct Arguments {
     QCommandLineParser parser;
     QCommandLineOption keyFrame{
@@ -70,6 +84,9 @@ struct Arguments {
         "Save a picture of the window and of each pane into this folder, then quit (for the "
         "documentation).",
         "folder"};
+    QCommandLineOption firstFrame{
+        "quit-after-first-frame",
+        "Print how long the 3D view took to show its first frame, then quit (start-up timing)."};
     Arguments() {
         parser.setApplicationDescription(
             "Folding motion of rotationally symmetric curved-crease origami.");
@@ -80,6 +97,7 @@ struct Arguments {
         parser.addOption(keyFrame);
         parser.addOption(frame);
         parser.addOption(screenshots);
+        parser.addOption(firstFrame);
     }
 };
 
@@ -134,9 +152,31 @@ int saveScreenshots(rotafold::ui::MainWindow& window, rotafold::model::Document&
     return ok ? 0 : 1;
 }
 
+// Start-up timing (bench/gui_bench.cpp, coldStartToFirstFrame): quits once the 3D view has put
+// the segments on screen, printing the time since main() began.
+int quitAfterFirstFrame(rotafold::ui::MainWindow& window, const QElapsedTimer& sinceStart) {
+    rotafold::ui::Viewport3D* view = window.viewport();
+    QObject::connect(view, &QOpenGLWidget::frameSwapped, view, [view, &sinceStart] {
+        static bool reported = false;  // more frames may be swapped before the loop exits
+        if (view->shownCopyCount() > 0 && !reported) {
+            reported = true;
+            std::printf("first frame after %.1f ms\n", sinceStart.nsecsElapsed() * 1e-6);
+            std::fflush(stdout);
+            QCoreApplication::exit(0);
+        }
+    });
+    QTimer::singleShot(30000, [] {
+        std::fprintf(stderr, "rotafold: no frame was shown within 30 s\n");
+        QCoreApplication::exit(1);
+    });
+    return QApplication::exec();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    QElapsedTimer sinceStart;
+    sinceStart.start();
     if (asksForHelpOrVersion(argc, argv)) {
         QCoreApplication app(argc, argv);
         describeApplication();
@@ -152,6 +192,7 @@ int main(int argc, char** argv) {
 
     QApplication app(argc, argv);
     describeApplication();
+    identifyOnTheDesktop(app);
     Arguments arguments;
     arguments.parser.process(app);
 
@@ -184,6 +225,9 @@ int main(int argc, char** argv) {
     window.show();
     if (arguments.parser.isSet(arguments.screenshots)) {
         return saveScreenshots(window, document, arguments.parser.value(arguments.screenshots));
+    }
+    if (arguments.parser.isSet(arguments.firstFrame)) {
+        return quitAfterFirstFrame(window, sinceStart);
     }
     // Unsaved work is autosaved (setting "autosave/intervalSeconds", 0 switches it off); work a
     // crashed session left behind is offered back.

@@ -18,11 +18,13 @@ if(ROTAFOLD_BUILD_GUI)
   target_link_libraries(rotafold_gui_bench PRIVATE rotafold::ui Qt6::Test Qt6::OpenGL
                         benchmark::benchmark rotafold_warnings)
   target_compile_definitions(rotafold_gui_bench PRIVATE
-      ROTAFOLD_EXAMPLE_FILE="${PROJECT_SOURCE_DIR}/resources/examples/origami-sphere-6.rfold")
+      ROTAFOLD_EXAMPLE_FILE="${PROJECT_SOURCE_DIR}/resources/examples/origami-sphere-6.rfold"
+      ROTAFOLD_GUI_BINARY="$<TARGET_FILE:rotafold>")
+  add_dependencies(rotafold_gui_bench rotafold)  # coldStartToFirstFrame starts it
   if(BUILD_TESTING)
     # Needs a display: the test suite runs under xvfb-run (packaging/run-tests.sh).
     add_test(NAME bench.gui_smoke COMMAND rotafold_gui_bench --benchmark_min_time=0.01
-             --benchmark_filter=poseDragToRepaint/41|scrubToRepaint)
+             --benchmark_filter=poseDragToRepaint/41|scrubToRepaint|coldStartToFirstFrame)
     set_tests_properties(bench.gui_smoke PROPERTIES LABELS "bench;ui")
   endif()
 endif()

@@ -10,8 +10,10 @@
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
+#include <QProcess>
 #include <QSettings>
 #include <QStandardPaths>
+#include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
 #include <algorithm>
@@ -150,6 +152,32 @@ void guiStallDuringHighSamplingEvaluation(benchmark::State& state) {
     state.counters["task_s"] = seconds;
 }
 BENCHMARK(guiStallDuringHighSamplingEvaluation)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// Start-up: from starting the `rotafold` process on the bundled example to the 3D view's first
+// frame with the segments on screen (the application quits there: --quit-after-first-frame).
+// Target ≤ 1 s. "Cold" as a new process; the page cache is warm after the first iteration, as it
+// is when a user starts the program a second time.
+void coldStartToFirstFrame(benchmark::State& state) {
+    QTemporaryDir settings;  // the child's settings and layout are not the user's
+    QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
+    environment.insert("XDG_CONFIG_HOME", settings.path());
+    double insideMs = 0.0;
+    for (auto _ : state) {
+        QProcess rotafold;
+        rotafold.setProcessEnvironment(environment);
+        rotafold.start(ROTAFOLD_GUI_BINARY, {ROTAFOLD_EXAMPLE_FILE, "--quit-after-first-frame"});
+        if (!rotafold.waitForFinished(60000) || rotafold.exitStatus() != QProcess::NormalExit ||
+            rotafold.exitCode() != 0) {
+            state.SkipWithError(rotafold.readAllStandardError().constData());
+            break;
+        }
+        // "first frame after 412.3 ms": the part measured inside main().
+        const QString said = QString::fromUtf8(rotafold.readAllStandardOutput());
+        insideMs = said.section(' ', 3, 3).toDouble();
+    }
+    state.counters["after_main_ms"] = insideMs;
+}
+BENCHMARK(coldStartToFirstFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 }  // namespace
 

@@ -32,6 +32,12 @@ PACKAGES=(
   libgl1-mesa-dri      # Mesa llvmpipe: software OpenGL under Xvfb
   qt6-qpa-plugins      # the xcb platform plugin that the GUI uses under X11/Xvfb
   fonts-dejavu-core    # a font for the GUI when the machine has none
+  dpkg-dev             # dpkg-shlibdeps: the .deb's dependencies, derived by CPack
+  file                 # CPack's strip step and the packaging test look at the binaries
+  desktop-file-utils   # desktop-file-validate: the packaging test checks the desktop entry
+  appstream            # appstreamcli: the packaging test validates the AppStream metadata
+  clang                # clang 14: the libFuzzer targets (tests/fuzz, the fuzz preset)
+  libclang-rt-14-dev   # libFuzzer and clang's sanitizer runtimes
 )
 
 if [ "$(id -u)" -ne 0 ]; then

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds with strict warnings, and runs the whole test suite headless
 # (the GUI tests under a virtual X server), then the core, model and CLI tests again under
-# AddressSanitizer + UndefinedBehaviorSanitizer. This is what CI runs (.ci/run).
+# AddressSanitizer + UndefinedBehaviorSanitizer, then the libFuzzer targets for a bounded time.
+# This is what CI runs (.ci/run); docs/dev/TESTING.md describes each part.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,3 +16,9 @@ xvfb-run -a -s "-screen 0 1280x800x24" ctest --preset dev
 cmake --preset asan
 cmake --build --preset asan
 ctest --preset asan
+
+# The project reader and the FOLD importer under libFuzzer (clang, ASan + UBSan), each for
+# ROTAFOLD_FUZZ_SECONDS (60 s) from its corpus; a crash fails the run and leaves its input.
+cmake --preset fuzz
+cmake --build --preset fuzz
+ctest --preset fuzz

@@ -3,6 +3,11 @@ include(GoogleTest)
 set(ROTAFOLD_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(ROTAFOLD_EXAMPLES_DIR ${PROJECT_SOURCE_DIR}/resources/examples)
 
+add_subdirectory(fuzz)
+if(ROTAFOLD_FUZZ)
+  return()  # the fuzz build holds the fuzzers and their corpus replay only
+endif()
+
 add_library(rotafold_test_support STATIC core/test_support.cpp)
 set_target_properties(rotafold_test_support PROPERTIES AUTOMOC OFF)
 target_include_directories(rotafold_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -112,4 +117,18 @@ if(ROTAFOLD_BUILD_GUI)
   add_test(NAME ui.opens_bundled_example
            COMMAND rotafold --frame 64 --screenshots ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
   set_tests_properties(ui.opens_bundled_example PROPERTIES LABELS ui TIMEOUT 90)
+  # The start-up timing option quits once the 3D view has shown the segments.
+  add_test(NAME ui.quits_after_first_frame
+           COMMAND rotafold ${ROTAFOLD_EXAMPLES_DIR}/lamp-shade-5.rfold --quit-after-first-frame)
+  set_tests_properties(ui.quits_after_first_frame PROPERTIES LABELS ui TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "first frame after [0-9.]+ ms")
+endif()
+
+# The Debian package: built with CPack from this build tree, unpacked into a scratch root and
+# run from there (tests/packaging/). Not in sanitizer builds: their binaries are not shipped.
+if(ROTAFOLD_BUILD_GUI AND ROTAFOLD_SANITIZER STREQUAL "none")
+  add_test(NAME packaging.deb
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/deb_package_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(packaging.deb PROPERTIES LABELS packaging TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION "^OK|\nOK")
 endif()

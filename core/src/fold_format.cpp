@@ -480,6 +480,10 @@ Json parseJson(std::string_view text, const std::string& sourceName) {
         throw FileFormatError(
             sourceName, "",
             std::string("not valid JSON (") + error.what() + "); a FOLD file is JSON text");
+    } catch (const Json::exception& error) {
+        // e.g. out_of_range 406: a number too large for a double ("1e999"); found by fuzzing.
+        throw FileFormatError(sourceName, "",
+                              std::string("not a usable JSON file (") + error.what() + ")");
     }
 }
 
@@ -495,6 +499,8 @@ std::vector<std::string> foldSpecViolations(std::string_view text, int limit) {
         root = Json::parse(text.begin(), text.end());
     } catch (const Json::parse_error& error) {
         return {std::string(": not valid JSON (") + error.what() + ")"};
+    } catch (const Json::exception& error) {  // a number too large for a double
+        return {std::string(": not a usable JSON file (") + error.what() + ")"};
     }
     return checkFold(root, limit);
 }

@@ -166,7 +166,11 @@ void SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& optio
         angles.alphaRate = 0.5 * rhoRate;
         angles.torsion = tau.value(s);
         double k = 0.0, rate = 0.0, torsion = 0.0;
-        if (std::abs(std::sin(angles.alpha)) < kFlatSinAlpha) {
+        // Flat here, and not twisted: the rulings are the limit along the approach (§2.3). A
+        // torsion at a flat sample is no such limit — cot β = (α' ± τ)/(κ sin α) → ±∞, the
+        // rulings turn tangent to the crease (§2.4) and the frame is reported invalid below.
+        if (std::abs(std::sin(angles.alpha)) < kFlatSinAlpha &&
+            std::abs(angles.torsion) < kStraightTolerance) {
             if (!directionRho) {
                 angles.betaLeft = angles.betaRight = kHalfPi;
                 return;

@@ -46,6 +46,27 @@ TEST(Degenerate, FlatLimitIsTheLimitOfSmallFolds) {
     EXPECT_TRUE(measureSegment(undirected).valid());
 }
 
+// Found by fuzzing: a flat fold with torsion is no limit of small folds — the crease twists
+// while the paper is meant to lie flat, so the mesh cannot be the flat sheet. Its rulings are the
+// limit cot β → ±∞ (tangent, §2.4): the frame is reported invalid instead of built as a torn
+// "valid" mesh.
+TEST(Degenerate, AFlatFoldWithTorsionHasTangentRulingsAndIsInvalid) {
+    const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
+    FoldParameters twistedFlat = test::constantFold(0, 0.0);
+    twistedFlat.torsion = {1e-3, 0.0, 0.0, 0.0, 0.0};
+    BuildOptions options;
+    options.flatLimitDirection = test::constantFold(90, 3.5e-3);
+    const SegmentShape shape = builder.build(twistedFlat, options);
+    EXPECT_TRUE(allFinite(shape));
+    EXPECT_GT(shape.tangentRulingCount(), 0);
+    EXPECT_FALSE(measureSegment(shape).valid());
+    // Untwisted, the same flat fold takes the limit rulings and is the flat sheet.
+    const SegmentShape flat = builder.build(test::constantFold(0, 0.0), options);
+    const SegmentMetrics metrics = measureSegment(flat);
+    EXPECT_TRUE(metrics.valid());
+    EXPECT_LT(metrics.isometryMax, 1e-9);
+}
+
 CreasePatternSpec straightPiece() {
     CreasePatternSpec spec = test::creaseA();
     spec.creaseStartAngle = -12 * kDeg;

@@ -280,6 +280,12 @@ TEST(FoldImport, RefusesFilesItCannotTakeForItsProject) {
     Json moved = good;
     moved["vertices_coords"][3][0] = moved["vertices_coords"][3][0].get<double>() + 0.01;
     EXPECT_NE(message(moved.dump()).find("changed after Rotafold wrote it"), std::string::npos);
+    // A number beyond a double (found by fuzzing: it escaped as a JSON library exception).
+    EXPECT_NE(
+        message(R"({"file_spec": 1.2, "vertices_coords": [[1e999, 0]]})").find("number overflow"),
+        std::string::npos);
+    EXPECT_NE(foldSpecViolations(R"({"x": -1e400})").front().find("number overflow"),
+              std::string::npos);
     // Another program's FOLD.
     Json foreign = good;
     foreign.erase("rotafold:project");

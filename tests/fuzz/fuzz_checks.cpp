@@ -1,0 +1,108 @@
+#include "fuzz_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <typeinfo>
+
+#include "rotafold/crease_pattern.h"
+#include "rotafold/error.h"
+#include "rotafold/fold_format.h"
+#include "rotafold/metrics.h"
+#include "rotafold/project.h"
+#include "rotafold/project_file.h"
+#include "rotafold/segment_builder.h"
+
+namespace rotafold::fuzz {
+
+namespace {
+
+// Building is the slow part; beyond this sampling a fuzz input checks the parsing only, so that
+// the fuzzer keeps thousands of executions per second.
+constexpr int kMaxBuiltCreaseSamples = 400;
+constexpr std::size_t kMaxBuiltKeyFrames = 3;
+// The largest isometry error of a valid segment, relative to its boundary length. The error is
+// the discretisation's crease-chord defect h³(κ² − κ2D²)/24 (math.md §4.3), 1e-4 mm on the
+// examples at n = 41; a torn mesh is off by a good part of the segment.
+constexpr double kRelativeIsometryTolerance = 1e-2;
+
+void require(bool condition, const std::string& what) {
+    if (!condition) {
+        throw InvariantBroken(what);
+    }
+}
+
+// A user-facing rejection, or rethrown: an internal assertion throws the base class itself.
+template <typename Work>
+Outcome acceptOrReject(Work&& work) {
+    try {
+        work();
+        return Outcome::Accepted;
+    } catch (const InvalidInputError&) {
+    } catch (const GeometryError&) {
+    } catch (const FileFormatError&) {
+    } catch (const CancelledError&) {
+        throw InvariantBroken("nothing cancels, yet CancelledError was thrown");
+    }
+    return Outcome::Rejected;
+}
+
+void checkRoundTrip(const Project& project) {
+    const std::string text = serializeProject(project);
+    Project again;
+    try {
+        again = parseProject(text, "round trip");
+    } catch (const Error& error) {
+        throw InvariantBroken(std::string("a saved project does not read back: ") + error.what());
+    }
+    require(again == project, "a project changed through save and read");
+}
+
+void checkBuilds(const Project& project) {
+    if (project.editSampling.creaseSamples > kMaxBuiltCreaseSamples) {
+        return;
+    }
+    const SegmentBuilder builder(CreasePattern(project.pattern), project.editSampling);
+    const std::size_t keys = std::min(project.keyFrames.size(), kMaxBuiltKeyFrames);
+    for (std::size_t k = 0; k < keys; ++k) {
+        BuildOptions options;
+        options.flatLimitDirection = project.flatLimitDirection(static_cast<int>(k));
+        const SegmentShape shape = builder.build(project.keyFrames[k].fold, options);
+        require(!shape.vertices3d.empty(), "a built segment has no vertices");
+        const SegmentMetrics metrics = measureSegment(shape);
+        // Developable by construction while the rulings do not cross (math.md §3.5); crossing
+        // rulings make faces that cannot unfold, and the frame is reported invalid instead.
+        require(std::isfinite(metrics.isometryMax), "a segment's isometry error is not a number");
+        const double tolerance = kRelativeIsometryTolerance * project.pattern.boundaryLength;
+        require(!metrics.valid() || metrics.isometryMax < tolerance,
+                "a valid segment is not isometric to the paper (" +
+                    std::to_string(metrics.isometryMax) + " mm)");
+    }
+}
+
+}  // namespace
+
+Outcome checkProjectReader(std::string_view bytes) {
+    Project project;
+    if (acceptOrReject([&] { project = parseProject(bytes, "fuzz input"); }) == Outcome::Rejected) {
+        return Outcome::Rejected;
+    }
+    checkRoundTrip(project);
+    return acceptOrReject([&] { checkBuilds(project); });
+}
+
+Outcome checkFoldImporter(std::string_view bytes) {
+    Project project;
+    if (acceptOrReject([&] { project = importFold(bytes, "fuzz input"); }) == Outcome::Rejected) {
+        return Outcome::Rejected;
+    }
+    try {
+        project.validate();
+    } catch (const Error& error) {
+        throw InvariantBroken(std::string("an imported project is invalid: ") + error.what());
+    }
+    checkRoundTrip(project);
+    return Outcome::Accepted;
+}
+
+}  // namespace rotafold::fuzz
