@@ -1,7 +1,7 @@
 #pragma once
 // FOLD 1.2 (https://github.com/edemaine/fold/blob/main/doc/spec.md): export of the crease
 // pattern and folded frames, the spec's structural rules as a checker, and import of the FOLD
-// files Rotafold writes (docs/file-format.md, "FOLD").
+// files Rotafold writes (docs/user-guide/12-file-format.md, "FOLD").
 
 #include <filesystem>
 #include <string>

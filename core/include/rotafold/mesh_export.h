@@ -1,7 +1,7 @@
 #pragma once
 // Folded states as 3D meshes for other tools (Blender, MeshLab, slicers, viewers): Wavefront OBJ,
 // PLY, binary STL and glTF 2.0 (.gltf with the buffer embedded, or .glb), one file per frame.
-// docs/file-format.md, "Meshes".
+// docs/user-guide/12-file-format.md, "Meshes".
 
 #include <filesystem>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The versioned JSON project file (.rfold), docs/file-format.md.
+// The versioned JSON project file (.rfold), docs/user-guide/12-file-format.md.
 
 #include <filesystem>
 #include <string>
