@@ -146,7 +146,11 @@ void CreasePatternSpec::validate() const {
         throw InvalidInputError(
             "the crease start angle must lie strictly between the boundary creases, within +-" +
             number(halfAngle * 180.0 / kPi) + " degrees for N = " + std::to_string(segmentCount) +
-            " (got " + number(creaseStartAngle * 180.0 / kPi) + " degrees)");
+            " (got " +
+            (std::isfinite(creaseStartAngle * 180.0 / kPi)
+                 ? number(creaseStartAngle * 180.0 / kPi) + " degrees"
+                 : number(creaseStartAngle) + " rad") +
+            ")");
     }
     if (creaseCurvature.empty() || creaseCurvature.size() > 1000) {
         throw InvalidInputError(
