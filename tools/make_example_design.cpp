@@ -2,14 +2,15 @@
 // angle found so that it ends on the rim's middle), a flat key frame and a final key frame whose
 // shape is optimised (optimiseShape, mean fold held, checked at the export sampling) from a
 // constant fold angle and torsion. The bundled lamp shade and bowl were made with
-//   mk resources/examples/lamp-shade-5.rfold "Lamp shade, 5 segments with curved boundary creases: flat to final in 120 frames" 5 0.0015 0.002 arc 108 0 10000
-//   mk resources/examples/bowl-8.rfold "Bowl, 8 segments with an arc rim: flat to final in 120 frames" 8 0 0.002 arc 135 0 10000
+//   mk resources/examples/lamp-shade-5.rfold "Lamp shade, 5 segments with curved boundary creases:
+//   flat to final in 120 frames" 5 0.0015 0.002 arc 108 0 10000 mk resources/examples/bowl-8.rfold
+//   "Bowl, 8 segments with an arc rim: flat to final in 120 frames" 8 0 0.002 arc 135 0 10000
 // Build (after the dev build):
 //   g++ -std=c++20 -O2 -I core/include -isystem /usr/include/eigen3 tools/make_example_design.cpp \
 //       build/dev/core/librotafold_core.a -lnlopt -lpthread -o mk
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <numbers>
 #include <string>
 #include "rotafold/crease_pattern.h"
@@ -41,12 +42,16 @@ int main(int argc, char** argv) {
     };
     for (int i = 0; i < 80; ++i) {
         double mid = 0.5 * (lo + hi);
-        if ((endY(lo) > 0) == (endY(mid) > 0)) lo = mid; else hi = mid;
+        if ((endY(lo) > 0) == (endY(mid) > 0))
+            lo = mid;
+        else
+            hi = mid;
     }
     p.pattern.creaseStartAngle = 0.5 * (lo + hi);
     CreasePattern pattern(p.pattern);
-    printf("theta0 %.6f deg, crease length %.3f, end (%.3f, %.3g)\n", p.pattern.creaseStartAngle * 180 / std::numbers::pi,
-           pattern.creaseLength(), pattern.creaseEnd().x(), pattern.creaseEnd().y());
+    printf("theta0 %.6f deg, crease length %.3f, end (%.3f, %.3g)\n",
+           p.pattern.creaseStartAngle * 180 / std::numbers::pi, pattern.creaseLength(),
+           pattern.creaseEnd().x(), pattern.creaseEnd().y());
     p.motion.frameCount = 120;
     KeyFrame flat;
     flat.name = "flat";
@@ -76,5 +81,6 @@ int main(int argc, char** argv) {
     p.validate();
     writeProjectFile(out, p);
     FrameEvaluation e = evaluateKeyFrame(verify, p, 1);
-    printf("final at n=161: gap %.4f max %.4f collisions %zu valid %d\n", e.gap.mean, e.gap.max, e.collisions.collisions.size(), (int)e.metrics.valid());
+    printf("final at n=161: gap %.4f max %.4f collisions %zu valid %d\n", e.gap.mean, e.gap.max,
+           e.collisions.collisions.size(), (int)e.metrics.valid());
 }
