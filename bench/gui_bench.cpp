@@ -11,6 +11,7 @@
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
 #include <QProcess>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -171,9 +172,15 @@ void coldStartToFirstFrame(benchmark::State& state) {
             state.SkipWithError(rotafold.readAllStandardError().constData());
             break;
         }
-        // "first frame after 412.3 ms": the part measured inside main().
-        const QString said = QString::fromUtf8(rotafold.readAllStandardOutput());
-        insideMs = said.section(' ', 3, 3).toDouble();
+        // The part of the start-up measured inside main(), as the application prints it.
+        static const QRegularExpression printed("first frame after ([0-9.]+) ms");
+        const QRegularExpressionMatch match =
+            printed.match(QString::fromUtf8(rotafold.readAllStandardOutput()));
+        if (!match.hasMatch()) {
+            state.SkipWithError("rotafold did not report its first frame");
+            break;
+        }
+        insideMs = match.captured(1).toDouble();
     }
     state.counters["after_main_ms"] = insideMs;
 }
