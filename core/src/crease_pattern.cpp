@@ -232,6 +232,36 @@ void CreasePattern::buildLoop() {
         loop.sigma[k] = loop.sigma[k - 1] + (loop.points[k] - loop.points[k - 1]).norm();
     }
     loop.perimeter = loop.sigma.back() + loop.points.back().norm();
+    buildEdgeRuns();
+}
+
+void CreasePattern::buildEdgeRuns() {
+    constexpr int kEdgesPerRun = 8;
+    // Larger than the rounding of the slab test and of the edges' own tolerance (s within 1e-12
+    // beyond an end), so that a skipped run can never hold the nearest hit.
+    constexpr double kMargin = 1e-7;
+    const auto count = static_cast<int>(m_loop.points.size());
+    m_edgeVectors.resize(count);
+    m_edgeLengths.resize(count);
+    m_edgeRuns.clear();
+    for (int k = 0; k < count; ++k) {
+        m_edgeVectors[k] = m_loop.points[(k + 1) % count] - m_loop.points[k];
+        m_edgeLengths[k] = m_edgeVectors[k].norm();
+    }
+    for (int first = 0; first < count; first += kEdgesPerRun) {
+        EdgeRun run;
+        run.first = first;
+        run.end = std::min(first + kEdgesPerRun, count);
+        run.lower = run.upper = m_loop.points[first];
+        for (int k = first; k < run.end; ++k) {
+            const Eigen::Vector2d& next = m_loop.points[(k + 1) % count];
+            run.lower = run.lower.cwiseMin(next);
+            run.upper = run.upper.cwiseMax(next);
+        }
+        run.lower.array() -= kMargin;
+        run.upper.array() += kMargin;
+        m_edgeRuns.push_back(run);
+    }
 }
 
 double CreasePattern::boundaryArcLength(double sigma, bool left) const {
@@ -318,27 +348,55 @@ void CreasePattern::findCreaseLength() {
 std::optional<RayHit> CreasePattern::castRay(const Eigen::Vector2d& origin,
                                              const Eigen::Vector2d& direction,
                                              double minDistance) const {
-    std::optional<RayHit> best;
-    const auto count = m_loop.points.size();
-    for (std::size_t k = 0; k < count; ++k) {
-        const Eigen::Vector2d& a = m_loop.points[k];
-        const Eigen::Vector2d e = m_loop.points[(k + 1) % count] - a;
-        const double det = cross2(direction, e);
-        if (std::abs(det) < 1e-15) {
-            continue;  // parallel to this edge
+    double best = std::numeric_limits<double>::infinity();
+    int bestEdge = -1;
+    double bestAlong = 0.0;
+    const bool oneRun = m_edgeRuns.size() == 1;  // a straight-sided outline: no box to test
+    for (const EdgeRun& run : m_edgeRuns) {
+        // Slab test: the ray's parameter interval inside the run's box, against (minDistance,
+        // best). Edges of a run the ray misses or reaches only beyond the best hit cannot win.
+        double enter = -std::numeric_limits<double>::infinity();
+        double leave = std::numeric_limits<double>::infinity();
+        bool misses = false;
+        for (int axis = 0; axis < 2 && !misses && !oneRun; ++axis) {
+            const double o = origin[axis], d = direction[axis];
+            if (std::abs(d) < 1e-300) {
+                misses = o < run.lower[axis] || o > run.upper[axis];
+                continue;
+            }
+            double t0 = (run.lower[axis] - o) / d, t1 = (run.upper[axis] - o) / d;
+            if (t0 > t1) {
+                std::swap(t0, t1);
+            }
+            enter = std::max(enter, t0);
+            leave = std::min(leave, t1);
         }
-        const Eigen::Vector2d w = a - origin;
-        const double t = cross2(w, e) / det;
-        const double s = cross2(w, direction) / det;
-        if (t <= minDistance || s < -1e-12 || s > 1.0 + 1e-12) {
+        if (!oneRun && (misses || enter > leave || leave <= minDistance || enter > best)) {
             continue;
         }
-        if (!best || t < best->distance) {
-            const double along = std::clamp(s, 0.0, 1.0);
-            best = RayHit{t, m_loop.edgeLabels[k], m_loop.sigma[k] + along * e.norm()};
+        for (int k = run.first; k < run.end; ++k) {
+            const Eigen::Vector2d& e = m_edgeVectors[k];
+            const double det = cross2(direction, e);
+            if (std::abs(det) < 1e-15) {
+                continue;  // parallel to this edge
+            }
+            const Eigen::Vector2d w = m_loop.points[k] - origin;
+            const double inverseDet = 1.0 / det;
+            const double t = cross2(w, e) * inverseDet;
+            const double s = cross2(w, direction) * inverseDet;
+            if (t <= minDistance || s < -1e-12 || s > 1.0 + 1e-12 || !(t < best)) {
+                continue;
+            }
+            best = t;
+            bestEdge = k;
+            bestAlong = std::clamp(s, 0.0, 1.0);
         }
     }
-    return best;
+    if (bestEdge < 0) {
+        return std::nullopt;
+    }
+    return RayHit{best, m_loop.edgeLabels[bestEdge],
+                  m_loop.sigma[bestEdge] + bestAlong * m_edgeLengths[bestEdge], bestEdge};
 }
 
 bool CreasePattern::contains(const Eigen::Vector2d& point) const {

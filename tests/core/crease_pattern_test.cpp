@@ -1,7 +1,10 @@
 // The flat segment pattern: crease length by root finding, outline, ray casting (math.md §1.1–1.2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <numbers>
+#include <optional>
 
 #include "core/test_support.h"
 #include "rotafold/error.h"
@@ -64,6 +67,67 @@ TEST(CreasePattern, CurvedBoundariesAndArcRim) {
                 2.0 * std::numbers::pi / 5.0, 1e-12);
     EXPECT_NEAR(pattern.creaseEnd().norm(), cMinus.norm(), 1e-9);
     EXPECT_GT(pattern.creaseLength(), 0.0);
+}
+
+// castRay skips runs of outline edges by their bounding boxes; it must find exactly the hit that
+// testing every edge finds (math.md §3.4), from inside, from the outline and from outside.
+TEST(CreasePattern, RayCastingFindsTheSameHitAsTestingEveryEdge) {
+    CreasePatternSpec spec = test::creaseA();
+    spec.segmentCount = 5;
+    spec.boundaryCurvature = 0.003;
+    spec.rim = RimShape::Arc;
+    spec.creaseCurvature = {0.002};
+    const CreasePattern pattern(spec, 64);
+    const BoundaryLoop& loop = pattern.loop();
+    const auto count = static_cast<int>(loop.points.size());
+    ASSERT_GT(count, 150);
+    auto everyEdge = [&](const Eigen::Vector2d& origin, const Eigen::Vector2d& direction) {
+        std::optional<RayHit> best;
+        for (int k = 0; k < count; ++k) {
+            const Eigen::Vector2d a = loop.points[k];
+            const Eigen::Vector2d e = loop.points[(k + 1) % count] - a;
+            const double det = direction.x() * e.y() - direction.y() * e.x();
+            if (std::abs(det) < 1e-15) {
+                continue;
+            }
+            const Eigen::Vector2d w = a - origin;
+            const double t = (w.x() * e.y() - w.y() * e.x()) / det;
+            const double s = (w.x() * direction.y() - w.y() * direction.x()) / det;
+            if (t > 1e-7 && s >= -1e-12 && s <= 1.0 + 1e-12 && (!best || t < best->distance)) {
+                best = RayHit{t, loop.edgeLabels[k],
+                              loop.sigma[k] + std::clamp(s, 0.0, 1.0) * e.norm(), k};
+            }
+        }
+        return best;
+    };
+    std::uint64_t state = 12345;  // a fixed linear congruential sequence: reproducible
+    auto uniform = [&state] {
+        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+        return static_cast<double>(state >> 11) / 9007199254740992.0;
+    };
+    const double radius = loop.points[loop.cornerMinus].norm();
+    int hits = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        Eigen::Vector2d origin;
+        if (trial % 4 == 3) {
+            origin = loop.points[trial % count];  // on the outline, as the crease ends are
+        } else {
+            origin = Eigen::Vector2d(uniform() * 1.2 * radius, (uniform() - 0.5) * radius);
+        }
+        const double angle = 2.0 * std::numbers::pi * uniform();
+        const Eigen::Vector2d direction(std::cos(angle), std::sin(angle));
+        const std::optional<RayHit> fast = pattern.castRay(origin, direction);
+        const std::optional<RayHit> slow = everyEdge(origin, direction);
+        ASSERT_EQ(fast.has_value(), slow.has_value()) << trial;
+        if (fast) {
+            ++hits;
+            ASSERT_NEAR(fast->distance, slow->distance, 1e-12 * (1.0 + slow->distance)) << trial;
+            ASSERT_EQ(fast->edge, slow->edge) << trial;
+            ASSERT_EQ(fast->label, slow->label) << trial;
+            ASSERT_NEAR(fast->sigma, slow->sigma, 1e-12 * loop.perimeter) << trial;
+        }
+    }
+    EXPECT_GT(hits, 10000);
 }
 
 TEST(CreasePattern, RejectsInvalidInputWithClearMessages) {

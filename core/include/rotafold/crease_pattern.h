@@ -53,6 +53,7 @@ struct RayHit {
     double distance = 0.0;  // along the (unit) direction [mm]
     LoopLabel label = LoopLabel::Edge;
     double sigma = 0.0;
+    int edge = -1;  // the loop edge crossed (from points[edge] to points[edge + 1 mod size])
 };
 
 // A validated pattern with its derived geometry: the crease length L (root found so that the
@@ -90,7 +91,15 @@ public:
     Eigen::Vector2d areaCentroid() const;
 
 private:
+    // A run of consecutive outline edges and their bounding box: castRay skips the runs a ray
+    // cannot reach before its nearest hit so far (a curved outline has ~200 edges).
+    struct EdgeRun {
+        Eigen::Vector2d lower, upper;
+        int first = 0, end = 0;  // edges [first, end)
+    };
+
     void buildLoop();
+    void buildEdgeRuns();
     double rimSignedDistance(const Eigen::Vector2d& p) const;
     void findCreaseLength();
 
@@ -101,6 +110,9 @@ private:
     Pchip m_creaseCurvature;
     Eigen::Vector2d m_creaseEnd = Eigen::Vector2d::Zero();
     double m_creaseEndSigma = 0.0;
+    std::vector<Eigen::Vector2d> m_edgeVectors;  // points[k + 1 mod size] − points[k]
+    std::vector<double> m_edgeLengths;
+    std::vector<EdgeRun> m_edgeRuns;
 };
 
 // The 2D crease by the same integrator as the 3D one (κ = κ2D, τ = 0), math.md §3.2: positions,
