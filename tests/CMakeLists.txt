@@ -21,6 +21,7 @@ target_compile_definitions(rotafold_test_support PUBLIC
 add_executable(rotafold_core_tests
     core/pchip_test.cpp
     core/frenet_test.cpp
+    core/fast_trig_test.cpp
     core/crease_pattern_test.cpp
     core/segment_builder_test.cpp
     core/inverse_test.cpp
@@ -76,6 +77,15 @@ gtest_discover_tests(rotafold_page_tests PROPERTIES LABELS model DISCOVERY_TIMEO
                      ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 
 if(ROTAFOLD_BUILD_GUI)
+  # Under the sanitizers the tests that open a display keep every ASan and UBSan check but not
+  # LeakSanitizer: Mesa's GL driver and Qt's platform plugins leave allocations at exit in
+  # modules already unloaded by then (reported as "<unknown module>", so no suppression can name
+  # them). Our own code's leaks are still found by the core, model and CLI tests.
+  set(ROTAFOLD_DISPLAY_TEST_PROPERTIES "")
+  if(NOT ROTAFOLD_SANITIZER STREQUAL "none")
+    set(ROTAFOLD_DISPLAY_TEST_PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+
   # Mesh exports read back by VTK's readers (no display needed).
   add_executable(rotafold_mesh_readback_tests core/mesh_readback_test.cpp)
   set_target_properties(rotafold_mesh_readback_tests PROPERTIES AUTOMOC OFF)
@@ -91,7 +101,8 @@ if(ROTAFOLD_BUILD_GUI)
   set_target_properties(rotafold_render_tests PROPERTIES AUTOMOC OFF)
   target_link_libraries(rotafold_render_tests PRIVATE rotafold_test_support rotafold::render
                         GIF::GIF PkgConfig::TEST_FFMPEG GTest::gtest_main rotafold_warnings)
-  gtest_discover_tests(rotafold_render_tests PROPERTIES LABELS ui DISCOVERY_TIMEOUT 60 TIMEOUT 120)
+  gtest_discover_tests(rotafold_render_tests PROPERTIES LABELS ui DISCOVERY_TIMEOUT 60 TIMEOUT 120
+                                                   ${ROTAFOLD_DISPLAY_TEST_PROPERTIES})
   # Without a display the CLI says what to do instead of failing somewhere in OpenGL.
   add_test(NAME cli.animation_without_display
            COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY
@@ -105,7 +116,8 @@ if(ROTAFOLD_BUILD_GUI)
                         GTest::gtest rotafold_warnings)
   # PRE_TEST: discovery at build time would start a QApplication where there is no display.
   gtest_discover_tests(rotafold_ui_tests DISCOVERY_MODE PRE_TEST
-                       PROPERTIES LABELS ui DISCOVERY_TIMEOUT 60 TIMEOUT 120)
+                       PROPERTIES LABELS ui DISCOVERY_TIMEOUT 60 TIMEOUT 120
+                                  ${ROTAFOLD_DISPLAY_TEST_PROPERTIES})
   # Without a display the application says so and what to do, instead of Qt's abort.
   add_test(NAME ui.no_display
            COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
@@ -122,6 +134,10 @@ if(ROTAFOLD_BUILD_GUI)
            COMMAND rotafold ${ROTAFOLD_EXAMPLES_DIR}/lamp-shade-5.rfold --quit-after-first-frame)
   set_tests_properties(ui.quits_after_first_frame PROPERTIES LABELS ui TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "first frame after [0-9.]+ ms")
+  if(ROTAFOLD_DISPLAY_TEST_PROPERTIES)
+    set_tests_properties(ui.no_display ui.opens_bundled_example ui.quits_after_first_frame
+                         cli.animation_without_display PROPERTIES ${ROTAFOLD_DISPLAY_TEST_PROPERTIES})
+  endif()
 endif()
 
 # The Debian package: built with CPack from this build tree, unpacked into a scratch root and

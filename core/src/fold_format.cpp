@@ -544,7 +544,7 @@ Project importFold(std::string_view text, const std::string& sourceName) {
     }
     const CreasePattern pattern(project.pattern, exported.curveSegments);
     const FlatCrease crease =
-        sampleFlatCrease(pattern, exported.creaseSamples, exported.integratorSubsteps);
+        sampleFlatCrease(pattern, exported.creaseSamples, integrationSubsteps(exported));
     const Json& coords = root.value("vertices_coords", Json::array());
     const int segments = pattern.segmentCount();
     if (coords.empty() || coords.size() % static_cast<std::size_t>(segments) != 0) {

@@ -247,7 +247,7 @@ FocalCheck checkFocalDistances(const SegmentShape& shape) {
                 continue;
             }
             const int lo = std::max(i - 1, 0), hi = std::min(i + 1, n - 1);
-            const double rate = (rulings[hi].angle - rulings[lo].angle) /
+            const double rate = (rulings[hi].angle() - rulings[lo].angle()) /
                                 (shape.arcLength[hi] - shape.arcLength[lo]);
             const double k2d = shape.curvature2d[i];
             // left: v* = sin β / (κ2D + β'),  right: v* = sin β / (β' − κ2D)   (§2.5)
@@ -255,7 +255,7 @@ FocalCheck checkFocalDistances(const SegmentShape& shape) {
             if (denominator == 0.0) {
                 continue;
             }
-            const double focal = std::sin(ruling.angle) / denominator;
+            const double focal = ruling.sinAngle / denominator;
             if (focal <= 0.0) {
                 continue;
             }

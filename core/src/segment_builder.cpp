@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "rotafold/error.h"
+#include "rotafold/fast_trig.h"
 #include "rotafold/frenet.h"
 
 namespace rotafold {
@@ -24,13 +25,22 @@ const double kTangentSin = std::sin(2.0 * kPi / 180.0);
 // Grid refinement of the inverse mode's quadrature relative to the crease sampling (§1.8).
 constexpr int kInverseGridPerInterval = 8;
 
-// β from K = κ sin α and the numerator of cot β, without dividing (§1.7 robust evaluation).
-double rulingAngleFrom(double k, double numerator) {
+// cos β and sin β from K = κ sin α and the numerator of cot β: β = atan2(|K|, sign(K)·numerator)
+// (§1.7 robust evaluation) without forming the angle, which the rebuild never needs.
+void rulingAngleFrom(double k, double numerator, double& cosine, double& sine) {
     if (std::abs(k) < kStraightTolerance && std::abs(numerator) < kStraightTolerance) {
-        return kHalfPi;
+        cosine = 0.0;  // β = 90°
+        sine = 1.0;
+        return;
     }
-    const double sign = k >= 0.0 ? 1.0 : -1.0;
-    return std::atan2(std::abs(k), sign * numerator);
+    const double x = k >= 0.0 ? numerator : -numerator;
+    const double y = std::abs(k);
+    double radius = std::sqrt(x * x + y * y);
+    if (!(radius > 1e-150 && radius < 1e150)) {
+        radius = std::hypot(x, y);  // the squares under- or overflowed
+    }
+    cosine = x / radius;
+    sine = y / radius;
 }
 
 struct DevelopmentMap {
@@ -126,13 +136,32 @@ FoldParameters InverseFold::toFoldParameters(int controlPoints) const {
 
 struct SegmentBuilder::SampleAngles {
     double alpha = 0.0, alphaRate = 0.0, torsion = 0.0;
-    double betaLeft = kHalfPi, betaRight = kHalfPi;
+    double cosAlpha = 1.0, sinAlpha = 0.0;
+    // βL and βR as cosine and sine (90° by default).
+    double cosLeft = 0.0, sinLeft = 1.0, cosRight = 0.0, sinRight = 1.0;
 };
 
 SegmentBuilder::SegmentBuilder(CreasePattern pattern, Sampling sampling)
     : m_pattern(std::move(pattern)), m_sampling(sampling) {
     m_sampling.validate();
-    m_flat = sampleFlatCrease(m_pattern, m_sampling.creaseSamples, m_sampling.integratorSubsteps);
+    m_substeps = integrationSubsteps(m_sampling);
+    m_flat = sampleFlatCrease(m_pattern, m_sampling.creaseSamples, m_substeps);
+    // The same nodes as integrateFrenet() over each crease interval takes, bit for bit.
+    const int n = m_sampling.creaseSamples;
+    const double h = m_pattern.creaseLength() / (n - 1);
+    m_nodeArcLength.reserve(2 * static_cast<std::size_t>(n - 1) * m_substeps);
+    for (int i = 1; i < n; ++i) {
+        const double s0 = (i - 1) * h;
+        const double step = (i * h - s0) / m_substeps;
+        for (int k = 0; k < m_substeps; ++k) {
+            m_nodeArcLength.push_back(s0 + k * step + kMagnusNode1 * step);
+            m_nodeArcLength.push_back(s0 + k * step + kMagnusNode2 * step);
+        }
+    }
+    m_nodeCurvature.resize(m_nodeArcLength.size());
+    for (std::size_t j = 0; j < m_nodeArcLength.size(); ++j) {
+        m_nodeCurvature[j] = m_pattern.creaseCurvature().value(m_nodeArcLength[j]);
+    }
 }
 
 SegmentShape SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& options) const {
@@ -165,15 +194,15 @@ void SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& optio
         angles.alpha = 0.5 * rhoValue;
         angles.alphaRate = 0.5 * rhoRate;
         angles.torsion = tau.value(s);
+        sinCosHalfTurn(angles.alpha, angles.sinAlpha, angles.cosAlpha);
         double k = 0.0, rate = 0.0, torsion = 0.0;
         // Flat here, and not twisted: the rulings are the limit along the approach (§2.3). A
         // torsion at a flat sample is no such limit — cot β = (α' ± τ)/(κ sin α) → ±∞, the
         // rulings turn tangent to the crease (§2.4) and the frame is reported invalid below.
-        if (std::abs(std::sin(angles.alpha)) < kFlatSinAlpha &&
+        if (std::abs(angles.sinAlpha) < kFlatSinAlpha &&
             std::abs(angles.torsion) < kStraightTolerance) {
             if (!directionRho) {
-                angles.betaLeft = angles.betaRight = kHalfPi;
-                return;
+                return;  // 90° on both sides
             }
             // Limit along (α, τ) = ε·(a, t), ε → 0: cot β → (a' ± t)/(κ2D a).
             double a = 0.0, aRate = 0.0;
@@ -182,7 +211,7 @@ void SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& optio
             rate = 0.5 * aRate;
             torsion = directionTau->value(s);
         } else {
-            k = k2d * std::tan(angles.alpha);  // κ sin α with κ = κ2D / cos α
+            k = k2d * angles.sinAlpha / angles.cosAlpha;  // κ sin α with κ = κ2D / cos α
             rate = angles.alphaRate;
             torsion = angles.torsion;
         }
@@ -192,8 +221,8 @@ void SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& optio
             rate = -rate;
         }
         // cot βL = (α' + τ)/(κ sin α),  cot βR = (τ − α')/(κ sin α)   (§1.7)
-        angles.betaLeft = rulingAngleFrom(k, rate + torsion);
-        angles.betaRight = rulingAngleFrom(k, torsion - rate);
+        rulingAngleFrom(k, rate + torsion, angles.cosLeft, angles.sinLeft);
+        rulingAngleFrom(k, torsion - rate, angles.cosRight, angles.sinRight);
     };
     assemble(foldAt, anglesAt, shape);
     const double h = length / (m_sampling.creaseSamples - 1);
@@ -211,8 +240,13 @@ SegmentShape SegmentBuilder::buildFromRulings(const RulingParameters& rulings) c
     };
     auto anglesAt = [&](double s, double /*k2d*/, SampleAngles& angles) {
         inverse.evaluate(s, angles.alpha, angles.alphaRate, angles.torsion);
-        angles.betaLeft = inverse.rulingAngle(s, Side::Left);
-        angles.betaRight = inverse.rulingAngle(s, Side::Right);
+        sinCosHalfTurn(angles.alpha, angles.sinAlpha, angles.cosAlpha);
+        const double betaLeft = inverse.rulingAngle(s, Side::Left);
+        const double betaRight = inverse.rulingAngle(s, Side::Right);
+        angles.cosLeft = std::cos(betaLeft);
+        angles.sinLeft = std::sin(betaLeft);
+        angles.cosRight = std::cos(betaRight);
+        angles.sinRight = std::sin(betaRight);
     };
     SegmentShape shape;
     assemble(foldAt, anglesAt, shape);
@@ -229,13 +263,25 @@ SegmentShape SegmentBuilder::buildFromRulings(const RulingParameters& rulings) c
 template <class FoldAt, class AnglesAt>
 void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape) const {
     const int n = m_sampling.creaseSamples;
-    const int substeps = m_sampling.integratorSubsteps;
     const double length = m_pattern.creaseLength();
     const double h = length / (n - 1);
-    const Pchip& curvature = m_pattern.creaseCurvature();
     const BoundaryLoop& loop = m_pattern.loop();
 
-    shape.clear();
+    // Empty what is appended to below. The per-sample arrays are only resized: every field of
+    // them is written again, so a rebuild into the same shape constructs no rulings (building 2n
+    // fresh ones was a twentieth of a rebuild).
+    shape.vertices2d.clear();
+    shape.vertices3d.clear();
+    shape.vertexKinds.clear();
+    shape.vertexSigma.clear();
+    shape.faces.clear();
+    shape.faceVertexIndices.clear();
+    for (BoundaryCrease* crease : {&shape.leftBoundary, &shape.rightBoundary}) {
+        crease->arcLength.clear();
+        crease->vertices.clear();
+        crease->points.clear();
+    }
+    shape.foldInfeasible = false;
     shape.creaseSampleCount = n;
     shape.arcLength = m_flat.arcLength;
     shape.curvature2d = m_flat.curvature;
@@ -253,12 +299,20 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
     shape.faces.reserve(2 * n + 4);
     shape.faceVertexIndices.reserve(8 * n + 4 * m_pattern.loop().points.size());
 
-    // --- 3D crease: κ = κ2D / cos α with the torsion τ (§1.4, §3.2), same s-samples as 2D.
-    auto curvatureTorsion = [&](double s, double& kappa, double& tau) {
+    // --- 3D crease: κ = κ2D / cos α with the torsion τ (§1.4, §3.2), same s-samples and the same
+    // Magnus-4 steps as the 2D crease (their nodes and κ2D there are cached by the builder).
+    // First κ and τ at every node, then the steps: the node loop has independent iterations that
+    // the processor overlaps, the stepping loop only the frame products that depend on each other.
+    // Per-thread scratch arrays: builds run concurrently (motion evaluation) and reuse them.
+    thread_local std::vector<double> nodeKappa, nodeTau;
+    const std::size_t nodes = m_nodeArcLength.size();
+    nodeKappa.resize(nodes);
+    nodeTau.resize(nodes);
+    for (std::size_t node = 0; node < nodes; ++node) {
         double alpha = 0.0;
-        foldAt(s, alpha, tau);
-        kappa = curvature.value(s) / std::cos(alpha);
-    };
+        foldAt(m_nodeArcLength[node], alpha, nodeTau[node]);
+        nodeKappa[node] = m_nodeCurvature[node] / cosHalfTurn(alpha);
+    }
     FrenetFrame state;
     {
         const Eigen::Vector2d& t0 = m_flat.tangent[0];
@@ -268,9 +322,14 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
     }
     std::vector<double>& vertexSigma = shape.vertexSigma;
     vertexSigma.reserve(3 * n + 8);
+    std::size_t node = 0;
     for (int i = 0; i < n; ++i) {
         if (i > 0) {
-            state = integrateFrenet(state, (i - 1) * h, i * h, substeps, curvatureTorsion);
+            const double step = (i * h - (i - 1) * h) / m_substeps;
+            for (int k = 0; k < m_substeps; ++k, node += 2) {
+                magnus4Step(state, step, nodeKappa[node], nodeTau[node], nodeKappa[node + 1],
+                            nodeTau[node + 1]);
+            }
         }
         shape.frames[i] = state.frame;
         shape.vertices2d.push_back(m_flat.position[i]);
@@ -282,16 +341,21 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
     vertexSigma[0] = 0.0;  // the apex; B+ sees it at σ = P
     vertexSigma[n - 1] = m_pattern.creaseEndSigma();
 
-    // --- Rulings (§1.7, §3.3) and their clipping against the outline (§2.6, §3.4).
+    // --- Rulings (§1.7, §3.3) and their clipping against the outline (§2.6, §3.4). The angles
+    // first, in a loop of independent iterations, as for the nodes above.
+    thread_local std::vector<SampleAngles> sampleAngles;
+    sampleAngles.resize(n);
     for (int i = 0; i < n; ++i) {
-        const double s = shape.arcLength[i];
-        SampleAngles angles;
-        anglesAt(s, shape.curvature2d[i], angles);
+        sampleAngles[i] = SampleAngles{};
+        anglesAt(shape.arcLength[i], shape.curvature2d[i], sampleAngles[i]);
+    }
+    for (int i = 0; i < n; ++i) {
+        const SampleAngles& angles = sampleAngles[i];
         shape.foldAngle[i] = 2.0 * angles.alpha;
         shape.torsion[i] = angles.torsion;
         const Eigen::Matrix3d& frame = shape.frames[i];
         const Eigen::Vector3d tangent = frame.col(0);
-        const double cosAlpha = std::cos(angles.alpha), sinAlpha = std::sin(angles.alpha);
+        const double cosAlpha = angles.cosAlpha, sinAlpha = angles.sinAlpha;
         const Eigen::Vector3d dLeft = cosAlpha * frame.col(1) + sinAlpha * frame.col(2);
         const Eigen::Vector3d dRight = -cosAlpha * frame.col(1) + sinAlpha * frame.col(2);
         shape.surfaceNormalLeft[i] = cosAlpha * frame.col(2) - sinAlpha * frame.col(1);
@@ -301,8 +365,9 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
         for (Side side : {Side::Left, Side::Right}) {
             const bool left = side == Side::Left;
             Ruling& ruling = left ? shape.rulingsLeft[i] : shape.rulingsRight[i];
-            ruling.angle = left ? angles.betaLeft : angles.betaRight;
-            const double c = std::cos(ruling.angle), sn = std::sin(ruling.angle);
+            ruling.cosAngle = left ? angles.cosLeft : angles.cosRight;
+            ruling.sinAngle = left ? angles.sinLeft : angles.sinRight;
+            const double c = ruling.cosAngle, sn = ruling.sinAngle;
             ruling.tangent = sn < kTangentSin;
             ruling.direction2d =
                 left ? Eigen::Vector2d(c * t2 + sn * n2) : Eigen::Vector2d(c * t2 - sn * n2);
@@ -319,6 +384,7 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
                 ruling.length = hit->distance;
                 ruling.endLabel = hit->label;
                 ruling.endSigma = hit->sigma;
+                ruling.endEdge = hit->edge;
                 ruling.endVertex = static_cast<int>(shape.vertices2d.size());
                 shape.vertices2d.push_back(origin + ruling.length * ruling.direction2d);
                 shape.vertices3d.push_back(shape.vertices3d[i] +
@@ -327,6 +393,8 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
                 vertexSigma.push_back(ruling.endSigma);
             } else {
                 ruling.length = 0.0;
+                ruling.endLabel.reset();
+                ruling.endEdge = -1;
                 ruling.endVertex = i;
                 if (i == 0) {
                     ruling.endSigma = left ? loop.perimeter : 0.0;
@@ -462,17 +530,39 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
         polygon.push_back(right[0].endVertex);
         addFace(Side::Right, FaceKind::StartFill, 0, &map);
     }
+    // The usual ruling face: both rulings end on the same outline edge, so no corner lies between
+    // their ends and neither end is its crease vertex; the quad needs none of addFace's checks.
+    auto addQuad = [&](Side side, int interval, int a, int b, int c, int d) {
+        Face face;
+        face.side = side;
+        face.kind = FaceKind::Ruling;
+        face.interval = interval;
+        face.firstIndex = static_cast<int>(shape.faceVertexIndices.size());
+        face.vertexCount = 4;
+        shape.faceVertexIndices.insert(shape.faceVertexIndices.end(), {a, b, c, d});
+        shape.faces.push_back(face);
+    };
+    auto onOneEdge = [](const Ruling& first, const Ruling& second) {
+        return first.endEdge >= 0 && first.endEdge == second.endEdge;
+    };
     for (int i = 0; i + 1 < n; ++i) {
-        polygon = {i, i + 1, left[i + 1].endVertex};
-        appendCorners(left[i + 1].endSigma, left[i].endSigma);
-        polygon.push_back(left[i].endVertex);
-        addFace(Side::Left, FaceKind::Ruling, i, nullptr);
-
-        polygon = {i, right[i].endVertex};
-        appendCorners(right[i].endSigma, right[i + 1].endSigma);
-        polygon.push_back(right[i + 1].endVertex);
-        polygon.push_back(i + 1);
-        addFace(Side::Right, FaceKind::Ruling, i, nullptr);
+        if (onOneEdge(left[i], left[i + 1])) {
+            addQuad(Side::Left, i, i, i + 1, left[i + 1].endVertex, left[i].endVertex);
+        } else {
+            polygon = {i, i + 1, left[i + 1].endVertex};
+            appendCorners(left[i + 1].endSigma, left[i].endSigma);
+            polygon.push_back(left[i].endVertex);
+            addFace(Side::Left, FaceKind::Ruling, i, nullptr);
+        }
+        if (onOneEdge(right[i], right[i + 1])) {
+            addQuad(Side::Right, i, i, right[i].endVertex, right[i + 1].endVertex, i + 1);
+        } else {
+            polygon = {i, right[i].endVertex};
+            appendCorners(right[i].endSigma, right[i + 1].endSigma);
+            polygon.push_back(right[i + 1].endVertex);
+            polygon.push_back(i + 1);
+            addFace(Side::Right, FaceKind::Ruling, i, nullptr);
+        }
     }
     {
         const DevelopmentMap map = developmentOfRuling(n - 1, Side::Left);

@@ -34,15 +34,16 @@ TEST(Degenerate, FlatLimitIsTheLimitOfSmallFolds) {
     const SegmentShape small = builder.build(test::constantFold(90 * epsilon, 3.5e-3 * epsilon));
     double worst = 0.0;
     for (int i = 0; i < 81; ++i) {
-        worst = std::max(worst, std::abs(limit.rulingsLeft[i].angle - small.rulingsLeft[i].angle));
         worst =
-            std::max(worst, std::abs(limit.rulingsRight[i].angle - small.rulingsRight[i].angle));
+            std::max(worst, std::abs(limit.rulingsLeft[i].angle() - small.rulingsLeft[i].angle()));
+        worst = std::max(worst,
+                         std::abs(limit.rulingsRight[i].angle() - small.rulingsRight[i].angle()));
     }
     EXPECT_LT(worst / kDeg, 1e-5);
-    EXPECT_NEAR(limit.rulingsLeft[0].angle / kDeg, 30.56291005237255, 1e-8);
+    EXPECT_NEAR(limit.rulingsLeft[0].angle() / kDeg, 30.56291005237255, 1e-8);
     // Without a direction the flat rulings are perpendicular to the crease.
     const SegmentShape undirected = builder.build(FoldParameters{});
-    EXPECT_DOUBLE_EQ(undirected.rulingsLeft[10].angle, 0.5 * std::numbers::pi);
+    EXPECT_DOUBLE_EQ(undirected.rulingsLeft[10].angle(), 0.5 * std::numbers::pi);
     EXPECT_TRUE(measureSegment(undirected).valid());
 }
 
@@ -77,7 +78,7 @@ CreasePatternSpec straightPiece() {
 TEST(Degenerate, StraightPieceWithTorsionIsInvalid) {
     const SegmentBuilder builder = test::builderFor(straightPiece(), 81);
     const SegmentShape good = builder.build(test::constantFold(90, 0.0));
-    EXPECT_NEAR(good.rulingsLeft[40].angle / kDeg, 90.0,
+    EXPECT_NEAR(good.rulingsLeft[40].angle() / kDeg, 90.0,
                 1e-9);  // s = L/2 lies on the straight piece
     const SegmentMetrics goodMetrics = measureSegment(good);
     EXPECT_TRUE(goodMetrics.valid());
@@ -97,11 +98,11 @@ TEST(Degenerate, InflectionNeedsZeroTorsion) {
     spec.creaseCurvature = {0.004, 0.0, -0.004};
     const SegmentBuilder builder = test::builderFor(spec, 81);
     const SegmentShape good = builder.build(test::constantFold(90, 0.0));
-    EXPECT_NEAR(good.rulingsLeft[40].angle / kDeg, 90.0, 1e-9);
-    EXPECT_NEAR(good.rulingsRight[40].angle / kDeg, 90.0, 1e-9);
+    EXPECT_NEAR(good.rulingsLeft[40].angle() / kDeg, 90.0, 1e-9);
+    EXPECT_NEAR(good.rulingsRight[40].angle() / kDeg, 90.0, 1e-9);
     EXPECT_TRUE(measureSegment(good).valid());
     const SegmentShape twisted = builder.build(test::constantFold(90, 1e-4));
-    EXPECT_NEAR(twisted.rulingsLeft[40].angle, 0.0, 1e-12);
+    EXPECT_NEAR(twisted.rulingsLeft[40].angle(), 0.0, 1e-12);
     const SegmentMetrics metrics = measureSegment(twisted);
     EXPECT_FALSE(metrics.valid());
     EXPECT_GT(metrics.rulingCrossingCount(), 0);

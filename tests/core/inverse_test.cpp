@@ -14,8 +14,8 @@ TEST(InverseMode, RoundTripsCaseC) {
     const SegmentShape forward = builder.build(test::foldC());
     RulingParameters rulings;
     for (int i = 0; i < 161; ++i) {
-        rulings.leftAngle.push_back(forward.rulingsLeft[i].angle);
-        rulings.rightAngle.push_back(forward.rulingsRight[i].angle);
+        rulings.leftAngle.push_back(forward.rulingsLeft[i].angle());
+        rulings.rightAngle.push_back(forward.rulingsRight[i].angle());
     }
     rulings.foldAngleAtStart = forward.foldAngle[0];
     const InverseFold inverse(builder.pattern(), rulings, 160 * 8);
@@ -36,10 +36,10 @@ TEST(InverseMode, RoundTripsCaseC) {
     const SegmentShape again = builder.build(inverse.toFoldParameters(161));
     double worstBeta = 0.0;
     for (int i = 1; i < 160; ++i) {
-        worstBeta = std::max(worstBeta,
-                             std::abs(again.rulingsLeft[i].angle - forward.rulingsLeft[i].angle));
-        worstBeta = std::max(worstBeta,
-                             std::abs(again.rulingsRight[i].angle - forward.rulingsRight[i].angle));
+        worstBeta = std::max(
+            worstBeta, std::abs(again.rulingsLeft[i].angle() - forward.rulingsLeft[i].angle()));
+        worstBeta = std::max(
+            worstBeta, std::abs(again.rulingsRight[i].angle() - forward.rulingsRight[i].angle()));
     }
     EXPECT_LT(worstBeta / kDeg, 0.05);
 }

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/test_support.h"
+#include "rotafold/frenet.h"
 #include "rotafold/metrics.h"
 #include "rotafold/segment_edges.h"
 
@@ -65,12 +66,12 @@ TEST(SegmentBuilder, CaseCMatchesReferenceValues) {  // test 6
         EXPECT_NEAR(end[c], ref["X_end"][c].get<double>(), 1e-8);
         EXPECT_NEAR(shape.frames[80](c, 0), ref["T_end"][c].get<double>(), 1e-8);
     }
-    EXPECT_NEAR(shape.rulingsLeft[40].angle / kDeg, 71.25767294572218, 1e-8);
-    EXPECT_NEAR(shape.rulingsRight[40].angle / kDeg, 97.93054687613134, 1e-8);
+    EXPECT_NEAR(shape.rulingsLeft[40].angle() / kDeg, 71.25767294572218, 1e-8);
+    EXPECT_NEAR(shape.rulingsRight[40].angle() / kDeg, 97.93054687613134, 1e-8);
     for (int j = 0; j < 5; ++j) {
-        EXPECT_NEAR(shape.rulingsLeft[20 * j].angle / kDeg, ref["beta_L_deg"][j].get<double>(),
+        EXPECT_NEAR(shape.rulingsLeft[20 * j].angle() / kDeg, ref["beta_L_deg"][j].get<double>(),
                     1e-8);
-        EXPECT_NEAR(shape.rulingsRight[20 * j].angle / kDeg, ref["beta_R_deg"][j].get<double>(),
+        EXPECT_NEAR(shape.rulingsRight[20 * j].angle() / kDeg, ref["beta_R_deg"][j].get<double>(),
                     1e-8);
         EXPECT_NEAR(shape.rulingsLeft[20 * j].length, ref["ell_L"][j].get<double>(), 1e-7);
         EXPECT_NEAR(shape.rulingsRight[20 * j].length, ref["ell_R"][j].get<double>(), 1e-7);
@@ -116,11 +117,51 @@ TEST(SegmentBuilder, SurfaceNormalsEncloseTheFoldAngle) {  // §1.6
     }
 }
 
+// Dense samplings take fewer sub-steps (sampling.h): the crease is integrated no finer than in
+// 640 steps, which is already exact to round-off of the mesh.
+TEST(SegmentBuilder, DenseSamplingsTakeFewerSubstepsAtTheSameAccuracy) {
+    auto substeps = [](int samples, int requested) {
+        Sampling sampling = test::samplingWith(samples);
+        sampling.integratorSubsteps = requested;
+        return integrationSubsteps(sampling);
+    };
+    EXPECT_EQ(substeps(41, 4), 4);
+    EXPECT_EQ(substeps(161, 4), 4);
+    EXPECT_EQ(substeps(321, 4), 2);
+    EXPECT_EQ(substeps(641, 4), 1);
+    EXPECT_EQ(substeps(1000, 4), 1);
+    EXPECT_EQ(substeps(41, 1), 1);
+    EXPECT_EQ(substeps(41, 64), 16);
+    // Against a 200 000-step integration of the closed state's crease: one sub-step at n = 1000
+    // stays more accurate than the editing default (n = 41, 4 sub-steps) and far below the
+    // 1e-4 mm of the metrics. (PCHIP's kinks inside a step cost Magnus-4 its order there.)
+    const FoldParameters closed = test::referenceFold("closed");
+    const CreasePattern pattern(test::creaseA());
+    const Pchip rho(closed.foldAngle, pattern.creaseLength());
+    const Pchip tau(closed.torsion, pattern.creaseLength());
+    const SegmentShape editing = test::builderFor(test::creaseA(), 41).build(closed);
+    FrenetFrame start;
+    start.position = editing.vertices3d[0];
+    start.frame = editing.frames[0];
+    const FrenetFrame exact = integrateFrenet(
+        start, 0.0, pattern.creaseLength(), 200000, [&](double s, double& kappa, double& torsion) {
+            kappa = pattern.creaseCurvature().value(s) / std::cos(0.5 * rho.value(s));
+            torsion = tau.value(s);
+        });
+    const SegmentShape dense = test::builderFor(test::creaseA(), 1000).build(closed);
+    const double denseError = (dense.vertices3d[999] - exact.position).norm();
+    const double editingError = (editing.vertices3d[40] - exact.position).norm();
+    EXPECT_LT(denseError, 2e-9);
+    EXPECT_LT(denseError, editingError);
+    EXPECT_LT((dense.frames[999] - exact.frame).cwiseAbs().maxCoeff(), 1e-10);
+}
+
 TEST(SegmentBuilder, RebuildingIntoAReusedShapeEqualsAFreshBuild) {
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
     BuildOptions towardsDome;
     towardsDome.flatLimitDirection = test::referenceFold("dome");
-    SegmentShape reused;
+    // First a denser shape: the per-sample arrays shrink and every field is written again.
+    SegmentShape reused = test::builderFor(test::creaseA(), 161).build(test::referenceFold("dome"));
     // Different topologies one after the other: rulings end on other edges in each.
     for (const char* key : {"closed", "dome", "flat", "closed"}) {
         const BuildOptions options = std::string(key) == "flat" ? towardsDome : BuildOptions{};
@@ -132,10 +173,23 @@ TEST(SegmentBuilder, RebuildingIntoAReusedShapeEqualsAFreshBuild) {
         ASSERT_EQ(reused.faces.size(), fresh.faces.size()) << key;
         ASSERT_EQ(reused.leftBoundary.vertices, fresh.leftBoundary.vertices) << key;
         ASSERT_EQ(reused.rightBoundary.arcLength, fresh.rightBoundary.arcLength) << key;
-        for (int i = 0; i < 81; ++i) {
-            ASSERT_EQ(reused.rulingsLeft[i].endLabel, fresh.rulingsLeft[i].endLabel) << key << i;
-            ASSERT_EQ(reused.rulingsRight[i].endVertex, fresh.rulingsRight[i].endVertex)
-                << key << i;
+        ASSERT_EQ(reused.rulingsLeft.size(), fresh.rulingsLeft.size()) << key;
+        ASSERT_EQ(reused.frames.size(), fresh.frames.size()) << key;
+        ASSERT_EQ(reused.foldInfeasible, fresh.foldInfeasible) << key;
+        for (Side side : {Side::Left, Side::Right}) {
+            for (int i = 0; i < 81; ++i) {
+                const Ruling& a = reused.rulings(side)[i];
+                const Ruling& b = fresh.rulings(side)[i];
+                ASSERT_EQ(a.endLabel, b.endLabel) << key << i;
+                ASSERT_EQ(a.endVertex, b.endVertex) << key << i;
+                ASSERT_EQ(a.endEdge, b.endEdge) << key << i;
+                ASSERT_EQ(a.endSigma, b.endSigma) << key << i;
+                ASSERT_EQ(a.length, b.length) << key << i;
+                ASSERT_EQ(a.cosAngle, b.cosAngle) << key << i;
+                ASSERT_EQ(a.sinAngle, b.sinAngle) << key << i;
+                ASSERT_EQ(a.tangent, b.tangent) << key << i;
+                ASSERT_EQ(a.direction3d, b.direction3d) << key << i;
+            }
         }
     }
 }
@@ -204,8 +258,8 @@ TEST_P(ReferenceStates, RulingEndsAndDevelopabilityMatchThePrototype) {
     for (Side side : {Side::Left, Side::Right}) {
         double low = 180.0, high = 0.0;
         for (const Ruling& ruling : shape.rulings(side)) {
-            low = std::min(low, ruling.angle / kDeg);
-            high = std::max(high, ruling.angle / kDeg);
+            low = std::min(low, ruling.angle() / kDeg);
+            high = std::max(high, ruling.angle() / kDeg);
         }
         const auto& range = result[side == Side::Left ? "beta_L_deg" : "beta_R_deg"];
         EXPECT_NEAR(low, range[0].get<double>(), 1e-8);

@@ -17,16 +17,15 @@ struct FrenetFrame {
 void expSe3(const Eigen::Vector3d& w, const Eigen::Vector3d& v, Eigen::Matrix3d& rotation,
             Eigen::Vector3d& translation);
 
-// One Magnus-4 step of length h from arc length s. `curvatureTorsion(s, kappa, tau)` gives the
-// signed curvature and the torsion at s; the Darboux vector in body coordinates is (tau, 0, kappa).
-template <class CurvatureTorsion>
-void magnus4Step(FrenetFrame& state, double s, double h, CurvatureTorsion&& curvatureTorsion) {
+// Gauss–Legendre nodes of a Magnus-4 step, as fractions of the step (math.md §3.2).
+inline constexpr double kMagnusNode1 = 0.5 - 1.7320508075688772 / 6.0;
+inline constexpr double kMagnusNode2 = 0.5 + 1.7320508075688772 / 6.0;
+
+// One Magnus-4 step of length h from the signed curvature and torsion at its two Gauss nodes;
+// the Darboux vector in body coordinates is (tau, 0, kappa).
+inline void magnus4Step(FrenetFrame& state, double h, double kappa1, double tau1, double kappa2,
+                        double tau2) {
     constexpr double kSqrt3 = 1.7320508075688772;
-    constexpr double c1 = 0.5 - kSqrt3 / 6.0;
-    constexpr double c2 = 0.5 + kSqrt3 / 6.0;
-    double kappa1 = 0.0, tau1 = 0.0, kappa2 = 0.0, tau2 = 0.0;
-    curvatureTorsion(s + c1 * h, kappa1, tau1);
-    curvatureTorsion(s + c2 * h, kappa2, tau2);
     const Eigen::Vector3d omega1(tau1, 0.0, kappa1);
     const Eigen::Vector3d omega2(tau2, 0.0, kappa2);
     const double commutatorWeight = kSqrt3 / 12.0 * h * h;
@@ -43,6 +42,16 @@ void magnus4Step(FrenetFrame& state, double s, double h, CurvatureTorsion&& curv
     expSe3(w, v, rotation, translation);
     state.position += state.frame * translation;
     state.frame = state.frame * rotation;
+}
+
+// One Magnus-4 step of length h from arc length s. `curvatureTorsion(s, kappa, tau)` gives the
+// signed curvature and the torsion at s.
+template <class CurvatureTorsion>
+void magnus4Step(FrenetFrame& state, double s, double h, CurvatureTorsion&& curvatureTorsion) {
+    double kappa1 = 0.0, tau1 = 0.0, kappa2 = 0.0, tau2 = 0.0;
+    curvatureTorsion(s + kMagnusNode1 * h, kappa1, tau1);
+    curvatureTorsion(s + kMagnusNode2 * h, kappa2, tau2);
+    magnus4Step(state, h, kappa1, tau1, kappa2, tau2);
 }
 
 // Integrates from s0 to s1 in `steps` equal Magnus-4 steps.

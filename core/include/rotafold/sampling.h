@@ -7,6 +7,7 @@ struct Sampling {
     // Crease vertices n: rulings and mesh columns. 41 while editing, 161 for export/evaluation.
     int creaseSamples = 41;
     // Magnus-4 sub-steps per crease interval; decouples crease accuracy from mesh density.
+    // Dense samplings use fewer (integrationSubsteps below), never shorter steps than L/640.
     int integratorSubsteps = 4;
     // Samples K on a boundary crease for the gap metric.
     int gapSamples = 100;
@@ -18,6 +19,23 @@ struct Sampling {
     // Throws InvalidInputError naming the field when a value is outside its sane range.
     void validate() const;
 };
+
+// Magnus-4 steps over the whole crease beyond which more sub-steps no longer improve it: 640 is
+// the export sampling's n = 161 with 4 sub-steps, whose crease is within 2e-11 mm of the exact
+// curve (math.md §3.2). At n = 1000 one sub-step is finer than that (1e-12 mm).
+inline constexpr int kFinestCreaseSteps = 640;
+
+// The sub-steps per crease interval the integrator takes: the requested ones, but no more than
+// keep the whole crease at kFinestCreaseSteps steps or fewer, and at least one. Identical to the
+// requested count up to n = 161 at 4 sub-steps; it keeps dense samplings from paying for
+// accuracy far below round-off of the mesh (a 1000-sample rebuild took 4 times as long).
+inline int integrationSubsteps(const Sampling& sampling) {
+    const int intervals = sampling.creaseSamples - 1;
+    const int enough = (kFinestCreaseSteps + intervals - 1) / intervals;  // ⌈640 / (n − 1)⌉
+    const int substeps =
+        sampling.integratorSubsteps < enough ? sampling.integratorSubsteps : enough;
+    return substeps > 1 ? substeps : 1;
+}
 
 // The default for evaluation and export: meets 1e-4 mm flatness/isometry and 1e-4° angle sums
 // on every bundled state (math.md §4.3: the closed state needs n > 81).

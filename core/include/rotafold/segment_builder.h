@@ -75,7 +75,12 @@ private:
 
     CreasePattern m_pattern;
     Sampling m_sampling;
+    int m_substeps = 1;  // integrationSubsteps(m_sampling)
     FlatCrease m_flat;
+    // The Gauss nodes of every integration sub-step in order (two per sub-step) and κ2D there:
+    // they depend only on the pattern and the sampling, so a rebuild does not re-evaluate them.
+    std::vector<double> m_nodeArcLength;
+    std::vector<double> m_nodeCurvature;
 };
 
 }  // namespace rotafold

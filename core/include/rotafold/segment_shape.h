@@ -3,6 +3,7 @@
 // the central crease, with its flat development (math.md §3).
 
 #include <Eigen/Core>
+#include <cmath>
 #include <optional>
 #include <span>
 #include <vector>
@@ -26,11 +27,16 @@ enum class FaceKind : unsigned char {
 };
 
 struct Ruling {
-    double angle = 0.0;   // β ∈ (0, π) from the forward tangent towards the face [rad]
+    // β ∈ [0, π] from the forward tangent towards the face, kept as its cosine and sine: the
+    // rebuild needs only these, and an atan2 per ruling was an eighth of its time.
+    double cosAngle = 0.0;
+    double sinAngle = 1.0;
+    double angle() const { return std::atan2(sinAngle, cosAngle); }  // β [rad]
     double length = 0.0;  // clipped length ℓ [mm]; 0 when the ruling leaves the paper at once
     std::optional<LoopLabel> endLabel;  // outline part it ends on; empty when length is 0
     double endSigma = 0.0;              // loop position of its end
-    int endVertex = -1;                 // mesh vertex of E_i (the crease vertex when length is 0)
+    int endEdge = -1;    // outline edge (BoundaryLoop edge index) its end lies on; −1 if length 0
+    int endVertex = -1;  // mesh vertex of E_i (the crease vertex when length is 0)
     Eigen::Vector2d direction2d = Eigen::Vector2d::Zero();
     Eigen::Vector3d direction3d = Eigen::Vector3d::Zero();
     bool tangent = false;  // sin β < sin 2°: the ruling is (nearly) tangent to the crease
