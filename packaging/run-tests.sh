@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds with strict warnings, and runs the whole test suite headless
-# (the GUI tests under a virtual X server), then the core, model and CLI tests again under
-# AddressSanitizer + UndefinedBehaviorSanitizer, then the libFuzzer targets for a bounded time.
+# (the GUI tests under a virtual X server), then the same tests again (but the slow acceptance
+# label) under AddressSanitizer + UndefinedBehaviorSanitizer, then the libFuzzer targets for a
+# bounded time.
 # This is what CI runs (.ci/run); docs/dev/TESTING.md describes each part.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,10 +13,10 @@ cmake --build --preset dev
 # The GUI and rendering tests need a display: xvfb-run provides one; Mesa llvmpipe renders.
 xvfb-run -a -s "-screen 0 1280x800x24" ctest --preset dev
 
-# The same tests without the GUI, built with ASan + UBSan: any finding fails the run.
+# The same tests built with ASan + UBSan, the GUI ones again under Xvfb: any finding fails the run.
 cmake --preset asan
 cmake --build --preset asan
-ctest --preset asan
+xvfb-run -a -s "-screen 0 1280x800x24" ctest --preset asan
 
 # The project reader and the FOLD importer under libFuzzer (clang, ASan + UBSan), each for
 # ROTAFOLD_FUZZ_SECONDS (60 s) from its corpus; a crash fails the run and leaves its input.

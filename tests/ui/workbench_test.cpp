@@ -392,7 +392,9 @@ TEST_F(WorkbenchTest, PlaybackAdvancesAndPauses) {
     window->timeline()->setFrameRate(50);
     window->action("PlayPauseAction")->trigger();
     EXPECT_TRUE(window->timeline()->isPlaying());
-    QTest::qWait(400);
+    // Three frames however slowly this machine renders them (software GL, sanitizers, a loaded
+    // CI runner): a fixed wait made this test depend on the machine's speed.
+    EXPECT_TRUE(QTest::qWaitFor([&] { return document.currentFrame() >= 3; }, 20000));
     window->action("PlayPauseAction")->trigger();
     EXPECT_FALSE(window->timeline()->isPlaying());
     const int reached = document.currentFrame();
