@@ -40,21 +40,21 @@ add_executable(rotafold_core_tests
 set_target_properties(rotafold_core_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_core_tests PRIVATE rotafold_test_support GTest::gtest_main
                       rotafold_warnings)
-gtest_discover_tests(rotafold_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(rotafold_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 # Issue 7's acceptance on the bundled designs (minutes): label acceptance, not in the ASan run.
 add_executable(rotafold_acceptance_tests core/motion_generation_acceptance_test.cpp)
 set_target_properties(rotafold_acceptance_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_acceptance_tests PRIVATE rotafold_test_support GTest::gtest_main
                       rotafold_warnings)
-gtest_discover_tests(rotafold_acceptance_tests PROPERTIES LABELS acceptance
-                     DISCOVERY_TIMEOUT 60 TIMEOUT 600)
+gtest_discover_tests(rotafold_acceptance_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS acceptance TIMEOUT 600)
 
 add_executable(rotafold_cli_tests cli/cli_test.cpp)
 set_target_properties(rotafold_cli_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_cli_tests PRIVATE rotafold_test_support rotafold_cli_lib
                       GTest::gtest_main rotafold_warnings)
-gtest_discover_tests(rotafold_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(rotafold_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 
 # The real executable: exit codes as a user's script sees them.
 add_test(NAME cli.binary.info COMMAND rotafold-cli info ${ROTAFOLD_EXAMPLES_DIR}/origami-sphere-6.rfold)
@@ -67,23 +67,26 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
 add_executable(rotafold_model_tests model/document_test.cpp)
 target_link_libraries(rotafold_model_tests PRIVATE rotafold_test_support rotafold::model Qt6::Test
                       GTest::gtest_main rotafold_warnings)
-gtest_discover_tests(rotafold_model_tests PROPERTIES LABELS model DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(rotafold_model_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS model)
 
 # PDF and PNG pages need a QGuiApplication: its main runs it on the offscreen platform.
 add_executable(rotafold_page_tests model/page_export_test.cpp)
 target_link_libraries(rotafold_page_tests PRIVATE rotafold_test_support rotafold::model
                       GTest::gtest rotafold_warnings)
-gtest_discover_tests(rotafold_page_tests PROPERTIES LABELS model DISCOVERY_TIMEOUT 60
-                     ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+gtest_discover_tests(rotafold_page_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS model ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 
 if(ROTAFOLD_BUILD_GUI)
   # Under the sanitizers the tests that open a display keep every ASan and UBSan check but not
   # LeakSanitizer: Mesa's GL driver and Qt's platform plugins leave allocations at exit in
   # modules already unloaded by then (reported as "<unknown module>", so no suppression can name
   # them). Our own code's leaks are still found by the core, model and CLI tests.
-  set(ROTAFOLD_DISPLAY_TEST_PROPERTIES "")
+  # (Keywords of gtest_discover_tests such as DISCOVERY_TIMEOUT go before PROPERTIES: after it
+  # they end the property list and what follows them is silently dropped.)
+  set(ROTAFOLD_DISPLAY_TEST_PROPERTIES TIMEOUT 120)
   if(NOT ROTAFOLD_SANITIZER STREQUAL "none")
-    set(ROTAFOLD_DISPLAY_TEST_PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    set(ROTAFOLD_DISPLAY_TEST_PROPERTIES TIMEOUT 300
+        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
 
   # Mesh exports read back by VTK's readers (no display needed).
@@ -91,7 +94,8 @@ if(ROTAFOLD_BUILD_GUI)
   set_target_properties(rotafold_mesh_readback_tests PROPERTIES AUTOMOC OFF)
   target_link_libraries(rotafold_mesh_readback_tests PRIVATE rotafold_test_support
                         VTK::IOGeometry VTK::IOPLY GTest::gtest_main rotafold_warnings)
-  gtest_discover_tests(rotafold_mesh_readback_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(rotafold_mesh_readback_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS core)
 
   # Animations render offscreen: they need a display (Xvfb), like the GUI tests.
   find_package(GIF REQUIRED)
@@ -101,8 +105,8 @@ if(ROTAFOLD_BUILD_GUI)
   set_target_properties(rotafold_render_tests PROPERTIES AUTOMOC OFF)
   target_link_libraries(rotafold_render_tests PRIVATE rotafold_test_support rotafold::render
                         GIF::GIF PkgConfig::TEST_FFMPEG GTest::gtest_main rotafold_warnings)
-  gtest_discover_tests(rotafold_render_tests PROPERTIES LABELS ui DISCOVERY_TIMEOUT 60 TIMEOUT 120
-                                                   ${ROTAFOLD_DISPLAY_TEST_PROPERTIES})
+  gtest_discover_tests(rotafold_render_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ui ${ROTAFOLD_DISPLAY_TEST_PROPERTIES})
   # Without a display the CLI says what to do instead of failing somewhere in OpenGL.
   add_test(NAME cli.animation_without_display
            COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY
@@ -115,9 +119,8 @@ if(ROTAFOLD_BUILD_GUI)
   target_link_libraries(rotafold_ui_tests PRIVATE rotafold_test_support rotafold::ui Qt6::Test
                         GTest::gtest rotafold_warnings)
   # PRE_TEST: discovery at build time would start a QApplication where there is no display.
-  gtest_discover_tests(rotafold_ui_tests DISCOVERY_MODE PRE_TEST
-                       PROPERTIES LABELS ui DISCOVERY_TIMEOUT 60 TIMEOUT 120
-                                  ${ROTAFOLD_DISPLAY_TEST_PROPERTIES})
+  gtest_discover_tests(rotafold_ui_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ui ${ROTAFOLD_DISPLAY_TEST_PROPERTIES})
   # Without a display the application says so and what to do, instead of Qt's abort.
   add_test(NAME ui.no_display
            COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
@@ -134,7 +137,7 @@ if(ROTAFOLD_BUILD_GUI)
            COMMAND rotafold ${ROTAFOLD_EXAMPLES_DIR}/lamp-shade-5.rfold --quit-after-first-frame)
   set_tests_properties(ui.quits_after_first_frame PROPERTIES LABELS ui TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "first frame after [0-9.]+ ms")
-  if(ROTAFOLD_DISPLAY_TEST_PROPERTIES)
+  if(NOT ROTAFOLD_SANITIZER STREQUAL "none")
     set_tests_properties(ui.no_display ui.opens_bundled_example ui.quits_after_first_frame
                          cli.animation_without_display PROPERTIES ${ROTAFOLD_DISPLAY_TEST_PROPERTIES})
   endif()

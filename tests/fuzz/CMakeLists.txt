@@ -12,7 +12,7 @@ target_compile_definitions(rotafold_fuzz_replay_tests PRIVATE
                            ROTAFOLD_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(rotafold_fuzz_replay_tests PRIVATE rotafold_fuzz_checks GTest::gtest_main
                       rotafold_warnings)
-gtest_discover_tests(rotafold_fuzz_replay_tests PROPERTIES LABELS fuzz DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(rotafold_fuzz_replay_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fuzz)
 
 if(ROTAFOLD_FUZZ)
   set(ROTAFOLD_FUZZ_SECONDS 60 CACHE STRING "How long each fuzzer runs in the test suite [s]")
