@@ -15,7 +15,6 @@ namespace rotafold {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kHalfPi = 0.5 * std::numbers::pi;
 // Below this |sin α| the state is flat and rulings come from the direction of approach (§2.3).
 constexpr double kFlatSinAlpha = 1e-9;
 // Straight-piece rule (§2.2): both terms this small means the rulings are free; use 90°.
