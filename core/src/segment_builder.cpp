@@ -269,18 +269,7 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
     // Empty what is appended to below. The per-sample arrays are only resized: every field of
     // them is written again, so a rebuild into the same shape constructs no rulings (building 2n
     // fresh ones was a twentieth of a rebuild).
-    shape.vertices2d.clear();
-    shape.vertices3d.clear();
-    shape.vertexKinds.clear();
-    shape.vertexSigma.clear();
-    shape.faces.clear();
-    shape.faceVertexIndices.clear();
-    for (BoundaryCrease* crease : {&shape.leftBoundary, &shape.rightBoundary}) {
-        crease->arcLength.clear();
-        crease->vertices.clear();
-        crease->points.clear();
-    }
-    shape.foldInfeasible = false;
+    shape.clearMesh();
     shape.creaseSampleCount = n;
     shape.arcLength = m_flat.arcLength;
     shape.curvature2d = m_flat.curvature;
@@ -611,28 +600,32 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
 
 // ============================================================ shape helpers
 
-void SegmentShape::clear() {
-    creaseSampleCount = 0;
-    for (auto* list :
-         {&vertexSigma, &arcLength, &foldAngle, &torsion, &curvature2d, &foldAngleMidpoint}) {
-        list->clear();
-    }
+void SegmentShape::clearMesh() {
     vertices2d.clear();
     vertices3d.clear();
     vertexKinds.clear();
+    vertexSigma.clear();
     faces.clear();
     faceVertexIndices.clear();
-    frames.clear();
-    surfaceNormalLeft.clear();
-    surfaceNormalRight.clear();
-    rulingsLeft.clear();
-    rulingsRight.clear();
     for (BoundaryCrease* crease : {&leftBoundary, &rightBoundary}) {
         crease->arcLength.clear();
         crease->vertices.clear();
         crease->points.clear();
     }
     foldInfeasible = false;
+}
+
+void SegmentShape::clear() {
+    clearMesh();
+    creaseSampleCount = 0;
+    for (auto* list : {&arcLength, &foldAngle, &torsion, &curvature2d, &foldAngleMidpoint}) {
+        list->clear();
+    }
+    frames.clear();
+    surfaceNormalLeft.clear();
+    surfaceNormalRight.clear();
+    rulingsLeft.clear();
+    rulingsRight.clear();
 }
 
 int SegmentShape::tangentRulingCount() const {

@@ -95,8 +95,11 @@ struct SegmentShape {
         return side == Side::Left ? rulingsLeft : rulingsRight;
     }
     int tangentRulingCount() const;
-    // Empties every array but keeps its memory, for rebuilding into the same shape.
+    // Empties every array but keeps its memory.
     void clear();
+    // Empties only what a rebuild appends to (vertices, faces, boundary creases); the per-sample
+    // arrays keep their elements for the builder to overwrite.
+    void clearMesh();
     // The vertex indices of a face, counter-clockwise on the flat pattern.
     std::span<const int> vertices(const Face& face) const {
         return {faceVertexIndices.data() + face.firstIndex,
