@@ -46,5 +46,36 @@ TEST(Frenet, ExponentialOfSmallTwistUsesSeries) {
     EXPECT_NEAR(translation.x(), 1.0, 1e-11);
 }
 
+// The written-out step against its definition (math.md §3.2): Ω from the Gauss-node Darboux
+// vectors and the commutator, then X += F p, F ← F R with the general expSe3(). Short and long
+// steps, so both the Taylor and the closed-form branch are compared.
+TEST(Frenet, MagnusStepMatchesTheExponentialOfItsTwist) {
+    constexpr double kSqrt3 = 1.7320508075688772;
+    FrenetFrame state;
+    state.position << 3.0, -1.0, 2.0;
+    state.frame = integrateFrenet(FrenetFrame{}, 0.0, 40.0, 7, helix).frame;  // not the identity
+    for (double h : {0.05, 0.7, 12.0, 90.0}) {
+        const double kappa1 = 0.031, tau1 = -0.012, kappa2 = -0.004, tau2 = 0.027;
+        const Eigen::Vector3d omega1(tau1, 0.0, kappa1), omega2(tau2, 0.0, kappa2);
+        const double weight = kSqrt3 / 12.0 * h * h;
+        const Eigen::Vector3d cross(omega1.y() * omega2.z() - omega1.z() * omega2.y(),
+                                    omega1.z() * omega2.x() - omega1.x() * omega2.z(),
+                                    omega1.x() * omega2.y() - omega1.y() * omega2.x());
+        const Eigen::Vector3d w = 0.5 * h * (omega1 + omega2) + weight * cross;
+        const Eigen::Vector3d v(h, weight * (kappa1 - kappa2), 0.0);
+        Eigen::Matrix3d rotation;
+        Eigen::Vector3d translation;
+        expSe3(w, v, rotation, translation);
+        const Eigen::Vector3d expectedPosition = state.position + state.frame * translation;
+        const Eigen::Matrix3d expectedFrame = state.frame * rotation;
+
+        FrenetFrame stepped = state;
+        magnus4Step(stepped, h, kappa1, tau1, kappa2, tau2);
+        EXPECT_LT((stepped.position - expectedPosition).cwiseAbs().maxCoeff(), 1e-13 * (1.0 + h))
+            << "h = " << h;
+        EXPECT_LT((stepped.frame - expectedFrame).cwiseAbs().maxCoeff(), 1e-15) << "h = " << h;
+    }
+}
+
 }  // namespace
 }  // namespace rotafold

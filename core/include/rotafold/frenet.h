@@ -4,6 +4,7 @@
 // (a helix) are integrated exactly whatever the step.
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace rotafold {
 
@@ -17,31 +18,74 @@ struct FrenetFrame {
 void expSe3(const Eigen::Vector3d& w, const Eigen::Vector3d& v, Eigen::Matrix3d& rotation,
             Eigen::Vector3d& translation);
 
+namespace detail {
+// The scalars of exp_se3 at θ² = |w|²: a = sin θ/θ, b = (1 − cos θ)/θ², c = (θ − sin θ)/θ³.
+inline void se3Coefficients(double theta2, double& a, double& b, double& c) {
+    if (theta2 < 0.05 * 0.05) {
+        // Taylor series to θ⁶: near 0 the closed forms lose digits to cancellation, and for the
+        // small steps of the crease integration this avoids sqrt, sin and cos. The first omitted
+        // term is below 1.3e-16 relative at θ = 0.05.
+        const double theta4 = theta2 * theta2;
+        const double theta6 = theta4 * theta2;
+        // Products with the reciprocal factorials: a division each was most of this branch.
+        a = 1.0 - theta2 * (1.0 / 6.0) + theta4 * (1.0 / 120.0) - theta6 * (1.0 / 5040.0);
+        b = 0.5 - theta2 * (1.0 / 24.0) + theta4 * (1.0 / 720.0) - theta6 * (1.0 / 40320.0);
+        c = 1.0 / 6.0 - theta2 * (1.0 / 120.0) + theta4 * (1.0 / 5040.0) -
+            theta6 * (1.0 / 362880.0);
+        return;
+    }
+    const double theta = std::sqrt(theta2);
+    const double sinTheta = std::sin(theta);
+    a = sinTheta / theta;
+    b = (1.0 - std::cos(theta)) / theta2;
+    c = (theta - sinTheta) / (theta2 * theta);
+}
+}  // namespace detail
+
 // Gauss–Legendre nodes of a Magnus-4 step, as fractions of the step (math.md §3.2).
 inline constexpr double kMagnusNode1 = 0.5 - 1.7320508075688772 / 6.0;
 inline constexpr double kMagnusNode2 = 0.5 + 1.7320508075688772 / 6.0;
 
 // One Magnus-4 step of length h from the signed curvature and torsion at its two Gauss nodes;
 // the Darboux vector in body coordinates is (tau, 0, kappa).
+//
+// Written out in scalars: the crease integration takes a step per crease sample and this is its
+// sequential part. With Eigen's 3-vectors and 3×3 products (not inlined at -O2) a step was a
+// thousand instructions and 40 % of a rebuild; the zeros of ω = (τ, 0, κ) and v = (h, ·, 0) also
+// drop a third of the arithmetic. The values are those of expSe3() and the Eigen form.
 inline void magnus4Step(FrenetFrame& state, double h, double kappa1, double tau1, double kappa2,
                         double tau2) {
     constexpr double kSqrt3 = 1.7320508075688772;
-    const Eigen::Vector3d omega1(tau1, 0.0, kappa1);
-    const Eigen::Vector3d omega2(tau2, 0.0, kappa2);
     const double commutatorWeight = kSqrt3 / 12.0 * h * h;
-    // ω1 × ω2 and (ω1 − ω2) × e1 written out: Eigen's cross() needs the Geometry module.
-    const Eigen::Vector3d omegaCross(omega1.y() * omega2.z() - omega1.z() * omega2.y(),
-                                     omega1.z() * omega2.x() - omega1.x() * omega2.z(),
-                                     omega1.x() * omega2.y() - omega1.y() * omega2.x());
-    const Eigen::Vector3d difference = omega1 - omega2;
-    const Eigen::Vector3d w = 0.5 * h * (omega1 + omega2) + commutatorWeight * omegaCross;
-    const Eigen::Vector3d v(h, commutatorWeight * difference.z(),
-                            -commutatorWeight * difference.y());
-    Eigen::Matrix3d rotation;
-    Eigen::Vector3d translation;
-    expSe3(w, v, rotation, translation);
-    state.position += state.frame * translation;
-    state.frame = state.frame * rotation;
+    // Ω = h/2 (ω1 + ω2) + √3/12 h² [ω1, ω2] with ω1 × ω2 = (0, κ1τ2 − τ1κ2, 0), and the
+    // translation part h e1 + √3/12 h² (ω1 − ω2) × e1 = (h, √3/12 h² (κ1 − κ2), 0).
+    const double x = 0.5 * h * (tau1 + tau2);
+    const double y = commutatorWeight * (kappa1 * tau2 - tau1 * kappa2);
+    const double z = 0.5 * h * (kappa1 + kappa2);
+    const double vx = h;
+    const double vy = commutatorWeight * (kappa1 - kappa2);
+    const double theta2 = x * x + y * y + z * z;
+    double a = 0.0, b = 0.0, c = 0.0;
+    detail::se3Coefficients(theta2, a, b, c);
+    // R = I + a[w]× + b[w]×² and p = v + b (w × v) + c (w × (w × v)), as in expSe3().
+    const double bx = b * x, by = b * y, bz = b * z;
+    const double diagonal = 1.0 - b * theta2;
+    const double r00 = diagonal + bx * x, r01 = bx * y - a * z, r02 = bx * z + a * y;
+    const double r10 = by * x + a * z, r11 = diagonal + by * y, r12 = by * z - a * x;
+    const double r20 = bz * x - a * y, r21 = bz * y + a * x, r22 = diagonal + bz * z;
+    const double wDotV = x * vx + y * vy;
+    const double p0 = vx + b * (-z * vy) + c * (wDotV * x - theta2 * vx);
+    const double p1 = vy + b * (z * vx) + c * (wDotV * y - theta2 * vy);
+    const double p2 = b * (x * vy - y * vx) + c * (wDotV * z);
+    // X += F p, F ← F R (row by row: each row of F is used only for its own row of the result).
+    Eigen::Matrix3d& f = state.frame;
+    for (int row = 0; row < 3; ++row) {
+        const double f0 = f(row, 0), f1 = f(row, 1), f2 = f(row, 2);
+        state.position[row] += f0 * p0 + f1 * p1 + f2 * p2;
+        f(row, 0) = f0 * r00 + f1 * r10 + f2 * r20;
+        f(row, 1) = f0 * r01 + f1 * r11 + f2 * r21;
+        f(row, 2) = f0 * r02 + f1 * r12 + f2 * r22;
+    }
 }
 
 // One Magnus-4 step of length h from arc length s. `curvatureTorsion(s, kappa, tau)` gives the
