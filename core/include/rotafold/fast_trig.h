@@ -10,6 +10,14 @@
 
 #include <cstddef>
 
+// The rebuild's loops call these thousands of times; GCC at -O2 judged the polynomials too big to
+// inline and paid a call each (6 % of a rebuild).
+#if defined(__GNUC__)
+#define ROTAFOLD_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define ROTAFOLD_ALWAYS_INLINE inline
+#endif
+
 namespace rotafold {
 
 namespace detail {
@@ -34,20 +42,33 @@ inline constexpr double kCosineTerms[] = {1.0,
                                           -1.0 / 87178291200.0,
                                           1.0 / 20922789888000.0};
 
-// Horner's scheme in y², highest term first.
+// c0 + c1 z + … in z = y², eight or nine coefficients. The three leading terms by Horner's rule
+// (the last additions decide the rounding: within 2 ulp), the small tail by Estrin's scheme: five
+// multiplications deep instead of eight. The rebuild evaluates these at every Gauss node, one
+// after another, and the shorter dependency chain lets the processor overlap them (Horner's
+// chain was a fifth of a rebuild's time; Estrin's scheme throughout costs a third ulp).
 template <std::size_t Count>
-double evenPolynomial(const double (&terms)[Count], double y2) {
-    double sum = terms[Count - 1];
-    for (std::size_t k = Count - 1; k-- > 0;) {
-        sum = sum * y2 + terms[k];
+ROTAFOLD_ALWAYS_INLINE double evenPolynomial(const double (&c)[Count], double z) {
+    static_assert(Count == 8 || Count == 9);
+    const double z2 = z * z;
+    const double z4 = z2 * z2;
+    double tail = (c[3] + c[4] * z) + z2 * (c[5] + c[6] * z);
+    if constexpr (Count == 8) {
+        tail += z4 * c[7];
+    } else {
+        tail += z4 * (c[7] + c[8] * z);
     }
-    return sum;
+    return c[0] + z * (c[1] + z * (c[2] + z * tail));
 }
 
-inline double sinQuarter(double y) {
+inline constexpr double kQuarterPi = 0.78539816339744830962;
+inline constexpr double kHalfPiHigh = 1.5707963267948966;       // nearest double to π/2
+inline constexpr double kHalfPiLow = 6.123233995736766036e-17;  // π/2 − kHalfPiHigh
+
+ROTAFOLD_ALWAYS_INLINE double sinQuarter(double y) {
     return y * evenPolynomial(kSineTerms, y * y);
 }
-inline double cosQuarter(double y) {
+ROTAFOLD_ALWAYS_INLINE double cosQuarter(double y) {
     return evenPolynomial(kCosineTerms, y * y);
 }
 }  // namespace detail
@@ -56,26 +77,27 @@ inline double cosQuarter(double y) {
 // range). For |x| > π/4 they come from the reflection y = π/2 − |x|, with π/2 split in two
 // doubles (Cody–Waite) so that y keeps its digits near ±π/2, where cos x is small and κ = κ2D/cos α
 // needs it to full relative accuracy.
-inline void sinCosHalfTurn(double x, double& sine, double& cosine) {
-    constexpr double kQuarterPi = 0.78539816339744830962;
-    constexpr double kHalfPiHigh = 1.5707963267948966;       // nearest double to π/2
-    constexpr double kHalfPiLow = 6.123233995736766036e-17;  // π/2 − kHalfPiHigh
+ROTAFOLD_ALWAYS_INLINE void sinCosHalfTurn(double x, double& sine, double& cosine) {
     const double magnitude = x < 0.0 ? -x : x;
-    if (magnitude <= kQuarterPi) {
+    if (magnitude <= detail::kQuarterPi) {
         sine = detail::sinQuarter(x);
         cosine = detail::cosQuarter(x);
         return;
     }
-    const double y = (kHalfPiHigh - magnitude) + kHalfPiLow;
+    const double y = (detail::kHalfPiHigh - magnitude) + detail::kHalfPiLow;
     const double s = detail::cosQuarter(y);
     sine = x < 0.0 ? -s : s;
     cosine = detail::sinQuarter(y);
 }
 
-inline double cosHalfTurn(double x) {
-    double sine = 0.0, cosine = 0.0;
-    sinCosHalfTurn(x, sine, cosine);
-    return cosine;
+// cos x alone, the same value as sinCosHalfTurn's: one polynomial, small enough to be inlined
+// into the rebuild's loop over the Gauss nodes.
+ROTAFOLD_ALWAYS_INLINE double cosHalfTurn(double x) {
+    const double magnitude = x < 0.0 ? -x : x;
+    if (magnitude <= detail::kQuarterPi) {
+        return detail::cosQuarter(x);
+    }
+    return detail::sinQuarter((detail::kHalfPiHigh - magnitude) + detail::kHalfPiLow);
 }
 
 }  // namespace rotafold
