@@ -123,27 +123,6 @@ void Pchip::buildCubics() {
     }
 }
 
-int Pchip::locate(double s, double& t) const {
-    const auto intervals = static_cast<int>(m_cubics.size());
-    const double x = std::clamp(s, 0.0, m_length) * m_inverseStep;
-    const int k = std::min(static_cast<int>(x), intervals - 1);
-    t = x - k;
-    return k;
-}
-
-void Pchip::evaluate(double s, double& value, double& derivative) const {
-    double t = 0.0;
-    const std::array<double, 4>& c = m_cubics[locate(s, t)];
-    value = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
-    derivative = (c[1] + t * (2.0 * c[2] + t * 3.0 * c[3])) * m_inverseStep;
-}
-
-double Pchip::value(double s) const {
-    double t = 0.0;
-    const std::array<double, 4>& c = m_cubics[locate(s, t)];
-    return c[0] + t * (c[1] + t * (c[2] + t * c[3]));
-}
-
 double Pchip::derivative(double s) const {
     double v = 0.0, d = 0.0;
     evaluate(s, v, d);

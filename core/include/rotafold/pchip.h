@@ -15,10 +15,21 @@ public:
     // Throws InvalidInputError for no values, a non-finite value or a length that is not > 0.
     Pchip(std::vector<double> values, double length);
 
-    double value(double s) const;
+    // Inline: the segment rebuild evaluates these at every Gauss node and crease sample, and a
+    // call per evaluation was a tenth of its time.
+    double value(double s) const {
+        double t = 0.0;
+        const std::array<double, 4>& c = m_cubics[locate(s, t)];
+        return c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+    }
     double derivative(double s) const;
     // Value and first derivative at s in one evaluation; s is clamped to [0, length].
-    void evaluate(double s, double& value, double& derivative) const;
+    void evaluate(double s, double& value, double& derivative) const {
+        double t = 0.0;
+        const std::array<double, 4>& c = m_cubics[locate(s, t)];
+        value = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+        derivative = (c[1] + t * (2.0 * c[2] + t * 3.0 * c[3])) * m_inverseStep;
+    }
 
     const std::vector<double>& values() const { return m_values; }
     const std::vector<double>& slopes() const { return m_slopes; }
@@ -27,7 +38,14 @@ public:
 private:
     void buildCubics();
     // The interval containing s (clamped to [0, length]) and the local parameter t ∈ [0, 1].
-    int locate(double s, double& t) const;
+    int locate(double s, double& t) const {
+        const auto last = static_cast<int>(m_cubics.size()) - 1;
+        const double clamped = s < 0.0 ? 0.0 : (s > m_length ? m_length : s);
+        const double x = clamped * m_inverseStep;
+        const int k = static_cast<int>(x) < last ? static_cast<int>(x) : last;
+        t = x - k;
+        return k;
+    }
 
     std::vector<double> m_values{0.0};
     std::vector<double> m_slopes{0.0};
