@@ -352,6 +352,12 @@ std::optional<RayHit> CreasePattern::castRay(const Eigen::Vector2d& origin,
     int bestEdge = -1;
     double bestAlong = 0.0;
     const bool oneRun = m_edgeRuns.size() == 1;  // a straight-sided outline: no box to test
+    // 1/d per axis once per ray: four divisions per box were most of the box tests' time.
+    const bool parallel[2] = {std::abs(direction.x()) < 1e-300, std::abs(direction.y()) < 1e-300};
+    double inverse[2] = {0.0, 0.0};
+    for (int axis = 0; axis < 2 && !oneRun; ++axis) {
+        inverse[axis] = parallel[axis] ? 0.0 : 1.0 / direction[axis];
+    }
     for (const EdgeRun& run : m_edgeRuns) {
         // Slab test: the ray's parameter interval inside the run's box, against (minDistance,
         // best). Edges of a run the ray misses or reaches only beyond the best hit cannot win.
@@ -359,12 +365,13 @@ std::optional<RayHit> CreasePattern::castRay(const Eigen::Vector2d& origin,
         double leave = std::numeric_limits<double>::infinity();
         bool misses = false;
         for (int axis = 0; axis < 2 && !misses && !oneRun; ++axis) {
-            const double o = origin[axis], d = direction[axis];
-            if (std::abs(d) < 1e-300) {
+            const double o = origin[axis];
+            if (parallel[axis]) {
                 misses = o < run.lower[axis] || o > run.upper[axis];
                 continue;
             }
-            double t0 = (run.lower[axis] - o) / d, t1 = (run.upper[axis] - o) / d;
+            double t0 = (run.lower[axis] - o) * inverse[axis];
+            double t1 = (run.upper[axis] - o) * inverse[axis];
             if (t0 > t1) {
                 std::swap(t0, t1);
             }
@@ -376,20 +383,29 @@ std::optional<RayHit> CreasePattern::castRay(const Eigen::Vector2d& origin,
         }
         for (int k = run.first; k < run.end; ++k) {
             const Eigen::Vector2d& e = m_edgeVectors[k];
-            const double det = cross2(direction, e);
+            double det = cross2(direction, e);
             if (std::abs(det) < 1e-15) {
                 continue;  // parallel to this edge
             }
             const Eigen::Vector2d w = m_loop.points[k] - origin;
-            const double inverseDet = 1.0 / det;
-            const double t = cross2(w, e) * inverseDet;
-            const double s = cross2(w, direction) * inverseDet;
-            if (t <= minDistance || s < -1e-12 || s > 1.0 + 1e-12 || !(t < best)) {
+            // The hit is at t = tNumerator/det along the ray and s = sNumerator/det along the edge.
+            // With det made positive the tests compare numerators with multiples of det, and only
+            // a new nearest hit pays for the division (a division per edge was most of the time).
+            double tNumerator = cross2(w, e);
+            double sNumerator = cross2(w, direction);
+            if (det < 0.0) {
+                det = -det;
+                tNumerator = -tNumerator;
+                sNumerator = -sNumerator;
+            }
+            if (tNumerator <= minDistance * det || sNumerator < -1e-12 * det ||
+                sNumerator > (1.0 + 1e-12) * det || !(tNumerator < best * det)) {
                 continue;
             }
-            best = t;
+            const double inverseDet = 1.0 / det;
+            best = tNumerator * inverseDet;
             bestEdge = k;
-            bestAlong = std::clamp(s, 0.0, 1.0);
+            bestAlong = std::clamp(sNumerator * inverseDet, 0.0, 1.0);
         }
     }
     if (bestEdge < 0) {
