@@ -38,8 +38,9 @@ void rulingAngleFrom(double k, double numerator, double& cosine, double& sine) {
     if (!(radius > 1e-150 && radius < 1e150)) {
         radius = std::hypot(x, y);  // the squares under- or overflowed
     }
-    cosine = x / radius;
-    sine = y / radius;
+    const double inverse = 1.0 / radius;  // one division instead of two
+    cosine = x * inverse;
+    sine = y * inverse;
 }
 
 struct DevelopmentMap {
@@ -310,6 +311,12 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
     }
     std::vector<double>& vertexSigma = shape.vertexSigma;
     vertexSigma.reserve(3 * n + 8);
+    // Vertices 0..n−1 are the crease samples; the last 2D one was snapped onto the rim, the 3D
+    // end keeps its integrated position.
+    shape.vertices2d.assign(m_flat.position.begin(), m_flat.position.end());
+    shape.vertices3d.resize(n);
+    shape.vertexKinds.assign(n, VertexKind::Crease);
+    vertexSigma.assign(n, std::numeric_limits<double>::quiet_NaN());
     std::size_t node = 0;
     for (int i = 0; i < n; ++i) {
         if (i > 0) {
@@ -320,11 +327,7 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
             }
         }
         shape.frames[i] = state.frame;
-        shape.vertices2d.push_back(m_flat.position[i]);
-        // The last 2D vertex was snapped onto the rim; the 3D end keeps its integrated position.
-        shape.vertices3d.push_back(state.position);
-        shape.vertexKinds.push_back(VertexKind::Crease);
-        vertexSigma.push_back(std::numeric_limits<double>::quiet_NaN());
+        shape.vertices3d[i] = state.position;
     }
     vertexSigma[0] = 0.0;  // the apex; B+ sees it at σ = P
     vertexSigma[n - 1] = m_pattern.creaseEndSigma();
@@ -527,7 +530,10 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
         face.interval = interval;
         face.firstIndex = static_cast<int>(shape.faceVertexIndices.size());
         face.vertexCount = 4;
-        shape.faceVertexIndices.insert(shape.faceVertexIndices.end(), {a, b, c, d});
+        // Into reserved memory (an initializer-list insert was a call per quad).
+        for (int v : {a, b, c, d}) {
+            shape.faceVertexIndices.push_back(v);
+        }
         shape.faces.push_back(face);
     };
     auto onOneEdge = [](const Ruling& first, const Ruling& second) {
