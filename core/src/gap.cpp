@@ -18,6 +18,23 @@ namespace {
 constexpr int kChunkSegments = 2;
 constexpr int kGroupChunks = 8;
 
+// m·v + t written out. Eigen's fixed-size matrix–vector product is a function call at -O2, and the
+// pose optimiser's gap evaluations make millions of them (a sixth of a motion evaluation).
+inline Eigen::Vector3d affine(const Eigen::Matrix3d& m, const Eigen::Vector3d& v,
+                              const Eigen::Vector3d& t) {
+    return {m(0, 0) * v.x() + m(0, 1) * v.y() + m(0, 2) * v.z() + t.x(),
+            m(1, 0) * v.x() + m(1, 1) * v.y() + m(1, 2) * v.z() + t.y(),
+            m(2, 0) * v.x() + m(2, 1) * v.y() + m(2, 2) * v.z() + t.z()};
+}
+
+// gᵀ·m·v, the same way.
+inline double bilinear(const Eigen::Vector3d& g, const Eigen::Matrix3d& m,
+                       const Eigen::Vector3d& v) {
+    return g.x() * (m(0, 0) * v.x() + m(0, 1) * v.y() + m(0, 2) * v.z()) +
+           g.y() * (m(1, 0) * v.x() + m(1, 1) * v.y() + m(1, 2) * v.z()) +
+           g.z() * (m(2, 0) * v.x() + m(2, 1) * v.y() + m(2, 2) * v.z());
+}
+
 // Squared distance from p to segment [a, a + e] and the clamped parameter of the nearest point.
 inline double segmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                      const Eigen::Vector3d& b, double& parameter) {
@@ -142,9 +159,9 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
     double sum = 0.0;
     if (m_definition == GapDefinition::Material) {
         for (int k = 0; k < samples; ++k) {
-            const Eigen::Vector3d p = rotation * m_left[k] + translation;
+            const Eigen::Vector3d p = affine(rotation, m_left[k], translation);
             const Eigen::Vector3d q =
-                neighbourRotation * m_rightAtSamples[k] + neighbourTranslation;
+                affine(neighbourRotation, m_rightAtSamples[k], neighbourTranslation);
             m_difference[k] = p - q;
             m_distance[k] = m_difference[k].norm();
             sum += m_distance[k];
@@ -155,18 +172,18 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
         return sum / samples;
     }
     for (std::size_t k = 0; k < m_rightPolyline.size(); ++k) {
-        m_rightWorld[k] = neighbourRotation * m_rightPolyline[k] + neighbourTranslation;
+        m_rightWorld[k] = affine(neighbourRotation, m_rightPolyline[k], neighbourTranslation);
     }
     for (std::size_t c = 0; c < m_chunks.size(); ++c) {
-        m_chunkCentreWorld[c] = neighbourRotation * m_chunks[c].centre + neighbourTranslation;
+        m_chunkCentreWorld[c] = affine(neighbourRotation, m_chunks[c].centre, neighbourTranslation);
     }
     for (std::size_t g = 0; g < m_groups.size(); ++g) {
-        m_groupCentreWorld[g] = neighbourRotation * m_groups[g].centre + neighbourTranslation;
+        m_groupCentreWorld[g] = affine(neighbourRotation, m_groups[g].centre, neighbourTranslation);
     }
     const int lastSegment = std::max(0, static_cast<int>(m_rightPolyline.size()) - 2);
     const bool singlePoint = m_rightPolyline.size() == 1;
     for (int k = 0; k < samples; ++k) {
-        const Eigen::Vector3d p = rotation * m_left[k] + translation;
+        const Eigen::Vector3d p = affine(rotation, m_left[k], translation);
         double parameter = 0.0;
         int bestSegment = 0;
         double bestParameter = 0.0;
@@ -257,8 +274,8 @@ double GapEvaluator::evaluate(const ReducedPose& pose, Jacobian* jacobian) {
         const Eigen::Vector3d g = m_difference[k] / d;
         const Eigen::Vector3d& x = m_left[k];
         const Eigen::Vector3d q = m_nearestLocal.col(k);
-        (*jacobian)(k, 0) = g.dot(dA * x - spinDA * q);
-        (*jacobian)(k, 1) = g.dot(dB * x - spinDB * q);
+        (*jacobian)(k, 0) = bilinear(g, dA, x) - bilinear(g, spinDA, q);
+        (*jacobian)(k, 1) = bilinear(g, dB, x) - bilinear(g, spinDB, q);
         (*jacobian)(k, 2) = g.dot(shift.col(0));
         (*jacobian)(k, 3) = g.dot(shift.col(1));
     }
