@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "rotafold/always_inline.h"
 #include "rotafold/error.h"
 
 namespace rotafold {
@@ -35,22 +36,33 @@ inline double bilinear(const Eigen::Vector3d& g, const Eigen::Matrix3d& m,
            g.z() * (m(2, 0) * v.x() + m(2, 1) * v.y() + m(2, 2) * v.z());
 }
 
-// Squared distance from p to segment [a, a + e] and the clamped parameter of the nearest point.
-inline double segmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                     const Eigen::Vector3d& b, double& parameter) {
-    const Eigen::Vector3d e = b - a;
-    const double lengthSquared = e.squaredNorm();
-    parameter = lengthSquared > 0.0 ? std::clamp((p - a).dot(e) / lengthSquared, 0.0, 1.0) : 0.0;
-    return (a + parameter * e - p).squaredNorm();
+// Squared distance from p to segment [a, b] and the clamped parameter of the nearest point.
+// Written out and forced inline: the pose optimiser calls it tens of millions of times in a
+// motion evaluation, and as a call of Eigen expressions it was a fifth of the time.
+ROTAFOLD_ALWAYS_INLINE double segmentDistanceSquared(const Eigen::Vector3d& p,
+                                                     const Eigen::Vector3d& a,
+                                                     const Eigen::Vector3d& b,
+                                                     double inverseLengthSquared,
+                                                     double& parameter) {
+    const double ex = b.x() - a.x(), ey = b.y() - a.y(), ez = b.z() - a.z();
+    const double t =
+        ((p.x() - a.x()) * ex + (p.y() - a.y()) * ey + (p.z() - a.z()) * ez) * inverseLengthSquared;
+    parameter = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    const double rx = a.x() + parameter * ex - p.x();
+    const double ry = a.y() + parameter * ey - p.y();
+    const double rz = a.z() + parameter * ez - p.z();
+    return rx * rx + ry * ry + rz * rz;
 }
 
-// The same with 1/|e|² known (rotations keep lengths: it is computed once per shape).
+// The same with 1/|b − a|² still to find (0 for a degenerate segment).
 inline double segmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                     const Eigen::Vector3d& b, double inverseLengthSquared,
-                                     double& parameter) {
-    const Eigen::Vector3d e = b - a;
-    parameter = std::clamp((p - a).dot(e) * inverseLengthSquared, 0.0, 1.0);
-    return (a + parameter * e - p).squaredNorm();
+                                     const Eigen::Vector3d& b, double& parameter) {
+    const double lengthSquared = (b - a).squaredNorm();
+    if (!(lengthSquared > 0.0)) {
+        parameter = 0.0;
+        return (a - p).squaredNorm();
+    }
+    return segmentDistanceSquared(p, a, b, 1.0 / lengthSquared, parameter);
 }
 
 }  // namespace

@@ -10,13 +10,7 @@
 
 #include <cstddef>
 
-// The rebuild's loops call these thousands of times; GCC at -O2 judged the polynomials too big to
-// inline and paid a call each (6 % of a rebuild).
-#if defined(__GNUC__)
-#define ROTAFOLD_ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define ROTAFOLD_ALWAYS_INLINE inline
-#endif
+#include "rotafold/always_inline.h"
 
 namespace rotafold {
 
