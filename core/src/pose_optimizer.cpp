@@ -135,7 +135,8 @@ std::optional<SegmentPose> screwAxisGuess(const GapEvaluator& samples, double an
 }
 
 struct PoseOptimizer::Run {
-    Eigen::Vector4d reduced = Eigen::Vector4d::Zero();  // (a, b, tx, ty)
+    Eigen::Vector4d reduced = Eigen::Vector4d::Zero();          // (a, b, tx, ty)
+    Eigen::Vector4d leastSquaresEnd = Eigen::Vector4d::Zero();  // where Levenberg–Marquardt ended
     double initialMean = 0.0;
     double mean = std::numeric_limits<double>::infinity();
     int iterations = 0;
@@ -162,7 +163,22 @@ static Eigen::Vector4d fullParameters(const Eigen::VectorXd& x, bool apexOnAxis,
     return Eigen::Vector4d(x[0], x[1], -posedApex.x(), -posedApex.y());
 }
 
-PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadline) {
+namespace {
+// Two starts whose least-squares stages end closer than this fraction of the boundary crease
+// length (angles measured by the arc they sweep at that length) are in one basin. Different
+// branches (open, closed) are tens of degrees apart; the least-squares stage stops within a
+// small fraction of a millimetre of its minimum.
+constexpr double kSameBasin = 0.02;
+
+double basinDistance(const Eigen::Vector4d& p, const Eigen::Vector4d& q, double lengthScale) {
+    const Eigen::Vector4d d = p - q;
+    return std::sqrt(lengthScale * lengthScale * (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2] +
+                     d[3] * d[3]);
+}
+}  // namespace
+
+PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadline,
+                                          const std::vector<Run>& earlier) {
     const bool apexOnAxis = m_options.constraint == PoseConstraint::ApexOnAxis;
     const int dims = apexOnAxis ? 2 : 4;
     const int samples = m_evaluator.sampleCount();
@@ -212,6 +228,18 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
     Eigen::VectorXd& trialResidual = m_buffers.trialResidual;
     trialJacobian.resize(samples, dims);
     trialResidual.resize(samples);
+    // A start whose least-squares iterate reaches the basin of an earlier start would end at
+    // the same optimum: it stops there and is not polished. The starts of an interpolated frame
+    // nearly always share the basin, and a motion evaluation took 2.5 times as long following
+    // each of them to the end.
+    auto inEarlierBasin = [&](const Eigen::VectorXd& point) {
+        const Eigen::Vector4d full = fullParameters(point, apexOnAxis, m_apex);
+        return std::any_of(earlier.begin(), earlier.end(), [&](const Run& other) {
+            return basinDistance(other.leastSquaresEnd, full, m_lengthScale) <
+                   kSameBasin * m_lengthScale;
+        });
+    };
+    bool sharedBasin = false;
     double lambda = -1.0;
     bool converged = false;
     run.stopReason = PoseStopReason::IterationLimit;
@@ -251,6 +279,10 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
                 }
                 lambda = std::max(lambda / 3.0, 1e-12);
                 accepted = true;
+                sharedBasin = inEarlierBasin(x);
+                if (sharedBasin) {
+                    converged = true;
+                }
                 if (step.norm() <= m_options.stepTolerance * (x.norm() + m_options.stepTolerance) ||
                     decrease <= leastSquaresTolerance) {
                     converged = true;
@@ -270,8 +302,9 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
         }
     }
 
+    run.leastSquaresEnd = fullParameters(x, apexOnAxis, m_apex);
     // Polish the mean itself (the paper's metric; least squares weights the large gaps more).
-    if (m_options.polishMean && run.stopReason != PoseStopReason::TimeLimit) {
+    if (m_options.polishMean && run.stopReason != PoseStopReason::TimeLimit && !sharedBasin) {
         struct PolishData {
             decltype(evaluate)* evaluateAt;
             Eigen::VectorXd* residual;
@@ -384,6 +417,7 @@ PoseOptimization PoseOptimizer::optimize(const SegmentShape& shape, const Crease
     std::stable_sort(candidates.begin(), candidates.end(),
                      [](const Candidate& a, const Candidate& b) { return a.gap < b.gap; });
     std::optional<Run> best;
+    std::vector<Run> runs;
     PoseStart bestStart = PoseStart::Given;
     for (std::size_t k = 0; k < candidates.size(); ++k) {
         const double now = secondsNow();
@@ -391,7 +425,8 @@ PoseOptimization PoseOptimizer::optimize(const SegmentShape& shape, const Crease
             break;
         }
         const double share = (deadline - now) / static_cast<double>(candidates.size() - k);
-        const Run run = runFrom(candidates[k].reduced, now + std::max(share, 0.0));
+        const Run run = runFrom(candidates[k].reduced, now + std::max(share, 0.0), runs);
+        runs.push_back(run);
         result.iterations += run.iterations;
         if (!best || run.mean < best->mean) {
             best = run;

@@ -10,6 +10,7 @@
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
 #include "rotafold/gap.h"
+#include "rotafold/motion.h"
 #include "rotafold/pose_optimizer.h"
 #include "rotafold/project_file.h"
 
@@ -332,6 +333,39 @@ TEST(PoseOptimizer, ConstantFoldFamilyBothBranches) {
         const PoseOptimization result = optimizer.optimize(shape, builder.pattern(), SegmentPose{});
         EXPECT_NEAR(result.gapAfter, mean, 0.01) << "rho = " << rho;
     }
+}
+
+// The three starts of an interpolated frame usually lead into one basin: a start that reaches
+// the basin of an earlier one stops there instead of being followed and polished to the same
+// optimum again. Same optimum as the given start alone, at well under the 2.8 times its
+// evaluations that following every start took (the bundled motion, every interpolated frame).
+TEST(PoseOptimizer, StartsSharingABasinArePolishedOnce) {
+    const Project project = readProjectFile(ROTAFOLD_EXAMPLE_FILE);
+    MotionEvaluationOptions options;
+    options.sampling = project.editSampling;
+    options.measureCollisions = false;
+    options.threads = 1;
+    MotionEvaluator allStarts, givenStart;
+    allStarts.evaluate(project, options);
+    options.pose.tryAllStarts = false;
+    givenStart.evaluate(project, options);
+    long evaluationsAll = 0, evaluationsGiven = 0;
+    int optimised = 0;
+    for (std::size_t f = 0; f < allStarts.frames().size(); ++f) {
+        const auto& all = allStarts.frames()[f].poseOptimization;
+        const auto& given = givenStart.frames()[f].poseOptimization;
+        ASSERT_EQ(all.has_value(), given.has_value()) << "frame " << f;
+        if (!all) {
+            continue;
+        }
+        ++optimised;
+        evaluationsAll += all->evaluations;
+        evaluationsGiven += given->evaluations;
+        EXPECT_LE(all->gapAfter, given->gapAfter + 1e-5) << "frame " << f;
+    }
+    ASSERT_GT(optimised, 100);
+    EXPECT_LT(evaluationsAll, 2 * evaluationsGiven)
+        << evaluationsAll << " evaluations with all starts, " << evaluationsGiven << " given only";
 }
 
 TEST(PoseOptimizer, NeverWorseThanItsStartAndRepeatable) {

@@ -36,7 +36,8 @@ struct PoseOptimizerOptions {
     GapDefinition definition = GapDefinition::PointToPolyline;
     PoseConstraint constraint = PoseConstraint::Free;
     // Also optimise from the identity and the screw-axis guess (both branches, open and
-    // closed), not only from the given pose; the best result wins.
+    // closed), not only from the given pose; the best result wins. A start whose least-squares
+    // stage ends in the basin of an earlier one is not polished again.
     bool tryAllStarts = true;
     bool polishMean = true;       // after least squares, minimise the mean itself (nlopt)
     int maxIterations = 200;      // per start and stage: LM iterations, polish evaluations
@@ -84,7 +85,8 @@ public:
 
 private:
     struct Run;
-    Run runFrom(const ReducedPose& start, double deadline);
+    // `earlier`: the runs from the starts before this one (a shared basin is not polished again).
+    Run runFrom(const ReducedPose& start, double deadline, const std::vector<Run>& earlier);
 
     PoseOptimizerOptions m_options;
     GapEvaluator m_evaluator;
