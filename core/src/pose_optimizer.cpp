@@ -164,10 +164,10 @@ static Eigen::Vector4d fullParameters(const Eigen::VectorXd& x, bool apexOnAxis,
 }
 
 namespace {
-// Two starts whose least-squares stages end closer than this fraction of the boundary crease
-// length (angles measured by the arc they sweep at that length) are in one basin. Different
-// branches (open, closed) are tens of degrees apart; the least-squares stage stops within a
-// small fraction of a millimetre of its minimum.
+// A least-squares iterate closer than this fraction of the boundary crease length (angles
+// measured by the arc they sweep at that length) to where an earlier start's least-squares stage
+// ended is in that start's basin. Different branches (open, closed) are tens of degrees apart;
+// the least-squares stage stops within a small fraction of a millimetre of its minimum.
 constexpr double kSameBasin = 0.02;
 
 double basinDistance(const Eigen::Vector4d& p, const Eigen::Vector4d& q, double lengthScale) {
@@ -230,8 +230,8 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
     trialResidual.resize(samples);
     // A start whose least-squares iterate reaches the basin of an earlier start would end at
     // the same optimum: it stops there and is not polished. The starts of an interpolated frame
-    // nearly always share the basin, and a motion evaluation took 2.5 times as long following
-    // each of them to the end.
+    // nearly always share the basin: following each to its end took 2.8 times the gap
+    // evaluations of the given start alone over the bundled motion, stopping there 1.6 times.
     auto inEarlierBasin = [&](const Eigen::VectorXd& point) {
         const Eigen::Vector4d full = fullParameters(point, apexOnAxis, m_apex);
         return std::any_of(earlier.begin(), earlier.end(), [&](const Run& other) {
