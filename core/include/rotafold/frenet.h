@@ -40,6 +40,22 @@ inline void se3Coefficients(double theta2, double& a, double& b, double& c) {
     b = (1.0 - std::cos(theta)) / theta2;
     c = (theta - sinTheta) / (theta2 * theta);
 }
+
+// R = I + a[w]× + b[w]×² with [w]×² = w wᵀ − θ² I, written out (expSe3 and magnus4Step).
+inline void se3Rotation(double x, double y, double z, double a, double b, double theta2,
+                        Eigen::Matrix3d& r) {
+    const double bx = b * x, by = b * y, bz = b * z;
+    const double diagonal = 1.0 - b * theta2;
+    r(0, 0) = diagonal + bx * x;
+    r(0, 1) = bx * y - a * z;
+    r(0, 2) = bx * z + a * y;
+    r(1, 0) = by * x + a * z;
+    r(1, 1) = diagonal + by * y;
+    r(1, 2) = by * z - a * x;
+    r(2, 0) = bz * x - a * y;
+    r(2, 1) = bz * y + a * x;
+    r(2, 2) = diagonal + bz * z;
+}
 }  // namespace detail
 
 // Gauss–Legendre nodes of a Magnus-4 step, as fractions of the step (math.md §3.2).
@@ -67,12 +83,9 @@ inline void magnus4Step(FrenetFrame& state, double h, double kappa1, double tau1
     const double theta2 = x * x + y * y + z * z;
     double a = 0.0, b = 0.0, c = 0.0;
     detail::se3Coefficients(theta2, a, b, c);
-    // R = I + a[w]× + b[w]×² and p = v + b (w × v) + c (w × (w × v)), as in expSe3().
-    const double bx = b * x, by = b * y, bz = b * z;
-    const double diagonal = 1.0 - b * theta2;
-    const double r00 = diagonal + bx * x, r01 = bx * y - a * z, r02 = bx * z + a * y;
-    const double r10 = by * x + a * z, r11 = diagonal + by * y, r12 = by * z - a * x;
-    const double r20 = bz * x - a * y, r21 = bz * y + a * x, r22 = diagonal + bz * z;
+    // R as in expSe3(); p = v + b (w × v) + c (w × (w × v)) with the zeros of v dropped.
+    Eigen::Matrix3d r;
+    detail::se3Rotation(x, y, z, a, b, theta2, r);
     const double wDotV = x * vx + y * vy;
     const double p0 = vx + b * (-z * vy) + c * (wDotV * x - theta2 * vx);
     const double p1 = vy + b * (z * vx) + c * (wDotV * y - theta2 * vy);
@@ -82,9 +95,9 @@ inline void magnus4Step(FrenetFrame& state, double h, double kappa1, double tau1
     for (int row = 0; row < 3; ++row) {
         const double f0 = f(row, 0), f1 = f(row, 1), f2 = f(row, 2);
         state.position[row] += f0 * p0 + f1 * p1 + f2 * p2;
-        f(row, 0) = f0 * r00 + f1 * r10 + f2 * r20;
-        f(row, 1) = f0 * r01 + f1 * r11 + f2 * r21;
-        f(row, 2) = f0 * r02 + f1 * r12 + f2 * r22;
+        f(row, 0) = f0 * r(0, 0) + f1 * r(1, 0) + f2 * r(2, 0);
+        f(row, 1) = f0 * r(0, 1) + f1 * r(1, 1) + f2 * r(2, 1);
+        f(row, 2) = f0 * r(0, 2) + f1 * r(1, 2) + f2 * r(2, 2);
     }
 }
 
