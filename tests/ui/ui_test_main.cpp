@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QSettings>
 #include <QStandardPaths>
+#include <QTemporaryDir>
+#include <cstdio>
 #include <cstdlib>
 
 #include "rotafold/ui/viewport_3d.h"
@@ -19,8 +22,17 @@ int main(int argc, char** argv) {
     }
     rotafold::ui::setDefaultSurfaceFormat();
     QApplication app(argc, argv);
-    // Settings (window layout) go to a test location, not the user's.
+    // Settings (window layout, preferences) go to a test location, not the user's, and one of
+    // this process's own: ctest runs the tests as parallel processes, and one that sets a
+    // preference (editing/askBeforeNewKeyFrame) must not see another process rewrite the file.
     QStandardPaths::setTestModeEnabled(true);
     QCoreApplication::setOrganizationName("RotafoldTests");
+    const QTemporaryDir settings;
+    if (!settings.isValid()) {
+        std::fprintf(stderr, "cannot create a settings directory for the GUI tests\n");
+        return 1;
+    }
+    QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings.path());
+    QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settings.path());
     return RUN_ALL_TESTS();
 }
