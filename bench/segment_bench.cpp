@@ -152,12 +152,16 @@ void collisionCheck(benchmark::State& state) {
     const SegmentBuilder builder =
         makeBuilder(example(), samplingWith(static_cast<int>(state.range(1))));
     const SegmentShape shape = buildKeyFrame(builder, example(), frame);
-    int pairs = 0;
+    int pairs = 0, triangleTests = 0;
     for (auto _ : state) {
-        pairs = findCollisions(shape, example().keyFrames[frame].pose, 6).modelPairCount;
+        const CollisionReport report = findCollisions(shape, example().keyFrames[frame].pose, 6);
+        pairs = report.modelPairCount;
+        triangleTests = report.triangleTests;
         benchmark::DoNotOptimize(pairs);
     }
     state.counters["pairs"] = pairs;
+    // Exact triangle tests after the boxes: what the broad phase leaves to the narrow one.
+    state.counters["triangle_tests"] = triangleTests;
 }
 BENCHMARK(collisionCheck)->Apply(frameArguments);
 
