@@ -149,6 +149,31 @@ void GapEvaluator::reset(const SegmentShape& shape, int segmentCount, int sample
         const double lengthSquared = (m_rightPolyline[k + 1] - m_rightPolyline[k]).squaredNorm();
         m_inverseLengthSquared[k] = lengthSquared > 0.0 ? 1.0 / lengthSquared : 0.0;
     }
+    // Certificates (evaluateWorld): every point lies within m_pointRadius of the origin, and a
+    // search looks a quarter of a mean polyline segment beyond the nearest distance, so that the
+    // lead of the other segments it records can reach that far. Measured over the bundled motion
+    // (instructions of the whole evaluation at n = 41): a tenth 1.368 G, a quarter 1.340 G, a
+    // half 1.350 G, one 1.383 G, two 1.423 G; no certificates 1.506 G.
+    m_pointRadius = 0.0;
+    for (const auto* points : {&m_left, &m_rightPolyline}) {
+        for (const Eigen::Vector3d& point : *points) {
+            m_pointRadius = std::max(m_pointRadius, point.norm());
+        }
+    }
+    double polylineLength = 0.0;
+    for (int k = 0; k + 1 < pointCount; ++k) {
+        polylineLength += (m_rightPolyline[k + 1] - m_rightPolyline[k]).norm();
+    }
+    m_searchMargin = pointCount > 1 ? 0.25 * polylineLength / (pointCount - 1) : 0.0;
+    m_references.fill(Reference{});
+    m_nextReference = 0;
+    m_evaluationSerial = 0;
+    m_referenceSlot.assign(samples, -1);
+    m_referenceSerial.assign(samples, -1);
+    m_leadOfAll.assign(samples, 0.0);
+    m_leadOfRest.assign(samples, 0.0);
+    m_referenceCentre.assign(samples, 0);
+    m_searchCounts = {};
     m_rightWorld.resize(pointCount);
     m_chunkCentreWorld.resize(m_chunks.size());
     m_groupCentreWorld.resize(m_groups.size());
@@ -194,6 +219,31 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
     }
     const int lastSegment = std::max(0, static_cast<int>(m_rightPolyline.size()) - 2);
     const bool singlePoint = m_rightPolyline.size() == 1;
+    // Certificates of the nearest segment (exact, not a heuristic). Between this pose and a
+    // reference pose every sample and every polyline point moves by at most δ = ‖ΔR‖₂·ρ + |Δt|
+    // (ρ: their largest distance from the origin; the neighbour's ΔR and Δt are the same up to
+    // the spin), so each point-to-segment distance changes by at most 2δ. For rotations
+    // ‖ΔR‖₂ = ‖ΔR‖_F/√2: R − R_ref = R_ref(Q − I), Q a turn by θ, whose singular values are
+    // 2 sin(θ/2) twice and 0. A sample whose segments outside the three around its nearest one
+    // (the nearest point may slide onto a neighbouring segment) were all farther than the
+    // nearest by more than 4δ at its reference still has its nearest among those three: only they
+    // are measured, in the order a search would measure them, so the result is the search's to
+    // the bit. The optimiser's iterates move by micrometres near the end, so most of its
+    // evaluations search few samples.
+    ++m_evaluationSerial;
+    std::array<double, kReferenceCount> allowedMove{};  // 4δ per reference (+ round-off)
+    const double roundOff = 1e-9 * (m_pointRadius + 1.0);
+    for (int slot = 0; slot < kReferenceCount; ++slot) {
+        const Reference& reference = m_references[slot];
+        if (reference.serial < 0) {
+            continue;
+        }
+        const double move =
+            (rotation - reference.rotation).norm() * m_pointRadius / std::numbers::sqrt2 +
+            (translation - reference.translation).norm();
+        allowedMove[slot] = 4.0 * move + roundOff;
+    }
+    int ownSlot = -1;  // this evaluation's reference, once some sample searched
     for (int k = 0; k < samples; ++k) {
         const Eigen::Vector3d p = affine(rotation, m_left[k], translation);
         double parameter = 0.0;
@@ -203,38 +253,100 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
         if (singlePoint) {
             best = (p - m_rightWorld[0]).squaredNorm();
         } else {
-            // Warm start: this sample's nearest segment of the previous call.
-            bestSegment = std::min(m_nearestSegment[k], lastSegment);
-            best =
-                segmentDistanceSquared(p, m_rightWorld[bestSegment], m_rightWorld[bestSegment + 1],
-                                       m_inverseLengthSquared[bestSegment], bestParameter);
-            double bestDistance = std::sqrt(best);
-            // Skip a sphere that lies farther than the best so far (|p − centre| ≥ radius + best
-            // distance), without a square root per sphere.
-            auto outOfReach = [&](const Chunk& sphere, const Eigen::Vector3d& centre) {
-                const double reach = sphere.radius + bestDistance;
-                return (p - centre).squaredNorm() >= reach * reach;
-            };
-            for (std::size_t g = 0; g < m_groups.size(); ++g) {
-                if (outOfReach(m_groups[g], m_groupCentreWorld[g])) {
-                    continue;
+            const int warmSegment = std::min(m_nearestSegment[k], lastSegment);
+            auto consider = [&](int j) ROTAFOLD_ALWAYS_INLINE_LAMBDA {
+                const double d2 = segmentDistanceSquared(p, m_rightWorld[j], m_rightWorld[j + 1],
+                                                         m_inverseLengthSquared[j], parameter);
+                if (d2 < best) {
+                    best = d2;
+                    bestSegment = j;
+                    bestParameter = parameter;
                 }
-                for (int c = m_groups[g].first; c < m_groups[g].last; ++c) {
-                    if (outOfReach(m_chunks[c], m_chunkCentreWorld[c])) {
+                return d2;
+            };
+            const int slot = m_referenceSlot[k];
+            const bool referenced =
+                slot >= 0 && m_references[slot].serial == m_referenceSerial[k];
+            const int centre = m_referenceCentre[k];  // the nearest segment at the reference
+            if (referenced && m_leadOfAll[k] > allowedMove[slot]) {
+                // Every other segment is still farther: the reference's nearest is the nearest.
+                ++m_searchCounts.certified;
+                bestSegment = centre;
+                best = segmentDistanceSquared(p, m_rightWorld[centre], m_rightWorld[centre + 1],
+                                              m_inverseLengthSquared[centre], bestParameter);
+            } else if (referenced && m_leadOfRest[k] > allowedMove[slot]) {
+                // The nearest is one of the three around the reference's: the warm start (the
+                // last nearest, one of them), then the others in the order a search takes.
+                ++m_searchCounts.certified;
+                bestSegment = warmSegment;
+                best = segmentDistanceSquared(p, m_rightWorld[warmSegment],
+                                              m_rightWorld[warmSegment + 1],
+                                              m_inverseLengthSquared[warmSegment], bestParameter);
+                for (int j = std::max(centre - 1, 0); j <= std::min(centre + 1, lastSegment); ++j) {
+                    if (j != warmSegment) {
+                        consider(j);
+                    }
+                }
+            } else {
+                // Warm start: this sample's nearest segment of the previous call.
+                bestSegment = warmSegment;
+                best = segmentDistanceSquared(p, m_rightWorld[warmSegment],
+                                              m_rightWorld[warmSegment + 1],
+                                              m_inverseLengthSquared[warmSegment], bestParameter);
+                ++m_searchCounts.searched;
+                m_measured.clear();
+                m_measured.emplace_back(warmSegment, best);
+                // Skip a sphere that lies farther than the best so far plus the search margin
+                // (|p − centre| ≥ radius + best distance + margin), without a square root per
+                // sphere: its segments are at least that margin farther than the nearest.
+                double reachBeyond = std::sqrt(best) + m_searchMargin;
+                auto outOfReach = [&](const Chunk& sphere, const Eigen::Vector3d& sphereCentre) {
+                    const double reach = sphere.radius + reachBeyond;
+                    return (p - sphereCentre).squaredNorm() >= reach * reach;
+                };
+                for (std::size_t g = 0; g < m_groups.size(); ++g) {
+                    if (outOfReach(m_groups[g], m_groupCentreWorld[g])) {
                         continue;
                     }
-                    for (int j = m_chunks[c].first; j < m_chunks[c].last; ++j) {
-                        const double d2 =
-                            segmentDistanceSquared(p, m_rightWorld[j], m_rightWorld[j + 1],
-                                                   m_inverseLengthSquared[j], parameter);
-                        if (d2 < best) {
-                            best = d2;
-                            bestSegment = j;
-                            bestParameter = parameter;
-                            bestDistance = std::sqrt(best);
+                    for (int c = m_groups[g].first; c < m_groups[g].last; ++c) {
+                        if (outOfReach(m_chunks[c], m_chunkCentreWorld[c])) {
+                            continue;
+                        }
+                        for (int j = m_chunks[c].first; j < m_chunks[c].last; ++j) {
+                            if (j == warmSegment) {
+                                continue;  // measured above
+                            }
+                            const double before = best;
+                            m_measured.emplace_back(j, consider(j));
+                            if (best < before) {
+                                reachBeyond = std::sqrt(best) + m_searchMargin;
+                            }
                         }
                     }
                 }
+                // The lead of the other segments, and of those outside the three around the
+                // nearest: as measured, and the skipped spheres' by at least the search margin.
+                double all = std::numeric_limits<double>::infinity(), rest = all;  // squared
+                for (const auto& [j, d2] : m_measured) {
+                    if (j != bestSegment) {
+                        all = std::min(all, d2);
+                        if (j < bestSegment - 1 || j > bestSegment + 1) {
+                            rest = std::min(rest, d2);
+                        }
+                    }
+                }
+                const double bestDistance = std::sqrt(best);
+                if (ownSlot < 0) {
+                    ownSlot = m_nextReference;
+                    m_nextReference = (m_nextReference + 1) % kReferenceCount;
+                    m_references[ownSlot] = Reference{rotation, translation, m_evaluationSerial};
+                }
+                m_referenceSlot[k] = ownSlot;
+                m_referenceSerial[k] = m_evaluationSerial;
+                m_referenceCentre[k] = bestSegment;
+                const double reached = bestDistance + m_searchMargin;
+                m_leadOfAll[k] = std::min(std::sqrt(all), reached) - bestDistance;
+                m_leadOfRest[k] = std::min(std::sqrt(rest), reached) - bestDistance;
             }
         }
         m_nearestSegment[k] = bestSegment;

@@ -143,6 +143,53 @@ TEST(GapEvaluator, MaterialJacobianEqualsDifferences) {
     expectJacobianMatchesDifferences(evaluator, ReducedPose{0.3, -0.4, 5.0, -7.0}, 1e-6, false);
 }
 
+
+// The nearest-segment certificates: one evaluator followed along a walk of poses (small steps
+// like the optimiser's last iterations, larger ones, and jumps) against a fresh evaluator for
+// each pose, which searches every sample. A certificate may only skip work: distances and
+// Jacobian equal to the bit, and most samples of the small steps certified.
+TEST(GapEvaluator, CertifiedNearestSegmentsEqualTheSearchToTheBit) {
+    for (const char* key : {"dome", "closed"}) {
+        const SegmentBuilder builder = test::builderFor(test::creaseA(), 161);
+        const SegmentShape shape = builder.build(test::referenceFold(key));
+        GapEvaluator followed;
+        followed.reset(shape, 6, 100);
+        std::mt19937 random(11);
+        std::uniform_real_distribution<double> unit(-1.0, 1.0);
+        ReducedPose pose{0.1, -0.05, 2.0, -1.0};
+        long certifiedInSmallSteps = 0, samplesInSmallSteps = 0;
+        for (int step = 0; step < 300; ++step) {
+            // Angle and shift scales: micro-steps, LM-sized steps, and every 25th a jump.
+            const double scale = step % 25 == 24 ? 0.3 : (step % 3 == 0 ? 1e-2 : 1e-5);
+            pose.a += scale * unit(random);
+            pose.b += scale * unit(random);
+            pose.tx += 20.0 * scale * unit(random);
+            pose.ty += 20.0 * scale * unit(random);
+            const GapEvaluator::SearchCounts before = followed.searchCounts();
+            GapEvaluator::Jacobian followedJacobian, searchedJacobian;
+            const double followedMean = followed.evaluate(pose, &followedJacobian);
+            GapEvaluator searched;
+            searched.reset(shape, 6, 100);
+            const double searchedMean = searched.evaluate(pose, &searchedJacobian);
+            ASSERT_EQ(searched.searchCounts().certified, 0);
+            ASSERT_EQ(followedMean, searchedMean) << key << " step " << step;
+            for (int k = 0; k < followed.sampleCount(); ++k) {
+                ASSERT_EQ(followed.distances()[k], searched.distances()[k])
+                    << key << " step " << step << " sample " << k;
+                for (int p = 0; p < 4; ++p) {
+                    ASSERT_EQ(followedJacobian(k, p), searchedJacobian(k, p))
+                        << key << " step " << step << " sample " << k << " parameter " << p;
+                }
+            }
+            if (scale == 1e-5) {
+                certifiedInSmallSteps += followed.searchCounts().certified - before.certified;
+                samplesInSmallSteps += followed.sampleCount();
+            }
+        }
+        EXPECT_GT(certifiedInSmallSteps, samplesInSmallSteps * 9 / 10) << key;
+        EXPECT_GT(followed.searchCounts().searched, 0) << key;
+    }
+}
 struct OptimumCase {
     const char* key;
     double mean, meanTolerance, max, maxTolerance;

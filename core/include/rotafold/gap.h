@@ -3,6 +3,8 @@
 // segment 0, distance to B− of segment 1.
 
 #include <Eigen/Core>
+#include <array>
+#include <utility>
 #include <vector>
 
 #include "rotafold/segment_pose.h"
@@ -35,7 +37,8 @@ GapMetrics measureGap(const SegmentShape& shape, const SegmentPose& pose, int se
 // Repeated gap evaluation of one shape under many poses (the pose optimiser's inner loop). It
 // copies what it needs from the shape, keeps its buffers between calls, and finds the nearest
 // polyline segment with bounding spheres over chunks of the polyline, warm-started from the
-// previous call's nearest segment.
+// previous call's nearest segment, or, where the pose has moved too little since a sample's last
+// search to change its nearest segment (a proven bound, not a guess), without a search.
 class GapEvaluator {
 public:
     using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
@@ -57,6 +60,13 @@ public:
     int sampleCount() const { return static_cast<int>(m_arcLength.size()); }
     int segmentCount() const { return m_segmentCount; }
     GapDefinition definition() const { return m_definition; }
+
+    // How the nearest polyline segments of the evaluations since reset() were found: by a search
+    // over the bounding spheres, or kept by a certificate (see evaluateWorld in gap.cpp).
+    struct SearchCounts {
+        long searched = 0, certified = 0;  // samples
+    };
+    SearchCounts searchCounts() const { return m_searchCounts; }
 
     // Boundary samples in segment coordinates: B+(u_k) and B−(u_k).
     const std::vector<Eigen::Vector3d>& leftSamples() const { return m_left; }
@@ -89,6 +99,29 @@ private:
     std::vector<double> m_distance;
     std::vector<Eigen::Vector3d> m_difference;  // world: sample minus its nearest point
     Eigen::Matrix<double, 3, Eigen::Dynamic> m_nearestLocal;
+
+    // Certificates that a sample's nearest segment has not changed since the pose of its last
+    // search (its reference): the pose moved every point by at most δ, and at the reference
+    // every other segment was farther than the nearest by more than 4δ.
+    struct Reference {
+        Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+        Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+        long serial = -1;  // the evaluation that stored it; -1: empty
+    };
+    static constexpr int kReferenceCount = 8;       // the poses of the last searching evaluations
+    std::array<Reference, kReferenceCount> m_references;
+    int m_nextReference = 0;
+    long m_evaluationSerial = 0;
+    std::vector<int> m_referenceSlot;     // per sample: its reference, -1 none
+    std::vector<long> m_referenceSerial;  // per sample: the serial the slot had then
+    std::vector<int> m_referenceCentre;   // per sample: its nearest segment at the reference
+    // Per sample, at the reference: how much farther than the nearest segment all others were,
+    // and those outside the three around it [mm].
+    std::vector<double> m_leadOfAll, m_leadOfRest;
+    std::vector<std::pair<int, double>> m_measured;  // a search's segments and squared distances
+    double m_pointRadius = 0.0;           // largest |x| of the samples and polyline points [mm]
+    double m_searchMargin = 0.0;          // the spheres' extra reach in a search [mm]
+    SearchCounts m_searchCounts;
 };
 
 }  // namespace rotafold
