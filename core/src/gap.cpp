@@ -181,6 +181,7 @@ void GapEvaluator::reset(const SegmentShape& shape, int segmentCount, int sample
     m_nearestParameter.assign(samples, 0.0);
     m_distance.assign(samples, 0.0);
     m_difference.assign(samples, Eigen::Vector3d::Zero());
+    m_sampleWorld.assign(samples, Eigen::Vector3d::Zero());
     m_nearestLocal.resize(3, samples);
 }
 
@@ -197,6 +198,7 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
     if (m_definition == GapDefinition::Material) {
         for (int k = 0; k < samples; ++k) {
             const Eigen::Vector3d p = affine(rotation, m_left[k], translation);
+            m_sampleWorld[k] = p;
             const Eigen::Vector3d q =
                 affine(neighbourRotation, m_rightAtSamples[k], neighbourTranslation);
             m_difference[k] = p - q;
@@ -246,6 +248,7 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
     int ownSlot = -1;  // this evaluation's reference, once some sample searched
     for (int k = 0; k < samples; ++k) {
         const Eigen::Vector3d p = affine(rotation, m_left[k], translation);
+        m_sampleWorld[k] = p;
         double parameter = 0.0;
         int bestSegment = 0;
         double bestParameter = 0.0;
@@ -379,29 +382,50 @@ double GapEvaluator::evaluate(const ReducedPose& pose, Jacobian* jacobian) {
     if (!jacobian) {
         return mean;
     }
-    // d_k = |e_k|, e_k = A x_k + t − Rz(A q_k + t), A = Rx(a)·Ry(b), q_k held at the nearest point
-    // (its movement along the polyline is second order: the envelope theorem).
-    const Eigen::Matrix3d spin = rotationAboutZ(2.0 * std::numbers::pi / m_segmentCount);
-    const Eigen::Matrix3d& dA = tilt.byA;
-    const Eigen::Matrix3d& dB = tilt.byB;
-    const Eigen::Matrix3d spinDA = spin * dA, spinDB = spin * dB;
-    const Eigen::Matrix3d shift = Eigen::Matrix3d::Identity() - spin;
+    // d_k = |e_k|, e_k = A x_k + t − S(A q_k + t), A = Rx(a)·Ry(b), S = Rz(2π/N), q_k held at the
+    // nearest point (its movement along the polyline is second order: the envelope theorem).
+    // ∂A/∂a = [e_x]×·A and ∂A/∂b = Rx·[e_y]×·Ry = [u]×·A with u = Rx e_y = A e_y, so with
+    // w = A x_k, w' = A q_k and g = e_k/d_k:
+    //   ∂d/∂a = g·(e_x × w) − (Sᵀg)·(e_x × w'),   ∂d/∂b = g·(u × w) − (Sᵀg)·(u × w'),
+    //   ∂d/∂t = (I − S)ᵀ g (x and y columns).
+    // w and w' come from the evaluation's world points: w = p_k − t, w' = Sᵀ(p_k − e_k) − t.
+    // (As matrix products, four 3×3 bilinear forms per sample were a ninth of a motion
+    // evaluation.)
+    const double spinCos = std::cos(2.0 * std::numbers::pi / m_segmentCount);
+    const double spinSin = std::sin(2.0 * std::numbers::pi / m_segmentCount);
+    const double ux = rotation(0, 1), uy = rotation(1, 1), uz = rotation(2, 1);
+    // (I − S)ᵀ's first two rows: g·shift.col(0) and g·shift.col(1).
+    const double shift00 = 1.0 - spinCos, shift10 = -spinSin;
+    const double shift01 = spinSin, shift11 = 1.0 - spinCos;
     const int samples = sampleCount();
     jacobian->resize(samples, 4);
     for (int k = 0; k < samples; ++k) {
-        // e_k = A x_k + t − Rz(A q_k + t), kept from the evaluation.
         const double d = m_distance[k];
         if (d <= 0.0) {
             jacobian->row(k).setZero();
             continue;
         }
-        const Eigen::Vector3d g = m_difference[k] / d;
-        const Eigen::Vector3d& x = m_left[k];
-        const Eigen::Vector3d q = m_nearestLocal.col(k);
-        (*jacobian)(k, 0) = bilinear(g, dA, x) - bilinear(g, spinDA, q);
-        (*jacobian)(k, 1) = bilinear(g, dB, x) - bilinear(g, spinDB, q);
-        (*jacobian)(k, 2) = g.dot(shift.col(0));
-        (*jacobian)(k, 3) = g.dot(shift.col(1));
+        const Eigen::Vector3d& e = m_difference[k];
+        const double gx = e.x() / d, gy = e.y() / d, gz = e.z() / d;
+        // h = Sᵀ g
+        const double hx = spinCos * gx + spinSin * gy, hy = -spinSin * gx + spinCos * gy, hz = gz;
+        const Eigen::Vector3d& p = m_sampleWorld[k];
+        const double wx = p.x() - translation.x(), wy = p.y() - translation.y(), wz = p.z();
+        // q_world = p − e; w' = Sᵀ q_world − t
+        const double qx = p.x() - e.x(), qy = p.y() - e.y(), qz = p.z() - e.z();
+        const double vx = spinCos * qx + spinSin * qy - translation.x();
+        const double vy = -spinSin * qx + spinCos * qy - translation.y();
+        const double vz = qz;
+        // a·(b × c) = det[a, b, c]
+        auto triple = [](double ax, double ay, double az, double bx, double by, double bz,
+                         double cx, double cy, double cz) {
+            return ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
+        };
+        (*jacobian)(k, 0) = (gz * wy - gy * wz) - (hz * vy - hy * vz);
+        (*jacobian)(k, 1) =
+            triple(gx, gy, gz, ux, uy, uz, wx, wy, wz) - triple(hx, hy, hz, ux, uy, uz, vx, vy, vz);
+        (*jacobian)(k, 2) = gx * shift00 + gy * shift10;
+        (*jacobian)(k, 3) = gx * shift01 + gy * shift11;
     }
     return mean;
 }

@@ -98,6 +98,7 @@ private:
     std::vector<double> m_nearestParameter;
     std::vector<double> m_distance;
     std::vector<Eigen::Vector3d> m_difference;  // world: sample minus its nearest point
+    std::vector<Eigen::Vector3d> m_sampleWorld;  // world: the sample
     Eigen::Matrix<double, 3, Eigen::Dynamic> m_nearestLocal;
 
     // Certificates that a sample's nearest segment has not changed since the pose of its last
