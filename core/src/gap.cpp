@@ -226,12 +226,13 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
     // (ρ: their largest distance from the origin; the neighbour's ΔR and Δt are the same up to
     // the spin), so each point-to-segment distance changes by at most 2δ. For rotations
     // ‖ΔR‖₂ = ‖ΔR‖_F/√2: R − R_ref = R_ref(Q − I), Q a turn by θ, whose singular values are
-    // 2 sin(θ/2) twice and 0. A sample whose segments outside the three around its nearest one
-    // (the nearest point may slide onto a neighbouring segment) were all farther than the
-    // nearest by more than 4δ at its reference still has its nearest among those three: only they
-    // are measured, in the order a search would measure them, so the result is the search's to
-    // the bit. The optimiser's iterates move by micrometres near the end, so most of its
-    // evaluations search few samples.
+    // 2 sin(θ/2) twice and 0. A sample whose other segments were all farther than its nearest
+    // by more than 4δ at its reference (the pose of its last search) still has that nearest:
+    // only it is measured. Failing that, one whose segments outside the three around its
+    // nearest were (the nearest point may slide onto a neighbouring segment) has its nearest
+    // among those three: only they are measured, in the order a search would measure them. The
+    // result is the search's to the bit either way. The optimiser's iterates move by micrometres
+    // near the end, so most of its evaluations search few samples.
     ++m_evaluationSerial;
     std::array<double, kReferenceCount> allowedMove{};  // 4δ per reference (+ round-off)
     const double roundOff = 1e-9 * (m_pointRadius + 1.0);
