@@ -269,34 +269,27 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
                 return d2;
             };
             const int slot = m_referenceSlot[k];
-            const bool referenced =
-                slot >= 0 && m_references[slot].serial == m_referenceSerial[k];
+            const bool referenced = slot >= 0 && m_references[slot].serial == m_referenceSerial[k];
             const int centre = m_referenceCentre[k];  // the nearest segment at the reference
-            if (referenced && m_leadOfAll[k] > allowedMove[slot]) {
-                // Every other segment is still farther: the reference's nearest is the nearest.
+            // Every other segment still farther: the reference's nearest is the nearest.
+            const bool nearestKept = referenced && m_leadOfAll[k] > allowedMove[slot];
+            // Otherwise the first measured is the warm start, this sample's last nearest.
+            bestSegment = nearestKept ? centre : warmSegment;
+            best =
+                segmentDistanceSquared(p, m_rightWorld[bestSegment], m_rightWorld[bestSegment + 1],
+                                       m_inverseLengthSquared[bestSegment], bestParameter);
+            if (nearestKept) {
                 ++m_searchCounts.certified;
-                bestSegment = centre;
-                best = segmentDistanceSquared(p, m_rightWorld[centre], m_rightWorld[centre + 1],
-                                              m_inverseLengthSquared[centre], bestParameter);
             } else if (referenced && m_leadOfRest[k] > allowedMove[slot]) {
-                // The nearest is one of the three around the reference's: the warm start (the
-                // last nearest, one of them), then the others in the order a search takes.
+                // The nearest is one of the three around the reference's (the warm start is one
+                // of them): the others in the order a search takes.
                 ++m_searchCounts.certified;
-                bestSegment = warmSegment;
-                best = segmentDistanceSquared(p, m_rightWorld[warmSegment],
-                                              m_rightWorld[warmSegment + 1],
-                                              m_inverseLengthSquared[warmSegment], bestParameter);
                 for (int j = std::max(centre - 1, 0); j <= std::min(centre + 1, lastSegment); ++j) {
                     if (j != warmSegment) {
                         consider(j);
                     }
                 }
             } else {
-                // Warm start: this sample's nearest segment of the previous call.
-                bestSegment = warmSegment;
-                best = segmentDistanceSquared(p, m_rightWorld[warmSegment],
-                                              m_rightWorld[warmSegment + 1],
-                                              m_inverseLengthSquared[warmSegment], bestParameter);
                 ++m_searchCounts.searched;
                 m_measured.clear();
                 m_measured.emplace_back(warmSegment, best);

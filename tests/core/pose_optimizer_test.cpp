@@ -143,7 +143,6 @@ TEST(GapEvaluator, MaterialJacobianEqualsDifferences) {
     expectJacobianMatchesDifferences(evaluator, ReducedPose{0.3, -0.4, 5.0, -7.0}, 1e-6, false);
 }
 
-
 // The nearest-segment certificates: one evaluator followed along a walk of poses (small steps
 // like the optimiser's last iterations, larger ones, and jumps) against a fresh evaluator for
 // each pose, which searches every sample. A certificate may only skip work: distances and

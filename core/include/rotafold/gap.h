@@ -97,7 +97,7 @@ private:
     std::vector<int> m_nearestSegment;  // warm start of the next call
     std::vector<double> m_nearestParameter;
     std::vector<double> m_distance;
-    std::vector<Eigen::Vector3d> m_difference;  // world: sample minus its nearest point
+    std::vector<Eigen::Vector3d> m_difference;   // world: sample minus its nearest point
     std::vector<Eigen::Vector3d> m_sampleWorld;  // world: the sample
     Eigen::Matrix<double, 3, Eigen::Dynamic> m_nearestLocal;
 
@@ -109,7 +109,7 @@ private:
         Eigen::Vector3d translation = Eigen::Vector3d::Zero();
         long serial = -1;  // the evaluation that stored it; -1: empty
     };
-    static constexpr int kReferenceCount = 8;       // the poses of the last searching evaluations
+    static constexpr int kReferenceCount = 8;  // the poses of the last searching evaluations
     std::array<Reference, kReferenceCount> m_references;
     int m_nextReference = 0;
     long m_evaluationSerial = 0;
@@ -120,8 +120,8 @@ private:
     // and those outside the three around it [mm].
     std::vector<double> m_leadOfAll, m_leadOfRest;
     std::vector<std::pair<int, double>> m_measured;  // a search's segments and squared distances
-    double m_pointRadius = 0.0;           // largest |x| of the samples and polyline points [mm]
-    double m_searchMargin = 0.0;          // the spheres' extra reach in a search [mm]
+    double m_pointRadius = 0.0;   // largest |x| of the samples and polyline points [mm]
+    double m_searchMargin = 0.0;  // the spheres' extra reach in a search [mm]
     SearchCounts m_searchCounts;
 };
 
