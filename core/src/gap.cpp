@@ -178,16 +178,13 @@ void GapEvaluator::reset(const SegmentShape& shape, int segmentCount, int sample
     m_chunkCentreWorld.resize(m_chunks.size());
     m_groupCentreWorld.resize(m_groups.size());
     m_nearestSegment.assign(samples, 0);
-    m_nearestParameter.assign(samples, 0.0);
     m_distance.assign(samples, 0.0);
     m_difference.assign(samples, Eigen::Vector3d::Zero());
     m_sampleWorld.assign(samples, Eigen::Vector3d::Zero());
-    m_nearestLocal.resize(3, samples);
 }
 
 double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
-                                   const Eigen::Vector3d& translation,
-                                   Eigen::Matrix<double, 3, Eigen::Dynamic>* nearestLocal) {
+                                   const Eigen::Vector3d& translation) {
     ROTAFOLD_ASSERT(!m_arcLength.empty(), "GapEvaluator used before reset()");
     // Neighbour W = Rz(2π/N)·P applied to B−; P applied to the samples of B+.
     const Eigen::Matrix3d spin = rotationAboutZ(2.0 * std::numbers::pi / m_segmentCount);
@@ -204,9 +201,6 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
             m_difference[k] = p - q;
             m_distance[k] = m_difference[k].norm();
             sum += m_distance[k];
-            if (nearestLocal) {
-                nearestLocal->col(k) = m_rightAtSamples[k];
-            }
         }
         return sum / samples;
     }
@@ -347,32 +341,25 @@ double GapEvaluator::evaluateWorld(const Eigen::Matrix3d& rotation,
             }
         }
         m_nearestSegment[k] = bestSegment;
-        m_nearestParameter[k] = bestParameter;
         m_difference[k] =
             singlePoint ? Eigen::Vector3d(p - m_rightWorld[0])
                         : Eigen::Vector3d(p - ((1.0 - bestParameter) * m_rightWorld[bestSegment] +
                                                bestParameter * m_rightWorld[bestSegment + 1]));
         m_distance[k] = std::sqrt(best);
         sum += m_distance[k];
-        if (nearestLocal) {
-            nearestLocal->col(k) =
-                singlePoint ? m_rightPolyline[0]
-                            : Eigen::Vector3d((1.0 - bestParameter) * m_rightPolyline[bestSegment] +
-                                              bestParameter * m_rightPolyline[bestSegment + 1]);
-        }
     }
     return sum / samples;
 }
 
 double GapEvaluator::evaluate(const SegmentPose& pose) {
-    return evaluateWorld(pose.rotation.toRotationMatrix(), pose.translation, nullptr);
+    return evaluateWorld(pose.rotation.toRotationMatrix(), pose.translation);
 }
 
 double GapEvaluator::evaluate(const ReducedPose& pose, Jacobian* jacobian) {
     const Tilt tilt = tiltOf(pose.a, pose.b);
     const Eigen::Matrix3d& rotation = tilt.rotation;
     const Eigen::Vector3d translation(pose.tx, pose.ty, 0.0);
-    const double mean = evaluateWorld(rotation, translation, jacobian ? &m_nearestLocal : nullptr);
+    const double mean = evaluateWorld(rotation, translation);
     if (!jacobian) {
         return mean;
     }

@@ -78,8 +78,7 @@ private:
         Eigen::Vector3d centre = Eigen::Vector3d::Zero();
         double radius = 0.0;
     };
-    double evaluateWorld(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation,
-                         Eigen::Matrix<double, 3, Eigen::Dynamic>* nearestLocal);
+    double evaluateWorld(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation);
 
     int m_segmentCount = 0;
     GapDefinition m_definition = GapDefinition::PointToPolyline;
@@ -95,11 +94,9 @@ private:
     std::vector<Eigen::Vector3d> m_chunkCentreWorld;
     std::vector<Eigen::Vector3d> m_groupCentreWorld;
     std::vector<int> m_nearestSegment;  // warm start of the next call
-    std::vector<double> m_nearestParameter;
     std::vector<double> m_distance;
     std::vector<Eigen::Vector3d> m_difference;   // world: sample minus its nearest point
     std::vector<Eigen::Vector3d> m_sampleWorld;  // world: the sample
-    Eigen::Matrix<double, 3, Eigen::Dynamic> m_nearestLocal;
 
     // Certificates that a sample's nearest segment has not changed since the pose of its last
     // search (its reference): the pose moved every point by at most δ, and at the reference
