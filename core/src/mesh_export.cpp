@@ -374,6 +374,10 @@ std::vector<std::filesystem::path> exportMeshFiles(const Project& project,
         const MeshHeader header{options.creator, project.title, frame.title, frame.frame};
         files.push_back(writeMesh(sheetMesh(frame.shape, pattern, frame.pose), format, header));
     }
+    // A cancel while the files were built writes none of them.
+    if (options.cancel && options.cancel->load()) {
+        throw CancelledError();
+    }
     for (std::size_t k = 0; k < files.size(); ++k) {
         writeFileAtomically(paths[k], files[k]);
     }

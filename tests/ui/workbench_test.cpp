@@ -23,6 +23,7 @@
 #include <QSettings>
 #include <QSignalSpy>
 #include <QSpinBox>
+#include <QStatusBar>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
@@ -31,6 +32,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <utility>
 
 #include "rotafold/fold_format.h"
 #include "rotafold/model/document.h"
@@ -462,10 +464,16 @@ ExportRequest exportRequest(ExportRequest::Kind kind, const QString& path,
 TEST_F(WorkbenchTest, ExportingTheAnimationRunsInTheBackgroundAndWritesEveryFrame) {
     QTemporaryDir folder;
     const QString path = folder.filePath("motion.fold");
+    std::vector<std::pair<int, int>> progress;
+    QObject::connect(window->backgroundTask(), &BackgroundTask::progressChanged, window.get(),
+                     [&](int done, int total) { progress.emplace_back(done, total); });
     ASSERT_TRUE(window->startExport(
         exportRequest(ExportRequest::Kind::Fold, path, ExportRequest::Frames::All)));
     EXPECT_TRUE(window->backgroundTask()->running());
     ASSERT_TRUE(window->backgroundTask()->wait(120000));
+    // The progress bar was told, last of all that every frame is done.
+    ASSERT_FALSE(progress.empty());
+    EXPECT_EQ(progress.back(), std::make_pair(document.frameCount(), document.frameCount()));
     QFile file(path);
     ASSERT_TRUE(file.open(QIODevice::ReadOnly));
     const std::string text = file.readAll().toStdString();
@@ -478,20 +486,21 @@ TEST_F(WorkbenchTest, ExportingTheAnimationRunsInTheBackgroundAndWritesEveryFram
         ExportRequest::Kind::Mesh, folder.filePath("frame.obj"), ExportRequest::Frames::Current)));
     ASSERT_TRUE(window->backgroundTask()->wait());
     EXPECT_GT(QFileInfo(folder.filePath("frame.obj")).size(), 10000);
-    // Cancelled while the frames are evaluated: stops early and writes nothing.
-    int progressReports = 0;
-    QObject::connect(window->backgroundTask(), &BackgroundTask::progressChanged, window.get(),
-                     [&](int, int) {
-                         if (++progressReports == 2) {
-                             window->backgroundTask()->cancel();
-                         }
-                     });
+}
+
+// Cancel while the frames are evaluated: the export stops and writes nothing. Cancelled at once
+// (not on a progress report, which the GUI thread may see only after the worker finished).
+TEST_F(WorkbenchTest, CancellingAnExportWritesNothing) {
+    QTemporaryDir folder;
+    QSignalSpy finished(window.get(), &MainWindow::exportFinished);
     const QString cancelled = folder.filePath("cancelled.fold");
     ASSERT_TRUE(window->startExport(
         exportRequest(ExportRequest::Kind::Fold, cancelled, ExportRequest::Frames::All)));
+    window->backgroundTask()->cancelButton()->click();
     ASSERT_TRUE(window->backgroundTask()->wait(120000));
-    EXPECT_GE(progressReports, 2);
     EXPECT_FALSE(QFileInfo::exists(cancelled));
+    EXPECT_TRUE(finished.isEmpty());
+    EXPECT_EQ(window->statusBar()->currentMessage(), "Export cancelled: nothing written");
 }
 
 // Every kind of File ▸ Export… writes its files from the workbench, read back here.

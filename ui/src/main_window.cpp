@@ -1085,10 +1085,18 @@ bool MainWindow::startExport(const ExportRequest& request, QString* why) {
             }
             return std::vector<FrameResult>(evaluator.frames());
         };
+        // A Cancel that arrives after the frames are done but before a file is written still
+        // writes nothing, so "Export cancelled: nothing written" is true whenever it is shown.
+        auto stopIfCancelled = [&cancel] {
+            if (cancel.load()) {
+                throw CancelledError();
+            }
+        };
         switch (request.kind) {
             case ExportRequest::Kind::Fold: {
                 selectFrames(project, request.frames, current, options);
                 const std::string text = exportFold(project, options);
+                stopIfCancelled();
                 writeFileAtomically(path, text);
                 written->push_back(path);
                 break;
@@ -1101,26 +1109,33 @@ bool MainWindow::startExport(const ExportRequest& request, QString* why) {
             case ExportRequest::Kind::CreasePattern: {
                 options.frames = {current};
                 const ExportedFrame frame = collectExportFrames(project, options).front();
+                stopIfCancelled();
                 *written = model::writeCreasePatternFiles(path, project, frame, options.sampling,
                                                           request.page, request.style,
                                                           request.rulings, creator)
                                .files;
                 break;
             }
-            case ExportRequest::Kind::MetricsTable:
-                writeTextFileAtomically(path, metricsCsv(project, evaluateFrames({})));
+            case ExportRequest::Kind::MetricsTable: {
+                const std::string table = metricsCsv(project, evaluateFrames({}));
+                stopIfCancelled();
+                writeTextFileAtomically(path, table);
                 written->push_back(path);
                 break;
+            }
             case ExportRequest::Kind::ParametersTable: {
                 const CreasePattern pattern(project.pattern, options.sampling.curveSegments);
-                writeTextFileAtomically(
-                    path, parametersCsv(project, evaluateFrames({}), pattern.creaseLength()));
+                const std::string table =
+                    parametersCsv(project, evaluateFrames({}), pattern.creaseLength());
+                stopIfCancelled();
+                writeTextFileAtomically(path, table);
                 written->push_back(path);
                 break;
             }
             case ExportRequest::Kind::MetricsChart: {
                 const VectorPage chart = metricsChartPage(
                     project, evaluateFrames({}), request.chartWidthMm, request.chartHeightMm);
+                stopIfCancelled();
                 if (path.extension() == ".svg") {
                     writeTextFileAtomically(path, vectorPageToSvg(chart, project.title));
                 } else {
@@ -1146,7 +1161,8 @@ bool MainWindow::startExport(const ExportRequest& request, QString* why) {
                 showError(tr("The export failed; nothing was written."), error);
                 return;
             }
-            if (cancelled) {
+            // A Cancel after the files were written came too late: they are reported as exported.
+            if (cancelled && written->empty()) {
                 statusBar()->showMessage(tr("Export cancelled: nothing written"), 10000);
                 return;
             }
