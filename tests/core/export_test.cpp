@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -451,6 +452,30 @@ TEST(MeshExport, SeriesAreNumberedByFrameAndAllWritten) {
     fs::remove_all(folder);
     EXPECT_THROW(meshFormatFromName("3ds"), InvalidInputError);
     EXPECT_EQ(meshFormatFromName(".GLB"), MeshFormat::Glb);
+}
+
+// A cancel that comes with the last frame's progress report, when every mesh is built but none is
+// written yet, writes none of them: the user asked for nothing.
+TEST(MeshExport, ACancelAfterTheLastFrameWritesNoFile) {
+    const Project& project = tinyProject();
+    const fs::path folder =
+        fs::temp_directory_path() / ("rotafold-cancelled-" + std::to_string(::getpid()));
+    fs::create_directories(folder);
+    std::atomic<bool> cancel{false};
+    ExportOptions options = keyFrames(project);
+    options.cancel = &cancel;
+    int reports = 0;
+    options.progress = [&](int done, int total) {
+        ++reports;
+        if (done == total) {
+            cancel = true;
+        }
+    };
+    EXPECT_THROW(exportMeshFiles(project, options, MeshFormat::Obj, folder / "k.obj"),
+                 CancelledError);
+    EXPECT_EQ(reports, static_cast<int>(project.keyFrames.size()));
+    EXPECT_TRUE(fs::is_empty(folder));
+    fs::remove_all(folder);
 }
 
 // === The printed crease pattern ==============================================================
