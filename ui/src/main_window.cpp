@@ -31,6 +31,7 @@
 #include <QUrl>
 #include <memory>
 #include <numbers>
+#include <string_view>
 
 #include "rotafold/atomic_file.h"
 #include "rotafold/crease_pattern_print.h"
@@ -1092,13 +1093,16 @@ bool MainWindow::startExport(const ExportRequest& request, QString* why) {
                 throw CancelledError();
             }
         };
+        // The single file of the export, unless cancelled meanwhile.
+        auto writeTheFile = [&](std::string_view bytes) {
+            stopIfCancelled();
+            writeFileAtomically(path, bytes);
+            written->push_back(path);
+        };
         switch (request.kind) {
             case ExportRequest::Kind::Fold: {
                 selectFrames(project, request.frames, current, options);
-                const std::string text = exportFold(project, options);
-                stopIfCancelled();
-                writeFileAtomically(path, text);
-                written->push_back(path);
+                writeTheFile(exportFold(project, options));
                 break;
             }
             case ExportRequest::Kind::Mesh:
@@ -1116,32 +1120,24 @@ bool MainWindow::startExport(const ExportRequest& request, QString* why) {
                                .files;
                 break;
             }
-            case ExportRequest::Kind::MetricsTable: {
-                const std::string table = metricsCsv(project, evaluateFrames({}));
-                stopIfCancelled();
-                writeTextFileAtomically(path, table);
-                written->push_back(path);
+            case ExportRequest::Kind::MetricsTable:
+                writeTheFile(metricsCsv(project, evaluateFrames({})));
                 break;
-            }
             case ExportRequest::Kind::ParametersTable: {
                 const CreasePattern pattern(project.pattern, options.sampling.curveSegments);
-                const std::string table =
-                    parametersCsv(project, evaluateFrames({}), pattern.creaseLength());
-                stopIfCancelled();
-                writeTextFileAtomically(path, table);
-                written->push_back(path);
+                writeTheFile(parametersCsv(project, evaluateFrames({}), pattern.creaseLength()));
                 break;
             }
             case ExportRequest::Kind::MetricsChart: {
                 const VectorPage chart = metricsChartPage(
                     project, evaluateFrames({}), request.chartWidthMm, request.chartHeightMm);
-                stopIfCancelled();
                 if (path.extension() == ".svg") {
-                    writeTextFileAtomically(path, vectorPageToSvg(chart, project.title));
+                    writeTheFile(vectorPageToSvg(chart, project.title));
                 } else {
+                    stopIfCancelled();
                     model::writeVectorPagePng(path, chart, request.dotsPerInch / 25.4);
+                    written->push_back(path);
                 }
-                written->push_back(path);
                 break;
             }
             case ExportRequest::Kind::Animation:
