@@ -28,14 +28,6 @@ inline Eigen::Vector3d affine(const Eigen::Matrix3d& m, const Eigen::Vector3d& v
             m(2, 0) * v.x() + m(2, 1) * v.y() + m(2, 2) * v.z() + t.z()};
 }
 
-// gᵀ·m·v, the same way.
-inline double bilinear(const Eigen::Vector3d& g, const Eigen::Matrix3d& m,
-                       const Eigen::Vector3d& v) {
-    return g.x() * (m(0, 0) * v.x() + m(0, 1) * v.y() + m(0, 2) * v.z()) +
-           g.y() * (m(1, 0) * v.x() + m(1, 1) * v.y() + m(1, 2) * v.z()) +
-           g.z() * (m(2, 0) * v.x() + m(2, 1) * v.y() + m(2, 2) * v.z());
-}
-
 // Squared distance from p to segment [a, b] and the clamped parameter of the nearest point.
 // Written out and forced inline: the pose optimiser calls it tens of millions of times in a
 // motion evaluation, and as a call of Eigen expressions it was a fifth of the time.
