@@ -4,6 +4,7 @@ add_library(rotafold_core STATIC
     src/thread_priority.cpp
     src/collision.cpp
     src/crease_pattern.cpp
+    src/design_corpus.cpp
     src/error.cpp
     src/fold_parameters.cpp
     src/frenet.cpp

@@ -36,6 +36,7 @@ add_executable(rotafold_core_tests
     core/export_test.cpp
     core/shape_optimizer_test.cpp
     core/motion_generator_test.cpp
+    core/design_corpus_test.cpp
 )
 set_target_properties(rotafold_core_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_core_tests PRIVATE rotafold_test_support GTest::gtest_main

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "rotafold/error.h"
+#include "rotafold/pchip.h"
 
 namespace rotafold {
 
@@ -70,6 +71,25 @@ void RulingParameters::validate() const {
             "the inverse mode needs the fold angle at the crease start, non-zero and strictly "
             "between -180 and 180 degrees: rulings do not determine the flat state");
     }
+}
+
+FoldParameters resampleFold(const FoldParameters& fold, std::size_t controlValues) {
+    if (controlValues < 1 || controlValues > 1000) {
+        throw InvalidInputError("a fold needs between 1 and 1000 control values (got " +
+                                std::to_string(controlValues) + ")");
+    }
+    auto resample = [&](const std::vector<double>& values) {
+        const Pchip profile(values, 1.0);
+        std::vector<double> out(controlValues);
+        for (std::size_t j = 0; j < controlValues; ++j) {
+            out[j] =
+                controlValues > 1
+                    ? profile.value(static_cast<double>(j) / static_cast<double>(controlValues - 1))
+                    : profile.value(0.5);
+        }
+        return out;
+    };
+    return {resample(fold.foldAngle), resample(fold.torsion)};
 }
 
 }  // namespace rotafold

@@ -2,6 +2,7 @@
 // The fold of one segment, given at evenly spaced control points along the crease (math.md §1.3,
 // §1.5); PCHIP between them. One value means constant along the crease.
 
+#include <cstddef>
 #include <vector>
 
 namespace rotafold {
@@ -16,6 +17,13 @@ struct FoldParameters {
     // Throws InvalidInputError: empty lists, NaN/Inf, |ρ| >= 180°, |τ| > 1 /mm.
     void validate() const;
 };
+
+// The profiles through `controlValues` evenly spaced control points: each profile's PCHIP
+// evaluated there. A constant profile stays exactly constant, a flat fold flat; otherwise the
+// new PCHIP passes through the old one's values at the new points and is close, not equal, in
+// between. A finer count gives the optimisers more freedom. Throws InvalidInputError for a
+// count outside 1 … 1000.
+FoldParameters resampleFold(const FoldParameters& fold, std::size_t controlValues);
 
 // The ruling angles of the inverse mode (math.md §1.8), at evenly spaced control points.
 struct RulingParameters {
