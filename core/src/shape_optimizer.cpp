@@ -1,9 +1,11 @@
 #include "rotafold/shape_optimizer.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <nlopt.hpp>
 #include <numbers>
 #include <sstream>
@@ -11,6 +13,7 @@
 #include "rotafold/collision.h"
 #include "rotafold/error.h"
 #include "rotafold/metrics.h"
+#include "rotafold/parallel.h"
 
 namespace rotafold {
 
@@ -100,7 +103,10 @@ public:
     std::vector<double> held(const std::vector<double>& x) const {
         std::vector<double> y = x;
         if (m_options.holdMeanFoldAngle) {
-            const double shift = m_targetMean - meanFold(x);
+            const double mean = meanFold(x);
+            const double tolerance = m_options.meanFoldTolerance * kDegrees;
+            const double shift =
+                std::clamp(mean, m_targetMean - tolerance, m_targetMean + tolerance) - mean;
             for (std::size_t j = 0; j < m_foldCount; ++j) {
                 y[j] += shift;
             }
@@ -225,6 +231,184 @@ public:
         return value;
     }
 
+    // A Levenberg–Marquardt stage on the gap distances themselves (variable projection, Golub &
+    // Pereyra 1973): the residuals are the K distances at the shape's optimal pose, so their
+    // Jacobian in the shape variables is the finite-difference one at fixed pose with the pose
+    // directions projected out, (I − J_p J_p⁺) J_y (Kaufman's approximation; J_p is the pose
+    // Jacobian of the gap evaluator, exact for the current nearest points). Smoothness residuals
+    // √w_s·Δ²y keep the profiles regular. A step that makes the rulings worse (invalid, or less
+    // focal margin than required when the current shape had it) is refused like one that
+    // raises the residual. It brings the simplex search near an optimum in a few dozen
+    // builds per iteration instead of thousands of evaluations; the simplex then minimises the
+    // true objective (mean gap and every penalty) from there. Returns y when nothing improved.
+    std::vector<double> leastSquares(std::vector<double> y, int iterations) {
+        PoseOptimizerOptions warmOptions = m_options.pose;
+        warmOptions.tryAllStarts = false;  // a small step moves the optimum a little
+        PoseOptimizer warm(warmOptions);
+        const int torsionBegin = static_cast<int>(m_foldCount);
+        const int count = static_cast<int>(y.size());
+        const double torsionBound = m_options.torsionBound / kTorsionUnit;
+        const double smoothWeight = std::sqrt(m_options.smoothnessWeight);
+        y = held(y);
+        struct State {
+            double cost = std::numeric_limits<double>::infinity();
+            double penalty = 0.0;
+            SegmentPose pose;
+            ReducedPose reduced;
+            Eigen::VectorXd residual;
+        };
+        GapEvaluator gap;
+        GapEvaluator::Jacobian poseJacobian;
+        // The residual of y at its optimal pose (warm-started from `from`); false when unbuildable.
+        auto measure = [&](const std::vector<double>& at, const SegmentPose& from, State& state) {
+            ++m_leastSquaresBuilds;
+            try {
+                m_builder.build(foldOf(at), {}, m_shape);
+            } catch (const Error&) {
+                return false;
+            }
+            state.penalty = rulingPenalty(measureSegment(m_shape));
+            const PoseOptimization pose = warm.optimize(m_shape, m_builder.pattern(), from);
+            if (m_options.candidatePenalty) {  // e.g. the frames towards the neighbouring keys
+                state.penalty += m_options.candidatePenalty(foldOf(at));
+            }
+            state.pose = pose.pose;
+            state.reduced = pose.reduced;
+            gap.reset(m_shape, m_builder.pattern().segmentCount(), m_options.pose.gapSamples,
+                      m_options.pose.definition);
+            gap.evaluate(state.reduced, &poseJacobian);
+            const std::vector<double>& d = gap.distances();
+            const int samples = static_cast<int>(d.size());
+            const int smoothRows =
+                std::max(0, torsionBegin - 2) + std::max(0, count - torsionBegin - 2);
+            state.residual.resize(samples + smoothRows);
+            const double scale = 1.0 / std::sqrt(static_cast<double>(samples));
+            for (int k = 0; k < samples; ++k) {
+                state.residual[k] = scale * d[static_cast<std::size_t>(k)];
+            }
+            int row = samples;
+            for (int begin : {0, torsionBegin}) {
+                const int end = begin == 0 ? torsionBegin : count;
+                for (int j = begin + 1; j + 1 < end; ++j) {
+                    state.residual[row++] = smoothWeight * (at[j - 1] - 2.0 * at[j] + at[j + 1]);
+                }
+            }
+            state.cost = state.residual.squaredNorm();
+            return true;
+        };
+        State current;
+        if (!measure(y, m_startPose, current)) {
+            return y;
+        }
+        const std::vector<double> initial = y;
+        const double initialCost = current.cost;
+        double lambda = -1.0;
+        Eigen::MatrixXd jacobian;
+        bool fresh = false;  // the Jacobian belongs to the current y
+        for (int iteration = 0; iteration < iterations; ++iteration) {
+            if (m_cancel && m_cancel->load()) {
+                break;
+            }
+            if (!fresh) {
+                // Pose directions at the current optimum, for the projection.
+                try {
+                    m_builder.build(foldOf(y), {}, m_shape);
+                } catch (const Error&) {
+                    break;
+                }
+                gap.reset(m_shape, m_builder.pattern().segmentCount(), m_options.pose.gapSamples,
+                          m_options.pose.definition);
+                gap.evaluate(current.reduced, &poseJacobian);
+                const std::vector<double> base = gap.distances();
+                const int samples = static_cast<int>(base.size());
+                const Eigen::MatrixXd poseDirections = poseJacobian;  // K × 4
+                jacobian.setZero(current.residual.size(), count);
+                const double scale = 1.0 / std::sqrt(static_cast<double>(samples));
+                for (int j = 0; j < count; ++j) {
+                    constexpr double h = 1e-3;  // 0.001° of fold, 1e-6 /mm of torsion
+                    std::vector<double> probe = y;
+                    probe[static_cast<std::size_t>(j)] += h;
+                    ++m_leastSquaresBuilds;
+                    try {
+                        m_builder.build(foldOf(probe), {}, m_shape);
+                    } catch (const Error&) {
+                        continue;  // a column of zeros: that direction is not taken
+                    }
+                    gap.reset(m_shape, m_builder.pattern().segmentCount(),
+                              m_options.pose.gapSamples, m_options.pose.definition);
+                    gap.evaluate(current.reduced, nullptr);
+                    const std::vector<double>& d = gap.distances();
+                    for (int k = 0; k < samples; ++k) {
+                        jacobian(k, j) =
+                            scale *
+                            (d[static_cast<std::size_t>(k)] - base[static_cast<std::size_t>(k)]) /
+                            h;
+                    }
+                }
+                // Project out what the pose absorbs: J ← (I − P P⁺) J on the gap rows.
+                const Eigen::MatrixXd gapRows = jacobian.topRows(samples);
+                const Eigen::MatrixXd normal = poseDirections.transpose() * poseDirections +
+                                               1e-12 * Eigen::MatrixXd::Identity(4, 4);
+                jacobian.topRows(samples) =
+                    gapRows -
+                    poseDirections * normal.ldlt().solve(poseDirections.transpose() * gapRows);
+                int row = samples;
+                for (int begin : {0, torsionBegin}) {
+                    const int end = begin == 0 ? torsionBegin : count;
+                    for (int j = begin + 1; j + 1 < end; ++j, ++row) {
+                        jacobian(row, j - 1) = smoothWeight;
+                        jacobian(row, j) = -2.0 * smoothWeight;
+                        jacobian(row, j + 1) = smoothWeight;
+                    }
+                }
+                fresh = true;
+            }
+            const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
+            const Eigen::VectorXd gradient = jacobian.transpose() * current.residual;
+            if (lambda < 0.0) {
+                lambda = 1e-3 * std::max(1e-12, normal.diagonal().maxCoeff());
+            }
+            Eigen::MatrixXd damped = normal;
+            for (int j = 0; j < count; ++j) {
+                damped(j, j) += lambda * std::max(normal(j, j), 1e-9);
+            }
+            Eigen::VectorXd step = damped.ldlt().solve(-gradient);
+            if (m_options.holdMeanFoldAngle && m_options.meanFoldTolerance == 0.0) {
+                step.head(torsionBegin).array() -= step.head(torsionBegin).mean();
+            }
+            std::vector<double> trial = y;
+            for (int j = 0; j < count; ++j) {
+                trial[static_cast<std::size_t>(j)] += step[j];
+                if (j >= torsionBegin) {
+                    trial[static_cast<std::size_t>(j)] =
+                        std::clamp(trial[static_cast<std::size_t>(j)], -torsionBound, torsionBound);
+                }
+            }
+            trial = held(trial);
+            State next;
+            const bool built = measure(trial, current.pose, next);
+            const bool rulingsKept = built && (next.penalty <= current.penalty + 1e-12);
+            if (built && rulingsKept && next.cost < current.cost) {
+                const double decrease = (current.cost - next.cost) / std::max(current.cost, 1e-300);
+                y = std::move(trial);
+                current = std::move(next);
+                fresh = false;
+                lambda = std::max(lambda / 3.0, 1e-12);
+                if (decrease < 1e-6 || step.norm() < 1e-6) {
+                    break;
+                }
+            } else {
+                lambda *= 4.0;
+                if (lambda > 1e12) {
+                    break;
+                }
+            }
+        }
+        return current.cost < initialCost ? y : initial;
+    }
+
+    int leastSquaresBuilds() const { return m_leastSquaresBuilds; }
+
 private:
     const SegmentBuilder& m_builder;
     const SegmentBuilder* m_verification;
@@ -240,6 +424,7 @@ private:
     Candidate m_best, m_bestFree;
     bool m_countCollisions = false;
     int m_evaluations = 0;
+    int m_leastSquaresBuilds = 0;
     bool m_targetReached = false;
 };
 
@@ -262,6 +447,16 @@ void ShapeOptimizerOptions::validate() const {
                 "the smoothness, stay-near and largest-gap weights, the focal margin and the "
                 "target gap must be finite and not negative");
         }
+    }
+    if (!(std::isfinite(meanFoldTolerance) && meanFoldTolerance >= 0.0 &&
+          meanFoldTolerance < 0.5 * limit)) {
+        throw InvalidInputError("the mean-fold tolerance must be between 0° and 90°");
+    }
+    if (globalSamples < 0 || globalSamples > 100000 || leastSquaresIterations < 0 ||
+        localStarts < 1 || localStarts > 1000 || threads < 0) {
+        throw InvalidInputError(
+            "the global samples must be 0 or more, the local starts 1 or more and the threads 0 "
+            "(one per core) or more");
     }
     if (maxEvaluations < 1 || !(maxSeconds > 0.0)) {
         throw InvalidInputError("the evaluation and time limits must be positive");
@@ -305,29 +500,40 @@ std::string ShapeOptimization::summary() const {
     if (collisionDepth > 0.0) {
         out << collisionDepth << " mm deep";
     }
-    out << "; " << evaluations << " evaluations in " << seconds << " s, " << toString(stopReason);
+    if (!binding.empty()) {
+        out << "; bound by";
+        for (std::size_t k = 0; k < binding.size(); ++k) {
+            out << (k == 0 ? " " : ", ") << binding[k];
+        }
+    }
+    if (localSearches > 1 || globalSamples > 0) {
+        out << "; " << globalSamples << " global samples, " << localSearches
+            << " local searches, start " << winningStart << " won";
+    }
+    out << "; " << evaluations << " evaluations";
+    if (leastSquaresBuilds > 0) {
+        out << " and " << leastSquaresBuilds << " least-squares builds";
+    }
+    out << " in " << seconds << " s, " << toString(stopReason);
     return out.str();
 }
 
-ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParameters& start,
-                                const SegmentPose& startPose, const ShapeOptimizerOptions& options,
-                                const std::atomic<bool>* cancel,
-                                const SegmentBuilder* verification) {
-    options.validate();
-    start.validate();
-    const auto began = Clock::now();
-    ShapeOptimization result;
-    if (start.isFlat()) {
-        // The flat sheet is closed by definition (its rulings come from the path tangent, §2.3).
-        result.fold = start;
-        result.pose = startPose;
-        result.stopReason = ShapeStopReason::NoImprovement;
-        return result;
-    }
-    Problem problem(builder, verification, start, startPose, options, cancel);
-    const std::vector<double>& x0 = problem.start();
-    // The start, measured like every candidate: the reference the result must beat.
+namespace {
+
+// One local search (two Subplex phases, see optimiseShape) from x; the start measured first.
+struct LocalSearch {
+    Candidate best;  // by total, the collision-free one preferred (see below)
+    Candidate startBest;
     ShapeStopReason stop = ShapeStopReason::Converged;
+    bool collisionsBound = false;  // phase 1's best collided: phase 2 had to avoid collisions
+    int evaluations = 0;
+    int leastSquaresBuilds = 0;
+};
+
+LocalSearch searchLocally(Problem& problem, const std::vector<double>& x0,
+                          const ShapeOptimizerOptions& options, const std::atomic<bool>* cancel) {
+    LocalSearch local;
+    ShapeStopReason& stop = local.stop;
     bool search = true;
     try {
         problem.evaluate(x0);
@@ -336,17 +542,7 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
             problem.targetReached() ? ShapeStopReason::TargetReached : ShapeStopReason::Cancelled;
         search = false;
     }
-    const Candidate startBest = problem.best();
-    const double startCost = startBest.total();
-    result.gapBefore = startBest.gap;
-    result.maxGapBefore = startBest.maxGap;
-    if (stop == ShapeStopReason::Cancelled && !std::isfinite(startBest.cost)) {
-        result.fold = start;
-        result.pose = startPose;
-        result.evaluations = problem.evaluations();
-        result.stopReason = stop;
-        return result;
-    }
+    local.startBest = problem.best();
     std::vector<double> lower(x0.size(), -HUGE_VAL), upper(x0.size(), HUGE_VAL);
     std::vector<double> step(x0.size());
     for (std::size_t j = 0; j < x0.size(); ++j) {
@@ -388,40 +584,222 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
         }
         return true;
     };
-    if (search && startBest.maxGap > 0.0) {
+    if (search && local.startBest.maxGap > 0.0) {
+        // (search may turn false on the way: a target reached or a cancel in the first stage)
         // Phase 1 ignores collisions: their penalty is a cliff the simplex does not cross, and
         // shapes on the far side of a colliding region are often free again (frame 100 of the
         // example: 0.62 → 0.55 mm with collisions in the objective, 0.051 mm collision-free
         // without). Phase 2 counts them, from phase 1's best, when that best still collides.
         const int phase1 =
             options.avoidCollisions ? options.maxEvaluations * 2 / 3 : options.maxEvaluations;
-        const bool completed = runPhase(x0, phase1);
+        std::vector<double> from = x0;
+        if (options.leastSquaresIterations > 0) {
+            const std::vector<double> y = problem.leastSquares(x0, options.leastSquaresIterations);
+            if (y != x0) {
+                try {
+                    problem.evaluate(y);
+                } catch (const nlopt::forced_stop&) {
+                    stop = problem.targetReached() ? ShapeStopReason::TargetReached
+                                                   : ShapeStopReason::Cancelled;
+                    search = false;
+                }
+                if (std::isfinite(problem.best().cost)) {
+                    from = problem.best().y;
+                }
+            }
+        }
+        const bool completed = search && runPhase(from, phase1);
         if (completed && options.avoidCollisions && !problem.best().collisionFree) {
-            const std::vector<double> from = problem.best().y;
+            local.collisionsBound = true;
+            const std::vector<double> phase2From = problem.best().y;
             problem.countCollisions();
-            runPhase(from, options.maxEvaluations - problem.evaluations());
+            runPhase(phase2From, options.maxEvaluations - problem.evaluations());
         }
     }
-    // The result: the best free of collisions unless a colliding one is better in total (it
-    // then carries the other penalties' cost too, e.g. nothing free had valid rulings).
+    // The best free of collisions unless a colliding one is better in total (it then carries
+    // the other penalties' cost too, e.g. nothing free had valid rulings).
     const Candidate& phaseBest = problem.best();
     const Candidate& free = problem.bestCollisionFree();
-    const Candidate& best =
+    local.best =
         std::isfinite(free.cost) && free.total() <= phaseBest.total() + 1e-12 ? free : phaseBest;
-    const bool improved = best.total() < startCost - 1e-12;
+    local.evaluations = problem.evaluations();
+    local.leastSquaresBuilds = problem.leastSquaresBuilds();
+    return local;
+}
+
+// The global phase's start shapes around x0 (scaled variables: ρ in degrees, τ in 1e-3/mm):
+// constant torsion levels of both signs, torsion and fold slopes along the crease and, within
+// the mean-fold tolerance, fold levels, on Roberts' R4 low-discrepancy sequence. Torsion is
+// scaled by the crease length L: a level c turns the crease's frame by c radians over its
+// length (the bundled dome: τL ≈ 0.67, the closed state −0.2 … −0.04).
+std::vector<std::vector<double>> globalSamples(const std::vector<double>& x0, std::size_t foldCount,
+                                               double creaseLength,
+                                               const ShapeOptimizerOptions& options) {
+    // g: the root of x⁵ = x + 1; α_i = g^−(i+1).
+    double g = 1.2;
+    for (int i = 0; i < 60; ++i) {
+        g = std::pow(1.0 + g, 0.2);
+    }
+    const double alpha[4] = {1.0 / g, 1.0 / (g * g), 1.0 / (g * g * g), 1.0 / (g * g * g * g)};
+    const std::size_t torsionCount = x0.size() - foldCount;
+    const double perLength = 1.0 / (creaseLength * kTorsionUnit);  // 1/L in torsion units
+    const double bound = options.torsionBound / kTorsionUnit;
+    std::vector<std::vector<double>> samples;
+    for (int k = 0; k < options.globalSamples; ++k) {
+        double u[4];
+        for (int i = 0; i < 4; ++i) {
+            const double x = 0.5 + (k + 1) * alpha[i];
+            u[i] = 2.0 * (x - std::floor(x)) - 1.0;  // in [−1, 1)
+        }
+        const double torsionLevel = 1.2 * u[0] * perLength;
+        const double torsionSlope = 0.8 * u[1] * perLength;
+        const double foldSlope = 12.0 * u[2];  // [deg] from the first to the last control point
+        const double foldLevel = options.meanFoldTolerance * kDegrees * u[3];
+        std::vector<double> y = x0;
+        auto along = [](std::size_t j, std::size_t count) {
+            return count > 1 ? static_cast<double>(j) / static_cast<double>(count - 1) - 0.5 : 0.0;
+        };
+        for (std::size_t j = 0; j < foldCount; ++j) {
+            y[j] += foldLevel + foldSlope * along(j, foldCount);
+        }
+        for (std::size_t j = 0; j < torsionCount; ++j) {
+            y[foldCount + j] =
+                std::clamp(y[foldCount + j] + torsionLevel + torsionSlope * along(j, torsionCount),
+                           -bound, bound);
+        }
+        samples.push_back(std::move(y));
+    }
+    return samples;
+}
+
+}  // namespace
+
+ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParameters& start,
+                                const SegmentPose& startPose, const ShapeOptimizerOptions& options,
+                                const std::atomic<bool>* cancel,
+                                const SegmentBuilder* verification) {
+    options.validate();
+    start.validate();
+    const auto began = Clock::now();
+    ShapeOptimization result;
+    if (start.isFlat()) {
+        // The flat sheet is closed by definition (its rulings come from the path tangent, §2.3).
+        result.fold = start;
+        result.pose = startPose;
+        result.stopReason = ShapeStopReason::NoImprovement;
+        return result;
+    }
+    const int threads = threadCount(options.threads);
+    // Every search reports into one count; the caller's callback sees one thread at a time.
+    ShapeOptimizerOptions searchOptions = options;
+    std::atomic<int> evaluationsSoFar{0};
+    std::mutex progressMutex;
+    const int planned =
+        options.globalSamples + options.maxEvaluations * std::max(1, options.localStarts);
+    if (options.progress) {
+        searchOptions.progress = [&](int, int) {
+            const int done = ++evaluationsSoFar;
+            const std::lock_guard lock(progressMutex);
+            options.progress(std::min(done, planned), planned);
+        };
+    }
+    Problem reference(builder, verification, start, startPose, searchOptions, cancel);
+    const std::vector<double>& x0 = reference.start();
+
+    // The global phase: every sample measured in full by a problem of its own (no earlier best
+    // to skip against), ranked with the start by total cost; ties keep the earlier sample.
+    std::vector<std::vector<double>> starts{x0};
+    if (options.globalSamples > 0) {
+        std::vector<std::vector<double>> samples =
+            globalSamples(x0, reference.foldCount(), builder.pattern().creaseLength(), options);
+        samples.insert(samples.begin(), x0);
+        std::vector<double> cost(samples.size(), std::numeric_limits<double>::infinity());
+        parallelFor(static_cast<int>(samples.size()), threads, cancel, [&](int k, int) {
+            Problem single(builder, verification, start, startPose, searchOptions, cancel);
+            try {
+                single.evaluate(samples[static_cast<std::size_t>(k)]);
+            } catch (const nlopt::forced_stop&) {
+                if (!single.targetReached()) {
+                    return;  // cancelled
+                }
+            }
+            cost[static_cast<std::size_t>(k)] = single.best().total();
+        });
+        std::vector<std::size_t> order(samples.size());
+        for (std::size_t k = 0; k < order.size(); ++k) {
+            order[k] = k;
+        }
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t a, std::size_t b) { return cost[a] < cost[b]; });
+        starts.clear();
+        for (std::size_t k : order) {
+            if (static_cast<int>(starts.size()) < options.localStarts) {
+                starts.push_back(samples[k]);
+            }
+        }
+        result.globalSamples = options.globalSamples;
+    }
+
+    // The local searches, each with its own problem; the best total wins, ties to the earlier.
+    std::vector<LocalSearch> locals(starts.size());
+    parallelFor(static_cast<int>(starts.size()), threads, cancel, [&](int k, int) {
+        Problem problem(builder, verification, start, startPose, searchOptions, cancel);
+        locals[static_cast<std::size_t>(k)] =
+            searchLocally(problem, starts[static_cast<std::size_t>(k)], searchOptions, cancel);
+    });
+    // The start's own cost, measured like every candidate: the reference the result must beat.
+    try {
+        reference.evaluate(x0);
+    } catch (const nlopt::forced_stop&) {
+    }
+    const Candidate startBest = reference.best();
+    const double startCost = startBest.total();
+    result.gapBefore = startBest.gap;
+    result.maxGapBefore = startBest.maxGap;
+    std::size_t winner = 0;
+    int evaluations = 1;
+    for (std::size_t k = 0; k < locals.size(); ++k) {
+        evaluations += locals[k].evaluations;
+        result.leastSquaresBuilds += locals[k].leastSquaresBuilds;
+        if (locals[k].best.total() < locals[winner].best.total()) {
+            winner = k;
+        }
+    }
+    const LocalSearch& won = locals[winner];
+    ShapeStopReason stop = won.stop;
+    for (const LocalSearch& local : locals) {
+        if (local.stop == ShapeStopReason::Cancelled) {
+            stop = ShapeStopReason::Cancelled;
+        }
+    }
+    if (cancel && cancel->load()) {
+        stop = ShapeStopReason::Cancelled;
+    }
+    result.localSearches = static_cast<int>(starts.size());
+    result.winningStart = static_cast<int>(winner);
+    if (stop == ShapeStopReason::Cancelled && !std::isfinite(won.best.cost) &&
+        !std::isfinite(startBest.cost)) {
+        result.fold = start;
+        result.pose = startPose;
+        result.evaluations = evaluations + options.globalSamples;
+        result.stopReason = stop;
+        return result;
+    }
+    const Candidate& best = won.best;
+    const bool improved = std::isfinite(best.total()) && best.total() < startCost - 1e-12;
     if (!improved && stop != ShapeStopReason::Cancelled && stop != ShapeStopReason::TargetReached) {
         stop = ShapeStopReason::NoImprovement;
     }
     // The result, measured once more in full (the start itself when nothing beat it).
     const Candidate& chosen = improved ? best : startBest;
     const std::vector<double>& chosenY = chosen.y.empty() ? x0 : chosen.y;  // start unbuildable
-    result.fold = improved ? problem.foldOf(best.y) : start;
+    result.fold = improved ? reference.foldOf(best.y) : start;
     result.pose = chosen.pose;
     result.gapAfter = chosen.gap;
     result.maxGapAfter = chosen.maxGap;
-    result.meanFoldBefore = problem.meanFold(x0) / kDegrees;
-    result.meanFoldAfter = problem.meanFold(chosenY) / kDegrees;
-    result.foldWithinBounds = problem.boundViolation(chosenY) == 0.0;
+    result.meanFoldBefore = reference.meanFold(x0) / kDegrees;
+    result.meanFoldAfter = reference.meanFold(chosenY) / kDegrees;
+    result.foldWithinBounds = reference.boundViolation(chosenY) == 0.0;
     const SegmentShape shape = (verification ? *verification : builder).build(result.fold);
     const SegmentMetrics metrics = measureSegment(shape);
     result.rulingCrossings = metrics.rulingCrossingCount();
@@ -432,7 +810,27 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
             shape, result.pose, builder.pattern().segmentCount(), options.collisions);
         result.collisionDepth = collisions.empty() ? 0.0 : collisions.maxDepth;
     }
-    result.evaluations = problem.evaluations();
+    // What the result sits on: an exact penalty's optimum lies on its constraint's boundary.
+    if (!result.rulingsValid || result.rulingCrossings > 0 ||
+        result.focalMargin < 1.25 * options.focalMargin) {
+        result.binding.emplace_back("rulings");
+    }
+    if (improved && won.collisionsBound) {
+        result.binding.emplace_back("collisions");
+    }
+    const double lo = options.foldAngleMin * kDegrees, hi = options.foldAngleMax * kDegrees;
+    for (std::size_t j = 0; j < reference.foldCount(); ++j) {
+        if (chosenY[j] < lo + 0.5 || chosenY[j] > hi - 0.5) {
+            result.binding.emplace_back("fold bounds");
+            break;
+        }
+    }
+    if (options.holdMeanFoldAngle &&
+        std::abs(std::abs(result.meanFoldAfter - result.meanFoldBefore) -
+                 options.meanFoldTolerance) < 1e-3 / kDegrees) {
+        result.binding.emplace_back("mean fold");
+    }
+    result.evaluations = evaluations + (result.globalSamples > 0 ? options.globalSamples : 0);
     result.seconds = std::chrono::duration<double>(Clock::now() - began).count();
     result.stopReason = stop;
     return result;

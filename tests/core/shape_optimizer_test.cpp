@@ -159,5 +159,57 @@ TEST_F(ShapeOptimizerTest, RefusesBadOptions) {
     EXPECT_THROW(limits.validate(), InvalidInputError);
 }
 
+TEST_F(ShapeOptimizerTest, TheGlobalPhaseAndItsLocalSearchesGiveTheSameResultOnOneAndTwoThreads) {
+    ShapeOptimizerOptions options = quick();
+    options.maxEvaluations = 120;
+    options.globalSamples = 8;
+    options.localStarts = 2;
+    options.threads = 1;
+    const ShapeOptimization one =
+        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    options.threads = 2;
+    const ShapeOptimization two =
+        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    EXPECT_EQ(one.globalSamples, 8);
+    EXPECT_EQ(one.localSearches, 2);
+    EXPECT_EQ(one.fold, two.fold);
+    EXPECT_EQ(one.pose, two.pose);
+    EXPECT_EQ(one.gapAfter, two.gapAfter);
+    EXPECT_EQ(one.evaluations, two.evaluations);
+    EXPECT_EQ(one.winningStart, two.winningStart);
+    EXPECT_LT(one.gapAfter, one.gapBefore) << one.summary();
+    EXPECT_TRUE(one.constraintsMet(options)) << one.summary();
+}
+
+TEST_F(ShapeOptimizerTest, TheLeastSquaresStageClosesMoreWithinTheSameSimplexBudget) {
+    ShapeOptimizerOptions options = quick();
+    options.maxEvaluations = 150;
+    options.leastSquaresIterations = 0;
+    const ShapeOptimization simplex =
+        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    options.leastSquaresIterations = 30;
+    const ShapeOptimization both =
+        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    EXPECT_LT(both.gapAfter, simplex.gapAfter) << simplex.summary() << "\n" << both.summary();
+    EXPECT_TRUE(both.constraintsMet(options)) << both.summary();
+    EXPECT_NEAR(both.meanFoldAfter, both.meanFoldBefore, 1e-12);  // still held exactly
+}
+
+TEST_F(ShapeOptimizerTest, TheMeanFoldMovesNoFurtherThanItsTolerance) {
+    ShapeOptimizerOptions options = quick();
+    options.meanFoldTolerance = 1.5 * kDeg;
+    options.globalSamples = 6;
+    options.localStarts = 2;
+    const ShapeOptimization result =
+        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    EXPECT_LE(std::abs(result.meanFoldAfter - result.meanFoldBefore), 1.5 * kDeg + 1e-12);
+    EXPECT_NEAR(mean(result.fold.foldAngle), result.meanFoldAfter, 1e-12);
+    options.meanFoldTolerance = -1.0;
+    EXPECT_THROW(options.validate(), InvalidInputError);
+    options.meanFoldTolerance = 0.0;
+    options.localStarts = 0;
+    EXPECT_THROW(options.validate(), InvalidInputError);
+}
+
 }  // namespace
 }  // namespace rotafold

@@ -9,11 +9,14 @@
 //  - smoothness along the crease: a regulariser on the second differences of the profiles,
 //  - optionally no collisions between the segments.
 // Derivative-free (nlopt's Subplex) on scaled variables; constraints by exact penalties whose
-// status the result reports.
+// status the result reports. Optionally a global phase first: start shapes spread over torsion
+// levels and slopes, fold slopes and fold levels are measured, and local searches run from the
+// best few of them in parallel; the result does not depend on the number of threads.
 
 #include <atomic>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "rotafold/collision.h"
 #include "rotafold/fold_parameters.h"
@@ -28,6 +31,9 @@ struct ShapeOptimizerOptions {
     double foldAngleMax = 176.0 * 3.14159265358979323846 / 180.0;  // [rad]
     double torsionBound = 0.02;                                    // |τ| ≤ this [1/mm]
     bool holdMeanFoldAngle = true;
+    // With holdMeanFoldAngle, the mean fold angle may move this far from the start's [rad]
+    // (0: held exactly). The final state may use it; a frame between key frames holds it.
+    double meanFoldTolerance = 0.0;
     // Weight of Σ (Δ²ρ [deg])² + Σ (Δ²τ [1e-3/mm])² in mm of gap per unit.
     double smoothnessWeight = 1e-3;
     // Weight of the largest gap added to the mean gap in the objective (0: the mean alone).
@@ -40,13 +46,28 @@ struct ShapeOptimizerOptions {
     CollisionOptions collisions;  // what counts as a collision (contact tolerance)
     // Stop when the mean gap is below this [mm] (0: keep improving until converged).
     double targetGap = 0.0;
-    int maxEvaluations = 1500;
+    int maxEvaluations = 1500;  // per local search
+    // Levenberg–Marquardt iterations on the gap distances before each simplex search (0: none);
+    // each costs two builds per control value and a warm pose optimisation.
+    int leastSquaresIterations = 30;
     double maxSeconds = 60.0;
+    // Global phase: this many start shapes (the start plus torsion levels and slopes, fold slopes
+    // and, within meanFoldTolerance, fold levels, on a low-discrepancy grid) are measured before
+    // the local search, which runs from the best `localStarts` of them, the start counted among
+    // them. 0: the local search from the start alone.
+    int globalSamples = 0;
+    int localStarts = 1;
+    // Threads for the global samples and the local searches (0: one per core). The result is the
+    // same for every count: each local search is deterministic and the best wins, ties to the
+    // earlier start.
+    int threads = 1;
     // An extra constraint on a candidate that would become the best, as a penalty in mm of gap
     // (0: satisfied), e.g. that the frames interpolated towards the neighbouring key frames keep
     // valid rulings (the motion generator's).
+    // Must be safe to call from several threads at once when threads != 1.
     std::function<double(const FoldParameters& fold)> candidatePenalty;
-    // Called after every evaluation with the count so far and maxEvaluations.
+    // Called after every evaluation with the count so far and the count planned (the global
+    // samples plus maxEvaluations per local search); serialised when several threads search.
     std::function<void(int evaluations, int maxEvaluations)> progress;
     PoseOptimizerOptions pose = [] {
         PoseOptimizerOptions options;
@@ -80,8 +101,15 @@ struct ShapeOptimization {
     bool foldWithinBounds = true;
     double collisionDepth = 0.0;  // [mm]; 0 without collisions (or when not checked)
     int evaluations = 0;
+    int leastSquaresBuilds = 0;  // segment builds of the least-squares stages
     double seconds = 0.0;
     ShapeStopReason stopReason = ShapeStopReason::Converged;
+    // The global phase: start shapes measured, local searches run, which one won (0: the start).
+    int globalSamples = 0, localSearches = 1, winningStart = 0;
+    // The constraints the result sits on (they stop the gap from closing further): "rulings"
+    // (focal margin at its bound or crossings), "collisions" (the best shape ignoring them
+    // collides), "fold bounds", "mean fold" (held, or at the edge of its tolerance).
+    std::vector<std::string> binding;
 
     bool constraintsMet(const ShapeOptimizerOptions& options) const;
     std::string summary() const;  // one line: gaps, constraints, why it stopped
