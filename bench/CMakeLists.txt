@@ -28,3 +28,8 @@ if(ROTAFOLD_BUILD_GUI)
     set_tests_properties(bench.gui_smoke PROPERTIES LABELS "bench;ui")
   endif()
 endif()
+
+# Generate Motion over the seeded design corpus: the per-design table of docs/dev/TESTING.md.
+add_executable(rotafold_corpus_report corpus_report.cpp)
+set_target_properties(rotafold_corpus_report PROPERTIES AUTOMOC OFF)
+target_link_libraries(rotafold_corpus_report PRIVATE rotafold::core Threads::Threads rotafold_warnings)

@@ -44,12 +44,13 @@ target_link_libraries(rotafold_core_tests PRIVATE rotafold_test_support GTest::g
 gtest_discover_tests(rotafold_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 # Issue 7's acceptance on the bundled designs (minutes): label acceptance, not in the ASan run.
-add_executable(rotafold_acceptance_tests core/motion_generation_acceptance_test.cpp)
+add_executable(rotafold_acceptance_tests core/motion_generation_acceptance_test.cpp
+               core/design_corpus_acceptance_test.cpp)
 set_target_properties(rotafold_acceptance_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_acceptance_tests PRIVATE rotafold_test_support GTest::gtest_main
                       rotafold_warnings)
 gtest_discover_tests(rotafold_acceptance_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS acceptance TIMEOUT 600)
+                     PROPERTIES LABELS acceptance TIMEOUT 1800)
 
 add_executable(rotafold_cli_tests cli/cli_test.cpp)
 set_target_properties(rotafold_cli_tests PROPERTIES AUTOMOC OFF)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
@@ -31,6 +32,14 @@ struct Violation {
         return priority != other.priority ? priority > other.priority : severity > other.severity;
     }
 };
+
+double meanOf(const std::vector<double>& values) {
+    double sum = 0.0;
+    for (double v : values) {
+        sum += v;
+    }
+    return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
+}
 
 Violation violation(const FrameResult& frame, const MotionGenerationOptions& options) {
     const FrameEvaluation& e = frame.evaluation;
@@ -89,6 +98,15 @@ std::string MotionGeneration::summary() const {
         << " mm (frame " << worstMeanGapFrame << "), worst max gap " << worstMaxGap << " mm, "
         << invalidFrames << " invalid and " << collidingFrames << " colliding frame(s); " << seconds
         << " s; " << toString(stop);
+    if (!misses.empty()) {
+        out << "; " << misses.size() << " frame(s) miss, worst: frame " << misses.front().frame
+            << " (" << misses.front().why << ": mean " << misses.front().meanGap << " mm, max "
+            << misses.front().maxGap << " mm";
+        if (misses.front().collisionDepth > 0.0) {
+            out << ", " << misses.front().collisionDepth << " mm deep";
+        }
+        out << ")";
+    }
     return out.str();
 }
 
@@ -132,26 +150,13 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     shapeOptions.collisions.contactTolerance = options.contactTolerance;
     shapeOptions.pose.gapSamples = motion.editSampling.gapSamples;  // as the frames are measured
 
-    if (options.optimiseFinal && !motion.keyFrames.back().fold.isFlat()) {
-        say("optimising the final key frame");
-        KeyFrame& last = motion.keyFrames.back();
-        const ShapeOptimization final =
-            optimiseShape(search, last.fold, last.pose, shapeOptions, cancel, verify);
-        ++searchesDone;
-        if (final.stopReason != ShapeStopReason::NoImprovement &&
-            final.stopReason != ShapeStopReason::Cancelled) {
-            result.steps.push_back({last.frame, final.gapBefore, final.gapAfter, "final"});
-            last.fold = final.fold;
-            last.pose = final.pose;
-        }
-    }
-
     MotionEvaluationOptions evaluation;
     // Every frame is judged at the sampling the motion is exported at when the keys are verified
     // there: coarse meshes miss collisions between faces that the fine one has.
     evaluation.sampling =
         options.verifyAtExportSampling ? motion.exportSampling : motion.editSampling;
     evaluation.collisions.contactTolerance = options.contactTolerance;
+    evaluation.threads = options.threads;
     auto worstFrame = [&](const MotionEvaluator& evaluator, Violation& worst) {
         int frame = -1;
         worst = {};
@@ -176,8 +181,13 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         }
         return sum;
     };
+    // Two evaluators that keep their frames between calls: `main` follows the motion, `scratch`
+    // the candidates tried against it. An evaluator recomputes only the frames whose inputs
+    // changed since its last call (those up to the keys around an edit), with results equal to a
+    // full evaluation's, so a key added or removed costs its interval, not the whole motion.
+    MotionEvaluator main, scratch;
     auto acceptable = [&](const Project& candidate) {
-        MotionEvaluator evaluator;
+        MotionEvaluator& evaluator = scratch;
         evaluator.evaluate(candidate, evaluation, cancel);
         for (const FrameResult& r : evaluator.frames()) {
             if (violation(r, options).severity > 0.0) {
@@ -206,9 +216,8 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             }
             Project without = motion;
             without.keyFrames.erase(without.keyFrames.begin() + static_cast<std::ptrdiff_t>(k));
-            MotionEvaluator evaluator;
-            evaluator.evaluate(without, evaluation, cancel);
-            const double value = score(evaluator);
+            scratch.evaluate(without, evaluation, cancel);
+            const double value = score(scratch);
             if (value <= chosenScore) {
                 chosen = k;
                 chosenScore = value;
@@ -229,14 +238,16 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     // evenly spaced ones on a long interval, and the flat key's limit rulings, which the
     // candidate sets (§2.3). With `posesFrom` (the motion's evaluation, for the frames' starting
     // poses) the nearest frames are also posed and checked for collisions, as in the evaluation.
-    SegmentShape between;
-    PoseOptimizer intervalPoses(shapeOptions.pose);
+    // Called from the shape searches' threads: its buffers are its own.
     const SegmentBuilder& judge = verify ? *verify : search;
+    // `framesBetween` false: only the flat key's limit rulings.
     auto intervalPenalty = [&](const FoldParameters& candidate, int frame,
                                const std::vector<KeyFrame>& neighbours,
-                               const MotionEvaluator* posesFrom) {
-        constexpr int kMaxSamples = 12;          // frames checked for their rulings per side
-        constexpr int kMaxCollisionSamples = 6;  // of which checked for collisions
+                               const MotionEvaluator* posesFrom, bool framesBetween = true) {
+        const int maxSamples = framesBetween ? 12 : 0;  // frames checked for rulings per side
+        constexpr int kMaxCollisionSamples = 6;         // of which checked for collisions
+        SegmentShape between;
+        PoseOptimizer intervalPoses(shapeOptions.pose);
         double penalty = 0.0;
         auto check = [&](const FoldParameters& fold, const BuildOptions& build) {
             try {
@@ -258,7 +269,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
                 continue;
             }
             const int span = std::abs(neighbour.frame - frame);
-            const int samples = std::min(span - 1, kMaxSamples);
+            const int samples = std::min(span - 1, maxSamples);
             const int direction = neighbour.frame > frame ? 1 : -1;
             for (int k = 1; k <= samples; ++k) {
                 const double t = static_cast<double>(k) / (samples + 1);
@@ -292,6 +303,142 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         }
         return penalty;
     };
+
+    shapeOptions.threads = options.threads;
+    result.controlValues = static_cast<int>(motion.keyFrames.back().fold.foldAngle.size());
+    if (options.optimiseFinal && !motion.keyFrames.back().fold.isFlat()) {
+        KeyFrame& last = motion.keyFrames.back();
+        const KeyFrame& before = motion.keyFrames[motion.keyFrames.size() - 2];
+        const double designMean = meanOf(last.fold.foldAngle);
+        ShapeOptimizerOptions finalOptions = shapeOptions;
+        finalOptions.globalSamples = options.finalGlobalSamples;
+        finalOptions.localStarts = options.finalLocalStarts;
+        finalOptions.meanFoldTolerance = options.finalMeanFoldTolerance;
+        // How far the final state is from closing its seam, in units of the tolerances; a
+        // broken constraint outweighs any gap.
+        auto openness = [&](const ShapeOptimization& shape) {
+            return std::max(shape.gapAfter / options.meanGapTolerance,
+                            shape.maxGapAfter / options.maxGapTolerance) +
+                   (shape.constraintsMet(finalOptions) ? 0.0 : 10.0);
+        };
+        auto seamOpen = [&](const ShapeOptimization& shape) {
+            return !shape.constraintsMet(finalOptions) ||
+                   shape.gapAfter > 0.5 * options.meanGapTolerance ||
+                   shape.maxGapAfter > 0.8 * options.maxGapTolerance;
+        };
+        struct FinalState {
+            ShapeOptimization shape;
+            std::vector<MotionGenerationStep> steps;
+            bool improved = false;
+        };
+        // One search of the final state. PathCheck::Frames: the frames interpolated from the
+        // key before it must keep valid rulings, and so must the flat key's limit rulings, which
+        // the final shape sets (§2.3); FlatLimit: those limit rulings alone; None: neither.
+        // While the seam stays open the control values are raised by two at a time from the
+        // best shape so far (resampled; the mean fold kept within the tolerance of the
+        // design's), kept only when the seam closes more.
+        enum class PathCheck { None, FlatLimit, Frames };
+        auto pathPenalty = [&](std::size_t controls, bool framesBetween) {
+            KeyFrame from = before;
+            from.fold = resampleFold(from.fold, controls);
+            return [&, framesBetween, frame = last.frame,
+                    neighbours = std::vector<KeyFrame>{from}](const FoldParameters& candidate) {
+                return intervalPenalty(candidate, frame, neighbours, nullptr, framesBetween);
+            };
+        };
+        auto searchFinal = [&](PathCheck check) {
+            const bool keepPath = check == PathCheck::Frames;
+            FinalState state;
+            ShapeOptimizerOptions run = finalOptions;
+            auto constrain = [&](ShapeOptimizerOptions& o, std::size_t controls) {
+                o.candidatePenalty = check == PathCheck::None
+                                         ? std::function<double(const FoldParameters&)>{}
+                                         : pathPenalty(controls, keepPath);
+            };
+            constrain(run, last.fold.foldAngle.size());
+            say(check == PathCheck::Frames ? "optimising the final key frame, its path valid"
+                : check == PathCheck::FlatLimit
+                    ? "optimising the final key frame, the flat key's limit rulings valid"
+                    : "optimising the final key frame");
+            state.shape = optimiseShape(search, last.fold, last.pose, run, cancel, verify);
+            state.improved = state.shape.stopReason != ShapeStopReason::NoImprovement &&
+                             state.shape.stopReason != ShapeStopReason::Cancelled;
+            if (!state.improved) {
+                state.shape.fold = last.fold;
+                state.shape.pose = last.pose;
+                return state;
+            }
+            state.steps.push_back(
+                {last.frame, state.shape.gapBefore, state.shape.gapAfter, "final"});
+            std::size_t controls = last.fold.foldAngle.size();
+            while (seamOpen(state.shape) && !cancelled() &&
+                   controls + 2 <=
+                       static_cast<std::size_t>(std::max(0, options.maxControlValues))) {
+                controls += 2;
+                const FoldParameters finer = resampleFold(state.shape.fold, controls);
+                ShapeOptimizerOptions finerOptions = run;
+                finerOptions.globalSamples = 0;
+                finerOptions.localStarts = 1;
+                constrain(finerOptions, controls);
+                finerOptions.meanFoldTolerance =
+                    std::max(0.0, options.finalMeanFoldTolerance -
+                                      std::abs(meanOf(finer.foldAngle) - designMean));
+                say("final key frame: " + std::to_string(controls) + " control values");
+                const ShapeOptimization refined =
+                    optimiseShape(search, finer, state.shape.pose, finerOptions, cancel, verify);
+                if (refined.stopReason == ShapeStopReason::Cancelled ||
+                    !(openness(refined) < openness(state.shape) - 1e-9)) {
+                    break;
+                }
+                state.steps.push_back({last.frame, state.shape.gapAfter, refined.gapAfter,
+                                       "final, " + std::to_string(controls) + " control values"});
+                state.shape = refined;
+            }
+            return state;
+        };
+        // The final state unconstrained by its path first: when it closes within the
+        // tolerances, the keys in between can repair the path. When it does not, the motion
+        // fails at its last frame either way, and a final state whose path from the key before
+        // keeps valid rulings fails cleanly instead of leaving invalid frames that use up the
+        // key frames (measured on the design corpus: docs/dev/TESTING.md).
+        // A closing final state whose flat-limit rulings (frame 0, which no key search can
+        // change but through the next key's direction) are invalid is searched again with them
+        // valid, and that one is taken when it closes too: repairing the flat limit from frame
+        // 1 on works for some designs and not for others (corpus design 16 with its boundary
+        // length moved by 1e-9 mm: it failed), so it is not left to chance when avoidable.
+        auto closes = [&](const FinalState& state) {
+            return state.shape.constraintsMet(finalOptions) &&
+                   state.shape.gapAfter <= options.meanGapTolerance &&
+                   state.shape.maxGapAfter <= options.maxGapTolerance;
+        };
+        FinalState chosen =
+            searchFinal(options.finalKeepsPathValid ? PathCheck::Frames : PathCheck::None);
+        ++searchesDone;
+        if (!options.finalKeepsPathValid && !cancelled()) {
+            if (!closes(chosen)) {
+                chosen = searchFinal(PathCheck::Frames);  // unimproved: the design's as it is
+                ++searchesDone;
+            } else if (pathPenalty(chosen.shape.fold.foldAngle.size(), false)(chosen.shape.fold) >
+                       0.0) {
+                FinalState flatValid = searchFinal(PathCheck::FlatLimit);
+                ++searchesDone;
+                if (closes(flatValid)) {
+                    chosen = std::move(flatValid);
+                }
+            }
+        }
+        if (chosen.improved) {
+            const std::size_t controls = chosen.shape.fold.foldAngle.size();
+            for (KeyFrame& key : motion.keyFrames) {
+                key.fold = resampleFold(key.fold, controls);
+            }
+            last.fold = chosen.shape.fold;
+            last.pose = chosen.shape.pose;
+            result.steps.insert(result.steps.end(), chosen.steps.begin(), chosen.steps.end());
+        }
+        result.finalSearch = chosen.shape.summary();
+        result.controlValues = static_cast<int>(last.fold.foldAngle.size());
+    }
 
     // At the key-frame limit, a frame that collides between two keys may be repaired by
     // re-optimising one of them (not the flat one) with the collisions of the frames it
@@ -336,9 +483,8 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             Project candidate = motion;
             candidate.keyFrames[k].fold = refined.fold;
             candidate.keyFrames[k].pose = refined.pose;
-            MotionEvaluator check;
-            check.evaluate(candidate, evaluation, cancel);
-            if (score(check) < current) {
+            scratch.evaluate(candidate, evaluation, cancel);
+            if (score(scratch) < current) {
                 result.steps.push_back(
                     {key.frame, refined.gapBefore, refined.gapAfter,
                      "refined for collisions at frame " + std::to_string(frame)});
@@ -355,7 +501,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             result.stop = MotionGenerationStop::Cancelled;
             break;
         }
-        MotionEvaluator evaluator;
+        MotionEvaluator& evaluator = main;
         evaluator.evaluate(motion, evaluation, cancel);
         const double current = score(evaluator);
         const bool atLimit = static_cast<int>(motion.keyFrames.size()) >= options.maxKeyFrames;
@@ -448,12 +594,17 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
 
     // The result, measured: key frames included (an optimised key may still miss the
     // tolerance, and then the motion does too).
-    MotionEvaluator evaluator;
+    MotionEvaluator& evaluator = main;
     evaluator.evaluate(motion, evaluation);
     bool withinTolerance = true;
+    std::vector<std::pair<Violation, int>> misses;
     for (int f = 0; f < motion.motion.frameCount; ++f) {
         const FrameResult& r = evaluator.frames()[f];
-        withinTolerance = withinTolerance && violation(r, options).severity == 0.0;
+        const Violation v = violation(r, options);
+        withinTolerance = withinTolerance && v.severity == 0.0;
+        if (v.severity > 0.0) {
+            misses.emplace_back(v, f);
+        }
         if (r.evaluation.gap.mean > result.worstMeanGap) {
             result.worstMeanGap = r.evaluation.gap.mean;
             result.worstMeanGapFrame = f;
@@ -461,6 +612,14 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         result.worstMaxGap = std::max(result.worstMaxGap, r.evaluation.gap.max);
         result.invalidFrames += r.valid() ? 0 : 1;
         result.collidingFrames += r.evaluation.collisions.empty() ? 0 : 1;
+    }
+    std::stable_sort(misses.begin(), misses.end(),
+                     [](const auto& a, const auto& b) { return a.first.worseThan(b.first); });
+    for (const auto& [v, f] : misses) {
+        const FrameEvaluation& e = evaluator.frames()[f].evaluation;
+        result.misses.push_back({f, v.why, e.gap.mean, e.gap.max,
+                                 e.collisions.empty() ? 0.0 : e.collisions.maxDepth,
+                                 e.metrics.rulingCrossingCount()});
     }
     if (!withinTolerance && result.stop == MotionGenerationStop::WithinTolerance) {
         result.stop = MotionGenerationStop::NoProgress;

@@ -8,6 +8,7 @@
 #include <atomic>
 
 #include "core/test_support.h"
+#include "rotafold/design_corpus.h"
 #include "rotafold/error.h"
 #include "rotafold/motion.h"
 #include "rotafold/motion_generator.h"
@@ -49,8 +50,14 @@ TEST(MotionGenerator, AddsOptimisedKeyFramesWithinTheLimitAndImprovesTheMotion) 
     ASSERT_LE(result.project.keyFrames.size(), 4u);
     EXPECT_EQ(result.project.keyFrames.front(), project.keyFrames.front());
     EXPECT_EQ(result.project.keyFrames.back(), project.keyFrames.back());
-    EXPECT_EQ(result.steps.size() - result.removedKeyFrames.size() + 2,
-              result.project.keyFrames.size());
+    // Every step adds a key frame but those that re-optimise a key already there.
+    std::size_t added = 0;
+    std::string steps;
+    for (const MotionGenerationStep& step : result.steps) {
+        added += step.why.rfind("refined", 0) == 0 ? 0 : 1;
+        steps += std::to_string(step.frame) + " " + step.why + "; ";
+    }
+    EXPECT_EQ(added - result.removedKeyFrames.size() + 2, result.project.keyFrames.size()) << steps;
     EXPECT_FALSE(stages.empty());
     EXPECT_TRUE(result.project.motion.optimisePoseEveryFrame);
     // The interpolated flat → final motion is far off; two optimised keys bring it down (this
@@ -87,6 +94,64 @@ TEST(MotionGenerator, ACancelledRunReturnsAValidProject) {
     const MotionGeneration result = generateMotion(example(), options, &cancel);
     EXPECT_EQ(result.stop, MotionGenerationStop::Cancelled);
     EXPECT_NO_THROW(result.project.validate());
+}
+
+TEST(MotionGenerator, OneAndTwoThreadsGiveTheSameMotion) {
+    DesignCorpusOptions corpusOptions;
+    corpusOptions.count = 3;
+    Project design = makeDesignCorpus(corpusOptions)[2].project;  // N = 7, naive final key
+    design.exportSampling.creaseSamples = 61;                     // a short run
+    MotionGenerationOptions options;
+    options.maxKeyFrames = 3;
+    options.shape.maxEvaluations = 120;
+    options.finalGlobalSamples = 8;
+    options.threads = 1;
+    const MotionGeneration one = generateMotion(design, options);
+    options.threads = 2;
+    const MotionGeneration two = generateMotion(design, options);
+    EXPECT_EQ(one.project, two.project);
+    EXPECT_EQ(one.worstMeanGap, two.worstMeanGap);
+    EXPECT_EQ(one.worstMaxGap, two.worstMaxGap);
+    EXPECT_EQ(one.stop, two.stop);
+    EXPECT_EQ(one.finalSearch.substr(0, one.finalSearch.find(" evaluations")),
+              two.finalSearch.substr(0, two.finalSearch.find(" evaluations")));
+    ASSERT_EQ(one.steps.size(), two.steps.size());
+    for (std::size_t k = 0; k < one.steps.size(); ++k) {
+        EXPECT_EQ(one.steps[k].frame, two.steps[k].frame);
+        EXPECT_EQ(one.steps[k].gapAfter, two.steps[k].gapAfter);
+    }
+    // The final state was searched from its naive start and closes better than it.
+    EXPECT_FALSE(one.finalSearch.empty());
+    EXPECT_NE(one.project.keyFrames.back().fold, design.keyFrames.back().fold);
+}
+
+TEST(MotionGenerator, AMotionThatMissesNamesTheFramesThatMissWorstFirst) {
+    MotionGenerationOptions options;
+    options.maxKeyFrames = 2;  // nothing can be added: flat → final interpolated
+    options.optimiseFinal = false;
+    const MotionGeneration result = generateMotion(example(), options);
+    EXPECT_EQ(result.stop, MotionGenerationStop::KeyFrameLimit);
+    ASSERT_FALSE(result.misses.empty());
+    // Ordered by kind: broken rulings, then collisions, then gaps.
+    auto rank = [](const std::string& why) {
+        return why == "rulings" ? 3 : why == "collisions" ? 2 : 1;
+    };
+    for (std::size_t k = 1; k < result.misses.size(); ++k) {
+        EXPECT_GE(rank(result.misses[k - 1].why), rank(result.misses[k].why)) << k;
+    }
+    bool worstListed = false;
+    for (const MotionGenerationMiss& miss : result.misses) {
+        EXPECT_TRUE(miss.meanGap > options.meanGapTolerance ||
+                    miss.maxGap > options.maxGapTolerance || miss.collisionDepth > 0.0 ||
+                    miss.why == "rulings")
+            << miss.frame;
+        worstListed = worstListed || miss.frame == result.worstMeanGapFrame;
+    }
+    EXPECT_TRUE(worstListed);
+    EXPECT_NE(
+        result.summary().find("miss, worst: frame " + std::to_string(result.misses.front().frame)),
+        std::string::npos)
+        << result.summary();
 }
 
 TEST(MotionGenerator, RefusesBadOptions) {

@@ -194,6 +194,36 @@ TEST(MotionEvaluation, AnEditRecomputesOnlyTheFramesBetweenItsNeighbouringKeys) 
     }
 }
 
+// The motion generator keeps one evaluator while it adds and removes key frames: what it reads
+// must be what a fresh evaluation of each motion gives.
+TEST(MotionEvaluation, RemovingAndAddingAKeyFrameGivesTheFramesOfAFreshEvaluation) {
+    MotionEvaluationOptions options = quickOptions();
+    options.measureCollisions = true;  // the generator judges collisions too
+    MotionEvaluator kept;
+    const Project full = example();
+    kept.evaluate(full, options);
+    Project without = full;
+    without.keyFrames.erase(without.keyFrames.begin() + 3);  // the key at frame 81
+    for (const Project* project : std::initializer_list<const Project*>{&without, &full}) {
+        const MotionEvaluationReport report = kept.evaluate(*project, options);
+        EXPECT_LT(report.framesRecomputed, 120);
+        MotionEvaluator fresh;
+        fresh.evaluate(*project, options);
+        for (int f = 0; f < 120; ++f) {
+            const FrameResult& a = kept.frames()[f];
+            const FrameResult& b = fresh.frames()[f];
+            EXPECT_EQ(a.state, b.state) << "frame " << f;
+            EXPECT_EQ(a.pose, b.pose) << "frame " << f;
+            EXPECT_EQ(a.evaluation.gap.mean, b.evaluation.gap.mean) << "frame " << f;
+            EXPECT_EQ(a.evaluation.gap.max, b.evaluation.gap.max) << "frame " << f;
+            EXPECT_EQ(a.evaluation.collisions.collisions.size(),
+                      b.evaluation.collisions.collisions.size())
+                << "frame " << f;
+            EXPECT_EQ(a.valid(), b.valid()) << "frame " << f;
+        }
+    }
+}
+
 TEST(MotionEvaluation, ParallelAndSerialGiveTheSameFrames) {
     MotionEvaluationOptions serial = quickOptions();
     serial.threads = 1;

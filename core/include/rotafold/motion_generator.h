@@ -23,18 +23,38 @@ struct MotionGenerationOptions {
     int maxKeyFrames = 8;            // flat and final included
     // Keep only the first and the last key frame of the project as the starting point.
     bool fromFlatAndFinal = true;
-    // Optimise the final key frame's shape too (its mean fold held), e.g. to clear collisions.
+    // Optimise the final key frame's shape too, e.g. to clear collisions: a global phase
+    // (finalGlobalSamples start shapes over torsion levels and slopes, fold slopes and levels)
+    // then local searches from the best finalLocalStarts of them, its mean fold within
+    // finalMeanFoldTolerance of the design's.
     bool optimiseFinal = true;
+    int finalGlobalSamples = 48;
+    int finalLocalStarts = 2;
+    double finalMeanFoldTolerance = 3.0 * 3.14159265358979323846 / 180.0;  // [rad]
+    // When the final state's seam stays open (its mean gap above half the tolerance or its
+    // largest above 0.8 of it) with the design's control values, the search raises their number
+    // by two at a time up to this (every key frame is resampled; 0 or the design's own count:
+    // never).
+    int maxControlValues = 9;
+    // The final shape must keep the frames interpolated from the key before it valid (and the
+    // flat key's limit rulings, which it sets). Off: that is asked only when the unconstrained
+    // final state does not close within the tolerances (a final state that closes leaves the
+    // keys in between to repair the path; one that does not fails cleanly with a valid path).
+    bool finalKeepsPathValid = false;
+    // Threads for the shape searches' starts and the motion evaluations (0: one per core); the
+    // generated motion is the same for every count.
+    int threads = 0;
     // Penetrations shallower than this count as contact, not collision [mm]: the model's
     // surfaces have no thickness, and where layers are folded flat onto each other (the closed
     // fins) they touch; real paper is about this thick (80 g/m² office paper: 0.1 mm).
     double contactTolerance = 0.1;
     // Each key's search (its collision contact tolerance and gap sampling are set from the
-    // above and the project); more evaluations than for one frame by default: a key serves the
-    // frames on both sides of it.
+    // above and the project). The least-squares stage brings each search near its optimum, so
+    // 1000 simplex evaluations per local search suffice: on the bundled designs 3000 met the
+    // tolerances too and took 2.4–2.7 times as long (docs/dev/TESTING.md).
     ShapeOptimizerOptions shape = [] {
         ShapeOptimizerOptions options;
-        options.maxEvaluations = 3000;
+        options.maxEvaluations = 1000;
         options.maxSeconds = 600.0;  // the evaluations bound the work: reproducible on any machine
         return options;
     }();
@@ -64,8 +84,21 @@ enum class MotionGenerationStop : unsigned char {
 };
 std::string toString(MotionGenerationStop stop);
 
+// A frame of the result that misses the tolerances, and by how much.
+struct MotionGenerationMiss {
+    int frame = 0;
+    std::string why;  // "gap", "max gap", "rulings", "collisions"
+    double meanGap = 0.0, maxGap = 0.0, collisionDepth = 0.0;  // [mm]
+    int rulingCrossings = 0;
+};
+
 struct MotionGeneration {
     Project project;  // the generated motion
+    // The final state's search: its one-line summary (gaps, the constraints it sits on, why it
+    // stopped) and the fold/torsion control values the motion ended with.
+    std::string finalSearch;
+    int controlValues = 0;
+    std::vector<MotionGenerationMiss> misses;  // every frame that misses, worst first
     std::vector<MotionGenerationStep> steps;
     std::vector<int> removedKeyFrames;  // frames whose key frames were found unnecessary
     // Over every frame of the result, at the search sampling.
