@@ -561,7 +561,24 @@ int optimizeMotion(const Options& options, std::ostream& out) {
         out << "  frame " << step.frame << " (" << step.why << "): mean gap " << step.gapBefore
             << " -> " << step.gapAfter << " mm\n";
     }
+    if (!result.finalSearch.empty()) {
+        out << "final state: " << result.finalSearch << ", " << result.controlValues
+            << " control values\n";
+    }
     out << result.summary() << '\n';
+    constexpr std::size_t kListed = 10;
+    for (std::size_t k = 0; k < std::min(kListed, result.misses.size()); ++k) {
+        const MotionGenerationMiss& miss = result.misses[k];
+        out << "  misses: frame " << miss.frame << " (" << miss.why << "): mean gap "
+            << miss.meanGap << " mm, largest " << miss.maxGap << " mm";
+        if (miss.collisionDepth > 0.0) {
+            out << ", " << miss.collisionDepth << " mm deep";
+        }
+        out << '\n';
+    }
+    if (result.misses.size() > kListed) {
+        out << "  … and " << result.misses.size() - kListed << " more frame(s)\n";
+    }
     writeProjectFile(target, result.project);
     out << "wrote " << target << '\n';
     // The motion is written either way (it is better than the start); the exit code says whether

@@ -603,6 +603,20 @@ TEST_F(WorkbenchTest, GeneratingTheMotionRunsInTheBackgroundAndIsOneStep) {
     EXPECT_TRUE(document.undoStack()->undoText().startsWith("Generate the motion"));
     // The chart keeps the motion from before as its reference curve.
     EXPECT_EQ(window->findChild<MetricsChart*>()->comparisonFrameCount(), before.motion.frameCount);
+    // Three key frames cannot fold the sphere within the tolerances: the note lists the frames
+    // that miss and offers the same run with more key frames, which starts in the background.
+    auto* note = window->findChild<QMessageBox*>("MotionGenerationNote");
+    ASSERT_NE(note, nullptr);
+    EXPECT_TRUE(note->text().contains("Frames that miss:\n  frame ")) << note->text().toStdString();
+    EXPECT_TRUE(note->text().contains("Final state: ")) << note->text().toStdString();
+    auto* more = note->findChild<QPushButton*>("AllowMoreKeyFrames");
+    ASSERT_NE(more, nullptr);
+    EXPECT_EQ(more->text(), "Allow 7 Key Frames");
+    more->click();
+    EXPECT_TRUE(window->backgroundTask()->running());
+    window->backgroundTask()->cancel();
+    ASSERT_TRUE(window->backgroundTask()->wait(60000));
+    EXPECT_EQ(document.undoStack()->count(), 1);  // cancelled: nothing more applied
     document.undoStack()->undo();
     EXPECT_EQ(document.project(), before);
     if (const char* folder = std::getenv("ROTAFOLD_SCREENSHOT_DIR")) {

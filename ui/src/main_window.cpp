@@ -1,5 +1,7 @@
 #include "rotafold/ui/main_window.h"
 
+#include <algorithm>
+
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
@@ -827,7 +829,7 @@ bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
             run.progress = progress;
             *result = rotafold::generateMotion(*snapshot, run, &cancel);
         },
-        [this, snapshot, before, result](bool cancelled, const QString& error) {
+        [this, snapshot, before, result, options](bool cancelled, const QString& error) {
             if (!error.isEmpty()) {
                 showError(tr("The motion could not be generated."), error);
                 return;
@@ -855,16 +857,47 @@ bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
                 }
                 statusBar()->showMessage(tr("Motion generated: %1").arg(summary), 30000);
                 if (result->stop != MotionGenerationStop::WithinTolerance) {
+                    // Which frames miss, and by how much: the worst few.
+                    QString misses;
+                    constexpr std::size_t kListed = 6;
+                    for (std::size_t k = 0; k < std::min(kListed, result->misses.size()); ++k) {
+                        const MotionGenerationMiss& miss = result->misses[k];
+                        misses += tr("\n  frame %1 (%2): mean gap %3 mm, largest %4 mm")
+                                      .arg(miss.frame)
+                                      .arg(QString::fromStdString(miss.why))
+                                      .arg(miss.meanGap, 0, 'f', 3)
+                                      .arg(miss.maxGap, 0, 'f', 3);
+                        if (miss.collisionDepth > 0.0) {
+                            misses += tr(", %1 mm deep").arg(miss.collisionDepth, 0, 'f', 3);
+                        }
+                    }
+                    if (result->misses.size() > kListed) {
+                        misses += tr("\n  … and %1 more").arg(result->misses.size() - kListed);
+                    }
                     // Not blocking: the motion is there to look at while the note is read.
                     auto* note = new QMessageBox(
                         QMessageBox::Information, tr("Generate Motion"),
                         tr("The generated motion does not meet every tolerance. It is applied "
                            "as the best found; refine it by hand or generate again with other "
-                           "options (Edit ▸ Undo restores the motion from before).\n\n%1")
-                            .arg(summary),
+                           "options (Edit ▸ Undo restores the motion from before).\n\n%1\n\n"
+                           "Frames that miss:%2\n\nFinal state: %3")
+                            .arg(summary, misses, QString::fromStdString(result->finalSearch)),
                         QMessageBox::Ok, this);
                     note->setObjectName("MotionGenerationNote");
                     note->setAttribute(Qt::WA_DeleteOnClose);
+                    if (result->stop == MotionGenerationStop::KeyFrameLimit) {
+                        // The limit was what stopped it: offer the same run with more room, from
+                        // the motion just applied (its optimised final key frame is kept).
+                        QPushButton* more =
+                            note->addButton(tr("Allow %1 Key Frames").arg(options.maxKeyFrames + 4),
+                                            QMessageBox::AcceptRole);
+                        more->setObjectName("AllowMoreKeyFrames");
+                        connect(more, &QPushButton::clicked, this, [this, options] {
+                            MotionGenerationOptions wider = options;
+                            wider.maxKeyFrames += 4;
+                            generateMotion(wider);
+                        });
+                    }
                     note->open();
                 }
             } catch (const Error& e) {
