@@ -611,6 +611,10 @@ TEST_F(WorkbenchTest, GeneratingTheMotionRunsInTheBackgroundAndIsOneStep) {
     EXPECT_TRUE(note->text().contains("Final state: ")) << note->text().toStdString();
     auto* more = note->findChild<QPushButton*>("AllowMoreKeyFrames");
     ASSERT_NE(more, nullptr);
+    if (const char* folder = std::getenv("ROTAFOLD_SCREENSHOT_DIR")) {
+        QTest::qWait(200);
+        note->grab().save(QDir(folder).filePath("generation-note.png"));  // the guide's picture
+    }
     EXPECT_EQ(more->text(), "Allow 7 Key Frames");
     more->click();
     EXPECT_TRUE(window->backgroundTask()->running());
