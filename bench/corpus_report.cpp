@@ -6,7 +6,7 @@
 //                          [--final-tolerance DEG] [--final-samples S] [--final-starts K]
 //                          [--max-control-values M] [--final-path-valid] [--evaluations E]
 //                          [--least-squares I] [--verbose] [--focal-margin F]
-//                          [--perturb-length MM]
+//                          [--perturb-length MM] [--key-starts K] [--key-samples S]
 // --jobs runs that many designs at once (each generation single-threaded); --write saves each
 // design and its generated motion as .rfold files.
 #include <algorithm>
@@ -137,6 +137,10 @@ int main(int argc, char** argv) {
             options.shape.leastSquaresIterations = std::stoi(value());
         } else if (arg == "--perturb-length") {
             lengthPerturbation = std::stod(value());
+        } else if (arg == "--key-starts") {
+            options.keyLocalStarts = std::stoi(value());
+        } else if (arg == "--key-samples") {
+            options.keyGlobalSamples = std::stoi(value());
         } else if (arg == "--focal-margin") {
             options.shape.focalMargin = std::stod(value());
         } else if (arg == "--threads") {

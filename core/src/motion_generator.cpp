@@ -73,6 +73,20 @@ void MotionGenerationOptions::validate() const {
     if (!(contactTolerance >= 0.0 && std::isfinite(contactTolerance))) {
         throw InvalidInputError("the contact tolerance must be 0 mm or more");
     }
+    if (finalGlobalSamples < 0 || keyGlobalSamples < 0 || finalLocalStarts < 1 ||
+        keyLocalStarts < 1 || finalGlobalSamples > 100000 || keyGlobalSamples > 100000 ||
+        finalLocalStarts > 1000 || keyLocalStarts > 1000) {
+        throw InvalidInputError(
+            "the shape searches need 0 or more start samples and at least 1 local search");
+    }
+    if (!(std::isfinite(finalMeanFoldTolerance) && finalMeanFoldTolerance >= 0.0 &&
+          finalMeanFoldTolerance < 0.5 * 3.14159265358979323846)) {
+        throw InvalidInputError("the final state's mean-fold tolerance must be between 0° and 90°");
+    }
+    if (maxControlValues < 0 || maxControlValues > 1000 || threads < 0) {
+        throw InvalidInputError(
+            "the control values must be at most 1000 and the threads 0 (one per core) or more");
+    }
     shape.validate();
 }
 
@@ -540,6 +554,8 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         say(stage.str());
         const int after = motion.keyFrameInsertionIndex(frame);
         ShapeOptimizerOptions keyOptions = shapeOptions;
+        keyOptions.globalSamples = options.keyGlobalSamples;
+        keyOptions.localStarts = options.keyLocalStarts;
         keyOptions.candidatePenalty =
             [&, frame,
              neighbours =

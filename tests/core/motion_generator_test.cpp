@@ -161,6 +161,15 @@ TEST(MotionGenerator, RefusesBadOptions) {
     options = {};
     options.maxKeyFrames = 1;
     EXPECT_THROW(options.validate(), InvalidInputError);
+    options = {};
+    options.finalLocalStarts = 0;
+    EXPECT_THROW(options.validate(), InvalidInputError);
+    options = {};
+    options.finalMeanFoldTolerance = -0.1;
+    EXPECT_THROW(options.validate(), InvalidInputError);
+    options = {};
+    options.threads = -1;
+    EXPECT_THROW(options.validate(), InvalidInputError);
     Project single = example();
     single.keyFrames.resize(1);
     EXPECT_THROW(generateMotion(single, {}), InvalidInputError);

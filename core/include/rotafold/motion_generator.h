@@ -41,6 +41,12 @@ struct MotionGenerationOptions {
     // final state does not close within the tolerances (a final state that closes leaves the
     // keys in between to repair the path; one that does not fails cleanly with a valid path).
     bool finalKeepsPathValid = false;
+    // Each added key frame's search: start shapes around its interpolation (its mean fold held)
+    // and local searches from the best of them, side by side on the cores. Off by default: with
+    // 8 samples and 2 starts the design corpus met the defaults in 8 designs instead of 9 and
+    // took 1.7 times the work (docs/dev/TESTING.md).
+    int keyGlobalSamples = 0;
+    int keyLocalStarts = 1;
     // Threads for the shape searches' starts and the motion evaluations (0: one per core); the
     // generated motion is the same for every count.
     int threads = 0;
