@@ -378,9 +378,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             state.improved = state.shape.stopReason != ShapeStopReason::NoImprovement &&
                              state.shape.stopReason != ShapeStopReason::Cancelled;
             if (!state.improved) {
-                state.shape.fold = last.fold;
-                state.shape.pose = last.pose;
-                return state;
+                return state;  // optimiseShape returned the start
             }
             state.steps.push_back(
                 {last.frame, state.shape.gapBefore, state.shape.gapAfter, "final"});

@@ -256,6 +256,8 @@ public:
             SegmentPose pose;
             ReducedPose reduced;
             Eigen::VectorXd residual;
+            std::vector<double> distances;  // the K gap distances at `reduced`
+            Eigen::MatrixXd poseJacobian;   // K × 4, ∂distance/∂(a, b, tx, ty) there
         };
         GapEvaluator gap;
         GapEvaluator::Jacobian poseJacobian;
@@ -277,7 +279,9 @@ public:
             gap.reset(m_shape, m_builder.pattern().segmentCount(), m_options.pose.gapSamples,
                       m_options.pose.definition);
             gap.evaluate(state.reduced, &poseJacobian);
-            const std::vector<double>& d = gap.distances();
+            state.distances = gap.distances();
+            state.poseJacobian = poseJacobian;
+            const std::vector<double>& d = state.distances;
             const int samples = static_cast<int>(d.size());
             const int smoothRows =
                 std::max(0, torsionBegin - 2) + std::max(0, count - torsionBegin - 2);
@@ -310,18 +314,10 @@ public:
                 break;
             }
             if (!fresh) {
-                // Pose directions at the current optimum, for the projection.
-                try {
-                    m_builder.build(foldOf(y), {}, m_shape);
-                } catch (const Error&) {
-                    break;
-                }
-                gap.reset(m_shape, m_builder.pattern().segmentCount(), m_options.pose.gapSamples,
-                          m_options.pose.definition);
-                gap.evaluate(current.reduced, &poseJacobian);
-                const std::vector<double> base = gap.distances();
+                // The distances and pose directions at the current optimum, as measured.
+                const std::vector<double>& base = current.distances;
                 const int samples = static_cast<int>(base.size());
-                const Eigen::MatrixXd poseDirections = poseJacobian;  // K × 4
+                const Eigen::MatrixXd& poseDirections = current.poseJacobian;
                 jacobian.setZero(current.residual.size(), count);
                 const double scale = 1.0 / std::sqrt(static_cast<double>(samples));
                 for (int j = 0; j < count; ++j) {
@@ -747,17 +743,24 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
         locals[static_cast<std::size_t>(k)] =
             searchLocally(problem, starts[static_cast<std::size_t>(k)], searchOptions, cancel);
     });
-    // The start's own cost, measured like every candidate: the reference the result must beat.
-    try {
-        reference.evaluate(x0);
-    } catch (const nlopt::forced_stop&) {
+    // The start's own cost, measured like every candidate: the reference the result must beat
+    // (a local search from the start measured it first; otherwise it is measured here).
+    const auto fromStart = std::find(starts.begin(), starts.end(), x0);
+    if (fromStart == starts.end()) {
+        try {
+            reference.evaluate(x0);
+        } catch (const nlopt::forced_stop&) {
+        }
     }
-    const Candidate startBest = reference.best();
+    const Candidate startBest =
+        fromStart == starts.end()
+            ? reference.best()
+            : locals[static_cast<std::size_t>(fromStart - starts.begin())].startBest;
     const double startCost = startBest.total();
     result.gapBefore = startBest.gap;
     result.maxGapBefore = startBest.maxGap;
     std::size_t winner = 0;
-    int evaluations = 1;
+    int evaluations = reference.evaluations();
     for (std::size_t k = 0; k < locals.size(); ++k) {
         evaluations += locals[k].evaluations;
         result.leastSquaresBuilds += locals[k].leastSquaresBuilds;
