@@ -48,21 +48,22 @@ const char* const kUsageText =
     "                                 of frame K (a number, or a key frame's name), each with the\n"
     "                                 pose the motion gives it; --detail adds the gap at every\n"
     "                                 sample, each crossing and each colliding face pair; faces\n"
-    "                                 piercing each other by less than --contact-tolerance (e.g.\n"
-    "                                 the paper's thickness; default 1e-6 mm) count as touching\n"
+    "                                 piercing each other by less than --contact-tolerance\n"
+    "                                 (default: the project's paper thickness) count as touching\n"
     "  optimize-pose FILE [--frame K] [--apex-on-axis] [--material-gap] [--samples N]\n"
     "                [-o OUT]         optimise the segment pose of key frame K (default: every\n"
     "                                 key frame) to close the gaps (the paper's metric, or the\n"
     "                                 distance of the same point of paper seen from both\n"
     "                                 segments); writes the project back to FILE, or to OUT\n"
     "  optimize-motion FILE [--tolerance MM] [--max-tolerance MM] [--max-key-frames N]\n"
-    "                  [--evaluations N] [--contact-tolerance MM] [-o OUT]\n"
+    "                  [--evaluations N] [--contact-tolerance MM] [--material-gap] [-o OUT]\n"
     "                                 generate the motion from the flat and the final key frame:\n"
     "                                 key frames with optimised shapes are added where frames\n"
     "                                 exceed the mean gap (default 0.25 mm) or the largest gap\n"
     "                                 (1 mm), have invalid rulings or collide (deeper than the\n"
-    "                                 contact tolerance, default 0.1 mm: the paper's thickness),\n"
-    "                                 all checked at the export sampling; writes FILE back, or\n"
+    "                                 contact tolerance, default: the paper's thickness),\n"
+    "                                 all checked at the export sampling (--material-gap: the\n"
+    "                                 tolerances judge the material gap); writes FILE back, or\n"
     "                                 OUT; exit code 1 when the tolerances are not reached\n"
     "  add-keyframe FILE --frame K [-o OUT]\n"
     "                                 turn interpolated frame K into a key frame (its shape and\n"
@@ -117,7 +118,7 @@ struct Options {
     bool detail = false;
     bool apexOnAxis = false;
     bool materialGap = false;
-    double contactTolerance = CollisionOptions{}.contactTolerance;
+    std::optional<double> contactTolerance;  // the project's paper thickness when not given
     // Printed crease pattern and charts.
     std::optional<std::string> page;
     std::optional<double> margin, overlap;
@@ -129,7 +130,6 @@ struct Options {
     // Motion generation.
     std::optional<double> tolerance, maxTolerance;
     std::optional<int> maxKeyFrames, evaluations;
-    bool contactToleranceGiven = false;
     // Animations.
     std::optional<std::string> resolution;
     std::optional<double> fps;
@@ -195,7 +195,6 @@ Options parse(const std::vector<std::string>& arguments) {
             options.apexOnAxis = true;
         } else if (a == "--contact-tolerance") {
             options.contactTolerance = parseLength(value(), a);
-            options.contactToleranceGiven = true;
         } else if (a == "--tolerance") {
             options.tolerance = parseLength(value(), a);
         } else if (a == "--max-tolerance") {
@@ -344,6 +343,15 @@ Sampling samplingFor(const Project& project, const Options& options) {
     return sampling;
 }
 
+// The key-frame name column of the tables: wide enough for the longest name.
+int keyNameWidth(const Project& project) {
+    std::size_t width = 10;
+    for (const KeyFrame& key : project.keyFrames) {
+        width = std::max(width, key.name.size() + 1);
+    }
+    return static_cast<int>(width);
+}
+
 int info(const Options& options, std::ostream& out) {
     const Project project = loadProject(options.file);
     const CreasePattern pattern(project.pattern, project.exportSampling.curveSegments);
@@ -370,7 +378,7 @@ int info(const Options& options, std::ostream& out) {
         << interpolationName(project.motion.interpolation) << " interpolation, pose "
         << (project.motion.optimisePoseEveryFrame ? "re-optimised in every frame"
                                                   : "interpolated between key frames")
-        << '\n';
+        << ", paper " << project.motion.paperThickness << " mm thick\n";
     out << "Key frames   " << project.keyFrames.size() << '\n';
     for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
         const KeyFrame& key = project.keyFrames[k];
@@ -379,10 +387,10 @@ int info(const Options& options, std::ostream& out) {
             low = std::min(low, rho * kDegrees);
             high = std::max(high, rho * kDegrees);
         }
-        out << "  " << k << "  " << std::left << std::setw(10) << key.name << std::right
-            << " frame " << std::setw(4) << key.frame << "  fold " << low << " .. " << high
-            << " deg  (" << key.fold.foldAngle.size() << " fold, " << key.fold.torsion.size()
-            << " torsion control values)\n";
+        out << "  " << k << "  " << std::left << std::setw(keyNameWidth(project)) << key.name
+            << std::right << " frame " << std::setw(4) << key.frame << "  fold " << low << " .. "
+            << high << " deg  (" << key.fold.foldAngle.size() << " fold, "
+            << key.fold.torsion.size() << " torsion control values)\n";
     }
     return kOk;
 }
@@ -481,7 +489,7 @@ int evaluate(const Options& options, std::ostream& out) {
     const std::vector<int> frames = selectedFrames(project, options);
     MotionEvaluationOptions evaluation;
     evaluation.sampling = sampling;
-    evaluation.collisions.contactTolerance = options.contactTolerance;
+    evaluation.contactTolerance = options.contactTolerance;
     evaluation.onlyFrames = frames;
     MotionEvaluator evaluator;
     const MotionEvaluationReport report = evaluator.evaluate(project, evaluation);
@@ -490,14 +498,16 @@ int evaluate(const Options& options, std::ostream& out) {
         out << "n = " << sampling.creaseSamples << " crease samples, K = " << sampling.gapSamples
             << " gap samples; " << frames.size() << " of " << project.motion.frameCount
             << " frames, " << interpolationName(project.motion.interpolation) << ", pose "
-            << (project.motion.optimisePoseEveryFrame ? "re-optimised" : "interpolated") << " ("
+            << (project.motion.optimisePoseEveryFrame ? "re-optimised" : "interpolated")
+            << ", contact below "
+            << options.contactTolerance.value_or(project.motion.paperThickness) << " mm ("
             << std::fixed << std::setprecision(3) << report.seconds << " s)\n"
             << std::defaultfloat << std::setprecision(6);
-        out << std::left << std::setw(6) << "frame" << std::setw(10) << "key frame" << std::right
-            << std::setw(13) << "flatness mm" << std::setw(14) << "angle sum deg" << std::setw(13)
-            << "isometry mm" << std::setw(10) << "crossings" << std::setw(12) << "gap mean mm"
-            << std::setw(11) << "gap max mm" << std::setw(11) << "collisions" << std::setw(10)
-            << "depth mm"
+        out << std::left << std::setw(6) << "frame" << std::setw(keyNameWidth(project))
+            << "key frame" << std::right << std::setw(13) << "flatness mm" << std::setw(14)
+            << "angle sum deg" << std::setw(13) << "isometry mm" << std::setw(10) << "crossings"
+            << std::setw(12) << "gap mean mm" << std::setw(11) << "gap max mm" << std::setw(11)
+            << "collisions" << std::setw(10) << "depth mm"
             << "  valid\n";
     }
     for (int f : frames) {
@@ -508,7 +518,7 @@ int evaluate(const Options& options, std::ostream& out) {
             continue;
         }
         const int key = result.state.keyIndex;
-        out << std::left << std::setw(6) << f << std::setw(10)
+        out << std::left << std::setw(6) << f << std::setw(keyNameWidth(project))
             << (key >= 0 ? project.keyFrames[key].name : "") << std::right << std::scientific
             << std::setprecision(2) << std::setw(13) << e.metrics.flatnessMax << std::setw(14)
             << e.metrics.angleSumErrorMax << std::setw(13) << e.metrics.isometryMax
@@ -551,9 +561,8 @@ int optimizeMotion(const Options& options, std::ostream& out) {
     generation.maxGapTolerance = options.maxTolerance.value_or(generation.maxGapTolerance);
     generation.maxKeyFrames = options.maxKeyFrames.value_or(generation.maxKeyFrames);
     generation.shape.maxEvaluations = options.evaluations.value_or(generation.shape.maxEvaluations);
-    if (options.contactToleranceGiven) {
-        generation.contactTolerance = options.contactTolerance;
-    }
+    generation.contactTolerance = options.contactTolerance;
+    generation.gap = options.materialGap ? GapDefinition::Material : GapDefinition::PointToPolyline;
     const std::string target = projectTarget(options);
     const MotionGeneration result = generateMotion(
         project, generation, nullptr, [&out](const std::string& stage) { out << stage << '\n'; });
@@ -600,10 +609,10 @@ int optimizePose(const Options& options, std::ostream& out) {
     out << "n = " << sampling.creaseSamples << " crease samples, K = " << sampling.gapSamples
         << (options.materialGap ? " material" : "") << " gap samples"
         << (options.apexOnAxis ? ", apex held on the axis" : "") << '\n';
-    out << std::left << std::setw(4) << "#" << std::setw(10) << "key frame" << std::right
-        << std::setw(13) << "gap before" << std::setw(12) << "gap after" << std::setw(11)
-        << "max after" << std::setw(12) << "apex-axis" << std::setw(7) << "iter" << std::setw(9)
-        << "ms"
+    out << std::left << std::setw(4) << "#" << std::setw(keyNameWidth(project)) << "key frame"
+        << std::right << std::setw(13) << "gap before" << std::setw(12) << "gap after"
+        << std::setw(11) << "max after" << std::setw(12) << "apex-axis" << std::setw(7) << "iter"
+        << std::setw(9) << "ms"
         << "  start / stop\n";
     for (int index : selectedKeyFrames(project, options)) {
         KeyFrame& key = project.keyFrames[index];
@@ -614,8 +623,8 @@ int optimizePose(const Options& options, std::ostream& out) {
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin)
                 .count();
         key.pose = result.pose;
-        out << std::left << std::setw(4) << index << std::setw(10) << key.name << std::right
-            << std::fixed << std::setprecision(4) << std::setw(13) << result.gapBefore
+        out << std::left << std::setw(4) << index << std::setw(keyNameWidth(project)) << key.name
+            << std::right << std::fixed << std::setprecision(4) << std::setw(13) << result.gapBefore
             << std::setw(12) << result.gapAfter << std::setw(11) << result.maxGapAfter
             << std::setw(12) << result.apexAxisDistance << std::setw(7) << result.iterations
             << std::setprecision(1) << std::setw(9) << milliseconds << "  "

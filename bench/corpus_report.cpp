@@ -67,7 +67,7 @@ Row run(const CorpusDesign& design, const MotionGenerationOptions& options, int 
     MotionEvaluator evaluator;
     MotionEvaluationOptions evaluation;
     evaluation.sampling = project.exportSampling;
-    evaluation.collisions.contactTolerance = options.contactTolerance;
+    evaluation.contactTolerance = options.contactTolerance;  // unset: the design's paper
     evaluation.threads = 1;
     evaluator.evaluate(generated.project, evaluation);
     for (const FrameResult& frame : evaluator.frames()) {

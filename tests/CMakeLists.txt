@@ -16,7 +16,10 @@ target_link_libraries(rotafold_test_support PUBLIC rotafold::core GTest::gtest
 target_compile_definitions(rotafold_test_support PUBLIC
     ROTAFOLD_TEST_DATA_DIR="${ROTAFOLD_TEST_DATA_DIR}"
     ROTAFOLD_EXAMPLES_DIR="${ROTAFOLD_EXAMPLES_DIR}"
-    ROTAFOLD_EXAMPLE_FILE="${ROTAFOLD_EXAMPLES_DIR}/origami-sphere-6.rfold")
+    ROTAFOLD_EXAMPLE_FILE="${ROTAFOLD_EXAMPLES_DIR}/origami-sphere-6.rfold"
+    # The sphere with the hand-made motion the bundled example had before issue 19: a fixed
+    # fixture (8 key frames "flat", "dome", …, "closed") for the tests of editing and export.
+    ROTAFOLD_HANDMADE_SPHERE_FILE="${ROTAFOLD_TEST_DATA_DIR}/origami-sphere-6-handmade.rfold")
 
 add_executable(rotafold_core_tests
     core/pchip_test.cpp

@@ -1,5 +1,6 @@
 #include "rotafold/error.h"
 
+#include <charconv>
 #include <sstream>
 
 namespace rotafold {
@@ -14,6 +15,12 @@ std::string describe(const std::string& source, const std::string& field,
     return text + message;
 }
 }  // namespace
+
+std::string formatNumber(double value) {
+    char text[32];
+    const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+    return std::string(text, end);
+}
 
 FileFormatError::FileFormatError(std::string source, std::string field, const std::string& message)
     : Error(describe(source, field, message)),

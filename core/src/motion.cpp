@@ -149,6 +149,10 @@ void MotionEvaluationOptions::validate() const {
     sampling.validate();
     pose.validate();
     collisions.validate();
+    if (contactTolerance && !(*contactTolerance >= 0.0 && std::isfinite(*contactTolerance))) {
+        throw InvalidInputError("the contact tolerance must be a length of 0 mm or more (got " +
+                                formatNumber(*contactTolerance) + ")");
+    }
     for (int frame : onlyFrames) {
         if (frame < 0 || frame > kMaxFrameCount) {
             throw InvalidInputError("there is no frame " + std::to_string(frame) + " to evaluate");
@@ -252,7 +256,7 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
     context->sampling = options.sampling;
     context->optimisePose = options.optimisePose.value_or(project.motion.optimisePoseEveryFrame);
     context->measureCollisions = options.measureCollisions;
-    context->contactTolerance = options.collisions.contactTolerance;
+    context->contactTolerance = options.contactTolerance.value_or(project.motion.paperThickness);
     context->touchTolerance = options.collisions.touchTolerance;
     context->pose = options.pose;
     context->pose.gapSamples = options.sampling.gapSamples;
@@ -369,6 +373,8 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
     total = done.load() + static_cast<int>(pending.size());
     const int segments = project.pattern.segmentCount;
     const int gapSamples = options.sampling.gapSamples;
+    CollisionOptions collisionOptions = options.collisions;
+    collisionOptions.contactTolerance = m_context->contactTolerance;
     std::vector<PoseOptimizer> optimizers;
     for (int w = 0; w < threads; ++w) {
         optimizers.emplace_back(m_context->pose);
@@ -396,7 +402,7 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
                                                 GapDefinition::Material);
             evaluation.collisions =
                 m_context->measureCollisions
-                    ? findCollisions(evaluation.shape, result.pose, segments, options.collisions)
+                    ? findCollisions(evaluation.shape, result.pose, segments, collisionOptions)
                     : CollisionReport{};
             result.state = state;
             result.cubicRejected = rejected[f] != 0;

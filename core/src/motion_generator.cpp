@@ -41,19 +41,25 @@ double meanOf(const std::vector<double>& values) {
     return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
 }
 
+// The gap the tolerances judge: the paper's metric or the material gap (the option).
+const GapMetrics& judgedGap(const FrameEvaluation& e, const MotionGenerationOptions& options) {
+    return options.gap == GapDefinition::Material ? e.materialGap : e.gap;
+}
+
 Violation violation(const FrameResult& frame, const MotionGenerationOptions& options) {
     const FrameEvaluation& e = frame.evaluation;
     if (!frame.valid()) {
         return {3, 10.0 + 0.1 * e.metrics.rulingCrossingCount(), "rulings"};
     }
     if (!e.collisions.empty()) {
-        const double depth = options.contactTolerance > 0.0
-                                 ? e.collisions.maxDepth / options.contactTolerance
-                                 : 1.0 + e.collisions.maxDepth;
+        const double contact = options.contactTolerance.value_or(0.0);
+        const double depth =
+            contact > 0.0 ? e.collisions.maxDepth / contact : 1.0 + e.collisions.maxDepth;
         return {2, 1.0 + depth, "collisions"};
     }
-    const double mean = e.gap.mean / options.meanGapTolerance;
-    const double max = e.gap.max / options.maxGapTolerance;
+    const GapMetrics& gap = judgedGap(e, options);
+    const double mean = gap.mean / options.meanGapTolerance;
+    const double max = gap.max / options.maxGapTolerance;
     if (mean <= 1.0 && max <= 1.0) {
         return {};
     }
@@ -70,7 +76,7 @@ void MotionGenerationOptions::validate() const {
     if (maxKeyFrames < 2) {
         throw InvalidInputError("a motion needs at least 2 key frames (flat and final)");
     }
-    if (!(contactTolerance >= 0.0 && std::isfinite(contactTolerance))) {
+    if (contactTolerance && !(*contactTolerance >= 0.0 && std::isfinite(*contactTolerance))) {
         throw InvalidInputError("the contact tolerance must be 0 mm or more");
     }
     if (finalGlobalSamples < 0 || keyGlobalSamples < 0 || finalLocalStarts < 1 ||
@@ -108,7 +114,8 @@ std::string MotionGeneration::summary() const {
     std::ostringstream out;
     out.precision(4);
     out << project.keyFrames.size() << " key frames (" << steps.size() << " added, "
-        << removedKeyFrames.size() << " removed again); worst mean gap " << worstMeanGap
+        << removedKeyFrames.size() << " removed again); worst mean "
+        << (gap == GapDefinition::Material ? "material gap " : "gap ") << worstMeanGap
         << " mm (frame " << worstMeanGapFrame << "), worst max gap " << worstMaxGap << " mm, "
         << invalidFrames << " invalid and " << collidingFrames << " colliding frame(s); " << seconds
         << " s; " << toString(stop);
@@ -124,11 +131,13 @@ std::string MotionGeneration::summary() const {
     return out.str();
 }
 
-MotionGeneration generateMotion(const Project& project, const MotionGenerationOptions& options,
+MotionGeneration generateMotion(const Project& project, const MotionGenerationOptions& requested,
                                 const std::atomic<bool>* cancel,
                                 const std::function<void(const std::string&)>& report) {
-    options.validate();
+    requested.validate();
     project.validate();
+    MotionGenerationOptions options = requested;
+    options.contactTolerance = requested.contactTolerance.value_or(project.motion.paperThickness);
     if (project.keyFrames.size() < 2) {
         throw InvalidInputError("the motion needs its flat and its final key frame to start from");
     }
@@ -140,6 +149,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     };
     auto cancelled = [&] { return cancel && cancel->load(); };
     MotionGeneration result;
+    result.gap = options.gap;
     Project& motion = result.project;
     motion = project;
     if (options.fromFlatAndFinal) {
@@ -161,7 +171,8 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             options.progress(std::min(done, total - 1), total);
         };
     }
-    shapeOptions.collisions.contactTolerance = options.contactTolerance;
+    shapeOptions.collisions.contactTolerance = *options.contactTolerance;
+    shapeOptions.pose.definition = options.gap;
     shapeOptions.pose.gapSamples = motion.editSampling.gapSamples;  // as the frames are measured
 
     MotionEvaluationOptions evaluation;
@@ -169,7 +180,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     // there: coarse meshes miss collisions between faces that the fine one has.
     evaluation.sampling =
         options.verifyAtExportSampling ? motion.exportSampling : motion.editSampling;
-    evaluation.collisions.contactTolerance = options.contactTolerance;
+    evaluation.contactTolerance = options.contactTolerance;
     evaluation.threads = options.threads;
     auto worstFrame = [&](const MotionEvaluator& evaluator, Violation& worst) {
         int frame = -1;
@@ -261,7 +272,10 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         const int maxSamples = framesBetween ? 12 : 0;  // frames checked for rulings per side
         constexpr int kMaxCollisionSamples = 6;         // of which checked for collisions
         SegmentShape between;
-        PoseOptimizer intervalPoses(shapeOptions.pose);
+        // Posed as the evaluation poses interpolated frames: by the paper's metric.
+        PoseOptimizerOptions framePose = shapeOptions.pose;
+        framePose.definition = GapDefinition::PointToPolyline;
+        PoseOptimizer intervalPoses(framePose);
         double penalty = 0.0;
         auto check = [&](const FoldParameters& fold, const BuildOptions& build) {
             try {
@@ -576,7 +590,8 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         motion.keyFrames.insert(motion.keyFrames.begin() + motion.keyFrameInsertionIndex(frame),
                                 key);
         lastAddedFrame = frame;
-        result.steps.push_back({frame, start.evaluation.gap.mean, shape.gapAfter, worst.why});
+        result.steps.push_back(
+            {frame, judgedGap(start.evaluation, options).mean, shape.gapAfter, worst.why});
         if (shape.stopReason == ShapeStopReason::NoImprovement && worst.why != "gap" &&
             worst.why != "max gap") {
             // Even as a key frame of its own the frame stays broken: more keys will not help.
@@ -619,11 +634,12 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         if (v.severity > 0.0) {
             misses.emplace_back(v, f);
         }
-        if (r.evaluation.gap.mean > result.worstMeanGap) {
-            result.worstMeanGap = r.evaluation.gap.mean;
+        const GapMetrics& gap = judgedGap(r.evaluation, options);
+        if (gap.mean > result.worstMeanGap) {
+            result.worstMeanGap = gap.mean;
             result.worstMeanGapFrame = f;
         }
-        result.worstMaxGap = std::max(result.worstMaxGap, r.evaluation.gap.max);
+        result.worstMaxGap = std::max(result.worstMaxGap, gap.max);
         result.invalidFrames += r.valid() ? 0 : 1;
         result.collidingFrames += r.evaluation.collisions.empty() ? 0 : 1;
     }
@@ -631,7 +647,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
                      [](const auto& a, const auto& b) { return a.first.worseThan(b.first); });
     for (const auto& [v, f] : misses) {
         const FrameEvaluation& e = evaluator.frames()[f].evaluation;
-        result.misses.push_back({f, v.why, e.gap.mean, e.gap.max,
+        result.misses.push_back({f, v.why, judgedGap(e, options).mean, judgedGap(e, options).max,
                                  e.collisions.empty() ? 0.0 : e.collisions.maxDepth,
                                  e.metrics.rulingCrossingCount()});
     }

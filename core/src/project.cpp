@@ -21,6 +21,11 @@ void Project::validateMotion() const {
                                 std::to_string(kMaxFrameCount) + " frames (got " +
                                 std::to_string(motion.frameCount) + ")");
     }
+    if (!(motion.paperThickness >= 0.0 && motion.paperThickness <= kMaxPaperThickness)) {
+        throw InvalidInputError("the paper thickness must be between 0 and " +
+                                formatNumber(kMaxPaperThickness) + " mm (got " +
+                                formatNumber(motion.paperThickness) + ")");
+    }
     if (keyFrames.empty()) {
         throw InvalidInputError("a project needs at least one key frame");
     }

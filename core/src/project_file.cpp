@@ -237,6 +237,14 @@ MotionSettings readMotion(const FieldReader& reader, const json& object) {
         }
         motion.optimisePoseEveryFrame = v->get<bool>();
     }
+    if (const json* v = reader.optionalMember(object, "paper_thickness_mm")) {
+        motion.paperThickness = reader.number(*v, path + "/paper_thickness_mm");
+        if (!(motion.paperThickness >= 0.0 && motion.paperThickness <= kMaxPaperThickness)) {
+            reader.fail(path + "/paper_thickness_mm",
+                        "must be between 0 and " + formatNumber(kMaxPaperThickness) + " mm (got " +
+                            formatNumber(motion.paperThickness) + ")");
+        }
+    }
     return motion;
 }
 
@@ -425,7 +433,8 @@ std::string serializeProject(const Project& project) {
          nlohmann::ordered_json{
              {"frame_count", project.motion.frameCount},
              {"interpolation", interpolationName(project.motion.interpolation)},
-             {"optimise_pose_every_frame", project.motion.optimisePoseEveryFrame}}},
+             {"optimise_pose_every_frame", project.motion.optimisePoseEveryFrame},
+             {"paper_thickness_mm", project.motion.paperThickness}}},
         {"key_frames", keys}};
     return root.dump(2) + "\n";
 }

@@ -30,7 +30,7 @@ Result run(std::vector<std::string> arguments) {
     return result;
 }
 
-const std::string kExample = test::examplePath("origami-sphere-6.rfold");
+const std::string kExample = test::handMadeSpherePath();
 
 fs::path scratch(const std::string& name) {
     const fs::path dir =
@@ -52,6 +52,33 @@ TEST(Cli, InfoDescribesTheProject) {
     EXPECT_NE(r.out.find("Motion       120 frames, linear"), std::string::npos);
     EXPECT_NE(r.out.find("closed"), std::string::npos);
     EXPECT_NE(r.out.find("174.7405992"), std::string::npos);
+}
+
+// Issue 19: the flagship example is a generated, checked motion. At its export sampling and its
+// paper thickness (0.1 mm) no frame collides or has crossing rulings, and every frame is within
+// the generator's default gap tolerances; its key frames are named by what they do.
+TEST(Cli, TheBundledSphereFoldsWithoutCollisionsOrCrossingsInAnyFrame) {
+    const std::string flagship = test::examplePath("origami-sphere-6.rfold");
+    const Result r = run({"evaluate", flagship, "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto all = nlohmann::json::parse(r.out);
+    ASSERT_EQ(all.size(), 120u);
+    for (const auto& frame : all) {
+        EXPECT_EQ(frame["crease_samples"], 161);
+        EXPECT_EQ(frame["collisions"]["model_pairs"], 0) << frame["frame"];
+        EXPECT_EQ(frame["ruling_crossings"], 0) << frame["frame"];
+        EXPECT_TRUE(frame["valid"].get<bool>()) << frame["frame"];
+        EXPECT_LE(frame["gap_mean_mm"].get<double>(), 0.25) << frame["frame"];
+        EXPECT_LE(frame["gap_max_mm"].get<double>(), 1.0) << frame["frame"];
+    }
+    const Project project = readProjectFile(flagship);
+    EXPECT_LE(project.keyFrames.size(), 8u);
+    for (const KeyFrame& key : project.keyFrames) {
+        EXPECT_FALSE(key.name.empty() || key.name.rfind("frame ", 0) == 0) << key.name;
+    }
+    // The table says which contact it judged at.
+    EXPECT_NE(run({"evaluate", flagship, "--frame", "closed"}).out.find("contact below 0.1 mm"),
+              std::string::npos);
 }
 
 TEST(Cli, EvaluateCoversEveryFrameOfTheMotion) {

@@ -151,7 +151,7 @@ std::set<std::tuple<int, int, int, int>> bruteForcePairs(const SegmentShape& sha
 
 class ExampleCollisions : public ::testing::Test {
 protected:
-    void SetUp() override { project = readProjectFile(ROTAFOLD_EXAMPLE_FILE); }
+    void SetUp() override { project = readProjectFile(ROTAFOLD_HANDMADE_SPHERE_FILE); }
     int frame(const std::string& name) const {
         for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
             if (project.keyFrames[k].name == name) {

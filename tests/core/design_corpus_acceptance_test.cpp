@@ -28,6 +28,7 @@ namespace {
 // generator reaches 9 today (7 before issue 19's work); the floor leaves one design's worth of
 // room for round-off differences between machines (docs/dev/TESTING.md has the table).
 constexpr int kRequiredPasses = 8;
+constexpr double kPaperThickness = 0.1;  // contact, not collision, below this depth [mm]
 
 struct Outcome {
     bool pass = false;
@@ -46,7 +47,7 @@ Outcome generateAndMeasure(const CorpusDesign& design) {
     MotionEvaluator evaluator;
     MotionEvaluationOptions evaluation;
     evaluation.sampling = motion.exportSampling;
-    evaluation.collisions.contactTolerance = options.contactTolerance;
+    evaluation.contactTolerance = kPaperThickness;
     evaluation.threads = 1;
     evaluator.evaluate(motion, evaluation);
     for (const FrameResult& frame : evaluator.frames()) {

@@ -132,7 +132,7 @@ TEST(FoldExport, AnimationFollowsTheSpecAndImportsAsItsProject) {
 }
 
 TEST(FoldExport, KeyFramesOfTheExampleFollowTheSpecAndImport) {
-    const Project example = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
+    const Project example = readProjectFile(test::handMadeSpherePath());
     ExportOptions options = keyFrames(example);
     options.sampling = test::samplingWith(41);
     const std::string text = exportFold(example, options);

@@ -33,7 +33,7 @@ Worst measure(const Project& project) {
     MotionEvaluator evaluator;
     MotionEvaluationOptions options;
     options.sampling = project.exportSampling;
-    options.collisions.contactTolerance = kPaperThickness;
+    options.contactTolerance = kPaperThickness;
     evaluator.evaluate(project, options);
     Worst worst;
     for (const FrameResult& frame : evaluator.frames()) {
@@ -61,7 +61,8 @@ TEST_P(GeneratedMotion, MeetsTheGapRulingAndCollisionTargetsInEveryFrame) {
     MotionGenerationOptions options;  // the defaults are the targets
     ASSERT_DOUBLE_EQ(options.meanGapTolerance, kMeanGapTolerance);
     ASSERT_DOUBLE_EQ(options.maxGapTolerance, kMaxGapTolerance);
-    ASSERT_DOUBLE_EQ(options.contactTolerance, kPaperThickness);
+    ASSERT_FALSE(options.contactTolerance.has_value());  // the project's paper thickness
+    ASSERT_DOUBLE_EQ(design.motion.paperThickness, kPaperThickness);
     ASSERT_EQ(options.maxKeyFrames, static_cast<int>(kMaxKeyFrames));
     const MotionGeneration generated = generateMotion(design, options);
     std::cout << GetParam() << ": " << generated.summary() << '\n';

@@ -18,7 +18,7 @@ namespace rotafold {
 namespace {
 
 Project example() {
-    return readProjectFile(test::examplePath("origami-sphere-6.rfold"));
+    return readProjectFile(test::handMadeSpherePath());
 }
 
 double worstMeanGap(const Project& project) {
@@ -154,6 +154,51 @@ TEST(MotionGenerator, AMotionThatMissesNamesTheFramesThatMissWorstFirst) {
         << result.summary();
 }
 
+TEST(MotionGenerator, TheMaterialGapCanBeWhatTheTolerancesJudge) {
+    MotionGenerationOptions options;
+    options.maxKeyFrames = 2;  // the interpolated flat → final motion, judged two ways
+    options.optimiseFinal = false;
+    const MotionGeneration paper = generateMotion(example(), options);
+    options.gap = GapDefinition::Material;
+    const MotionGeneration material = generateMotion(example(), options);
+    EXPECT_EQ(material.gap, GapDefinition::Material);
+    EXPECT_EQ(material.project, paper.project);  // nothing added: the same frames
+
+    // Measured independently: the judged gap is the material one, never below the paper's.
+    MotionEvaluator evaluator;
+    MotionEvaluationOptions evaluation;
+    evaluation.sampling = material.project.exportSampling;
+    evaluator.evaluate(material.project, evaluation);
+    double worstMaterial = 0.0, worstPaper = 0.0;
+    for (const FrameResult& frame : evaluator.frames()) {
+        worstMaterial = std::max(worstMaterial, frame.evaluation.materialGap.mean);
+        worstPaper = std::max(worstPaper, frame.evaluation.gap.mean);
+    }
+    EXPECT_NEAR(material.worstMeanGap, worstMaterial, 1e-9);
+    EXPECT_NEAR(paper.worstMeanGap, worstPaper, 1e-9);
+    EXPECT_GT(material.worstMeanGap, paper.worstMeanGap);
+    EXPECT_GE(material.misses.size(), paper.misses.size());
+    EXPECT_NE(material.summary().find("worst mean material gap"), std::string::npos)
+        << material.summary();
+}
+
+TEST(MotionGenerator, CollisionsAreJudgedAtTheProjectsPaperThicknessUnlessOverridden) {
+    MotionGenerationOptions options;
+    options.maxKeyFrames = 2;
+    options.optimiseFinal = false;
+    Project thin = example();
+    thin.motion.paperThickness = 0.0;
+    Project thick = example();
+    thick.motion.paperThickness = 5.0;  // deeper than anything the hand-made motion reaches
+    const MotionGeneration onThin = generateMotion(thin, options);
+    const MotionGeneration onThick = generateMotion(thick, options);
+    EXPECT_GT(onThin.collidingFrames, 0);
+    EXPECT_EQ(onThick.collidingFrames, 0);
+    EXPECT_EQ(onThick.project.motion.paperThickness, 5.0);  // the project keeps its own
+    options.contactTolerance = 0.0;                         // an explicit tolerance wins
+    EXPECT_EQ(generateMotion(thick, options).collidingFrames, onThin.collidingFrames);
+}
+
 TEST(MotionGenerator, RefusesBadOptions) {
     MotionGenerationOptions options;
     options.meanGapTolerance = 0.0;
@@ -169,6 +214,9 @@ TEST(MotionGenerator, RefusesBadOptions) {
     EXPECT_THROW(options.validate(), InvalidInputError);
     options = {};
     options.threads = -1;
+    EXPECT_THROW(options.validate(), InvalidInputError);
+    options = {};
+    options.contactTolerance = -0.1;
     EXPECT_THROW(options.validate(), InvalidInputError);
     Project single = example();
     single.keyFrames.resize(1);

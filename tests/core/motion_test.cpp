@@ -15,7 +15,7 @@ namespace rotafold {
 namespace {
 
 const Project& example() {
-    static const Project project = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
+    static const Project project = readProjectFile(test::handMadeSpherePath());
     return project;
 }
 

@@ -222,7 +222,7 @@ INSTANTIATE_TEST_SUITE_P(Reference, ReferenceOptimum,
 // The bundled example's key frames, starting from its stored pose perturbed by up to 10° and
 // 10 mm, with only the perturbed pose to start from.
 TEST(PoseOptimizer, ReturnsToTheReferenceGapsFromPerturbedPoses) {
-    const Project project = readProjectFile(ROTAFOLD_EXAMPLE_FILE);
+    const Project project = readProjectFile(ROTAFOLD_HANDMADE_SPHERE_FILE);
     const SegmentBuilder builder = makeBuilder(project, project.exportSampling);
     PoseOptimizerOptions options = unhurried();
     options.tryAllStarts = false;
@@ -386,7 +386,7 @@ TEST(PoseOptimizer, ConstantFoldFamilyBothBranches) {
 // optimum again. Same optimum as the given start alone, at well under the 2.8 times its
 // evaluations that following every start took (the bundled motion, every interpolated frame).
 TEST(PoseOptimizer, StartsSharingABasinArePolishedOnce) {
-    const Project project = readProjectFile(ROTAFOLD_EXAMPLE_FILE);
+    const Project project = readProjectFile(ROTAFOLD_HANDMADE_SPHERE_FILE);
     MotionEvaluationOptions options;
     options.sampling = project.editSampling;
     options.measureCollisions = false;

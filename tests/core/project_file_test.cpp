@@ -95,6 +95,7 @@ TEST(ProjectFile, RoundTripIsExact) {
     odd.pattern.rim = RimShape::Arc;
     odd.motion.interpolation = Interpolation::MonotoneCubic;
     odd.motion.optimisePoseEveryFrame = false;
+    odd.motion.paperThickness = 0.3;
     EXPECT_EQ(parseProject(serializeProject(odd)), odd);
 }
 

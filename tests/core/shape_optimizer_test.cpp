@@ -25,7 +25,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 class ShapeOptimizerTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        project = new Project(readProjectFile(test::examplePath("origami-sphere-6.rfold")));
+        project = new Project(readProjectFile(test::handMadeSpherePath()));
         search = new SegmentBuilder(makeBuilder(*project, test::samplingWith(41)));
         verification = new SegmentBuilder(makeBuilder(*project, test::samplingWith(81)));
         MotionEvaluator evaluator;

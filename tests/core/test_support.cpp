@@ -53,6 +53,10 @@ std::string examplePath(const std::string& name) {
     return std::string(ROTAFOLD_EXAMPLES_DIR) + "/" + name;
 }
 
+std::string handMadeSpherePath() {
+    return ROTAFOLD_HANDMADE_SPHERE_FILE;
+}
+
 namespace {
 nlohmann::json load(const std::string& path) {
     std::ifstream in(path);

@@ -38,5 +38,8 @@ std::string dataPath(const std::string& relative);
 // Parses a JSON file under tests/data.
 nlohmann::json readJson(const std::string& relative);
 std::string examplePath(const std::string& name);
+// The origami sphere with its hand-made 8-key motion (tests/data), a fixture that stays put
+// while the bundled example's motion is regenerated.
+std::string handMadeSpherePath();
 
 }  // namespace rotafold::test

@@ -55,13 +55,13 @@ Sampling samplingWith41() {
 TEST_F(DocumentTest, OpensTheExampleOnTheFinalKeyFrame) {
     QSignalSpy replaced(&document, &Document::projectReplaced);
     QSignalSpy current(&document, &Document::currentFrameChanged);
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     EXPECT_EQ(replaced.count(), 1);
     EXPECT_EQ(current.count(), 1);
     EXPECT_EQ(document.frameCount(), 120);
     EXPECT_EQ(document.currentFrame(), 119);
     EXPECT_EQ(document.currentKeyFrame(), document.keyFrameCount() - 1);
-    EXPECT_EQ(document.displayName(), "origami-sphere-6.rfold");
+    EXPECT_EQ(document.displayName(), "origami-sphere-6-handmade.rfold");
     EXPECT_FALSE(document.isModified());
     EXPECT_NEAR(document.currentEvaluation().gap.mean, 0.0381, 0.0005);  // n = 41
     // The evaluation the views show carries the collisions and both gap definitions.
@@ -82,7 +82,7 @@ TEST_F(DocumentTest, OpensTheExampleOnTheFinalKeyFrame) {
 }
 
 TEST_F(DocumentTest, OpensAFoldExportAsItsProjectUntitled) {
-    const Project example = readProjectFile(ROTAFOLD_EXAMPLE_FILE);
+    const Project example = readProjectFile(ROTAFOLD_HANDMADE_SPHERE_FILE);
     ExportOptions options;
     options.sampling = samplingWith41();
     options.keyFrames = {0, 7};
@@ -106,7 +106,7 @@ TEST_F(DocumentTest, OpensAFoldExportAsItsProjectUntitled) {
 }
 
 TEST_F(DocumentTest, ABadFileLeavesTheOpenProjectAlone) {
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     const Project before = document.project();
     QSignalSpy replaced(&document, &Document::projectReplaced);
     EXPECT_THROW(document.open(ROTAFOLD_TEST_DATA_DIR "/bad/unknown-version.rfold"),
@@ -117,7 +117,7 @@ TEST_F(DocumentTest, ABadFileLeavesTheOpenProjectAlone) {
 }
 
 TEST_F(DocumentTest, EveryEditIsAnUndoableCommandThatSaysWhatItDid) {
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     const std::string original = text();
     QSignalSpy changed(&document, &Document::keyFrameChanged);
     QSignalSpy modified(&document, &Document::modifiedChanged);
@@ -156,7 +156,7 @@ TEST_F(DocumentTest, EveryEditIsAnUndoableCommandThatSaysWhatItDid) {
 }
 
 TEST_F(DocumentTest, ADragIsOneCommandAndADragBackIsNone) {
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     const std::string original = text();
     const double start = document.project().keyFrames[1].fold.foldAngle[0];
     document.beginGesture();
@@ -187,7 +187,7 @@ TEST_F(DocumentTest, ADragIsOneCommandAndADragBackIsNone) {
 }
 
 TEST_F(DocumentTest, RefusedEditsChangeNothing) {
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     const std::string original = text();
     EXPECT_THROW(document.setFoldAngle(1, 0, 3.2), InvalidInputError);  // beyond 180°
     EXPECT_THROW(document.setFoldAngle(1, 9, 1.0), InvalidInputError);  // no such point
@@ -203,7 +203,7 @@ TEST_F(DocumentTest, RefusedEditsChangeNothing) {
 }
 
 TEST_F(DocumentTest, AddingAFrameAsKeyFrameKeepsItsShapeAndEvaluatedPose) {
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     document.setCurrentFrame(90);
     const FrameResult before = document.currentFrameResult();
     QSignalSpy added(&document, &Document::keyFrameAdded);
@@ -220,7 +220,7 @@ TEST_F(DocumentTest, AddingAFrameAsKeyFrameKeepsItsShapeAndEvaluatedPose) {
 }
 
 TEST_F(DocumentTest, EditingAnInterpolatedFrameInAGestureIsOneUndoStepWithItsNewKeyFrame) {
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     const std::string opened = text();
     document.setCurrentFrame(64);
     ASSERT_EQ(document.currentKeyFrame(), -1);
@@ -246,7 +246,7 @@ TEST_F(DocumentTest, EditingAnInterpolatedFrameInAGestureIsOneUndoStepWithItsNew
 
 TEST_F(DocumentTest, AGeneratedMotionReplacesTheKeyFramesInOneUndoStep) {
     document.setBackgroundEvaluation(false);
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     const std::string opened = text();
     const Project before = document.project();
     // A generated motion as generateMotion returns it: other keys between flat and final.
@@ -280,7 +280,7 @@ TEST_F(DocumentTest, AGeneratedMotionReplacesTheKeyFramesInOneUndoStep) {
 
 TEST_F(DocumentTest, AnOptimisedShapeIsOneUndoStep) {
     document.setBackgroundEvaluation(false);
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     const std::string opened = text();
     document.setCurrentFrame(64);
     const FrameResult& frame = document.currentFrameResult();
@@ -322,7 +322,7 @@ TEST_F(DocumentTest, AnOptimisedShapeIsOneUndoStep) {
 
 TEST_F(DocumentTest, OptimisingPosesIsUndoable) {
     document.setBackgroundEvaluation(false);
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     const std::string opened = text();
     const int dome = document.project().keyFrameAt(60);
     SegmentPose pose = document.project().keyFrames[dome].pose;
@@ -357,8 +357,32 @@ TEST_F(DocumentTest, OptimisingPosesIsUndoable) {
     EXPECT_FALSE(document.project().motion.optimisePoseEveryFrame);
 }
 
+TEST_F(DocumentTest, ThePaperThicknessDecidesWhatCollidesAndIsUndoable) {
+    document.setBackgroundEvaluation(false);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
+    const std::string opened = text();
+    ASSERT_EQ(document.project().motion.paperThickness, 0.1);
+    const double depth = document.currentEvaluation().collisions.maxDepth;  // the closed state
+    ASSERT_GT(depth, 0.1);
+    document.setPaperThickness(depth + 0.01);  // thicker than the deepest crossing
+    EXPECT_TRUE(document.currentEvaluation().collisions.empty());
+    EXPECT_TRUE(document.undoStack()->undoText().startsWith("Set the paper thickness to"));
+    EXPECT_TRUE(document.isModified());
+    document.undoStack()->undo();
+    EXPECT_EQ(text(), opened);
+    EXPECT_NEAR(document.currentEvaluation().collisions.maxDepth, depth, 1e-12);
+    document.undoStack()->redo();
+    EXPECT_EQ(document.project().motion.paperThickness, depth + 0.01);
+    // Nonsense is refused and leaves no trace.
+    const int steps = document.undoStack()->count();
+    EXPECT_THROW(document.setPaperThickness(-0.1), InvalidInputError);
+    EXPECT_THROW(document.setPaperThickness(std::nan("")), InvalidInputError);
+    EXPECT_THROW(document.setPaperThickness(kMaxPaperThickness + 1.0), InvalidInputError);
+    EXPECT_EQ(document.undoStack()->count(), steps);
+}
+
 TEST_F(DocumentTest, TheEditingSamplingIsAnUndoableEditAndRefusesNonsense) {
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     document.setEditCreaseSamples(81);
     EXPECT_EQ(document.project().editSampling.creaseSamples, 81);
     EXPECT_EQ(document.currentEvaluation().shape.creaseSampleCount, 81);
@@ -372,7 +396,7 @@ TEST_F(DocumentTest, TheEditingSamplingIsAnUndoableEditAndRefusesNonsense) {
 // project byte for byte; redone completely, the final one.
 TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
     document.setBackgroundEvaluation(false);
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     std::mt19937 random(20261212);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     auto pick = [&](int count) { return static_cast<int>(random() % std::max(1, count)); };
@@ -445,7 +469,11 @@ TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
                         }
                         break;
                     case 13:
-                        document.setOptimisePoseEveryFrame(pick(2) == 0);
+                        if (pick(2) == 0) {
+                            document.setOptimisePoseEveryFrame(pick(2) == 0);
+                        } else {  // a negative thickness is refused
+                            document.setPaperThickness(0.05 * (pick(12) - 2));
+                        }
                         break;
                     case 14:
                         document.setEditCreaseSamples(pick(3) == 0 ? 2 : 31 + 10 * pick(4));
@@ -484,11 +512,11 @@ TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
     EXPECT_GT(refused, 100);
     // All the way back to the file as opened.
     stack.setIndex(0);
-    EXPECT_EQ(text(), serializeProject(readProjectFile(ROTAFOLD_EXAMPLE_FILE)));
+    EXPECT_EQ(text(), serializeProject(readProjectFile(ROTAFOLD_HANDMADE_SPHERE_FILE)));
 }
 
 TEST_F(DocumentTest, SaveAsWritesTheProjectAndMarksItClean) {
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     document.setTorsion(1, 0, 3e-3);
     QSignalSpy path(&document, &Document::filePathChanged);
     document.saveAs(scratch("saved.rfold"));
@@ -506,7 +534,7 @@ TEST_F(DocumentTest, SaveAsWritesTheProjectAndMarksItClean) {
 }
 
 TEST_F(DocumentTest, AutosaveLeavesARecoveryFileThatIsFoundAndRestoredAfterACrash) {
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     document.setAutosaveInterval(60);
     document.autosaveNow();  // unmodified: nothing to save
     EXPECT_FALSE(QFile::exists(document.recoveryFilePath()));
@@ -552,7 +580,7 @@ TEST_F(DocumentTest, AutosaveLeavesARecoveryFileThatIsFoundAndRestoredAfterACras
 
 TEST_F(DocumentTest, TheAutosaveTimerWritesTheRecoveryFile) {
     document.setBackgroundEvaluation(false);
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     document.setAutosaveInterval(1);
     EXPECT_EQ(document.autosaveInterval(), 1);
     document.setTorsion(1, 4, 3e-3);
@@ -572,7 +600,7 @@ TEST_F(DocumentTest, TheAutosaveTimerWritesTheRecoveryFile) {
 TEST_F(DocumentTest, TheMotionIsEvaluatedInTheBackgroundAfterEveryEdit) {
     QSignalSpy ready(&document, &Document::motionEvaluationReady);
     QSignalSpy progress(&document, &Document::motionEvaluationProgress);
-    document.open(ROTAFOLD_EXAMPLE_FILE);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     ASSERT_TRUE(document.waitForMotionEvaluation());
     EXPECT_EQ(document.motionFrames().size(), 120u);
     EXPECT_GE(ready.count(), 1);

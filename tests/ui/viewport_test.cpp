@@ -54,7 +54,7 @@ protected:
     void SetUp() override {
         QSettings().clear();  // every test starts from the default layout
         window = std::make_unique<MainWindow>(&document);
-        ASSERT_TRUE(window->openFile(ROTAFOLD_EXAMPLE_FILE));
+        ASSERT_TRUE(window->openFile(ROTAFOLD_HANDMADE_SPHERE_FILE));
         window->resize(1000, 750);
         window->show();
         ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));

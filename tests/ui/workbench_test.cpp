@@ -60,7 +60,7 @@ protected:
     void SetUp() override {
         QSettings().clear();
         window = std::make_unique<MainWindow>(&document);
-        ASSERT_TRUE(window->openFile(ROTAFOLD_EXAMPLE_FILE));
+        ASSERT_TRUE(window->openFile(ROTAFOLD_HANDMADE_SPHERE_FILE));
         window->resize(1400, 900);
         window->show();
         ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
@@ -387,6 +387,32 @@ TEST_F(WorkbenchTest, ClickingTheMetricsChartJumpsToThatFrame) {
     const QPoint at = chart->framePosition(30).toPoint();
     QTest::mouseClick(chart->chartView()->viewport(), Qt::LeftButton, Qt::NoModifier, at);
     EXPECT_NEAR(document.currentFrame(), 30, 1);
+}
+
+TEST_F(WorkbenchTest, TheMetricsChartShowsTheMaterialGapBesideThePapersGap) {
+    MetricsChart* chart = window->metricsChart();
+    auto* toggle = chart->findChild<QCheckBox*>("ShowMaterialGap");
+    ASSERT_NE(toggle, nullptr);
+    toggle->setChecked(false);
+    EXPECT_EQ(chart->materialGapFrameCount(), 0);
+    toggle->click();
+    EXPECT_TRUE(chart->materialGapShown());
+    EXPECT_EQ(chart->materialGapFrameCount(), document.frameCount());
+    toggle->click();
+    EXPECT_EQ(chart->materialGapFrameCount(), 0);
+}
+
+TEST_F(WorkbenchTest, ThePaperThicknessFieldIsAnUndoableEdit) {
+    QDoubleSpinBox* field = window->controlPanel()->paperThickness();
+    ASSERT_NE(field, nullptr);
+    EXPECT_DOUBLE_EQ(field->value(), document.project().motion.paperThickness);
+    const Project before = document.project();
+    field->setValue(0.3);
+    EXPECT_DOUBLE_EQ(document.project().motion.paperThickness, 0.3);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    window->action("UndoAction")->trigger();
+    EXPECT_EQ(document.project(), before);
+    EXPECT_DOUBLE_EQ(field->value(), before.motion.paperThickness);
 }
 
 TEST_F(WorkbenchTest, PlaybackAdvancesAndPauses) {

@@ -143,10 +143,18 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     m_samples->setToolTip(
         tr("Crease samples n while editing (exports use the project's export "
            "sampling)"));
+    m_paperThickness = makeField(kMaxPaperThickness, 3, tr(" mm"));
+    m_paperThickness->setObjectName("PaperThickness");
+    m_paperThickness->setMinimum(0.0);
+    m_paperThickness->setSingleStep(0.05);
+    m_paperThickness->setToolTip(
+        tr("The sheet's thickness: faces that cross each other by less (where two segments meet "
+           "with a small gap, or layers folded flat) touch rather than collide"));
     motionForm->addRow(tr("Interpolation"), m_interpolation);
     motionForm->addRow(m_optimiseEveryFrame);
     motionForm->addRow(tr("Frames"), m_frameCount);
     motionForm->addRow(tr("Sampling density n"), m_samples);
+    motionForm->addRow(tr("Paper thickness"), m_paperThickness);
     auto guarded = [this](const std::function<void()>& edit) {
         if (m_refreshing) {
             return;
@@ -170,6 +178,10 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     connect(m_frameCount, &QSpinBox::valueChanged, this, [this, guarded](int frames) {
         guarded([this, frames] { m_document->setFrameCount(frames); });
     });
+    connect(m_paperThickness, &QDoubleSpinBox::valueChanged, this,
+            [this, guarded](double thickness) {
+                guarded([this, thickness] { m_document->setPaperThickness(thickness); });
+            });
     connect(m_samples, &QSpinBox::valueChanged, this, [this, guarded](int samples) {
         guarded([this, samples] { m_document->setEditCreaseSamples(samples); });
     });
@@ -265,6 +277,7 @@ void ControlPanel::refreshSettings() {
     m_optimiseEveryFrame->setChecked(project.motion.optimisePoseEveryFrame);
     m_frameCount->setValue(project.motion.frameCount);
     m_samples->setValue(project.editSampling.creaseSamples);
+    m_paperThickness->setValue(project.motion.paperThickness);
     m_refreshing = false;
 }
 

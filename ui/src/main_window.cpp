@@ -741,8 +741,14 @@ MotionGenerationOptions MainWindow::rememberedGenerationOptions() {
         settings.value("meanGapTolerance", options.meanGapTolerance).toDouble();
     options.maxGapTolerance = settings.value("maxGapTolerance", options.maxGapTolerance).toDouble();
     options.maxKeyFrames = settings.value("maxKeyFrames", options.maxKeyFrames).toInt();
-    options.contactTolerance =
-        settings.value("contactTolerance", options.contactTolerance).toDouble();
+    options.gap = settings.value("materialGap", false).toBool() ? GapDefinition::Material
+                                                                : GapDefinition::PointToPolyline;
+    options.finalGlobalSamples =
+        settings.value("finalGlobalSamples", options.finalGlobalSamples).toInt();
+    options.finalLocalStarts = settings.value("finalLocalStarts", options.finalLocalStarts).toInt();
+    options.finalMeanFoldTolerance =
+        settings.value("finalMeanFoldTolerance", options.finalMeanFoldTolerance).toDouble();
+    options.maxControlValues = settings.value("maxControlValues", options.maxControlValues).toInt();
     options.verifyAtExportSampling =
         settings.value("verifyAtExportSampling", options.verifyAtExportSampling).toBool();
     options.shape = readShapeOptions(settings, options.shape);
@@ -771,17 +777,53 @@ bool MainWindow::askGenerationOptions(MotionGenerationOptions& options) {
     keys->setObjectName("MaxKeyFrames");
     keys->setRange(2, 64);
     keys->setValue(options.maxKeyFrames);
-    auto* contact = numberBox(options.contactTolerance, 0.0, 10.0, 3, " mm");
-    contact->setToolTip(
-        tr("Faces piercing each other by less than this touch rather than collide: the paper's "
-           "thickness"));
+    auto* material = new QCheckBox(tr("Judge the material gap"));
+    material->setObjectName("JudgeMaterialGap");
+    material->setChecked(options.gap == GapDefinition::Material);
+    material->setToolTip(
+        tr("The tolerances judge, and the key frames close, the distance between the same point "
+           "of paper as both segments place it, instead of the paper's metric (a boundary to the "
+           "nearest point of its neighbour's)"));
+    auto* contact = new QLabel(tr("Faces crossing by less than the paper's thickness, %1 mm (set "
+                                  "under Motion), touch rather than collide.")
+                                   .arg(m_document->project().motion.paperThickness));
+    contact->setObjectName("GenerationContact");
     auto* exportSampling = new QCheckBox(tr("Check every frame at the export sampling"));
     exportSampling->setChecked(options.verifyAtExportSampling);
+    auto* finalSamples = new QSpinBox;
+    finalSamples->setObjectName("FinalGlobalSamples");
+    finalSamples->setRange(0, 10000);
+    finalSamples->setValue(options.finalGlobalSamples);
+    finalSamples->setToolTip(
+        tr("Start shapes the final state's search measures before its local searches (0: only "
+           "the design's own)"));
+    auto* finalStarts = new QSpinBox;
+    finalStarts->setObjectName("FinalLocalStarts");
+    finalStarts->setRange(1, 100);
+    finalStarts->setValue(options.finalLocalStarts);
+    auto* finalFold = numberBox(options.finalMeanFoldTolerance / kDegree, 0.0, 90.0, 1, " °");
+    finalFold->setObjectName("FinalMeanFoldTolerance");
+    finalFold->setToolTip(
+        tr("How far the final state's mean fold angle may move from the "
+           "design's to close the seam"));
+    auto* controlValues = new QSpinBox;
+    controlValues->setObjectName("MaxControlValues");
+    controlValues->setRange(0, 41);
+    controlValues->setValue(options.maxControlValues);
+    controlValues->setToolTip(
+        tr("While the final seam stays open the fold-angle and torsion control values are raised "
+           "two at a time up to this (0: never)"));
     form->addRow(tr("Mean gap of every frame at most:"), mean);
     form->addRow(tr("Largest gap at most:"), max);
     form->addRow(tr("At most key frames:"), keys);
-    form->addRow(tr("Contact tolerance:"), contact);
+    form->addRow(QString(), material);
     form->addRow(QString(), exportSampling);
+    form->addRow(contact);
+    form->addRow(new QLabel(tr("The final state's search:")));
+    form->addRow(tr("Start shapes:"), finalSamples);
+    form->addRow(tr("Local searches:"), finalStarts);
+    form->addRow(tr("Mean fold within ±:"), finalFold);
+    form->addRow(tr("Control values up to:"), controlValues);
     form->addRow(new QLabel(tr("Each key frame's shape search:")));
     const ShapeOptionRows rows(form, options.shape, false);
     addDialogButtons(dialog, form, tr("Generate"));
@@ -792,8 +834,12 @@ bool MainWindow::askGenerationOptions(MotionGenerationOptions& options) {
     chosen.meanGapTolerance = mean->value();
     chosen.maxGapTolerance = max->value();
     chosen.maxKeyFrames = keys->value();
-    chosen.contactTolerance = contact->value();
+    chosen.gap = material->isChecked() ? GapDefinition::Material : GapDefinition::PointToPolyline;
     chosen.verifyAtExportSampling = exportSampling->isChecked();
+    chosen.finalGlobalSamples = finalSamples->value();
+    chosen.finalLocalStarts = finalStarts->value();
+    chosen.finalMeanFoldTolerance = finalFold->value() * kDegree;
+    chosen.maxControlValues = controlValues->value();
     chosen.shape = rows.read();
     if (!optionsUsable([&chosen] { chosen.validate(); })) {
         return false;
@@ -804,7 +850,11 @@ bool MainWindow::askGenerationOptions(MotionGenerationOptions& options) {
     settings.setValue("meanGapTolerance", chosen.meanGapTolerance);
     settings.setValue("maxGapTolerance", chosen.maxGapTolerance);
     settings.setValue("maxKeyFrames", chosen.maxKeyFrames);
-    settings.setValue("contactTolerance", chosen.contactTolerance);
+    settings.setValue("materialGap", chosen.gap == GapDefinition::Material);
+    settings.setValue("finalGlobalSamples", chosen.finalGlobalSamples);
+    settings.setValue("finalLocalStarts", chosen.finalLocalStarts);
+    settings.setValue("finalMeanFoldTolerance", chosen.finalMeanFoldTolerance);
+    settings.setValue("maxControlValues", chosen.maxControlValues);
     settings.setValue("verifyAtExportSampling", chosen.verifyAtExportSampling);
     writeShapeOptions(settings, chosen.shape);
     return true;

@@ -2,10 +2,12 @@
 
 #include <QChart>
 #include <QChartView>
+#include <QCheckBox>
 #include <QGraphicsLayout>
 #include <QLineSeries>
 #include <QMouseEvent>
 #include <QScatterSeries>
+#include <QSettings>
 #include <QVBoxLayout>
 #include <QValueAxis>
 #include <algorithm>
@@ -27,6 +29,9 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     m_gap = new QLineSeries;
     m_gap->setName(tr("mean gap [mm] (left)"));
     m_gap->setPen(QPen(QColor(40, 90, 200), 2.0));
+    m_materialGap = new QLineSeries;
+    m_materialGap->setName(tr("mean material gap [mm] (left)"));
+    m_materialGap->setPen(QPen(QColor(30, 150, 80), 1.6, Qt::DashDotLine));
     m_highSampling = new QLineSeries;
     m_highSampling->setName(tr("mean gap, high sampling [mm]"));
     m_highSampling->setPen(QPen(QColor(20, 40, 110), 1.4, Qt::DashLine));
@@ -63,7 +68,7 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     m_chart->addAxis(m_gapAxis, Qt::AlignLeft);
     m_chart->addAxis(m_flatnessAxis, Qt::AlignRight);
     for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{
-             m_gap, m_highSampling, m_comparison, m_keys, m_current}) {
+             m_gap, m_materialGap, m_highSampling, m_comparison, m_keys, m_current}) {
         m_chart->addSeries(s);
         s->attachAxis(m_frames);
         s->attachAxis(m_gapAxis);
@@ -78,8 +83,24 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     m_view->setMinimumHeight(140);
     m_view->viewport()->installEventFilter(this);
     m_view->setToolTip(tr("Click a frame to show it"));
+    m_showMaterialGap = new QCheckBox(tr("Material gap"));
+    m_showMaterialGap->setObjectName("ShowMaterialGap");
+    m_showMaterialGap->setToolTip(
+        tr("Also plot the mean material gap: the distance between the same point of paper as "
+           "each of two neighbouring segments places it. The gap (solid) is the paper's metric: "
+           "the distance from a boundary crease to the nearest point of its neighbour's."));
+    m_showMaterialGap->setChecked(
+        QSettings().value("metricsChart/showMaterialGap", false).toBool());
+    m_materialGap->setVisible(m_showMaterialGap->isChecked());
+    connect(m_showMaterialGap, &QCheckBox::toggled, this, [this](bool shown) {
+        QSettings().setValue("metricsChart/showMaterialGap", shown);
+        m_materialGap->setVisible(shown);
+        refresh();
+    });
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(2, 2, 2, 2);
+    layout->setSpacing(0);
+    layout->addWidget(m_showMaterialGap, 0, Qt::AlignRight);
     layout->addWidget(m_view);
 
     connect(m_document, &model::Document::motionEvaluationReady, this, &MetricsChart::refresh);
@@ -135,6 +156,18 @@ void MetricsChart::setComparisonGaps(const std::vector<double>& gaps, const QStr
     refresh();
 }
 
+void MetricsChart::setMaterialGapShown(bool shown) {
+    m_showMaterialGap->setChecked(shown);
+}
+
+bool MetricsChart::materialGapShown() const {
+    return m_showMaterialGap->isChecked();
+}
+
+int MetricsChart::materialGapFrameCount() const {
+    return m_materialGap->isVisible() ? static_cast<int>(m_materialGap->count()) : 0;
+}
+
 int MetricsChart::comparisonFrameCount() const {
     return m_comparison->isVisible() ? static_cast<int>(m_comparison->count()) : 0;
 }
@@ -145,11 +178,13 @@ void MetricsChart::refresh() {
         static_cast<int>(frames.size()) != m_document->frameCount()) {
         return;
     }
-    QList<QPointF> gap, flatness, keys;
-    double gapTop = 0.0, flatTop = 0.0;
+    QList<QPointF> gap, materialGap, flatness, keys;
+    double gapTop = 0.0, materialTop = 0.0, flatTop = 0.0;
     for (std::size_t f = 0; f < frames.size(); ++f) {
         const FrameEvaluation& e = frames[f].evaluation;
         gap.append(QPointF(static_cast<double>(f), e.gap.mean));
+        materialGap.append(QPointF(static_cast<double>(f), e.materialGap.mean));
+        materialTop = std::max(materialTop, e.materialGap.mean);
         flatness.append(QPointF(static_cast<double>(f), e.metrics.flatnessMax));
         gapTop = std::max(gapTop, e.gap.mean);
         flatTop = std::max(flatTop, e.metrics.flatnessMax);
@@ -158,6 +193,7 @@ void MetricsChart::refresh() {
         keys.append(QPointF(key.frame, frames[key.frame].evaluation.gap.mean));
     }
     m_gap->replace(gap);
+    m_materialGap->replace(materialGap);
     m_flatness->replace(flatness);
     m_keys->replace(keys);
     m_frames->setRange(0, std::max(1, m_document->frameCount() - 1));
@@ -165,7 +201,8 @@ void MetricsChart::refresh() {
     const double step = std::max(
         1.0, std::pow(10.0, std::floor(std::log10(std::max(1, m_document->frameCount()) / 5.0))));
     m_frames->setTickInterval(m_document->frameCount() / step > 12 ? 2 * step : step);
-    double axisTop = gapTop;  // the reference curve fits too; the title is the motion's own
+    // The reference and material curves fit too; the title is the motion's own gap.
+    double axisTop = m_materialGap->isVisible() ? std::max(gapTop, materialTop) : gapTop;
     if (m_comparison->isVisible()) {
         for (const QPointF& point : m_comparison->points()) {
             axisTop = std::max(axisTop, point.y());
@@ -173,7 +210,11 @@ void MetricsChart::refresh() {
     }
     m_gapAxis->setRange(0.0, axisTop > 0.0 ? 1.15 * axisTop : 1.0);
     m_flatnessAxis->setRange(0.0, flatTop > 0.0 ? 1.15 * flatTop : 1e-6);
-    m_chart->setTitle(tr("Per frame — largest mean gap %1 mm").arg(gapTop, 0, 'f', 3));
+    m_chart->setTitle(m_materialGap->isVisible()
+                          ? tr("Per frame — largest mean gap %1 mm, material gap %2 mm")
+                                .arg(gapTop, 0, 'f', 3)
+                                .arg(materialTop, 0, 'f', 3)
+                          : tr("Per frame — largest mean gap %1 mm").arg(gapTop, 0, 'f', 3));
     markCurrentFrame();
 }
 

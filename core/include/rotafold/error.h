@@ -43,6 +43,9 @@ private:
     std::string m_field;
 };
 
+// A number as a message shows it: the shortest form that reads back (0.1, 1e-06, 42).
+std::string formatNumber(double value);
+
 namespace detail {
 [[noreturn]] void assertionFailed(const char* condition, const char* file, int line,
                                   const std::string& message);

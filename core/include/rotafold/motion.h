@@ -81,7 +81,10 @@ struct MotionEvaluationOptions {
     // a sanitizer or with other work running, so that evaluations are reproducible.
     PoseOptimizerOptions pose = reproduciblePoseOptions();
     bool measureCollisions = true;
-    CollisionOptions collisions;
+    CollisionOptions collisions;  // its contactTolerance is replaced by the one below
+    // Faces crossing by less than this touch, not collide [mm]; the project's paper thickness
+    // (MotionSettings::paperThickness) when unset.
+    std::optional<double> contactTolerance;
     int threads = 0;  // 0: one per core
     // Evaluate only these frames (the others keep their previous results); all when empty.
     std::vector<int> onlyFrames;

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,8 +53,9 @@ struct MotionGenerationOptions {
     int threads = 0;
     // Penetrations shallower than this count as contact, not collision [mm]: the model's
     // surfaces have no thickness, and where layers are folded flat onto each other (the closed
-    // fins) they touch; real paper is about this thick (80 g/m² office paper: 0.1 mm).
-    double contactTolerance = 0.1;
+    // fins) or two segments meet at a seam with a small gap they touch. Unset: the project's
+    // paper thickness (MotionSettings::paperThickness, 0.1 mm: 80 g/m² office paper).
+    std::optional<double> contactTolerance;
     // Each key's search (its collision contact tolerance and gap sampling are set from the
     // above and the project). The least-squares stage brings each search near its optimum, so
     // 1000 simplex evaluations per local search suffice: on the bundled designs 3000 met the
@@ -64,6 +66,11 @@ struct MotionGenerationOptions {
         options.maxSeconds = 600.0;  // the evaluations bound the work: reproducible on any machine
         return options;
     }();
+    // The gap the tolerances judge and the key frames' searches close: the paper's metric (each
+    // boundary sample to the nearest point of the neighbour's boundary) or the material gap
+    // (the same point of paper seen from both segments; never smaller). Interpolated frames
+    // are posed by the paper's metric either way, as the evaluation poses them.
+    GapDefinition gap = GapDefinition::PointToPolyline;
     // The search runs at the editing sampling; every candidate key's rulings and collisions and
     // every frame of the motion are checked at the export sampling (when true) or at the
     // editing sampling (faster, coarser).
@@ -107,7 +114,8 @@ struct MotionGeneration {
     std::vector<MotionGenerationMiss> misses;  // every frame that misses, worst first
     std::vector<MotionGenerationStep> steps;
     std::vector<int> removedKeyFrames;  // frames whose key frames were found unnecessary
-    // Over every frame of the result, at the search sampling.
+    // Over every frame of the result, at the search sampling, of the judged gap (`gap`).
+    GapDefinition gap = GapDefinition::PointToPolyline;
     double worstMeanGap = 0.0, worstMaxGap = 0.0;
     int worstMeanGapFrame = 0;
     int invalidFrames = 0, collidingFrames = 0;

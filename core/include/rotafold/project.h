@@ -21,6 +21,8 @@ enum class Interpolation {
 
 // Upper bound of a motion's length; also bounds what a file can make us allocate.
 inline constexpr int kMaxFrameCount = 100000;
+// Thickest sheet a project may declare [mm] (card is ~0.3 mm, board a few mm).
+inline constexpr double kMaxPaperThickness = 10.0;
 
 struct MotionSettings {
     int frameCount = 41;  // frames 0 … frameCount − 1; frame 0 is t = 0, the last t = 1
@@ -28,6 +30,10 @@ struct MotionSettings {
     // Re-optimise the pose of every interpolated frame (§6.2, recommended); key frames keep the
     // pose stored with them.
     bool optimisePoseEveryFrame = true;
+    // The sheet's thickness [mm]. The model's surfaces have none, and where two segments meet
+    // their faces pierce each other as deep as the seam's small gap; faces crossing by less than
+    // this count as touching, not colliding, in every check (GUI, evaluate, Generate Motion).
+    double paperThickness = 0.1;
 
     bool operator==(const MotionSettings&) const = default;
 };

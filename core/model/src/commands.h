@@ -27,6 +27,7 @@ enum class CommandId : int {
     AddKeyFrame,
     RemoveKeyFrame,
     EditSampling,
+    PaperThickness,
     Shape,  // every fold angle and torsion of a key frame at once (shape optimisation)
 };
 

@@ -241,6 +241,7 @@ void Document::setCurrentKeyFrame(int index) {
 MotionEvaluationOptions Document::editOptions() const {
     MotionEvaluationOptions options;
     options.sampling = m_project.editSampling;
+    options.collisions.contactTolerance = m_project.motion.paperThickness;
     return options;
 }
 
@@ -554,6 +555,14 @@ void Document::setOptimisePoseEveryFrame(bool enabled) {
         [](Project& p) -> bool& { return p.motion.optimisePoseEveryFrame; },
         enabled ? tr("Optimise the pose in every frame") : tr("Interpolate the pose between keys"),
         [](const Project&) {});
+}
+
+void Document::setPaperThickness(double thickness) {
+    pushValue<double>(
+        *this, {CommandId::PaperThickness, 0, 0, Change::Motion, -1}, thickness,
+        [](Project& p) -> double& { return p.motion.paperThickness; },
+        tr("Set the paper thickness to %1 mm").arg(thickness),
+        [](const Project& p) { p.validateMotion(); });
 }
 
 void Document::setEditCreaseSamples(int samples) {

@@ -33,6 +33,7 @@ public:
     QDoubleSpinBox* poseField(int index) const { return m_pose[index]; }  // a, b, ψ, x, y, z
     QComboBox* interpolation() const { return m_interpolation; }
     QSpinBox* editSamples() const { return m_samples; }
+    QDoubleSpinBox* paperThickness() const { return m_paperThickness; }
     QLabel* metrics() const { return m_metrics; }
     void setConfirmNewKeyFrame(std::function<bool(int frame)> confirm) {
         m_confirm = std::move(confirm);
@@ -57,6 +58,7 @@ private:
     QCheckBox* m_optimiseEveryFrame;
     QSpinBox* m_frameCount;
     QSpinBox* m_samples;
+    QDoubleSpinBox* m_paperThickness;
     QLabel* m_metrics;
     bool m_refreshing = false;
     std::function<bool(int)> m_confirm;

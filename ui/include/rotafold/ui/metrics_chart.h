@@ -1,12 +1,14 @@
 #pragma once
 // The metrics chart (QtCharts): the mean gap of every frame (the paper's Fig. 8) and the
 // developability error (largest quad flatness), the current frame and the key frames marked.
-// Clicking the chart jumps to that frame. A high-sampling evaluation adds its gap curve.
+// Clicking the chart jumps to that frame. A high-sampling evaluation adds its gap curve; the
+// material gap (the same point of paper seen from both segments) can be shown beside the gap.
 
 #include <QWidget>
 #include <vector>
 
 class QChart;
+class QCheckBox;
 class QChartView;
 class QLineSeries;
 class QScatterSeries;
@@ -36,6 +38,11 @@ public:
     void setComparisonGaps(const std::vector<double>& gaps, const QString& name);
     int comparisonFrameCount() const;
     int plottedFrameCount() const;
+    // The material gap's curve, beside the paper's gap (remembered between sessions).
+    void setMaterialGapShown(bool shown);
+    bool materialGapShown() const;
+    // Its points: one per frame when shown and evaluated, none otherwise.
+    int materialGapFrameCount() const;
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
@@ -48,6 +55,8 @@ private:
     QChart* m_chart;
     QChartView* m_view;
     QLineSeries* m_gap;
+    QLineSeries* m_materialGap;
+    QCheckBox* m_showMaterialGap;
     QLineSeries* m_flatness;
     QLineSeries* m_highSampling;
     QLineSeries* m_comparison;

@@ -122,6 +122,8 @@ public:
     void setInterpolation(Interpolation interpolation);
     void setOptimisePoseEveryFrame(bool enabled);
     void setFrameCount(int frames);
+    // The sheet's thickness: faces crossing by less count as touching, not colliding.
+    void setPaperThickness(double millimetres);
     // The crease samples n of the editing sampling (the density of every interactive frame).
     void setEditCreaseSamples(int samples);
     // Optimises the pose of a key frame (math.md §5.5) and pushes it as one command; returns the
