@@ -578,8 +578,9 @@ int optimizeMotion(const Options& options, std::ostream& out) {
     constexpr std::size_t kListed = 10;
     for (std::size_t k = 0; k < std::min(kListed, result.misses.size()); ++k) {
         const MotionGenerationMiss& miss = result.misses[k];
-        out << "  misses: frame " << miss.frame << " (" << miss.why << "): mean gap "
-            << miss.meanGap << " mm, largest " << miss.maxGap << " mm";
+        out << "  misses: frame " << miss.frame << " (" << miss.why << "): mean "
+            << (result.gap == GapDefinition::Material ? "material gap " : "gap ") << miss.meanGap
+            << " mm, largest " << miss.maxGap << " mm";
         if (miss.collisionDepth > 0.0) {
             out << ", " << miss.collisionDepth << " mm deep";
         }

@@ -1,4 +1,5 @@
-// Developer probe: adaptive key-framing of the bundled example. Starts from the reference keys
+// Developer probe: adaptive key-framing of the sphere (it made the hand-made motion that is now the
+// tests' fixture tests/data/origami-sphere-6-handmade.rfold). Starts from the reference keys
 // (flat, dome, closed) on a 120-frame motion; while some frame's pose-optimised gap exceeds the
 // tolerance (or its rulings are invalid), optimises the shape of the worst frame near its
 // interpolated state and adds it as a key frame.

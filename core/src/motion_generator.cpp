@@ -113,10 +113,10 @@ std::string toString(MotionGenerationStop stop) {
 std::string MotionGeneration::summary() const {
     std::ostringstream out;
     out.precision(4);
+    const char* judged = gap == GapDefinition::Material ? "material gap " : "gap ";
     out << project.keyFrames.size() << " key frames (" << steps.size() << " added, "
-        << removedKeyFrames.size() << " removed again); worst mean "
-        << (gap == GapDefinition::Material ? "material gap " : "gap ") << worstMeanGap
-        << " mm (frame " << worstMeanGapFrame << "), worst max gap " << worstMaxGap << " mm, "
+        << removedKeyFrames.size() << " removed again); worst mean " << judged << worstMeanGap
+        << " mm (frame " << worstMeanGapFrame << "), worst max " << judged << worstMaxGap << " mm, "
         << invalidFrames << " invalid and " << collidingFrames << " colliding frame(s); " << seconds
         << " s; " << toString(stop);
     if (!misses.empty()) {

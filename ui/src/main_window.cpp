@@ -896,9 +896,12 @@ bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
             }
             const QString summary = QString::fromStdString(result->summary());
             try {
-                const QString text = tr("Generate the motion (%1 key frames, worst mean gap %2 mm)")
-                                         .arg(result->project.keyFrames.size())
-                                         .arg(result->worstMeanGap, 0, 'f', 3);
+                const QString text =
+                    (result->gap == GapDefinition::Material
+                         ? tr("Generate the motion (%1 key frames, worst mean material gap %2 mm)")
+                         : tr("Generate the motion (%1 key frames, worst mean gap %2 mm)"))
+                        .arg(result->project.keyFrames.size())
+                        .arg(result->worstMeanGap, 0, 'f', 3);
                 if (m_document->applyGeneratedMotion(result->project, text)) {
                     if (static_cast<int>(before->size()) == snapshot->motion.frameCount) {
                         m_metricsChart->setComparisonGaps(*before,
@@ -912,7 +915,10 @@ bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
                     constexpr std::size_t kListed = 6;
                     for (std::size_t k = 0; k < std::min(kListed, result->misses.size()); ++k) {
                         const MotionGenerationMiss& miss = result->misses[k];
-                        misses += tr("\n  frame %1 (%2): mean gap %3 mm, largest %4 mm")
+                        misses += (result->gap == GapDefinition::Material
+                                       ? tr("\n  frame %1 (%2): mean material gap %3 mm, "
+                                            "largest %4 mm")
+                                       : tr("\n  frame %1 (%2): mean gap %3 mm, largest %4 mm"))
                                       .arg(miss.frame)
                                       .arg(QString::fromStdString(miss.why))
                                       .arg(miss.meanGap, 0, 'f', 3)
