@@ -3,7 +3,9 @@ add_executable(rotafold_bench segment_bench.cpp motion_generation_bench.cpp)
 target_link_libraries(rotafold_bench PRIVATE rotafold::core benchmark::benchmark rotafold_warnings)
 target_compile_definitions(rotafold_bench PRIVATE
     ROTAFOLD_REFERENCE_FILE="${PROJECT_SOURCE_DIR}/tests/data/reference/reference-motion-v1.rfold"
-    ROTAFOLD_EXAMPLE_FILE="${PROJECT_SOURCE_DIR}/resources/examples/origami-sphere-6.rfold"
+    # The sphere with its hand-made motion (the bundled example's before issue 19): the states
+    # "dome" and "closed" every earlier measurement used.
+    ROTAFOLD_EXAMPLE_FILE="${PROJECT_SOURCE_DIR}/tests/data/origami-sphere-6-handmade.rfold"
     ROTAFOLD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/resources/examples")
 if(BUILD_TESTING)
   # A smoke run so that the benchmarks keep building and running; the numbers are not checked.
@@ -18,7 +20,7 @@ if(ROTAFOLD_BUILD_GUI)
   target_link_libraries(rotafold_gui_bench PRIVATE rotafold::ui Qt6::Test Qt6::OpenGL
                         benchmark::benchmark rotafold_warnings)
   target_compile_definitions(rotafold_gui_bench PRIVATE
-      ROTAFOLD_EXAMPLE_FILE="${PROJECT_SOURCE_DIR}/resources/examples/origami-sphere-6.rfold"
+      ROTAFOLD_EXAMPLE_FILE="${PROJECT_SOURCE_DIR}/tests/data/origami-sphere-6-handmade.rfold"
       ROTAFOLD_GUI_BINARY="$<TARGET_FILE:rotafold>")
   add_dependencies(rotafold_gui_bench rotafold)  # coldStartToFirstFrame starts it
   if(BUILD_TESTING)

@@ -14,8 +14,8 @@ namespace {
 
 using namespace rotafold;
 
-void motionGeneration(benchmark::State& state, const std::string& file) {
-    const Project design = readProjectFile(std::string(ROTAFOLD_EXAMPLES_DIR) + "/" + file);
+void motionGeneration(benchmark::State& state, const std::string& path) {
+    const Project design = readProjectFile(path);
     MotionGeneration generated;
     for (auto _ : state) {
         generated = generateMotion(design, MotionGenerationOptions{});
@@ -30,15 +30,24 @@ void motionGeneration(benchmark::State& state, const std::string& file) {
         generated.stop == MotionGenerationStop::WithinTolerance ? 1.0 : 0.0;
 }
 
-BENCHMARK_CAPTURE(motionGeneration, origami_sphere_6, std::string("origami-sphere-6.rfold"))
+const std::string kExamples = ROTAFOLD_EXAMPLES_DIR;
+
+BENCHMARK_CAPTURE(motionGeneration, origami_sphere_6, kExamples + "/origami-sphere-6.rfold")
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(motionGeneration, lamp_shade_5, std::string("lamp-shade-5.rfold"))
+BENCHMARK_CAPTURE(motionGeneration, lamp_shade_5, kExamples + "/lamp-shade-5.rfold")
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(motionGeneration, bowl_8, std::string("bowl-8.rfold"))
+BENCHMARK_CAPTURE(motionGeneration, bowl_8, kExamples + "/bowl-8.rfold")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+// The sphere from the closed state of the design notes (its final key before optimisation):
+// the start of every measurement before the bundled motion was generated.
+BENCHMARK_CAPTURE(motionGeneration, origami_sphere_6_unoptimised_final,
+                  std::string(ROTAFOLD_EXAMPLE_FILE))
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
