@@ -1,8 +1,10 @@
 // rotafold: the desktop application. Checks for a display before Qt tries to open one.
+#include <QAction>
 #include <QApplication>
 #include <QComboBox>
 #include <QCommandLineParser>
 #include <QDeadlineTimer>
+#include <QDialog>
 #include <QDir>
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -144,6 +146,17 @@ int saveScreenshots(rotafold::ui::MainWindow& window, rotafold::model::Document&
     processEventsFor(200);
     ok = dialog.grab().save(folder + "/export-dialog.png") && ok;
     dialog.hide();
+    // Motion ▸ Generate Motion…'s dialog as it opens (modal: grabbed from a timer, then
+    // cancelled, so nothing is generated).
+    bool generationShown = false;
+    QTimer::singleShot(300, [&] {
+        if (auto* modal = qobject_cast<QDialog*>(QApplication::activeModalWidget())) {
+            generationShown = modal->grab().save(folder + "/generate-motion-dialog.png");
+            modal->reject();
+        }
+    });
+    window.findChild<QAction*>("GenerateMotionAction")->trigger();
+    ok = generationShown && ok;
     if (!ok) {
         std::fprintf(stderr, "rotafold: could not write the pictures into %s\n",
                      qPrintable(folder));
