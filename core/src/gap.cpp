@@ -1,5 +1,6 @@
 #include "rotafold/gap.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -76,6 +77,35 @@ GapMetrics measureGap(const SegmentShape& shape, const SegmentPose& pose, int se
     evaluator.reset(shape, segmentCount, samples, definition);
     evaluator.evaluate(pose);
     return evaluator.metrics();
+}
+
+SeamFit fitSeam(const SegmentShape& shape, int samples) {
+    if (samples < 3) {
+        throw InvalidInputError(
+            "the seam bound needs at least three samples along the boundary "
+            "crease (" +
+            std::to_string(samples) + " requested)");
+    }
+    if (shape.leftBoundary.points.empty() || shape.rightBoundary.points.empty()) {
+        throw InvalidInputError("a boundary crease of the segment is empty; rebuild the segment");
+    }
+    const double length = shape.leftBoundary.arcLength.back();
+    Eigen::Matrix3Xd left(3, samples), right(3, samples);
+    for (int k = 0; k < samples; ++k) {
+        const double u = length * k / (samples - 1);
+        left.col(k) = shape.leftBoundary.pointAt(u);
+        right.col(k) = shape.rightBoundary.pointAt(u);
+    }
+    const Eigen::Matrix4d fit = Eigen::umeyama(right, left, false);
+    const Eigen::Matrix3d rotation = fit.topLeftCorner<3, 3>();
+    const Eigen::Vector3d translation = fit.topRightCorner<3, 1>();
+    const Eigen::Matrix3Xd moved = (rotation * right).colwise() + translation;
+    SeamFit seam;
+    seam.rms = std::sqrt((moved - left).colwise().squaredNorm().mean());
+    const Eigen::AngleAxisd screw(rotation);
+    seam.turn = screw.angle();
+    seam.shift = std::abs(screw.axis().dot(translation));  // Chasles: the part along the axis
+    return seam;
 }
 
 void GapEvaluator::reset(const SegmentShape& shape, int segmentCount, int samples,

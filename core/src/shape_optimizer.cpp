@@ -496,6 +496,9 @@ std::string ShapeOptimization::summary() const {
     if (collisionDepth > 0.0) {
         out << collisionDepth << " mm deep";
     }
+    out << ", material gap " << materialGapRms << " mm rms (seam bound " << seam.rms
+        << "; its boundary creases meet by a turn of " << seam.turn * kDegrees
+        << "° (closed: " << symmetryTurn * kDegrees << "°) and a shift of " << seam.shift << " mm)";
     if (!binding.empty()) {
         out << "; bound by";
         for (std::size_t k = 0; k < binding.size(); ++k) {
@@ -820,6 +823,23 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
     }
     if (improved && won.collisionsBound) {
         result.binding.emplace_back("collisions");
+    }
+    // The seam: how far any pose could bring the boundary creases together, against the pose
+    // found. A material gap near the bound leaves nothing to the pose: the shape must change.
+    const int segments = builder.pattern().segmentCount();
+    result.materialGapRms =
+        measureGap(shape, result.pose, segments, options.pose.gapSamples, GapDefinition::Material)
+            .rms;
+    result.seam = fitSeam(shape, options.pose.gapSamples);
+    constexpr double kSeamBinds = 1.25;  // the material gap within 25 % of its bound
+    constexpr double kSeamNoise = 0.01;  // [mm] below this a bound says nothing
+    if (result.seam.rms > kSeamNoise && result.materialGapRms <= kSeamBinds * result.seam.rms) {
+        result.binding.emplace_back("the seam");
+    }
+    result.symmetryTurn = 2.0 * std::numbers::pi / segments;
+    constexpr double kTurnBinds = 1.0;  // [°] a seam that closes meets by 2π/N to well within
+    if (std::abs(result.seam.turn - result.symmetryTurn) * kDegrees > kTurnBinds) {
+        result.binding.emplace_back("the seam's turn");
     }
     const double lo = options.foldAngleMin * kDegrees, hi = options.foldAngleMax * kDegrees;
     for (std::size_t j = 0; j < reference.foldCount(); ++j) {

@@ -1,8 +1,11 @@
 // Pose, gauge and gap metric (math.md §5, §6.2, §7 tests 12–13 for the stored reference poses).
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include "core/test_support.h"
 #include "rotafold/boundary_fold.h"
+#include "rotafold/error.h"
 #include "rotafold/gap.h"
 #include "rotafold/segment_pose.h"
 
@@ -42,6 +45,38 @@ INSTANTIATE_TEST_SUITE_P(Reference, ReferenceGaps,
                          ::testing::Values(GapCase{"closed", 0.0377, 0.0005, 0.1735, 0.002},
                                            GapCase{"dome", 0.4378, 0.002, 1.666, 0.01}),
                          [](const auto& paramInfo) { return std::string(paramInfo.param.key); });
+
+// The seam fit (gap.h): the flat sheet's boundary creases are one turn of 2π/N apart about the
+// apex's vertical; no pose of a folded state brings the material gap's RMS below the fit's; a
+// state that closes has the turn of its N and no shift, one that is far from closing does not.
+TEST(Gap, SeamFitIsTheSymmetryTurnWhenFlatAndBoundsEveryPose) {
+    const SegmentShape flat = test::builderFor(test::creaseA(), 81).build(FoldParameters{});
+    const SeamFit flatFit = fitSeam(flat, 100);
+    EXPECT_LT(flatFit.rms, 1e-9);
+    EXPECT_NEAR(flatFit.turn, 2.0 * std::numbers::pi / 6.0, 1e-9);
+    EXPECT_LT(flatFit.shift, 1e-9);
+
+    for (const char* key : {"closed", "dome"}) {
+        const SegmentShape shape =
+            test::builderFor(test::creaseA(), 81).build(test::referenceFold(key));
+        const SeamFit fit = fitSeam(shape, 100);
+        const SegmentPose pose = test::referencePose(key, 81);
+        const double materialRms = measureGap(shape, pose, 6, 100, GapDefinition::Material).rms;
+        EXPECT_LE(fit.rms, materialRms + 1e-12) << key;
+        // Nor does any other pose: the identity and the pose moved by a few degrees.
+        SegmentPose moved = pose;
+        moved.rotation = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()) * pose.rotation;
+        EXPECT_LE(fit.rms, measureGap(shape, moved, 6, 100, GapDefinition::Material).rms) << key;
+        EXPECT_LE(fit.rms, measureGap(shape, SegmentPose{}, 6, 100, GapDefinition::Material).rms)
+            << key;
+    }
+    // The closed state closes its seam (0.04 mm mean gap): its boundary creases meet by 60°.
+    const SeamFit closed =
+        fitSeam(test::builderFor(test::creaseA(), 81).build(test::referenceFold("closed")), 100);
+    EXPECT_NEAR(closed.turn * 180.0 / std::numbers::pi, 60.0, 1.0);
+    EXPECT_LT(closed.shift, 0.1);
+    EXPECT_THROW(fitSeam(flat, 2), InvalidInputError);
+}
 
 TEST(Gap, InvariantUnderGaugeMotions) {
     const SegmentShape shape =

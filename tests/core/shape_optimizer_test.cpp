@@ -3,11 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <numbers>
 
 #include "core/test_support.h"
 #include "rotafold/collision.h"
+#include "rotafold/design_corpus.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
 #include "rotafold/metrics.h"
@@ -209,6 +211,36 @@ TEST_F(ShapeOptimizerTest, TheMeanFoldMovesNoFurtherThanItsTolerance) {
     options.meanFoldTolerance = 0.0;
     options.localStarts = 0;
     EXPECT_THROW(options.validate(), InvalidInputError);
+}
+
+// Why a seam stays open: on a corpus design whose naive final state (7 segments folded to 117°)
+// has boundary creases that meet by a turn twice the 51.4° that closing needs, the search says
+// so ("the seam's turn"); on the lamp shade's final state, which closes, it does not.
+TEST(ShapeOptimizerSeam, ReportsTheTurnBetweenTheBoundaryCreasesAgainstTheOneClosingNeeds) {
+    ShapeOptimizerOptions options;
+    options.maxEvaluations = 60;
+    options.leastSquaresIterations = 2;
+    const Project design = makeDesignCorpus({})[12].project;
+    ASSERT_EQ(design.pattern.segmentCount, 7);
+    const SegmentBuilder builder = makeBuilder(design, design.editSampling);
+    const ShapeOptimization open =
+        optimiseShape(builder, design.keyFrames.back().fold, design.keyFrames.back().pose, options);
+    EXPECT_NEAR(open.symmetryTurn, 2.0 * std::numbers::pi / 7.0, 1e-12);
+    EXPECT_GT(std::abs(open.seam.turn - open.symmetryTurn), 30.0 * kDeg);
+    EXPECT_NE(std::find(open.binding.begin(), open.binding.end(), "the seam's turn"),
+              open.binding.end())
+        << open.summary();
+    EXPECT_LE(open.seam.rms, open.materialGapRms + 1e-12);
+    EXPECT_NE(open.summary().find("seam bound"), std::string::npos);
+
+    const Project lamp = readProjectFile(test::examplePath("lamp-shade-5.rfold"));
+    const SegmentBuilder lampBuilder = makeBuilder(lamp, lamp.editSampling);
+    const ShapeOptimization closes =
+        optimiseShape(lampBuilder, lamp.keyFrames.back().fold, lamp.keyFrames.back().pose, options);
+    EXPECT_NEAR(closes.seam.turn, closes.symmetryTurn, 1.0 * kDeg) << closes.summary();
+    EXPECT_EQ(std::find(closes.binding.begin(), closes.binding.end(), "the seam's turn"),
+              closes.binding.end())
+        << closes.summary();
 }
 
 }  // namespace

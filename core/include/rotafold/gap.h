@@ -34,6 +34,22 @@ double pointToPolylineDistance(const Eigen::Vector3d& p,
 GapMetrics measureGap(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
                       int samples, GapDefinition definition = GapDefinition::PointToPolyline);
 
+// How a segment's two boundary creases fit each other in 3D. `rms` [mm] is the root mean square
+// of |B+(u) − g B−(u)| over K samples uniform in flat arc length, for the rigid motion g that fits
+// B− onto B+ best (Kabsch): the seam bound. Every pose P gives a material gap
+// |P B+(u) − Rz(2π/N) P B−(u)| = |B+(u) − g B−(u)| with g = P⁻¹ Rz P, so no pose brings the
+// material gap's RMS below it; 0 for the flat sheet. And because such a g is a turn by exactly
+// 2π/N about some axis without a shift along it, the seam closes only when the best g is one:
+// `turn` [rad] and `shift` [mm] (along its axis) are g's screw parameters, to compare with 2π/N
+// and 0. A shape with congruent boundary creases (small rms) whose turn is not 2π/N is bound by
+// that, not by the pose.
+struct SeamFit {
+    double rms = 0.0;
+    double turn = 0.0;
+    double shift = 0.0;
+};
+SeamFit fitSeam(const SegmentShape& shape, int samples);
+
 // Repeated gap evaluation of one shape under many poses (the pose optimiser's inner loop). It
 // copies what it needs from the shape, keeps its buffers between calls, and finds the nearest
 // polyline segment with bounding spheres over chunks of the polyline, warm-started from the

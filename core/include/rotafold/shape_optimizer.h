@@ -100,6 +100,11 @@ struct ShapeOptimization {
     double focalMargin = 0.0;
     bool foldWithinBounds = true;
     double collisionDepth = 0.0;  // [mm]; 0 without collisions (or when not checked)
+    // The result's material gap RMS at its pose [mm], and how its boundary creases fit each
+    // other (fitSeam(), gap.h: the least RMS any pose could give, and the screw between them).
+    double materialGapRms = 0.0;
+    SeamFit seam;
+    double symmetryTurn = 0.0;  // 2π/N, the turn a closed seam's boundary creases meet by [rad]
     int evaluations = 0;
     int leastSquaresBuilds = 0;  // segment builds of the least-squares stages
     double seconds = 0.0;
@@ -108,7 +113,9 @@ struct ShapeOptimization {
     int globalSamples = 0, localSearches = 1, winningStart = 0;
     // The constraints the result sits on (they stop the gap from closing further): "rulings"
     // (focal margin at its bound or crossings), "collisions" (the best shape ignoring them
-    // collides), "fold bounds", "mean fold" (held, or at the edge of its tolerance).
+    // collides), "fold bounds", "mean fold" (held, or at the edge of its tolerance), "the seam"
+    // (the pose is within a quarter of the seam bound), "the seam's turn" (the boundary creases
+    // meet by a turn more than 1° from 2π/N): only another shape closes further.
     std::vector<std::string> binding;
 
     bool constraintsMet(const ShapeOptimizerOptions& options) const;
