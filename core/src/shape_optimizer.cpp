@@ -498,7 +498,12 @@ std::string ShapeOptimization::summary() const {
     }
     out << ", material gap " << materialGapRms << " mm rms (seam bound " << seam.rms
         << "; its boundary creases meet by a turn of " << seam.turn * kDegrees
-        << "° (closed: " << symmetryTurn * kDegrees << "°) and a shift of " << seam.shift << " mm)";
+        << "° (closed: " << symmetryTurn * kDegrees << "°) and a shift of " << seam.shift << " mm";
+    if (closingMeanFold) {
+        out << "; they would meet by " << symmetryTurn * kDegrees << "° at a mean fold of "
+            << *closingMeanFold * kDegrees << "°, seam bound " << closingSeamBound << " mm there";
+    }
+    out << ")";
     if (!binding.empty()) {
         out << "; bound by";
         for (std::size_t k = 0; k < binding.size(); ++k) {
@@ -671,6 +676,68 @@ std::vector<std::vector<double>> globalSamples(const std::vector<double>& x0, st
     return samples;
 }
 
+// Where the seam's turn would be right (ShapeOptimization::closingMeanFold): the result's fold
+// profile moved by a constant δ, scanned from δ = 0 outwards in 2° steps for the first change of
+// sign of turn(δ) − 2π/N within the fold bounds, then bisected. A hint for the designer (fold
+// more or less), not a closable state: the seam bound there says how near congruence it is.
+void findClosingLevel(const SegmentBuilder& builder, const ShapeOptimizerOptions& options,
+                      ShapeOptimization& result) {
+    const int samples = options.pose.gapSamples;
+    SegmentShape shape;
+    auto turnError = [&](double offset, double* seamRms) -> std::optional<double> {
+        FoldParameters moved = result.fold;
+        for (double& rho : moved.foldAngle) {
+            rho += offset;
+            if (rho < options.foldAngleMin || rho > options.foldAngleMax) {
+                return std::nullopt;
+            }
+        }
+        try {
+            builder.build(moved, {}, shape);
+        } catch (const Error&) {
+            return std::nullopt;
+        }
+        const SeamFit fit = fitSeam(shape, samples);
+        if (seamRms) {
+            *seamRms = fit.rms;
+        }
+        return fit.turn - result.symmetryTurn;
+    };
+    constexpr double kStep = 2.0 / kDegrees;
+    constexpr int kSteps = 90;  // up to ±180°: the fold bounds end the scan first
+    for (int k = 1; k <= kSteps; ++k) {
+        for (const double direction : {-1.0, 1.0}) {  // at equal distance, less folded first
+            const double inner = direction * (k - 1) * kStep, outer = direction * k * kStep;
+            const std::optional<double> a = turnError(inner, nullptr);
+            const std::optional<double> b = turnError(outer, nullptr);
+            if (!a || !b || (*a > 0.0) == (*b > 0.0)) {
+                continue;
+            }
+            double low = inner, high = outer, lowError = *a;
+            for (int iteration = 0; iteration < 30; ++iteration) {
+                const double middle = 0.5 * (low + high);
+                const std::optional<double> m = turnError(middle, nullptr);
+                if (!m) {
+                    break;
+                }
+                if ((*m > 0.0) == (lowError > 0.0)) {
+                    low = middle;
+                    lowError = *m;
+                } else {
+                    high = middle;
+                }
+            }
+            const double offset = 0.5 * (low + high);
+            double rms = 0.0;
+            if (turnError(offset, &rms)) {
+                result.closingMeanFold = result.meanFoldAfter + offset;
+                result.closingSeamBound = rms;
+            }
+            return;
+        }
+    }
+}
+
 }  // namespace
 
 ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParameters& start,
@@ -840,6 +907,7 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
     constexpr double kTurnBinds = 1.0;  // [°] a seam that closes meets by 2π/N to well within
     if (std::abs(result.seam.turn - result.symmetryTurn) * kDegrees > kTurnBinds) {
         result.binding.emplace_back("the seam's turn");
+        findClosingLevel(builder, options, result);
     }
     const double lo = options.foldAngleMin * kDegrees, hi = options.foldAngleMax * kDegrees;
     for (std::size_t j = 0; j < reference.foldCount(); ++j) {

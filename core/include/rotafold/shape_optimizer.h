@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,11 @@ struct ShapeOptimization {
     double materialGapRms = 0.0;
     SeamFit seam;
     double symmetryTurn = 0.0;  // 2π/N, the turn a closed seam's boundary creases meet by [rad]
+    // When the seam's turn binds: the nearest mean fold at which the result's profile, raised or
+    // lowered by a constant, meets by 2π/N (within the fold bounds), and the seam bound there
+    // [rad, mm]; none when no level does.
+    std::optional<double> closingMeanFold;
+    double closingSeamBound = 0.0;
     int evaluations = 0;
     int leastSquaresBuilds = 0;  // segment builds of the least-squares stages
     double seconds = 0.0;
