@@ -978,6 +978,7 @@ bool MainWindow::optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& option
             ShapeOptimizerOptions run = options;
             run.progress = progress;
             run.pose.gapSamples = snapshot->editSampling.gapSamples;  // as the frame is measured
+            run.collisions.contactTolerance = snapshot->motion.paperThickness;  // as it is shown
             const SegmentBuilder search = makeBuilder(*snapshot, snapshot->editSampling);
             const SegmentBuilder verification = makeBuilder(*snapshot, snapshot->exportSampling);
             *result =

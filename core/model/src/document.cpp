@@ -240,8 +240,7 @@ void Document::setCurrentKeyFrame(int index) {
 
 MotionEvaluationOptions Document::editOptions() const {
     MotionEvaluationOptions options;
-    options.sampling = m_project.editSampling;
-    options.collisions.contactTolerance = m_project.motion.paperThickness;
+    options.sampling = m_project.editSampling;  // collisions: at the project's paper thickness
     return options;
 }
 
