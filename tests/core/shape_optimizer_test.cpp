@@ -49,6 +49,11 @@ protected:
         options.maxEvaluations = 300;
         return options;
     }
+    // Frame 64's shape searched from its interpolated state, verified at n = 81.
+    static ShapeOptimization optimiseFrame(const ShapeOptimizerOptions& options) {
+        return optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr,
+                             verification);
+    }
     static double mean(const std::vector<double>& values) {
         double sum = 0.0;
         for (double v : values) {
@@ -64,8 +69,7 @@ protected:
 
 TEST_F(ShapeOptimizerTest, ClosesTheGapOfTheWorstFrameWithinItsConstraints) {
     const ShapeOptimizerOptions options = quick();
-    const ShapeOptimization result =
-        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    const ShapeOptimization result = optimiseFrame(options);
     EXPECT_NEAR(result.gapBefore, 0.452, 0.005);
     EXPECT_LT(result.gapAfter, 0.5 * result.gapBefore) << result.summary();
     EXPECT_LT(result.maxGapAfter, result.maxGapBefore);
@@ -83,8 +87,7 @@ TEST_F(ShapeOptimizerTest, ClosesTheGapOfTheWorstFrameWithinItsConstraints) {
     EXPECT_LE(result.evaluations, options.maxEvaluations + 1);
     EXPECT_EQ(result.stopReason, ShapeStopReason::EvaluationLimit);
     // Deterministic: the same search gives the same shape.
-    const ShapeOptimization again =
-        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    const ShapeOptimization again = optimiseFrame(options);
     EXPECT_EQ(again.fold, result.fold);
 }
 
@@ -167,11 +170,9 @@ TEST_F(ShapeOptimizerTest, TheGlobalPhaseAndItsLocalSearchesGiveTheSameResultOnO
     options.globalSamples = 8;
     options.localStarts = 2;
     options.threads = 1;
-    const ShapeOptimization one =
-        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    const ShapeOptimization one = optimiseFrame(options);
     options.threads = 2;
-    const ShapeOptimization two =
-        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    const ShapeOptimization two = optimiseFrame(options);
     EXPECT_EQ(one.globalSamples, 8);
     EXPECT_EQ(one.localSearches, 2);
     EXPECT_EQ(one.fold, two.fold);
@@ -187,11 +188,9 @@ TEST_F(ShapeOptimizerTest, TheLeastSquaresStageClosesMoreWithinTheSameSimplexBud
     ShapeOptimizerOptions options = quick();
     options.maxEvaluations = 150;
     options.leastSquaresIterations = 0;
-    const ShapeOptimization simplex =
-        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    const ShapeOptimization simplex = optimiseFrame(options);
     options.leastSquaresIterations = 30;
-    const ShapeOptimization both =
-        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    const ShapeOptimization both = optimiseFrame(options);
     EXPECT_LT(both.gapAfter, simplex.gapAfter) << simplex.summary() << "\n" << both.summary();
     EXPECT_TRUE(both.constraintsMet(options)) << both.summary();
     EXPECT_NEAR(both.meanFoldAfter, both.meanFoldBefore, 1e-12);  // still held exactly
@@ -202,8 +201,7 @@ TEST_F(ShapeOptimizerTest, TheMeanFoldMovesNoFurtherThanItsTolerance) {
     options.meanFoldTolerance = 1.5 * kDeg;
     options.globalSamples = 6;
     options.localStarts = 2;
-    const ShapeOptimization result =
-        optimiseShape(*search, frame->state.fold, frame->pose, options, nullptr, verification);
+    const ShapeOptimization result = optimiseFrame(options);
     EXPECT_LE(std::abs(result.meanFoldAfter - result.meanFoldBefore), 1.5 * kDeg + 1e-12);
     EXPECT_NEAR(mean(result.fold.foldAngle), result.meanFoldAfter, 1e-12);
     options.meanFoldTolerance = -1.0;
