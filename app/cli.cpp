@@ -56,15 +56,19 @@ const char* const kUsageText =
     "                                 distance of the same point of paper seen from both\n"
     "                                 segments); writes the project back to FILE, or to OUT\n"
     "  optimize-motion FILE [--tolerance MM] [--max-tolerance MM] [--max-key-frames N]\n"
-    "                  [--evaluations N] [--contact-tolerance MM] [--material-gap] [-o OUT]\n"
+    "                  [--evaluations N] [--contact-tolerance MM] [--material-gap]\n"
+    "                  [--keep-final-fold] [-o OUT]\n"
     "                                 generate the motion from the flat and the final key frame:\n"
     "                                 key frames with optimised shapes are added where frames\n"
     "                                 exceed the mean gap (default 0.25 mm) or the largest gap\n"
     "                                 (1 mm), have invalid rulings or collide (deeper than the\n"
     "                                 contact tolerance, default: the paper's thickness),\n"
     "                                 all checked at the export sampling (--material-gap: the\n"
-    "                                 tolerances judge the material gap); writes FILE back, or\n"
-    "                                 OUT; exit code 1 when the tolerances are not reached\n"
+    "                                 tolerances judge the material gap); a final state that\n"
+    "                                 does not close near its fold is folded to the nearest\n"
+    "                                 mean fold where its seam closes (--keep-final-fold: kept,\n"
+    "                                 and where it would close is reported); writes FILE back,\n"
+    "                                 or OUT; exit code 1 when the tolerances are not reached\n"
     "  add-keyframe FILE --frame K [-o OUT]\n"
     "                                 turn interpolated frame K into a key frame (its shape and\n"
     "                                 its evaluated pose); writes FILE back, or OUT\n"
@@ -118,6 +122,7 @@ struct Options {
     bool detail = false;
     bool apexOnAxis = false;
     bool materialGap = false;
+    bool keepFinalFold = false;
     std::optional<double> contactTolerance;  // the project's paper thickness when not given
     // Printed crease pattern and charts.
     std::optional<std::string> page;
@@ -205,6 +210,8 @@ Options parse(const std::vector<std::string>& arguments) {
             options.evaluations = parsePositiveInt(value(), a);
         } else if (a == "--material-gap") {
             options.materialGap = true;
+        } else if (a == "--keep-final-fold") {
+            options.keepFinalFold = true;
         } else if (a == "--page") {
             options.page = value();
         } else if (a == "--margin") {
@@ -563,6 +570,7 @@ int optimizeMotion(const Options& options, std::ostream& out) {
     generation.shape.maxEvaluations = options.evaluations.value_or(generation.shape.maxEvaluations);
     generation.contactTolerance = options.contactTolerance;
     generation.gap = options.materialGap ? GapDefinition::Material : GapDefinition::PointToPolyline;
+    generation.finalFoldMayMove = !options.keepFinalFold;
     const std::string target = projectTarget(options);
     const MotionGeneration result = generateMotion(
         project, generation, nullptr, [&out](const std::string& stage) { out << stage << '\n'; });

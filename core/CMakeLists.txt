@@ -30,6 +30,7 @@ add_library(rotafold_core STATIC
     src/segment_builder.cpp
     src/segment_edges.cpp
     src/segment_pose.cpp
+    src/seam_closure.cpp
     src/shape_optimizer.cpp
 )
 add_library(rotafold::core ALIAS rotafold_core)

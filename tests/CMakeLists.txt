@@ -38,6 +38,7 @@ add_executable(rotafold_core_tests
     core/motion_test.cpp
     core/export_test.cpp
     core/shape_optimizer_test.cpp
+    core/seam_closure_test.cpp
     core/motion_generator_test.cpp
     core/design_corpus_test.cpp
 )

@@ -19,6 +19,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Closing levels (nearest the design's fold first) searched from before the final state is given
+// up: each costs a final-state search.
+constexpr int kMaxClosingLevelsTried = 3;
+
 // How far a frame is from acceptable, and why; severity 0 when it is acceptable. The severity
 // is in units of "one tolerance": a gap at twice its tolerance and a penetration twice the
 // contact tolerance deep weigh the same in the motion's score. `priority` orders which frame is
@@ -94,6 +98,7 @@ void MotionGenerationOptions::validate() const {
             "the control values must be at most 1000 and the threads 0 (one per core) or more");
     }
     shape.validate();
+    seamClosure.validate();
 }
 
 std::string toString(MotionGenerationStop stop) {
@@ -104,6 +109,8 @@ std::string toString(MotionGenerationStop stop) {
             return "key-frame limit reached";
         case MotionGenerationStop::NoProgress:
             return "no progress on the worst frame";
+        case MotionGenerationStop::FinalStateOpen:
+            return "the final state does not close";
         case MotionGenerationStop::Cancelled:
             return "cancelled";
     }
@@ -127,6 +134,12 @@ std::string MotionGeneration::summary() const {
             out << ", " << misses.front().collisionDepth << " mm deep";
         }
         out << ")";
+    }
+    if (finalFoldMoved) {
+        out << "; the final key frame folded to a mean fold of " << formatDegrees(finalMeanFold)
+            << " (asked " << formatDegrees(askedFinalMeanFold) << "), where its seam closes";
+    } else if (!seamClosure.empty()) {
+        out << "; " << seamClosure;
     }
     return out.str();
 }
@@ -333,6 +346,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     };
 
     shapeOptions.threads = options.threads;
+    bool finalStateOpen = false;  // beyond what key frames in between can repair
     result.controlValues = static_cast<int>(motion.keyFrames.back().fold.foldAngle.size());
     if (options.optimiseFinal && !motion.keyFrames.back().fold.isFlat()) {
         KeyFrame& last = motion.keyFrames.back();
@@ -374,7 +388,9 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
                 return intervalPenalty(candidate, frame, neighbours, nullptr, framesBetween);
             };
         };
-        auto searchFinal = [&](PathCheck check) {
+        // From `from` (its pose `pose`), the mean fold kept within the tolerance of `target`.
+        auto searchFinal = [&](PathCheck check, const FoldParameters& from, const SegmentPose& pose,
+                               double target) {
             const bool keepPath = check == PathCheck::Frames;
             FinalState state;
             ShapeOptimizerOptions run = finalOptions;
@@ -383,12 +399,12 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
                                          ? std::function<double(const FoldParameters&)>{}
                                          : pathPenalty(controls, keepPath);
             };
-            constrain(run, last.fold.foldAngle.size());
+            constrain(run, from.foldAngle.size());
             say(check == PathCheck::Frames ? "optimising the final key frame, its path valid"
                 : check == PathCheck::FlatLimit
                     ? "optimising the final key frame, the flat key's limit rulings valid"
                     : "optimising the final key frame");
-            state.shape = optimiseShape(search, last.fold, last.pose, run, cancel, verify);
+            state.shape = optimiseShape(search, from, pose, run, cancel, verify);
             state.improved = state.shape.stopReason != ShapeStopReason::NoImprovement &&
                              state.shape.stopReason != ShapeStopReason::Cancelled;
             if (!state.improved) {
@@ -396,7 +412,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             }
             state.steps.push_back(
                 {last.frame, state.shape.gapBefore, state.shape.gapAfter, "final"});
-            std::size_t controls = last.fold.foldAngle.size();
+            std::size_t controls = from.foldAngle.size();
             while (seamOpen(state.shape) && !cancelled() &&
                    controls + 2 <=
                        static_cast<std::size_t>(std::max(0, options.maxControlValues))) {
@@ -408,7 +424,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
                 constrain(finerOptions, controls);
                 finerOptions.meanFoldTolerance =
                     std::max(0.0, options.finalMeanFoldTolerance -
-                                      std::abs(meanOf(finer.foldAngle) - designMean));
+                                      std::abs(meanOf(finer.foldAngle) - target));
                 say("final key frame: " + std::to_string(controls) + " control values");
                 const ShapeOptimization refined =
                     optimiseShape(search, finer, state.shape.pose, finerOptions, cancel, verify);
@@ -437,20 +453,64 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
                    state.shape.gapAfter <= options.meanGapTolerance &&
                    state.shape.maxGapAfter <= options.maxGapTolerance;
         };
-        FinalState chosen =
-            searchFinal(options.finalKeepsPathValid ? PathCheck::Frames : PathCheck::None);
+        const PathCheck firstCheck =
+            options.finalKeepsPathValid ? PathCheck::Frames : PathCheck::None;
+        // A closing final state whose flat-limit rulings are invalid: searched again with them
+        // valid from where it was found, and that one taken when it closes too.
+        auto withValidFlatLimit = [&](FinalState state, const FoldParameters& from,
+                                      const SegmentPose& pose, double target) {
+            if (options.finalKeepsPathValid || cancelled() ||
+                pathPenalty(state.shape.fold.foldAngle.size(), false)(state.shape.fold) <= 0.0) {
+                return state;
+            }
+            FinalState flatValid = searchFinal(PathCheck::FlatLimit, from, pose, target);
+            ++searchesDone;
+            return closes(flatValid) ? std::move(flatValid) : std::move(state);
+        };
+        FinalState chosen = searchFinal(firstCheck, last.fold, last.pose, designMean);
         ++searchesDone;
-        if (!options.finalKeepsPathValid && !cancelled()) {
-            if (!closes(chosen)) {
-                chosen = searchFinal(PathCheck::Frames);  // unimproved: the design's as it is
-                ++searchesDone;
-            } else if (pathPenalty(chosen.shape.fold.foldAngle.size(), false)(chosen.shape.fold) >
-                       0.0) {
-                FinalState flatValid = searchFinal(PathCheck::FlatLimit);
-                ++searchesDone;
-                if (closes(flatValid)) {
-                    chosen = std::move(flatValid);
+        if (closes(chosen)) {
+            chosen = withValidFlatLimit(std::move(chosen), last.fold, last.pose, designMean);
+        } else if (!cancelled()) {
+            // Where does the design close? A final key's fold is the designer's guess; the seam
+            // closes only where its boundary creases meet by 2π/N (seam_closure.h), and that
+            // may be far from the guess (corpus design 3: asked 132°, closes at 64°).
+            SeamClosureOptions closure = options.seamClosure;
+            closure.meanGapTolerance = options.meanGapTolerance;
+            closure.maxGapTolerance = options.maxGapTolerance;
+            closure.threads = options.threads;
+            say("looking for the fold at which the design's seam closes");
+            const SeamClosureSearch where =
+                findSeamClosures(search, last.fold, finalOptions, closure, cancel, verify);
+            result.seamClosure = where.summary(designMean);
+            bool moved = false;
+            int tries = 0;
+            for (int index : where.closing) {
+                if (!options.finalFoldMayMove || cancelled() || tries == kMaxClosingLevelsTried) {
+                    break;
                 }
+                ++tries;
+                const SeamClosureLevel& level = where.levels[static_cast<std::size_t>(index)];
+                say("folding the final key frame to a mean fold of " +
+                    formatDegrees(level.meanFold) + ", where its seam closes");
+                FinalState there = searchFinal(firstCheck, level.fold, level.pose, level.meanFold);
+                ++searchesDone;
+                there.improved = true;  // unimproved, it is the level's shape: still a change
+                if (closes(there)) {
+                    chosen = withValidFlatLimit(std::move(there), level.fold, level.pose,
+                                                level.meanFold);
+                    chosen.improved = true;
+                    result.finalFoldMoved = true;
+                    moved = true;
+                    break;
+                }
+            }
+            if (!moved && !options.finalKeepsPathValid && !cancelled()) {
+                // Fails at its last frame either way: a final state whose path from the key
+                // before keeps valid rulings fails cleanly instead of leaving invalid frames that
+                // use up the key frames (measured on the design corpus: docs/dev/TESTING.md).
+                chosen = searchFinal(PathCheck::Frames, last.fold, last.pose, designMean);
+                ++searchesDone;
             }
         }
         if (chosen.improved) {
@@ -462,7 +522,13 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             last.pose = chosen.shape.pose;
             result.steps.insert(result.steps.end(), chosen.steps.begin(), chosen.steps.end());
         }
+        // Clearly open: the last frame misses whatever the frames before it do (a final state
+        // just outside the tolerances is left to the evaluation at the export sampling).
+        constexpr double kClearlyOpen = 1.5;  // tolerances
+        finalStateOpen = !closes(chosen) && openness(chosen.shape) > kClearlyOpen;
         result.finalSearch = chosen.shape.summary();
+        result.askedFinalMeanFold = designMean;
+        result.finalMeanFold = meanOf(last.fold.foldAngle);
         result.controlValues = static_cast<int>(last.fold.foldAngle.size());
     }
 
@@ -525,6 +591,10 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     for (;;) {
         if (cancelled()) {
             result.stop = MotionGenerationStop::Cancelled;
+            break;
+        }
+        if (finalStateOpen) {
+            result.stop = MotionGenerationStop::FinalStateOpen;
             break;
         }
         MotionEvaluator& evaluator = main;

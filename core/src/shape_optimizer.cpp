@@ -14,32 +14,21 @@
 #include "rotafold/error.h"
 #include "rotafold/metrics.h"
 #include "rotafold/parallel.h"
+#include "shape_penalties.h"
 
 namespace rotafold {
 
 namespace {
 
-constexpr double kDegrees = 180.0 / std::numbers::pi;
-constexpr double kTorsionUnit = 1e-3;  // the torsion variables are in 1e-3 /mm
-// Penalties, in millimetres of gap: a constraint broken costs more than any gap it could save.
-constexpr double kInvalidRulings = 5.0;
-constexpr double kPerCrossing = 0.1;
-constexpr double kFocalMarginWeight = 20.0;
-constexpr double kBoundWeight = 10.0;  // per degree outside the fold bounds
+using detail::kBoundWeight;
+using detail::kDegrees;
+using detail::kTorsionUnit;
+using detail::kUnbuildable;
+using detail::secondDifferences;
 constexpr double kCollision = 2.0;
 constexpr double kCollisionDepthWeight = 200.0;
-constexpr double kUnbuildable = 1e3;
 
 using Clock = std::chrono::steady_clock;
-
-double secondDifferences(const double* values, std::size_t count) {
-    double sum = 0.0;
-    for (std::size_t j = 1; j + 1 < count; ++j) {
-        const double d = values[j - 1] - 2.0 * values[j] + values[j + 1];
-        sum += d * d;
-    }
-    return sum;
-}
 
 struct Candidate {
     // Gap, regulariser and every penalty but the collisions', which are kept apart because the
@@ -149,15 +138,7 @@ public:
 
     // The constraint penalty of a built shape.
     double rulingPenalty(const SegmentMetrics& metrics) const {
-        double penalty = 0.0;
-        if (!metrics.valid()) {
-            penalty += kInvalidRulings + kPerCrossing * metrics.rulingCrossingCount() +
-                       kPerCrossing * metrics.focal.violations;
-        }
-        if (metrics.focal.margin < m_options.focalMargin) {
-            penalty += kFocalMarginWeight * (m_options.focalMargin - metrics.focal.margin);
-        }
-        return penalty;
+        return detail::rulingPenalty(metrics, m_options.focalMargin);
     }
 
     double evaluate(const std::vector<double>& x) {

@@ -389,7 +389,9 @@ TEST(Cli, OptimizePoseRestoresAPerturbedProject) {
 
 TEST(Cli, ExitCodes) {
     EXPECT_EQ(run({}).code, 2);
-    EXPECT_EQ(run({"--help"}).code, 0);
+    const Result help = run({"--help"});
+    EXPECT_EQ(help.code, 0);
+    EXPECT_NE(help.out.find("--keep-final-fold"), std::string::npos);
     EXPECT_EQ(run({"frobnicate", kExample}).code, 2);
     EXPECT_EQ(run({"info"}).code, 2);
     EXPECT_EQ(run({"evaluate", kExample, "--bogus"}).code, 2);

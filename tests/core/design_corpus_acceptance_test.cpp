@@ -25,9 +25,11 @@ namespace rotafold {
 namespace {
 
 // The share of the corpus that must meet the defaults. Issue 19 asks for 18 of 20; the
-// generator reaches 9 today (7 before issue 19's work); the floor leaves one design's worth of
-// room for round-off differences between machines (docs/dev/TESTING.md has the table).
-constexpr int kRequiredPasses = 8;
+// generator reaches 11 today (7 before issue 19's work, 9 before the search for the folds where
+// the seam closes); the floor leaves one design's worth of room for round-off differences
+// between machines. Eight of the nine misses have no folded state: their seams close only where
+// their segments pass through each other, or nowhere (docs/dev/TESTING.md has the table).
+constexpr int kRequiredPasses = 10;
 constexpr double kPaperThickness = 0.1;  // contact, not collision, below this depth [mm]
 
 struct Outcome {
@@ -112,6 +114,23 @@ TEST(DesignCorpusAcceptance, GeneratedMotionsMeetTheDefaultsOrSayWhyNot) {
             EXPECT_NE(g.summary().find("frame " + std::to_string(worst.frame)), std::string::npos)
                 << g.summary();
             EXPECT_FALSE(g.finalSearch.empty()) << corpus[k].name;
+            if (g.stop == MotionGenerationStop::FinalStateOpen) {
+                // Where the seam would close (or that no fold closes it), and no key frame spent
+                // in between, since none could close the last frame.
+                EXPECT_FALSE(g.seamClosure.empty()) << corpus[k].name;
+                EXPECT_NE(g.summary().find(g.seamClosure), std::string::npos) << g.summary();
+                EXPECT_EQ(o.keys, 2) << corpus[k].name;
+            }
+        }
+        if (g.finalFoldMoved) {
+            // Folded to where the seam closes: the final key's mean fold is the one reported.
+            const std::vector<double>& rho = g.project.keyFrames.back().fold.foldAngle;
+            double mean = 0.0;
+            for (double value : rho) {
+                mean += value / static_cast<double>(rho.size());
+            }
+            EXPECT_NEAR(mean, g.finalMeanFold, 1e-12) << corpus[k].name;
+            EXPECT_NE(g.summary().find("where its seam closes"), std::string::npos);
         }
         // A normal project: it survives the file format unchanged.
         EXPECT_EQ(parseProject(serializeProject(g.project), "generated"), g.project);

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <numbers>
 #include <string>
 
 #include "core/test_support.h"
@@ -100,6 +101,52 @@ INSTANTIATE_TEST_SUITE_P(BundledDesigns, GeneratedMotion,
                              std::replace(name.begin(), name.end(), '-', '_');
                              return name;
                          });
+
+// A designer who guesses the final fold far off: the sphere's final key left naive at 150°
+// (constant fold, no torsion, identity pose). There its segments pass through each other when
+// the seam closes, and no shape within 3° closes it cleanly; the seam closes without collisions
+// at 105–120°. The generator looks for the folds where the seam closes, folds the final key to
+// the nearest that closes cleanly (near the 120° the sphere was designed for) and says so; the
+// motion then meets the targets like the bundled one. With the final fold kept, it says where it
+// would close instead and spends no key frame.
+TEST(GeneratedMotionFromAGuess, FoldsTheFinalKeyToWhereTheSeamClosesWhenTheGuessIsFarOff) {
+    constexpr double kDeg = std::numbers::pi / 180.0;
+    Project guess = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
+    guess.keyFrames = {guess.keyFrames.front(), guess.keyFrames.back()};
+    KeyFrame& last = guess.keyFrames.back();
+    last.fold.foldAngle.assign(5, 150.0 * kDeg);
+    last.fold.torsion.assign(5, 0.0);
+    last.pose = {};
+
+    MotionGenerationOptions kept;
+    kept.finalFoldMayMove = false;
+    kept.maxKeyFrames = 2;  // the final state's search and the closure search alone
+    const MotionGeneration stays = generateMotion(guess, kept);
+    std::cout << "kept: " << stays.summary() << '\n';
+    EXPECT_FALSE(stays.finalFoldMoved);
+    // Near the asked fold: its band, plus what resampling the profile to more control values
+    // moves the mean of the values by (146.2° here).
+    EXPECT_NEAR(stays.finalMeanFold, 150.0 * kDeg, 2.0 * kept.finalMeanFoldTolerance);
+    EXPECT_EQ(stays.stop, MotionGenerationStop::FinalStateOpen);
+    EXPECT_EQ(stays.project.keyFrames.size(), 2u);
+    EXPECT_NE(stays.summary().find("its seam closes at a mean fold of"), std::string::npos)
+        << stays.summary();
+
+    const MotionGeneration generated = generateMotion(guess, MotionGenerationOptions{});
+    std::cout << "moved: " << generated.summary() << '\n';
+    EXPECT_TRUE(generated.finalFoldMoved) << generated.summary();
+    EXPECT_NEAR(generated.askedFinalMeanFold, 150.0 * kDeg, 1e-12);
+    EXPECT_GT(generated.finalMeanFold, 100.0 * kDeg);
+    EXPECT_LT(generated.finalMeanFold, 130.0 * kDeg);
+    EXPECT_NE(generated.summary().find("where its seam closes"), std::string::npos);
+    EXPECT_EQ(generated.stop, MotionGenerationStop::WithinTolerance) << generated.summary();
+    const Worst result = measure(generated.project);
+    EXPECT_LE(result.meanGap, kMeanGapTolerance);
+    EXPECT_LE(result.maxGap, kMaxGapTolerance);
+    EXPECT_EQ(result.invalid, 0);
+    EXPECT_EQ(result.colliding, 0);
+    EXPECT_LE(generated.project.keyFrames.size(), kMaxKeyFrames);
+}
 
 }  // namespace
 }  // namespace rotafold

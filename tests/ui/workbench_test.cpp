@@ -684,14 +684,20 @@ TEST_F(WorkbenchTest, TheGenerationDialogRemembersItsOptions) {
         EXPECT_EQ(dialog->objectName(), "MotionGenerationDialog");
         dialog->findChild<QDoubleSpinBox*>("MeanGapTolerance")->setValue(0.2);
         dialog->findChild<QSpinBox*>("MaxKeyFrames")->setValue(6);
+        auto* mayMove = dialog->findChild<QCheckBox*>("FinalFoldMayMove");
+        ASSERT_NE(mayMove, nullptr);
+        EXPECT_TRUE(mayMove->isChecked());  // the default: fold to where the seam closes
+        mayMove->setChecked(false);
         dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok)->click();
     });
     ASSERT_TRUE(window->askGenerationOptions(options));
     EXPECT_DOUBLE_EQ(options.meanGapTolerance, 0.2);
     EXPECT_EQ(options.maxKeyFrames, 6);
+    EXPECT_FALSE(options.finalFoldMayMove);
     const MotionGenerationOptions remembered = MainWindow::rememberedGenerationOptions();
     EXPECT_DOUBLE_EQ(remembered.meanGapTolerance, 0.2);
     EXPECT_EQ(remembered.maxKeyFrames, 6);
+    EXPECT_FALSE(remembered.finalFoldMayMove);
     EXPECT_EQ(remembered.shape.maxEvaluations, options.shape.maxEvaluations);
 }
 

@@ -749,6 +749,8 @@ MotionGenerationOptions MainWindow::rememberedGenerationOptions() {
     options.finalMeanFoldTolerance =
         settings.value("finalMeanFoldTolerance", options.finalMeanFoldTolerance).toDouble();
     options.maxControlValues = settings.value("maxControlValues", options.maxControlValues).toInt();
+    options.finalFoldMayMove =
+        settings.value("finalFoldMayMove", options.finalFoldMayMove).toBool();
     options.verifyAtExportSampling =
         settings.value("verifyAtExportSampling", options.verifyAtExportSampling).toBool();
     options.shape = readShapeOptions(settings, options.shape);
@@ -806,6 +808,15 @@ bool MainWindow::askGenerationOptions(MotionGenerationOptions& options) {
     finalFold->setToolTip(
         tr("How far the final state's mean fold angle may move from the "
            "design's to close the seam"));
+    auto* mayMove =
+        new QCheckBox(tr("Fold to where the seam closes when it does not close near this fold"));
+    mayMove->setObjectName("FinalFoldMayMove");
+    mayMove->setChecked(options.finalFoldMayMove);
+    mayMove->setToolTip(
+        tr("A final key frame's fold is a guess: when no shape near it closes the seam, look for "
+           "the mean fold at which it closes (without the segments passing through each other) "
+           "and fold the final key frame there; otherwise it keeps its fold and the result says "
+           "where it would close"));
     auto* controlValues = new QSpinBox;
     controlValues->setObjectName("MaxControlValues");
     controlValues->setRange(0, 41);
@@ -823,6 +834,7 @@ bool MainWindow::askGenerationOptions(MotionGenerationOptions& options) {
     form->addRow(tr("Start shapes:"), finalSamples);
     form->addRow(tr("Local searches:"), finalStarts);
     form->addRow(tr("Mean fold within ±:"), finalFold);
+    form->addRow(QString(), mayMove);
     form->addRow(tr("Control values up to:"), controlValues);
     form->addRow(new QLabel(tr("Each key frame's shape search:")));
     const ShapeOptionRows rows(form, options.shape, false);
@@ -840,6 +852,7 @@ bool MainWindow::askGenerationOptions(MotionGenerationOptions& options) {
     chosen.finalLocalStarts = finalStarts->value();
     chosen.finalMeanFoldTolerance = finalFold->value() * kDegree;
     chosen.maxControlValues = controlValues->value();
+    chosen.finalFoldMayMove = mayMove->isChecked();
     chosen.shape = rows.read();
     if (!optionsUsable([&chosen] { chosen.validate(); })) {
         return false;
@@ -855,6 +868,7 @@ bool MainWindow::askGenerationOptions(MotionGenerationOptions& options) {
     settings.setValue("finalLocalStarts", chosen.finalLocalStarts);
     settings.setValue("finalMeanFoldTolerance", chosen.finalMeanFoldTolerance);
     settings.setValue("maxControlValues", chosen.maxControlValues);
+    settings.setValue("finalFoldMayMove", chosen.finalFoldMayMove);
     settings.setValue("verifyAtExportSampling", chosen.verifyAtExportSampling);
     writeShapeOptions(settings, chosen.shape);
     return true;
@@ -954,6 +968,22 @@ bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
                             generateMotion(wider);
                         });
                     }
+                    note->open();
+                } else if (result->finalFoldMoved) {
+                    // It met the tolerances at another fold than the one asked: say so, since
+                    // the shape is not the one the designer drew the final key frame for.
+                    auto* note = new QMessageBox(
+                        QMessageBox::Information, tr("Generate Motion"),
+                        tr("The final key frame was folded to a mean fold of %1° (you asked for "
+                           "%2°), where its seam closes: near your fold no shape closes it. "
+                           "Edit ▸ Undo restores the motion from before; to keep your fold, turn "
+                           "off \"Fold to where the seam closes\" in Generate Motion.\n\n%3")
+                            .arg(result->finalMeanFold / kDegree, 0, 'f', 1)
+                            .arg(result->askedFinalMeanFold / kDegree, 0, 'f', 1)
+                            .arg(summary),
+                        QMessageBox::Ok, this);
+                    note->setObjectName("FinalFoldMovedNote");
+                    note->setAttribute(Qt::WA_DeleteOnClose);
                     note->open();
                 }
             } catch (const Error& e) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rotafold/project.h"
+#include "rotafold/seam_closure.h"
 #include "rotafold/shape_optimizer.h"
 
 namespace rotafold {
@@ -37,6 +38,14 @@ struct MotionGenerationOptions {
     // by two at a time up to this (every key frame is resampled; 0 or the design's own count:
     // never).
     int maxControlValues = 9;
+    // When the final state does not close near the design's fold, the mean folds at which the
+    // design's seam closes are looked for over the fold bounds (findSeamClosures, with the
+    // tolerances and the thread count from these options). With finalFoldMayMove the final key is
+    // folded to the nearest such level that closes without its segments passing through each other
+    // (corpus design 3: asked 132°, closes at 64°), and the result says so. Off: the design's fold
+    // is kept and the result says where it would close.
+    bool finalFoldMayMove = true;
+    SeamClosureOptions seamClosure;
     // The final shape must keep the frames interpolated from the key before it valid (and the
     // flat key's limit rulings, which it sets). Off: that is asked only when the unconstrained
     // final state does not close within the tolerances (a final state that closes leaves the
@@ -93,6 +102,10 @@ enum class MotionGenerationStop : unsigned char {
     WithinTolerance,  // every frame meets the tolerances, valid and collision free
     KeyFrameLimit,    // maxKeyFrames reached first
     NoProgress,       // the worst frame could not be improved
+    // The final state's seam stays open (a gap above 1.5 times its tolerance, or a broken
+    // constraint) after every search, the closing levels' included: no key frame in between can
+    // close the last frame, so none is spent (MotionGeneration::seamClosure says why).
+    FinalStateOpen,
     Cancelled,
 };
 std::string toString(MotionGenerationStop stop);
@@ -111,7 +124,12 @@ struct MotionGeneration {
     // stopped) and the fold/torsion control values the motion ended with.
     std::string finalSearch;
     int controlValues = 0;
-    std::vector<MotionGenerationMiss> misses;  // every frame that misses, worst first
+    // Where the design's seam closes, when the final state did not close near its fold (one
+    // sentence, empty when not looked for), and whether the final key was folded there.
+    std::string seamClosure;
+    bool finalFoldMoved = false;
+    double askedFinalMeanFold = 0.0, finalMeanFold = 0.0;  // [rad], the final key's mean fold
+    std::vector<MotionGenerationMiss> misses;              // every frame that misses, worst first
     std::vector<MotionGenerationStep> steps;
     std::vector<int> removedKeyFrames;  // frames whose key frames were found unnecessary
     // Over every frame of the result, at the search sampling, of the judged gap (`gap`).
