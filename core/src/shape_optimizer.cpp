@@ -70,10 +70,17 @@ public:
     int evaluations() const { return m_evaluations; }
     bool targetReached() const { return m_targetReached; }
     // The best candidate of the current phase's objective, and the best free of collisions.
-    const Candidate& best() const { return m_best; }
-    const Candidate& bestCollisionFree() const { return m_bestFree; }
+    const Candidate& best() {
+        settleCollisions();
+        return m_best;
+    }
+    const Candidate& bestCollisionFree() {
+        settleCollisions();
+        return m_bestFree;
+    }
     // Phase 2: collisions count in the objective; the search goes on from the best so far.
     void countCollisions() {
+        settleCollisions();
         m_countCollisions = true;
         if (std::isfinite(m_bestFree.cost) && m_bestFree.total() <= m_best.total()) {
             m_best = m_bestFree;
@@ -186,14 +193,17 @@ public:
             return cost;
         }
         Candidate candidate{cost, 0.0, true, y, pose.pose, pose.gapAfter, pose.maxGapAfter};
+        if (m_options.avoidCollisions && deferCollisions()) {
+            // Phase 1 compares costs without collisions, so a new best's collisions do not
+            // steer the search: they are checked when the best is read (settleCollisions),
+            // newest first, which finds the same best collision-free candidate with one or two
+            // checks instead of one per improvement (half the generator's time was spent here).
+            m_best = std::move(candidate);
+            m_unsettled.push_back({m_best, checked == &m_verifiedShape});
+            return m_best.cost;
+        }
         if (m_options.avoidCollisions) {
-            const CollisionReport collisions = findCollisions(
-                *checked, pose.pose, m_builder.pattern().segmentCount(), m_options.collisions);
-            if (!collisions.empty()) {
-                candidate.collisionFree = false;
-                candidate.collisionPenalty =
-                    kCollision + kCollisionDepthWeight * collisions.maxDepth;
-            }
+            checkCollisions(*checked, candidate);
         }
         if (candidate.collisionFree && candidate.cost < m_bestFree.cost) {
             m_bestFree = candidate;
@@ -387,6 +397,46 @@ public:
     int leastSquaresBuilds() const { return m_leastSquaresBuilds; }
 
 private:
+    // Collisions decide nothing in phase 1 when no target gap can stop the search early.
+    bool deferCollisions() const { return !m_countCollisions && !(m_options.targetGap > 0.0); }
+
+    void checkCollisions(const SegmentShape& shape, Candidate& candidate) const {
+        const CollisionReport collisions = findCollisions(
+            shape, candidate.pose, m_builder.pattern().segmentCount(), m_options.collisions);
+        if (!collisions.empty()) {
+            candidate.collisionFree = false;
+            candidate.collisionPenalty = kCollision + kCollisionDepthWeight * collisions.maxDepth;
+        }
+    }
+
+    // The deferred checks of phase 1's successive bests (their costs decrease): the newest is the
+    // current best and gets its collision penalty; scanning back, the first free of collisions is
+    // the lowest-cost free one, exactly the candidate checking every improvement would have kept.
+    void settleCollisions() {
+        bool freeFound = false;
+        for (auto it = m_unsettled.rbegin(); it != m_unsettled.rend() && !freeFound; ++it) {
+            // Rebuilt at the sampling it was judged at (the verification one unless that failed).
+            const SegmentBuilder& builder = it->verified ? *m_verification : m_builder;
+            builder.build(foldOf(it->candidate.y), {}, m_settlingShape);
+            checkCollisions(m_settlingShape, it->candidate);
+            if (it == m_unsettled.rbegin()) {
+                m_best = it->candidate;
+            }
+            if (it->candidate.collisionFree) {
+                freeFound = true;
+                if (it->candidate.cost < m_bestFree.cost) {
+                    m_bestFree = it->candidate;
+                }
+            }
+        }
+        m_unsettled.clear();
+    }
+
+    struct Unsettled {
+        Candidate candidate;
+        bool verified = false;  // judged at the verification sampling
+    };
+
     const SegmentBuilder& m_builder;
     const SegmentBuilder* m_verification;
     const ShapeOptimizerOptions& m_options;
@@ -397,8 +447,9 @@ private:
     Clock::time_point m_began;
     std::vector<double> m_x0;
     double m_targetMean = 0.0;
-    SegmentShape m_shape, m_verifiedShape;
+    SegmentShape m_shape, m_verifiedShape, m_settlingShape;
     Candidate m_best, m_bestFree;
+    std::vector<Unsettled> m_unsettled;
     bool m_countCollisions = false;
     int m_evaluations = 0;
     int m_leastSquaresBuilds = 0;
