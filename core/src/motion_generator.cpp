@@ -479,9 +479,17 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             closure.meanGapTolerance = options.meanGapTolerance;
             closure.maxGapTolerance = options.maxGapTolerance;
             closure.threads = options.threads;
+            if (options.progress) {
+                // The levels, as one key search's part of the progress.
+                closure.progress = [&](int done, int levels) {
+                    options.progress(
+                        std::min(searchesDone * kPart + kPart * done / levels, total - 1), total);
+                };
+            }
             say("looking for the fold at which the design's seam closes");
             const SeamClosureSearch where =
                 findSeamClosures(search, last.fold, finalOptions, closure, cancel, verify);
+            ++searchesDone;
             result.seamClosure = where.summary(designMean);
             bool moved = false;
             int tries = 0;
@@ -504,6 +512,11 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
                     moved = true;
                     break;
                 }
+            }
+            if (tries > 0 && !moved) {
+                result.seamClosure +=
+                    "; searched from there, the final state did not close within "
+                    "the tolerances";
             }
             if (!moved && !options.finalKeepsPathValid && !cancelled()) {
                 // Fails at its last frame either way: a final state whose path from the key

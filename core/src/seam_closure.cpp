@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <nlopt.hpp>
 #include <sstream>
 
@@ -202,6 +203,8 @@ SeamClosureSearch findSeamClosures(const SegmentBuilder& builder, const FoldPara
     }
     result.levels.resize(levels.size());
     const SegmentBuilder& judge = verification ? *verification : builder;
+    std::mutex progressMutex;
+    int levelsDone = 0;
     parallelFor(
         static_cast<int>(levels.size()), threadCount(options.threads), cancel, [&](int k, int) {
             SeamClosureLevel& level = result.levels[static_cast<std::size_t>(k)];
@@ -238,6 +241,10 @@ SeamClosureSearch findSeamClosures(const SegmentBuilder& builder, const FoldPara
             level.seamCloses = level.rulingsValid && level.gap <= options.meanGapTolerance &&
                                level.maxGap <= options.maxGapTolerance;
             level.closes = level.seamCloses && level.collisionDepth <= options.repairableDepth;
+            if (options.progress) {
+                const std::lock_guard lock(progressMutex);
+                options.progress(++levelsDone, static_cast<int>(levels.size()));
+            }
         });
     for (std::size_t k = 0; k < result.levels.size(); ++k) {
         if (result.levels[k].closes) {

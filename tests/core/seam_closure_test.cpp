@@ -122,7 +122,7 @@ TEST(SeamClosure, ADesignWhoseClosedSeamIsNoFoldedStateSaysSo) {
         << result.summary(meanFold(asked));
 }
 
-TEST(SeamClosure, GivesTheSameLevelsOnOneAndTwoThreads) {
+TEST(SeamClosure, GivesTheSameLevelsOnOneAndTwoThreadsAndReportsEachLevel) {
     const Project sphere = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
     const SegmentBuilder search = makeBuilder(sphere, sphere.editSampling);
     ShapeOptimizerOptions shape;
@@ -131,7 +131,17 @@ TEST(SeamClosure, GivesTheSameLevelsOnOneAndTwoThreads) {
     options.evaluationsPerStart = 300;
     options.lowestLevel = 110.0 * kDeg;
     options.threads = 1;
+    int reports = 0, lastDone = 0, levelCount = 0;
+    options.progress = [&](int done, int levels) {
+        ++reports;
+        EXPECT_EQ(done, lastDone + 1);  // one level at a time, never backwards
+        lastDone = done;
+        levelCount = levels;
+    };
     const SeamClosureSearch one = findSeamClosures(search, naiveSphereFold(100.0), shape, options);
+    EXPECT_EQ(reports, static_cast<int>(one.levels.size()));
+    EXPECT_EQ(levelCount, static_cast<int>(one.levels.size()));
+    options.progress = {};
     options.threads = 2;
     const SeamClosureSearch two = findSeamClosures(search, naiveSphereFold(100.0), shape, options);
     ASSERT_EQ(one.levels.size(), two.levels.size());

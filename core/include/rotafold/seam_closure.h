@@ -13,6 +13,7 @@
 // A level whose seam closes but whose segments pass through each other there is no folded state.
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct SeamClosureOptions {
     double maxGapTolerance = 1.0;
     double repairableDepth = 1.0;
     int threads = 1;  // levels side by side (0: one per core); the result is the same for any
+    // Called with the levels done so far and their count, one call at a time, from the
+    // searching threads.
+    std::function<void(int done, int levels)> progress;
 
     void validate() const;  // throws InvalidInputError naming the bad option
 };
