@@ -894,6 +894,14 @@ bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
             *result = rotafold::generateMotion(*snapshot, run, &cancel);
         },
         [this, snapshot, before, result, options](bool cancelled, const QString& error) {
+            // Not blocking: the motion is there to look at while the note is read.
+            auto generationNote = [this](const QString& text, const char* name) {
+                auto* note = new QMessageBox(QMessageBox::Information, tr("Generate Motion"), text,
+                                             QMessageBox::Ok, this);
+                note->setObjectName(name);
+                note->setAttribute(Qt::WA_DeleteOnClose);
+                return note;
+            };
             if (!error.isEmpty()) {
                 showError(tr("The motion could not be generated."), error);
                 return;
@@ -944,17 +952,13 @@ bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
                     if (result->misses.size() > kListed) {
                         misses += tr("\n  … and %1 more").arg(result->misses.size() - kListed);
                     }
-                    // Not blocking: the motion is there to look at while the note is read.
-                    auto* note = new QMessageBox(
-                        QMessageBox::Information, tr("Generate Motion"),
+                    QMessageBox* note = generationNote(
                         tr("The generated motion does not meet every tolerance. It is applied "
                            "as the best found; refine it by hand or generate again with other "
                            "options (Edit ▸ Undo restores the motion from before).\n\n%1\n\n"
                            "Frames that miss:%2\n\nFinal state: %3")
                             .arg(summary, misses, QString::fromStdString(result->finalSearch)),
-                        QMessageBox::Ok, this);
-                    note->setObjectName("MotionGenerationNote");
-                    note->setAttribute(Qt::WA_DeleteOnClose);
+                        "MotionGenerationNote");
                     if (result->stop == MotionGenerationStop::KeyFrameLimit) {
                         // The limit was what stopped it: offer the same run with more room, from
                         // the motion just applied (its optimised final key frame is kept).
@@ -972,8 +976,7 @@ bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
                 } else if (result->finalFoldMoved) {
                     // It met the tolerances at another fold than the one asked: say so, since
                     // the shape is not the one the designer drew the final key frame for.
-                    auto* note = new QMessageBox(
-                        QMessageBox::Information, tr("Generate Motion"),
+                    generationNote(
                         tr("The final key frame was folded to a mean fold of %1° (you asked for "
                            "%2°), where its seam closes: near your fold no shape closes it. "
                            "Edit ▸ Undo restores the motion from before; to keep your fold, turn "
@@ -981,10 +984,8 @@ bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
                             .arg(result->finalMeanFold / kDegree, 0, 'f', 1)
                             .arg(result->askedFinalMeanFold / kDegree, 0, 'f', 1)
                             .arg(summary),
-                        QMessageBox::Ok, this);
-                    note->setObjectName("FinalFoldMovedNote");
-                    note->setAttribute(Qt::WA_DeleteOnClose);
-                    note->open();
+                        "FinalFoldMovedNote")
+                        ->open();
                 }
             } catch (const Error& e) {
                 showError(tr("The generated motion could not be applied."),
