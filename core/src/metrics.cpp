@@ -154,12 +154,42 @@ using Box2 = Eigen::AlignedBox2d;
 
 constexpr int kPruneRun = 16;  // segments per bounding box
 
+// Which side of the line through a ruling a point lies on, for pruning before the exact test:
+// a segment whose two ends lie on the same side of the line, farther than `margin`, cannot meet
+// the ruling. The exact test's parameter along that segment is f₀/(f₀ − f₁) of these same signed
+// values, so with both beyond a margin a million times their rounding error it falls outside
+// [0, 1] as computed too: the pruned pairs are exactly pairs the exact test refuses.
+struct RulingLine {
+    Eigen::Vector2d origin;
+    Eigen::Vector2d normal;  // the ruling vector turned by 90°: |normal| = ℓ
+    double margin = 0.0;
+
+    double side(const Eigen::Vector2d& x) const { return normal.dot(x - origin); }
+    bool strictlyOneSide(double f0, double f1) const {
+        return (f0 > margin && f1 > margin) || (f0 < -margin && f1 < -margin);
+    }
+    // The whole box on one side: its centre's value ± the box's reach along the normal.
+    bool boxOnOneSide(const Box2& box) const {
+        const Eigen::Vector2d half = 0.5 * box.sizes();
+        const double reach = std::abs(normal.x()) * half.x() + std::abs(normal.y()) * half.y();
+        const double centre = side(box.center());
+        return centre - reach > margin || centre + reach < -margin;
+    }
+};
+
 }  // namespace
 
 std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
     constexpr double kEps = 1e-9;
     std::vector<RulingCrossing> crossings;
     const int n = shape.creaseSampleCount;
+    // The pattern's extent sets the side test's margin (1e-9 of it, in mm from the line): the
+    // rounding of a side value is ~1e-16 of extent × ℓ.
+    double extent = 1.0;
+    for (const Eigen::Vector2d& v : shape.vertices2d) {
+        extent = std::max({extent, std::abs(v.x()), std::abs(v.y())});
+    }
+    constexpr double kMarginPerExtent = 1e-9;
     // Boxes over runs of crease edges.
     std::vector<Box2> creaseRuns;
     for (int first = 0; first + 1 < n; first += kPruneRun) {
@@ -171,15 +201,17 @@ std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
     }
     std::vector<Box2> rulingBoxes(n);
     std::vector<Box2> rulingRuns;
+    std::vector<Eigen::Vector2d> ends(n);
+    std::vector<double> creaseSide(n);
     for (Side side : {Side::Left, Side::Right}) {
         const auto& rulings = shape.rulings(side);
         rulingRuns.assign((n + kPruneRun - 1) / kPruneRun, Box2{});
         for (int i = 0; i < n; ++i) {
             rulingBoxes[i] = Box2{};
+            ends[i] = shape.vertices2d[i] + rulings[i].length * rulings[i].direction2d;
             if (rulings[i].length > 0.0) {
                 rulingBoxes[i].extend(shape.vertices2d[i]);
-                rulingBoxes[i].extend(shape.vertices2d[i] +
-                                      rulings[i].length * rulings[i].direction2d);
+                rulingBoxes[i].extend(ends[i]);
                 rulingRuns[i / kPruneRun].extend(rulingBoxes[i]);
             }
         }
@@ -190,15 +222,19 @@ std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
             }
             const Eigen::Vector2d& p = shape.vertices2d[i];
             const Eigen::Vector2d r = first.length * first.direction2d;
+            const RulingLine line{p, Eigen::Vector2d(-r.y(), r.x()),
+                                  kMarginPerExtent * extent * first.length};
             // Against every later ruling of the same side.
             for (int run = i / kPruneRun; run < static_cast<int>(rulingRuns.size()); ++run) {
-                if (!rulingRuns[run].intersects(rulingBoxes[i])) {
+                if (!rulingRuns[run].intersects(rulingBoxes[i]) ||
+                    line.boxOnOneSide(rulingRuns[run])) {
                     continue;
                 }
                 for (int j = std::max(i + 1, run * kPruneRun);
                      j < std::min(n, (run + 1) * kPruneRun); ++j) {
                     const Ruling& second = rulings[j];
-                    if (second.length <= 0.0 || !rulingBoxes[j].intersects(rulingBoxes[i])) {
+                    if (second.length <= 0.0 ||
+                        line.strictlyOneSide(line.side(shape.vertices2d[j]), line.side(ends[j]))) {
                         continue;
                     }
                     const Eigen::Vector2d& q = shape.vertices2d[j];
@@ -212,11 +248,18 @@ std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape) {
             }
             // Against every crease edge not adjacent to the ruling's crease vertex.
             for (int run = 0; run < static_cast<int>(creaseRuns.size()); ++run) {
-                if (!creaseRuns[run].intersects(rulingBoxes[i])) {
+                if (!creaseRuns[run].intersects(rulingBoxes[i]) ||
+                    line.boxOnOneSide(creaseRuns[run])) {
                     continue;
                 }
-                for (int k = run * kPruneRun; k < std::min((run + 1) * kPruneRun, n - 1); ++k) {
-                    if (k == i - 1 || k == i) {
+                const int firstEdge = run * kPruneRun;
+                const int lastEdge = std::min((run + 1) * kPruneRun, n - 1);  // exclusive
+                for (int k = firstEdge; k <= lastEdge; ++k) {
+                    creaseSide[k] = line.side(shape.vertices2d[k]);
+                }
+                for (int k = firstEdge; k < lastEdge; ++k) {
+                    if (k == i - 1 || k == i ||
+                        line.strictlyOneSide(creaseSide[k], creaseSide[k + 1])) {
                         continue;
                     }
                     const Eigen::Vector2d& q = shape.vertices2d[k];
@@ -268,16 +311,21 @@ FocalCheck checkFocalDistances(const SegmentShape& shape) {
     return check;
 }
 
-SegmentMetrics measureSegment(const SegmentShape& shape) {
+SegmentMetrics measureRulings(const SegmentShape& shape) {
     SegmentMetrics metrics;
-    metrics.flatnessMax = maxFlatness(shape);
-    metrics.angleSumErrorMax = maxAngleSumError(shape);
-    metrics.isometryMax = maxIsometryError(shape);
-    metrics.foldErrorMax = maxFoldError(shape);
     metrics.crossings = findRulingCrossings(shape);
     metrics.focal = checkFocalDistances(shape);
     metrics.tangentRulings = shape.tangentRulingCount();
     metrics.foldInfeasible = shape.foldInfeasible;
+    return metrics;
+}
+
+SegmentMetrics measureSegment(const SegmentShape& shape) {
+    SegmentMetrics metrics = measureRulings(shape);
+    metrics.flatnessMax = maxFlatness(shape);
+    metrics.angleSumErrorMax = maxAngleSumError(shape);
+    metrics.isometryMax = maxIsometryError(shape);
+    metrics.foldErrorMax = maxFoldError(shape);
     return metrics;
 }
 

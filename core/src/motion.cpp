@@ -326,7 +326,7 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
                 BuildOptions buildOptions;
                 buildOptions.flatLimitDirection = states[f].flatLimitDirection;
                 builder.build(states[f].fold, buildOptions, scratch[w]);
-                m_cubicVerdicts[f] = std::make_pair(states[f], measureSegment(scratch[w]).valid());
+                m_cubicVerdicts[f] = std::make_pair(states[f], measureRulings(scratch[w]).valid());
                 reportProgress();
             });
         report.framesChecked = static_cast<int>(unchecked.size());

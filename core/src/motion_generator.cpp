@@ -297,7 +297,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
                 penalty += 5.0;
                 return false;
             }
-            const SegmentMetrics metrics = measureSegment(between);
+            const SegmentMetrics metrics = measureRulings(between);
             if (!metrics.valid()) {
                 penalty += 5.0 + 0.1 * metrics.rulingCrossingCount();
                 return false;

@@ -78,7 +78,7 @@ public:
         } catch (const Error&) {
             return detail::kUnbuildable + cost;
         }
-        cost += detail::rulingPenalty(measureSegment(m_built), m_shape.focalMargin);
+        cost += detail::rulingPenalty(measureRulings(m_built), m_shape.focalMargin);
         const SeamFit fit = fitSeam(m_built, m_shape.pose.gapSamples);
         const double turnError = fit.turn * kDegrees - m_symmetryTurn;
         return cost + fit.rms + fit.shift + m_options.turnWeight * turnError * turnError;
@@ -223,7 +223,7 @@ SeamClosureSearch findSeamClosures(const SegmentBuilder& builder, const FoldPara
                 const SegmentShape searched = builder.build(level.fold);
                 level.seam = fitSeam(searched, shape.pose.gapSamples);
                 const SegmentShape built = judge.build(level.fold);
-                const SegmentMetrics metrics = measureSegment(built);
+                const SegmentMetrics metrics = measureRulings(built);
                 level.rulingsValid = metrics.valid() && metrics.focal.margin >= shape.focalMargin;
                 PoseOptimizer poses(shape.pose);
                 const PoseOptimization pose = poses.optimize(built, judge.pattern(), SegmentPose{});

@@ -165,7 +165,7 @@ public:
         } catch (const Error&) {
             return kUnbuildable + cost;
         }
-        cost += rulingPenalty(measureSegment(m_shape));
+        cost += rulingPenalty(measureRulings(m_shape));
         // The objective this phase compares: collisions count only in phase 2.
         auto objective = [&](const Candidate& c) { return m_countCollisions ? c.total() : c.cost; };
         if (cost >= objective(m_best)) {
@@ -181,7 +181,7 @@ public:
             try {
                 m_verification->build(foldOf(y), {}, m_verifiedShape);
                 checked = &m_verifiedShape;
-                cost += rulingPenalty(measureSegment(m_verifiedShape));
+                cost += rulingPenalty(measureRulings(m_verifiedShape));
             } catch (const Error&) {
                 cost += kUnbuildable;
             }
@@ -260,7 +260,7 @@ public:
             } catch (const Error&) {
                 return false;
             }
-            state.penalty = rulingPenalty(measureSegment(m_shape));
+            state.penalty = rulingPenalty(measureRulings(m_shape));
             const PoseOptimization pose = warm.optimize(m_shape, m_builder.pattern(), from);
             if (m_options.candidatePenalty) {  // e.g. the frames towards the neighbouring keys
                 state.penalty += m_options.candidatePenalty(foldOf(at));
@@ -906,7 +906,7 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
     result.meanFoldAfter = reference.meanFold(chosenY) / kDegrees;
     result.foldWithinBounds = reference.boundViolation(chosenY) == 0.0;
     const SegmentShape shape = (verification ? *verification : builder).build(result.fold);
-    const SegmentMetrics metrics = measureSegment(shape);
+    const SegmentMetrics metrics = measureRulings(shape);
     result.rulingCrossings = metrics.rulingCrossingCount();
     result.rulingsValid = metrics.valid();
     result.focalMargin = metrics.focal.margin;

@@ -296,14 +296,14 @@ TEST(SegmentBuilder, CrossingRulingsAreDetected) {  // test 11
     EXPECT_EQ(findRulingCrossings(builder.build(test::constantFold(60, 2e-3))).size(), 0u);
 }
 
-// The pruned crossing search against the exhaustive one (every ruling pair of a side, every
-// non-adjacent crease edge) on random folds, many of them invalid.
+// The pruned crossing search (boxes, then which side of a ruling's line the other segment lies
+// on) against the exhaustive one (every ruling pair of a side, every non-adjacent crease edge):
+// the same crossings in the same order at the same points, on random folds, many invalid.
 TEST(SegmentBuilder, CrossingSearchEqualsExhaustiveTest) {
     std::mt19937 random(9);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    const SegmentBuilder builder = test::builderFor(test::creaseB(), 81);
     auto crosses = [](const Eigen::Vector2d& p, const Eigen::Vector2d& r, const Eigen::Vector2d& q,
-                      const Eigen::Vector2d& s, bool openEnd) {
+                      const Eigen::Vector2d& s, bool openEnd, Eigen::Vector2d& at) {
         const double denominator = r.x() * s.y() - r.y() * s.x();
         if (std::abs(denominator) < 1e-15) {
             return false;
@@ -311,47 +311,71 @@ TEST(SegmentBuilder, CrossingSearchEqualsExhaustiveTest) {
         const Eigen::Vector2d d = q - p;
         const double t = (d.x() * s.y() - d.y() * s.x()) / denominator;
         const double u = (d.x() * r.y() - d.y() * r.x()) / denominator;
+        at = p + t * r;
         return openEnd ? (t > 1e-9 && t <= 1.0 && u >= 0.0 && u <= 1.0)
                        : (t > 1e-9 && t < 1 - 1e-9 && u > 1e-9 && u < 1 - 1e-9);
     };
     std::size_t total = 0;
-    for (int trial = 0; trial < 30; ++trial) {
-        FoldParameters fold;
-        for (int k = 0; k < 4; ++k) {
-            fold.foldAngle.push_back((20 + 150 * unit(random)) * kDeg);
-            fold.torsion.push_back((unit(random) - 0.5) * 1.2e-2);
-        }
-        const SegmentShape shape = builder.build(fold);
-        std::size_t expected = 0;
-        const int n = shape.creaseSampleCount;
-        for (Side side : {Side::Left, Side::Right}) {
-            const auto& rulings = shape.rulings(side);
-            for (int i = 0; i < n; ++i) {
-                if (rulings[i].length <= 0.0) {
-                    continue;
-                }
-                const Eigen::Vector2d p = shape.vertices2d[i];
-                const Eigen::Vector2d r = rulings[i].length * rulings[i].direction2d;
-                for (int j = i + 1; j < n; ++j) {
-                    if (rulings[j].length > 0.0 &&
-                        crosses(p, r, shape.vertices2d[j],
-                                rulings[j].length * rulings[j].direction2d, false)) {
-                        ++expected;
+    int validShapes = 0;
+    // Both crease families, coarse to export sampling, folds from near flat to near closed with
+    // strong torsion: many invalid shapes (crossings of every kind) and valid ones.
+    for (const auto& [spec, samples] :
+         {std::pair{test::creaseB(), 81}, std::pair{test::creaseA(), 41},
+          std::pair{test::creaseA(), 161}}) {
+        const SegmentBuilder builder = test::builderFor(spec, samples);
+        for (int trial = 0; trial < 30; ++trial) {
+            FoldParameters fold;
+            if (trial % 3 == 0) {  // constant fold, no torsion: mostly valid
+                fold = test::constantFold(40 + 100 * unit(random), 0.0);
+            }
+            for (int k = 0; k < 4 && trial % 3 != 0; ++k) {
+                fold.foldAngle.push_back((20 + 150 * unit(random)) * kDeg);
+                fold.torsion.push_back((unit(random) - 0.5) * 1.2e-2);
+            }
+            const SegmentShape shape = builder.build(fold);
+            // Every pair, in the search's order: side, ruling, later rulings, crease edges.
+            std::vector<RulingCrossing> expected;
+            const int n = shape.creaseSampleCount;
+            for (Side side : {Side::Left, Side::Right}) {
+                const auto& rulings = shape.rulings(side);
+                for (int i = 0; i < n; ++i) {
+                    if (rulings[i].length <= 0.0) {
+                        continue;
                     }
-                }
-                for (int k = 0; k + 1 < n; ++k) {
-                    if (k != i - 1 && k != i &&
-                        crosses(p, r, shape.vertices2d[k],
-                                shape.vertices2d[k + 1] - shape.vertices2d[k], true)) {
-                        ++expected;
+                    const Eigen::Vector2d p = shape.vertices2d[i];
+                    const Eigen::Vector2d r = rulings[i].length * rulings[i].direction2d;
+                    Eigen::Vector2d at;
+                    for (int j = i + 1; j < n; ++j) {
+                        if (rulings[j].length > 0.0 &&
+                            crosses(p, r, shape.vertices2d[j],
+                                    rulings[j].length * rulings[j].direction2d, false, at)) {
+                            expected.push_back({side, i, j, false, at});
+                        }
+                    }
+                    for (int k = 0; k + 1 < n; ++k) {
+                        if (k != i - 1 && k != i &&
+                            crosses(p, r, shape.vertices2d[k],
+                                    shape.vertices2d[k + 1] - shape.vertices2d[k], true, at)) {
+                            expected.push_back({side, i, k, true, at});
+                        }
                     }
                 }
             }
+            const std::vector<RulingCrossing> found = findRulingCrossings(shape);
+            ASSERT_EQ(found.size(), expected.size()) << samples << " samples, trial " << trial;
+            for (std::size_t c = 0; c < found.size(); ++c) {
+                EXPECT_EQ(found[c].side, expected[c].side);
+                EXPECT_EQ(found[c].first, expected[c].first);
+                EXPECT_EQ(found[c].second, expected[c].second);
+                EXPECT_EQ(found[c].withCrease, expected[c].withCrease);
+                EXPECT_EQ(found[c].location, expected[c].location);  // the same arithmetic
+            }
+            total += expected.size();
+            validShapes += expected.empty() ? 1 : 0;
         }
-        EXPECT_EQ(findRulingCrossings(shape).size(), expected) << "trial " << trial;
-        total += expected;
     }
-    EXPECT_GT(total, 1000u);  // the sample is rich in crossings
+    EXPECT_GT(total, 3000u);    // the sample is rich in crossings
+    EXPECT_GT(validShapes, 5);  // and has shapes without any
 }
 
 TEST(SegmentBuilder, FocalMarginOfTheFlatLimitMatchesAppendix) {

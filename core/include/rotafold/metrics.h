@@ -49,5 +49,9 @@ std::vector<RulingCrossing> findRulingCrossings(const SegmentShape& shape);
 FocalCheck checkFocalDistances(const SegmentShape& shape);
 
 SegmentMetrics measureSegment(const SegmentShape& shape);
+// The ruling measures alone (crossings, focal check, tangent rulings, feasibility): all that
+// valid() and the searches' ruling penalties read; the developability measures, which no search
+// reads, stay 0.
+SegmentMetrics measureRulings(const SegmentShape& shape);
 
 }  // namespace rotafold
