@@ -11,6 +11,7 @@
 #include "rotafold/evaluation.h"
 #include "rotafold/metrics.h"
 #include "rotafold/motion.h"
+#include "rotafold/parallel.h"
 #include "rotafold/pose_optimizer.h"
 
 namespace rotafold {
@@ -278,32 +279,22 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     // poses) the nearest frames are also posed and checked for collisions, as in the evaluation.
     // Called from the shape searches' threads: its buffers are its own.
     const SegmentBuilder& judge = verify ? *verify : search;
-    // `framesBetween` false: only the flat key's limit rulings.
+    // `framesBetween` false: only the flat key's limit rulings. The frames are checked on
+    // `threads` threads, each frame's penalty on its own, and summed in frame order: the same
+    // penalty for any count.
     auto intervalPenalty = [&](const FoldParameters& candidate, int frame,
                                const std::vector<KeyFrame>& neighbours,
-                               const MotionEvaluator* posesFrom, bool framesBetween = true) {
+                               const MotionEvaluator* posesFrom, int threads,
+                               bool framesBetween = true) {
         const int maxSamples = framesBetween ? 12 : 0;  // frames checked for rulings per side
         constexpr int kMaxCollisionSamples = 6;         // of which checked for collisions
-        SegmentShape between;
-        // Posed as the evaluation poses interpolated frames: by the paper's metric.
-        PoseOptimizerOptions framePose = shapeOptions.pose;
-        framePose.definition = GapDefinition::PointToPolyline;
-        PoseOptimizer intervalPoses(framePose);
-        double penalty = 0.0;
-        auto check = [&](const FoldParameters& fold, const BuildOptions& build) {
-            try {
-                judge.build(fold, build, between);
-            } catch (const Error&) {
-                penalty += 5.0;
-                return false;
-            }
-            const SegmentMetrics metrics = measureRulings(between);
-            if (!metrics.valid()) {
-                penalty += 5.0 + 0.1 * metrics.rulingCrossingCount();
-                return false;
-            }
-            return true;
+        struct Check {
+            FoldParameters fold;
+            BuildOptions build;
+            int collisionFrame = -1;  // posed and checked for collisions too (≥ 0)
+            double penalty = 0.0;
         };
+        std::vector<Check> checks;
         for (const KeyFrame& neighbour : neighbours) {
             if (neighbour.fold.foldAngle.size() != candidate.foldAngle.size() ||
                 neighbour.fold.torsion.size() != candidate.torsion.size()) {
@@ -314,33 +305,65 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             const int direction = neighbour.frame > frame ? 1 : -1;
             for (int k = 1; k <= samples; ++k) {
                 const double t = static_cast<double>(k) / (samples + 1);
-                FoldParameters mixed = candidate;
-                for (std::size_t j = 0; j < mixed.foldAngle.size(); ++j) {
-                    mixed.foldAngle[j] =
+                Check check;
+                check.fold = candidate;
+                for (std::size_t j = 0; j < check.fold.foldAngle.size(); ++j) {
+                    check.fold.foldAngle[j] =
                         (1.0 - t) * candidate.foldAngle[j] + t * neighbour.fold.foldAngle[j];
                 }
-                for (std::size_t j = 0; j < mixed.torsion.size(); ++j) {
-                    mixed.torsion[j] =
+                for (std::size_t j = 0; j < check.fold.torsion.size(); ++j) {
+                    check.fold.torsion[j] =
                         (1.0 - t) * candidate.torsion[j] + t * neighbour.fold.torsion[j];
                 }
-                if (!check(mixed, {}) || !posesFrom || !options.shape.avoidCollisions ||
-                    k > kMaxCollisionSamples) {
-                    continue;
+                if (posesFrom && options.shape.avoidCollisions && k <= kMaxCollisionSamples) {
+                    check.collisionFrame =
+                        frame + direction * static_cast<int>(std::lround(t * span));
                 }
-                const int at = frame + direction * static_cast<int>(std::lround(t * span));
-                const PoseOptimization pose =
-                    intervalPoses.optimize(between, judge.pattern(), posesFrom->frames()[at].pose);
-                const CollisionReport collisions = findCollisions(
-                    between, pose.pose, judge.pattern().segmentCount(), shapeOptions.collisions);
-                if (!collisions.empty()) {
-                    penalty += 1.0 + 10.0 * collisions.maxDepth;
-                }
+                checks.push_back(std::move(check));
             }
             if (neighbour.fold.isFlat()) {
-                BuildOptions limit;
-                limit.flatLimitDirection = candidate;
-                check(neighbour.fold, limit);
+                Check limit;
+                limit.fold = neighbour.fold;
+                limit.build.flatLimitDirection = candidate;
+                checks.push_back(std::move(limit));
             }
+        }
+        // Per worker: the frame's shape and a pose optimiser (posed as the evaluation poses
+        // interpolated frames: by the paper's metric).
+        PoseOptimizerOptions framePose = shapeOptions.pose;
+        framePose.definition = GapDefinition::PointToPolyline;
+        const int workers = std::max(1, std::min(threads, static_cast<int>(checks.size())));
+        std::vector<SegmentShape> between(static_cast<std::size_t>(workers));
+        std::vector<PoseOptimizer> poses(static_cast<std::size_t>(workers),
+                                         PoseOptimizer(framePose));
+        parallelFor(static_cast<int>(checks.size()), workers, nullptr, [&](int index, int worker) {
+            Check& check = checks[static_cast<std::size_t>(index)];
+            SegmentShape& shape = between[static_cast<std::size_t>(worker)];
+            try {
+                judge.build(check.fold, check.build, shape);
+            } catch (const Error&) {
+                check.penalty = 5.0;
+                return;
+            }
+            const SegmentMetrics metrics = measureRulings(shape);
+            if (!metrics.valid()) {
+                check.penalty = 5.0 + 0.1 * metrics.rulingCrossingCount();
+                return;
+            }
+            if (check.collisionFrame < 0) {
+                return;
+            }
+            const PoseOptimization pose = poses[static_cast<std::size_t>(worker)].optimize(
+                shape, judge.pattern(), posesFrom->frames()[check.collisionFrame].pose);
+            const CollisionReport collisions = findCollisions(
+                shape, pose.pose, judge.pattern().segmentCount(), shapeOptions.collisions);
+            if (!collisions.empty()) {
+                check.penalty = 1.0 + 10.0 * collisions.maxDepth;
+            }
+        });
+        double penalty = 0.0;
+        for (const Check& check : checks) {
+            penalty += check.penalty;
         }
         return penalty;
     };
@@ -383,9 +406,10 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         auto pathPenalty = [&](std::size_t controls, bool framesBetween) {
             KeyFrame from = before;
             from.fold = resampleFold(from.fold, controls);
-            return [&, framesBetween, frame = last.frame,
-                    neighbours = std::vector<KeyFrame>{from}](const FoldParameters& candidate) {
-                return intervalPenalty(candidate, frame, neighbours, nullptr, framesBetween);
+            return [&, framesBetween, frame = last.frame, neighbours = std::vector<KeyFrame>{from}](
+                       const FoldParameters& candidate, int threads) {
+                return intervalPenalty(candidate, frame, neighbours, nullptr, threads,
+                                       framesBetween);
             };
         };
         // From `from` (its pose `pose`), the mean fold kept within the tolerance of `target`.
@@ -396,7 +420,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             ShapeOptimizerOptions run = finalOptions;
             auto constrain = [&](ShapeOptimizerOptions& o, std::size_t controls) {
                 o.candidatePenalty = check == PathCheck::None
-                                         ? std::function<double(const FoldParameters&)>{}
+                                         ? std::function<double(const FoldParameters&, int)>{}
                                          : pathPenalty(controls, keepPath);
             };
             constrain(run, from.foldAngle.size());
@@ -460,7 +484,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         auto withValidFlatLimit = [&](FinalState state, const FoldParameters& from,
                                       const SegmentPose& pose, double target) {
             if (options.finalKeepsPathValid || cancelled() ||
-                pathPenalty(state.shape.fold.foldAngle.size(), false)(state.shape.fold) <= 0.0) {
+                pathPenalty(state.shape.fold.foldAngle.size(), false)(state.shape.fold, 1) <= 0.0) {
                 return state;
             }
             FinalState flatValid = searchFinal(PathCheck::FlatLimit, from, pose, target);
@@ -575,8 +599,9 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             }
             ShapeOptimizerOptions refineOptions = shapeOptions;
             refineOptions.maxEvaluations = std::max(1, shapeOptions.maxEvaluations / 2);
-            refineOptions.candidatePenalty = [&, at = key.frame](const FoldParameters& candidate) {
-                return intervalPenalty(candidate, at, neighbours, &evaluator);
+            refineOptions.candidatePenalty = [&, at = key.frame](const FoldParameters& candidate,
+                                                                 int threads) {
+                return intervalPenalty(candidate, at, neighbours, &evaluator, threads);
             };
             const ShapeOptimization refined =
                 optimiseShape(search, key.fold, key.pose, refineOptions, cancel, verify);
@@ -655,8 +680,8 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             [&, frame,
              neighbours =
                  std::vector<KeyFrame>{motion.keyFrames[after - 1], motion.keyFrames[after]}](
-                const FoldParameters& candidate) {
-                return intervalPenalty(candidate, frame, neighbours, nullptr);
+                const FoldParameters& candidate, int threads) {
+                return intervalPenalty(candidate, frame, neighbours, nullptr, threads);
             };
         const ShapeOptimization shape =
             optimiseShape(search, start.state.fold, start.pose, keyOptions, cancel, verify);

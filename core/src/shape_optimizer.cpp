@@ -47,7 +47,8 @@ class Problem {
 public:
     Problem(const SegmentBuilder& builder, const SegmentBuilder* verification,
             const FoldParameters& start, const SegmentPose& pose,
-            const ShapeOptimizerOptions& options, const std::atomic<bool>* cancel)
+            const ShapeOptimizerOptions& options, const std::atomic<bool>* cancel,
+            int innerThreads = 1)
         : m_builder(builder),
           m_verification(verification),
           m_options(options),
@@ -55,7 +56,9 @@ public:
           m_foldCount(start.foldAngle.size()),
           m_startPose(pose),
           m_poseOptimizer(options.pose),
-          m_began(Clock::now()) {
+          m_began(Clock::now()),
+          m_innerThreads(std::max(1, innerThreads)),
+          m_settlingShapes(static_cast<std::size_t>(m_innerThreads)) {
         for (double rho : start.foldAngle) {
             m_x0.push_back(rho * kDegrees);
         }
@@ -187,7 +190,7 @@ public:
             }
         }
         if (cost < objective(m_best) && m_options.candidatePenalty) {
-            cost += m_options.candidatePenalty(foldOf(y));
+            cost += m_options.candidatePenalty(foldOf(y), m_innerThreads);
         }
         if (cost >= objective(m_best)) {
             return cost;
@@ -263,7 +266,7 @@ public:
             state.penalty = rulingPenalty(measureRulings(m_shape));
             const PoseOptimization pose = warm.optimize(m_shape, m_builder.pattern(), from);
             if (m_options.candidatePenalty) {  // e.g. the frames towards the neighbouring keys
-                state.penalty += m_options.candidatePenalty(foldOf(at));
+                state.penalty += m_options.candidatePenalty(foldOf(at), m_innerThreads);
             }
             state.pose = pose.pose;
             state.reduced = pose.reduced;
@@ -412,22 +415,39 @@ private:
     // The deferred checks of phase 1's successive bests (their costs decrease): the newest is the
     // current best and gets its collision penalty; scanning back, the first free of collisions is
     // the lowest-cost free one, exactly the candidate checking every improvement would have kept.
+    // The scan checks as many candidates at once as there are inner threads and reads their
+    // verdicts in the same order, so a check beyond the first free one is only wasted work.
     void settleCollisions() {
         bool freeFound = false;
-        for (auto it = m_unsettled.rbegin(); it != m_unsettled.rend() && !freeFound; ++it) {
-            // Rebuilt at the sampling it was judged at (the verification one unless that failed).
-            const SegmentBuilder& builder = it->verified ? *m_verification : m_builder;
-            builder.build(foldOf(it->candidate.y), {}, m_settlingShape);
-            checkCollisions(m_settlingShape, it->candidate);
-            if (it == m_unsettled.rbegin()) {
-                m_best = it->candidate;
-            }
-            if (it->candidate.collisionFree) {
-                freeFound = true;
-                if (it->candidate.cost < m_bestFree.cost) {
-                    m_bestFree = it->candidate;
+        bool newest = true;
+        std::size_t remaining = m_unsettled.size();  // the unchecked ones: [0, remaining)
+        while (remaining > 0 && !freeFound) {
+            const int batch =
+                static_cast<int>(std::min(remaining, static_cast<std::size_t>(m_innerThreads)));
+            parallelFor(batch, batch, nullptr, [&](int k, int worker) {
+                Unsettled& unsettled = m_unsettled[remaining - 1 - static_cast<std::size_t>(k)];
+                // Rebuilt at the sampling it was judged at (the verification one unless that
+                // failed).
+                const SegmentBuilder& builder = unsettled.verified ? *m_verification : m_builder;
+                SegmentShape& shape = m_settlingShapes[static_cast<std::size_t>(worker)];
+                builder.build(foldOf(unsettled.candidate.y), {}, shape);
+                checkCollisions(shape, unsettled.candidate);
+            });
+            for (int k = 0; k < batch && !freeFound; ++k) {
+                const Candidate& candidate =
+                    m_unsettled[remaining - 1 - static_cast<std::size_t>(k)].candidate;
+                if (newest) {
+                    m_best = candidate;
+                    newest = false;
+                }
+                if (candidate.collisionFree) {
+                    freeFound = true;
+                    if (candidate.cost < m_bestFree.cost) {
+                        m_bestFree = candidate;
+                    }
                 }
             }
+            remaining -= static_cast<std::size_t>(batch);
         }
         m_unsettled.clear();
     }
@@ -445,9 +465,11 @@ private:
     SegmentPose m_startPose;
     PoseOptimizer m_poseOptimizer;
     Clock::time_point m_began;
+    int m_innerThreads = 1;                      // free for work inside one evaluation
+    std::vector<SegmentShape> m_settlingShapes;  // one per inner thread
     std::vector<double> m_x0;
     double m_targetMean = 0.0;
-    SegmentShape m_shape, m_verifiedShape, m_settlingShape;
+    SegmentShape m_shape, m_verifiedShape;
     Candidate m_best, m_bestFree;
     std::vector<Unsettled> m_unsettled;
     bool m_countCollisions = false;
@@ -839,9 +861,12 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
     }
 
     // The local searches, each with its own problem; the best total wins, ties to the earlier.
+    // The threads beyond one per search work inside the searches.
     std::vector<LocalSearch> locals(starts.size());
+    const int innerThreads = std::max(1, threads / static_cast<int>(starts.size()));
     parallelFor(static_cast<int>(starts.size()), threads, cancel, [&](int k, int) {
-        Problem problem(builder, verification, start, startPose, searchOptions, cancel);
+        Problem problem(builder, verification, start, startPose, searchOptions, cancel,
+                        innerThreads);
         locals[static_cast<std::size_t>(k)] =
             searchLocally(problem, starts[static_cast<std::size_t>(k)], searchOptions, cancel);
     });

@@ -60,13 +60,15 @@ struct ShapeOptimizerOptions {
     int localStarts = 1;
     // Threads for the global samples and the local searches (0: one per core). The result is the
     // same for every count: each local search is deterministic and the best wins, ties to the
-    // earlier start.
+    // earlier start. The threads that fewer local searches leave free work inside them (the
+    // collision checks of phase 1's bests, the candidate penalty), with the same results.
     int threads = 1;
     // An extra constraint on a candidate that would become the best, as a penalty in mm of gap
     // (0: satisfied), e.g. that the frames interpolated towards the neighbouring key frames keep
-    // valid rulings (the motion generator's).
+    // valid rulings (the motion generator's). `threads`: how many the search leaves free for it
+    // (1 or more); its value must not depend on them.
     // Must be safe to call from several threads at once when threads != 1.
-    std::function<double(const FoldParameters& fold)> candidatePenalty;
+    std::function<double(const FoldParameters& fold, int threads)> candidatePenalty;
     // Called after every evaluation with the count so far and the count planned (the global
     // samples plus maxEvaluations per local search); serialised when several threads search.
     std::function<void(int evaluations, int maxEvaluations)> progress;
