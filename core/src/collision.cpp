@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "rotafold/error.h"
+#include "rotafold/parallel.h"
 
 namespace rotafold {
 
@@ -252,6 +253,30 @@ void prepare(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Ve
     prepared.edgeScale = std::max((b - a).norm(), (c - a).norm());
 }
 
+// preparedTrianglesIntersect()'s coplanarity tolerance for a pair with these edge scales.
+double intersectionTolerance(double firstEdgeScale, double secondEdgeScale) {
+    const double scale = std::max(firstEdgeScale, secondEdgeScale);
+    return 1e-12 * std::max(scale, 1.0);
+}
+
+// At least that tolerance for `fixed` against a turned copy of `turned`, whose edge scale is
+// `turned`'s up to rounding.
+double toleranceBound(const PreparedTriangle& fixed, const PreparedTriangle& turned) {
+    return intersectionTolerance(fixed.edgeScale, turned.edgeScale * (1.0 + 1e-9));
+}
+
+// The other triangle's vertices all farther than `epsilon` on one side of the plane of `plane`,
+// with the distances computed as preparedTrianglesIntersect() computes them.
+bool onOneSideOfPlane(const PreparedTriangle& plane, const Eigen::Vector3d (&other)[3],
+                      double epsilon) {
+    double d[3];
+    for (int k = 0; k < 3; ++k) {
+        d[k] = plane.unitNormal.dot(other[k] - plane.vertex[0]);
+    }
+    return (d[0] > epsilon && d[1] > epsilon && d[2] > epsilon) ||
+           (d[0] < -epsilon && d[1] < -epsilon && d[2] < -epsilon);
+}
+
 bool preparedTrianglesIntersect(const PreparedTriangle& firstTriangle,
                                 const PreparedTriangle& secondTriangle, double* depth,
                                 Eigen::Vector3d* point, bool* coplanarOut) {
@@ -263,7 +288,7 @@ bool preparedTrianglesIntersect(const PreparedTriangle& firstTriangle,
     // Möller's interval test: each triangle must straddle the other's plane, and the two
     // stretches where they cross the common line must overlap.
     const double scale = std::max(firstTriangle.edgeScale, secondTriangle.edgeScale);
-    const double epsilon = 1e-12 * std::max(scale, 1.0);
+    const double epsilon = intersectionTolerance(firstTriangle.edgeScale, secondTriangle.edgeScale);
     if (firstTriangle.normalLength <= epsilon * scale ||
         secondTriangle.normalLength <= epsilon * scale) {
         return false;  // a degenerate (zero-area) triangle pierces nothing
@@ -348,7 +373,7 @@ bool trianglesIntersect(const Eigen::Vector3d (&first)[3], const Eigen::Vector3d
 }
 
 CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
-                               const CollisionOptions& options) {
+                               const CollisionOptions& options, int threads) {
     options.validate();
     if (segmentCount < 1) {
         throw InvalidInputError("collision check: the model needs at least one segment");
@@ -377,10 +402,15 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
                 fixedTriangles[t]);
     }
 
-    // (faceA, copy, faceB) → the deepest collision of that face pair.
-    std::map<std::tuple<int, int, int>, FaceCollision> byFacePair;
+    // (faceA, copy, faceB) → the deepest collision of that face pair. The copies are
+    // independent: each fills a map of its own (on `threads` threads), merged after.
+    using FacePairs = std::map<std::tuple<int, int, int>, FaceCollision>;
     const int lastCopy = segmentCount / 2;
-    for (int copy = 0; copy <= lastCopy; ++copy) {
+    std::vector<FacePairs> perCopy(static_cast<std::size_t>(lastCopy) + 1);
+    std::vector<int> testsPerCopy(static_cast<std::size_t>(lastCopy) + 1, 0);
+    parallelFor(lastCopy + 1, threads, nullptr, [&](int copy, int) {
+        FacePairs& byFacePair = perCopy[static_cast<std::size_t>(copy)];
+        int& triangleTests = testsPerCopy[static_cast<std::size_t>(copy)];
         const double angle = 2.0 * std::numbers::pi * copy / segmentCount;
         const Eigen::Matrix3d spin = rotationAboutZ(angle);
         const Eigen::Matrix2d spin2 = spin.topLeftCorner<2, 2>();
@@ -408,7 +438,15 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
                 if (copy == 0 && sharesVertex(triangles[s], triangles[t])) {
                     return;
                 }
-                ++report.triangleTests;
+                ++triangleTests;
+                // The test's usual verdict first, without preparing the moved triangle: all its
+                // vertices beyond one side of s's plane. The tolerance here is at least the
+                // test's own (the moved triangle's edges are t's, turned), so every pair refused
+                // here the test refuses too.
+                if (onOneSideOfPlane(fixedTriangles[s], moved,
+                                     toleranceBound(fixedTriangles[s], fixedTriangles[t]))) {
+                    return;
+                }
                 if (!movedPrepared) {
                     prepare(moved[0], moved[1], moved[2], movedTriangle);
                     movedPrepared = true;
@@ -440,6 +478,11 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
                 }
             });
         }
+    });
+    FacePairs byFacePair;
+    for (int copy = 0; copy <= lastCopy; ++copy) {
+        byFacePair.merge(perCopy[static_cast<std::size_t>(copy)]);  // disjoint: the copy is a key
+        report.triangleTests += testsPerCopy[static_cast<std::size_t>(copy)];
     }
     for (const auto& [key, collision] : byFacePair) {
         report.collisions.push_back(collision);

@@ -206,7 +206,7 @@ public:
             return m_best.cost;
         }
         if (m_options.avoidCollisions) {
-            checkCollisions(*checked, candidate);
+            checkCollisions(*checked, candidate, m_innerThreads);
         }
         if (candidate.collisionFree && candidate.cost < m_bestFree.cost) {
             m_bestFree = candidate;
@@ -403,9 +403,10 @@ private:
     // Collisions decide nothing in phase 1 when no target gap can stop the search early.
     bool deferCollisions() const { return !m_countCollisions && !(m_options.targetGap > 0.0); }
 
-    void checkCollisions(const SegmentShape& shape, Candidate& candidate) const {
-        const CollisionReport collisions = findCollisions(
-            shape, candidate.pose, m_builder.pattern().segmentCount(), m_options.collisions);
+    void checkCollisions(const SegmentShape& shape, Candidate& candidate, int threads) const {
+        const CollisionReport collisions =
+            findCollisions(shape, candidate.pose, m_builder.pattern().segmentCount(),
+                           m_options.collisions, threads);
         if (!collisions.empty()) {
             candidate.collisionFree = false;
             candidate.collisionPenalty = kCollision + kCollisionDepthWeight * collisions.maxDepth;
@@ -415,15 +416,18 @@ private:
     // The deferred checks of phase 1's successive bests (their costs decrease): the newest is the
     // current best and gets its collision penalty; scanning back, the first free of collisions is
     // the lowest-cost free one, exactly the candidate checking every improvement would have kept.
-    // The scan checks as many candidates at once as there are inner threads and reads their
-    // verdicts in the same order, so a check beyond the first free one is only wasted work.
+    // The newest (always needed) is checked on all inner threads; the scan goes on checking as
+    // many candidates at once as there are inner threads and reads their verdicts in the same
+    // order, so a check beyond the first free one is only wasted work.
     void settleCollisions() {
         bool freeFound = false;
         bool newest = true;
         std::size_t remaining = m_unsettled.size();  // the unchecked ones: [0, remaining)
         while (remaining > 0 && !freeFound) {
-            const int batch =
-                static_cast<int>(std::min(remaining, static_cast<std::size_t>(m_innerThreads)));
+            const int batch = newest ? 1
+                                     : static_cast<int>(std::min(
+                                           remaining, static_cast<std::size_t>(m_innerThreads)));
+            const int threadsPerCheck = batch == 1 ? m_innerThreads : 1;
             parallelFor(batch, batch, nullptr, [&](int k, int worker) {
                 Unsettled& unsettled = m_unsettled[remaining - 1 - static_cast<std::size_t>(k)];
                 // Rebuilt at the sampling it was judged at (the verification one unless that
@@ -431,7 +435,7 @@ private:
                 const SegmentBuilder& builder = unsettled.verified ? *m_verification : m_builder;
                 SegmentShape& shape = m_settlingShapes[static_cast<std::size_t>(worker)];
                 builder.build(foldOf(unsettled.candidate.y), {}, shape);
-                checkCollisions(shape, unsettled.candidate);
+                checkCollisions(shape, unsettled.candidate, threadsPerCheck);
             });
             for (int k = 0; k < batch && !freeFound; ++k) {
                 const Candidate& candidate =
@@ -937,7 +941,7 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
     result.focalMargin = metrics.focal.margin;
     if (options.avoidCollisions) {
         const CollisionReport collisions = findCollisions(
-            shape, result.pose, builder.pattern().segmentCount(), options.collisions);
+            shape, result.pose, builder.pattern().segmentCount(), options.collisions, threads);
         result.collisionDepth = collisions.empty() ? 0.0 : collisions.maxDepth;
     }
     // What the result sits on: an exact penalty's optimum lies on its constraint's boundary.

@@ -201,6 +201,37 @@ TEST_F(ExampleCollisions, ClosedStateInterpenetratesAndSymmetryReductionIsExact)
     }
 }
 
+// The copies are tested side by side: the same report, pair for pair, on any thread count,
+// for colliding and free key frames of the hand-made sphere at the export sampling.
+TEST_F(ExampleCollisions, SameReportOnAnyThreadCount) {
+    const SegmentBuilder builder = makeBuilder(project, project.exportSampling);
+    int colliding = 0;
+    for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
+        const SegmentShape shape = buildKeyFrame(builder, project, static_cast<int>(k));
+        const SegmentPose& pose = project.keyFrames[k].pose;
+        CollisionOptions options;
+        options.contactTolerance = 0.1;
+        const CollisionReport one = findCollisions(shape, pose, 6, options, 1);
+        colliding += one.empty() ? 0 : 1;
+        for (const int threads : {2, 3}) {
+            const CollisionReport many = findCollisions(shape, pose, 6, options, threads);
+            ASSERT_EQ(many.collisions.size(), one.collisions.size()) << k << ", " << threads;
+            for (std::size_t c = 0; c < one.collisions.size(); ++c) {
+                EXPECT_EQ(many.collisions[c].faceA, one.collisions[c].faceA);
+                EXPECT_EQ(many.collisions[c].copy, one.collisions[c].copy);
+                EXPECT_EQ(many.collisions[c].faceB, one.collisions[c].faceB);
+                EXPECT_EQ(many.collisions[c].depth, one.collisions[c].depth);
+                EXPECT_EQ(many.collisions[c].point, one.collisions[c].point);
+            }
+            EXPECT_EQ(many.maxDepth, one.maxDepth);
+            EXPECT_EQ(many.modelPairCount, one.modelPairCount);
+            EXPECT_EQ(many.collidingFaces, one.collidingFaces);
+            EXPECT_EQ(many.triangleTests, one.triangleTests);
+        }
+    }
+    EXPECT_GT(colliding, 0);  // the closed state passes through itself
+}
+
 // A constructed collision: the flat sheet with segment 0 pushed 40 mm across the axis, so that the
 // copies overlap, and tilted by 10° so that they pass through each other.
 TEST(Collisions, ConstructedOverlapIsFoundAndMatchesBruteForce) {

@@ -46,8 +46,9 @@ struct CollisionReport {
     bool empty() const { return collisions.empty(); }
 };
 
+// `threads`: the copies are tested side by side on that many threads; the same report for any.
 CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
-                               const CollisionOptions& options = {});
+                               const CollisionOptions& options = {}, int threads = 1);
 
 // Exact test of two triangles in 3D. Returns false when they are disjoint, only touch, or are
 // coplanar without overlapping interiors; otherwise the penetration depth and a point on the
