@@ -225,8 +225,20 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     // changed since its last call (those up to the keys around an edit), with results equal to a
     // full evaluation's, so a key added or removed costs its interval, not the whole motion.
     MotionEvaluator main, scratch;
-    auto acceptable = [&](const Project& candidate) {
+    // `first`: frames to judge before the others (where a removed key was: most candidates
+    // fail there, and then the rest need not be evaluated; the verdict is the same).
+    auto acceptable = [&](const Project& candidate, const std::vector<int>& first) {
         MotionEvaluator& evaluator = scratch;
+        if (!first.empty()) {
+            MotionEvaluationOptions firstOnly = evaluation;
+            firstOnly.onlyFrames = first;
+            evaluator.evaluate(candidate, firstOnly, cancel);
+            for (const int f : first) {
+                if (violation(evaluator.frames()[f], options).severity > 0.0) {
+                    return false;
+                }
+            }
+        }
         evaluator.evaluate(candidate, evaluation, cancel);
         for (const FrameResult& r : evaluator.frames()) {
             if (violation(r, options).severity > 0.0) {
@@ -720,7 +732,14 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             Project without = motion;
             without.keyFrames.erase(without.keyFrames.begin() + static_cast<std::ptrdiff_t>(k));
             say("trying without key frame " + motion.keyFrames[k].name);
-            if (acceptable(without)) {
+            // The removed key's frame and its neighbours (two rounds of the two cores).
+            std::vector<int> first;
+            for (int f = motion.keyFrames[k].frame - 1; f <= motion.keyFrames[k].frame + 1; ++f) {
+                if (f > without.keyFrames[k - 1].frame && f < without.keyFrames[k].frame) {
+                    first.push_back(f);
+                }
+            }
+            if (acceptable(without, first)) {
                 result.removedKeyFrames.push_back(motion.keyFrames[k].frame);
                 motion = std::move(without);
             } else {
