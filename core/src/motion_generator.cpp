@@ -71,6 +71,20 @@ Violation violation(const FrameResult& frame, const MotionGenerationOptions& opt
     return mean >= max ? Violation{1, mean, "gap"} : Violation{1, max, "max gap"};
 }
 
+// The frame of key `k` of `motion` and its neighbours, interpolated in `without` (`motion` with
+// key k removed): where a removal is judged first (two rounds of the two cores).
+std::vector<int> framesAroundRemovedKey(const Project& motion, const Project& without,
+                                        std::size_t k) {
+    std::vector<int> frames;
+    const int at = motion.keyFrames[k].frame;
+    for (int f = at - 1; f <= at + 1; ++f) {
+        if (f > without.keyFrames[k - 1].frame && f < without.keyFrames[k].frame) {
+            frames.push_back(f);
+        }
+    }
+    return frames;
+}
+
 }  // namespace
 
 void MotionGenerationOptions::validate() const {
@@ -267,6 +281,21 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             }
             Project without = motion;
             without.keyFrames.erase(without.keyFrames.begin() + static_cast<std::ptrdiff_t>(k));
+            // The frames around the removed key first: their severities alone (a lower bound
+            // of the score) often exceed the best so far, and the rest need not be evaluated.
+            const std::vector<int> first = framesAroundRemovedKey(motion, without, k);
+            if (!first.empty()) {
+                MotionEvaluationOptions firstOnly = evaluation;
+                firstOnly.onlyFrames = first;
+                scratch.evaluate(without, firstOnly, cancel);
+                double partial = 0.0;
+                for (const int f : first) {
+                    partial += violation(scratch.frames()[f], options).severity;
+                }
+                if (partial > chosenScore) {
+                    continue;
+                }
+            }
             scratch.evaluate(without, evaluation, cancel);
             const double value = score(scratch);
             if (value <= chosenScore) {
@@ -732,14 +761,7 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             Project without = motion;
             without.keyFrames.erase(without.keyFrames.begin() + static_cast<std::ptrdiff_t>(k));
             say("trying without key frame " + motion.keyFrames[k].name);
-            // The removed key's frame and its neighbours (two rounds of the two cores).
-            std::vector<int> first;
-            for (int f = motion.keyFrames[k].frame - 1; f <= motion.keyFrames[k].frame + 1; ++f) {
-                if (f > without.keyFrames[k - 1].frame && f < without.keyFrames[k].frame) {
-                    first.push_back(f);
-                }
-            }
-            if (acceptable(without, first)) {
+            if (acceptable(without, framesAroundRemovedKey(motion, without, k))) {
                 result.removedKeyFrames.push_back(motion.keyFrames[k].frame);
                 motion = std::move(without);
             } else {
