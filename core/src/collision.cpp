@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -372,8 +373,12 @@ bool trianglesIntersect(const Eigen::Vector3d (&first)[3], const Eigen::Vector3d
     return preparedTrianglesIntersect(a, b, depth, point, coplanarOut);
 }
 
-CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
-                               const CollisionOptions& options, int threads) {
+namespace {
+
+// findCollisions(); with `stopAtFirst` it stops at the first colliding pair (collides()).
+CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& pose,
+                                 int segmentCount, const CollisionOptions& options, int threads,
+                                 bool stopAtFirst) {
     options.validate();
     if (segmentCount < 1) {
         throw InvalidInputError("collision check: the model needs at least one segment");
@@ -408,6 +413,7 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
     const int lastCopy = segmentCount / 2;
     std::vector<FacePairs> perCopy(static_cast<std::size_t>(lastCopy) + 1);
     std::vector<int> testsPerCopy(static_cast<std::size_t>(lastCopy) + 1, 0);
+    std::atomic<bool> found{false};  // a collision found, with stopAtFirst
     parallelFor(lastCopy + 1, threads, nullptr, [&](int copy, int) {
         FacePairs& byFacePair = perCopy[static_cast<std::size_t>(copy)];
         int& triangleTests = testsPerCopy[static_cast<std::size_t>(copy)];
@@ -415,7 +421,7 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
         const Eigen::Matrix3d spin = rotationAboutZ(angle);
         const Eigen::Matrix2d spin2 = spin.topLeftCorner<2, 2>();
         const bool halfTurn = copy > 0 && 2 * copy == segmentCount;
-        for (int t = 0; t < triangleCount; ++t) {
+        for (int t = 0; t < triangleCount && !(stopAtFirst && found.load()); ++t) {
             Eigen::Vector3d moved[3];
             Box box;
             for (int k = 0; k < 3; ++k) {
@@ -428,6 +434,9 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
             box.min().array() -= options.contactTolerance;
             box.max().array() += options.contactTolerance;
             tree.query(box, [&](int s) {
+                if (stopAtFirst && found.load(std::memory_order_relaxed)) {
+                    return;
+                }
                 // Each unordered pair once: within the segment, and at the half turn, where
                 // (s, t) and (t, s) are rotations of each other.
                 if ((copy == 0 && s >= t) || (halfTurn && s > t)) {
@@ -476,6 +485,9 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
                 if (inserted || depth > it->second.depth) {
                     it->second = FaceCollision{faceA, copy, faceB, depth, point};
                 }
+                if (stopAtFirst) {
+                    found = true;
+                }
             });
         }
     });
@@ -503,6 +515,18 @@ CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pos
         std::unique(report.collidingFaces.begin(), report.collidingFaces.end()),
         report.collidingFaces.end());
     return report;
+}
+
+}  // namespace
+
+CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
+                               const CollisionOptions& options, int threads) {
+    return detectCollisions(shape, pose, segmentCount, options, threads, false);
+}
+
+bool collides(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
+              const CollisionOptions& options, int threads) {
+    return !detectCollisions(shape, pose, segmentCount, options, threads, true).empty();
 }
 
 }  // namespace rotafold

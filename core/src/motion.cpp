@@ -325,6 +325,7 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
                 const int f = unchecked[job];
                 BuildOptions buildOptions;
                 buildOptions.flatLimitDirection = states[f].flatLimitDirection;
+                buildOptions.rulingsOnly = true;
                 builder.build(states[f].fold, buildOptions, scratch[w]);
                 m_cubicVerdicts[f] = std::make_pair(states[f], measureRulings(scratch[w]).valid());
                 reportProgress();

@@ -380,8 +380,10 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
         parallelFor(static_cast<int>(checks.size()), workers, nullptr, [&](int index, int worker) {
             Check& check = checks[static_cast<std::size_t>(index)];
             SegmentShape& shape = between[static_cast<std::size_t>(worker)];
+            BuildOptions build = check.build;
+            build.rulingsOnly = check.collisionFrame < 0;  // no mesh without a collision test
             try {
-                judge.build(check.fold, check.build, shape);
+                judge.build(check.fold, build, shape);
             } catch (const Error&) {
                 check.penalty = 5.0;
                 return;

@@ -224,7 +224,7 @@ void SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& optio
         rulingAngleFrom(k, rate + torsion, angles.cosLeft, angles.sinLeft);
         rulingAngleFrom(k, torsion - rate, angles.cosRight, angles.sinRight);
     };
-    assemble(foldAt, anglesAt, shape);
+    assemble(foldAt, anglesAt, shape, options.rulingsOnly);
     const double h = length / (m_sampling.creaseSamples - 1);
     for (int i = 0; i + 1 < m_sampling.creaseSamples; ++i) {
         shape.foldAngleMidpoint[i] = rho.value((i + 0.5) * h);
@@ -261,7 +261,8 @@ SegmentShape SegmentBuilder::buildFromRulings(const RulingParameters& rulings) c
 }
 
 template <class FoldAt, class AnglesAt>
-void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape) const {
+void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape,
+                              bool rulingsOnly) const {
     const int n = m_sampling.creaseSamples;
     const double length = m_pattern.creaseLength();
     const double h = length / (n - 1);
@@ -399,6 +400,10 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
                 }
             }
         }
+    }
+
+    if (rulingsOnly) {
+        return;  // BuildOptions::rulingsOnly: no faces
     }
 
     // Tangent-plane development of ruling j's face, for the planar fills (§3.6).

@@ -181,8 +181,11 @@ public:
         // sampling, the caller's constraint, its collisions.
         const SegmentShape* checked = &m_shape;
         if (cost < objective(m_best) && m_verification) {
+            // Its mesh only when its collisions are checked now (deferred ones are rebuilt).
+            BuildOptions build;
+            build.rulingsOnly = !(m_options.avoidCollisions && !deferCollisions());
             try {
-                m_verification->build(foldOf(y), {}, m_verifiedShape);
+                m_verification->build(foldOf(y), build, m_verifiedShape);
                 checked = &m_verifiedShape;
                 cost += rulingPenalty(measureRulings(m_verifiedShape));
             } catch (const Error&) {
@@ -435,7 +438,16 @@ private:
                 const SegmentBuilder& builder = unsettled.verified ? *m_verification : m_builder;
                 SegmentShape& shape = m_settlingShapes[static_cast<std::size_t>(worker)];
                 builder.build(foldOf(unsettled.candidate.y), {}, shape);
-                checkCollisions(shape, unsettled.candidate, threadsPerCheck);
+                if (newest) {
+                    checkCollisions(shape, unsettled.candidate, threadsPerCheck);
+                } else if (collides(shape, unsettled.candidate.pose,
+                                    m_builder.pattern().segmentCount(), m_options.collisions,
+                                    threadsPerCheck)) {
+                    // An older best counts only when free: whether it collides is enough (the
+                    // check stops at the first colliding pair; its depth is not needed).
+                    unsettled.candidate.collisionFree = false;
+                    unsettled.candidate.collisionPenalty = kCollision;
+                }
             });
             for (int k = 0; k < batch && !freeFound; ++k) {
                 const Candidate& candidate =

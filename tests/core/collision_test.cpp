@@ -232,6 +232,32 @@ TEST_F(ExampleCollisions, SameReportOnAnyThreadCount) {
     EXPECT_GT(colliding, 0);  // the closed state passes through itself
 }
 
+// collides() stops at the first colliding pair: the same verdict as a full report, on every key
+// frame of the hand-made sphere at both samplings and contact tolerances, on 1 and 2 threads.
+TEST_F(ExampleCollisions, CollidesAgreesWithTheFullReport) {
+    int colliding = 0, free = 0;
+    for (const Sampling& sampling : {project.editSampling, project.exportSampling}) {
+        const SegmentBuilder builder = makeBuilder(project, sampling);
+        for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
+            const SegmentShape shape = buildKeyFrame(builder, project, static_cast<int>(k));
+            for (const double tolerance : {1e-6, 0.1, 0.5}) {
+                CollisionOptions options;
+                options.contactTolerance = tolerance;
+                const SegmentPose& pose = project.keyFrames[k].pose;
+                const bool expected = !findCollisions(shape, pose, 6, options).empty();
+                (expected ? colliding : free) += 1;
+                for (const int threads : {1, 2}) {
+                    EXPECT_EQ(collides(shape, pose, 6, options, threads), expected)
+                        << "key " << k << ", n = " << sampling.creaseSamples << ", tolerance "
+                        << tolerance << ", " << threads << " threads";
+                }
+            }
+        }
+    }
+    EXPECT_GT(colliding, 0);
+    EXPECT_GT(free, 0);
+}
+
 // A constructed collision: the flat sheet with segment 0 pushed 40 mm across the axis, so that the
 // copies overlap, and tilted by 10° so that they pass through each other.
 TEST(Collisions, ConstructedOverlapIsFoundAndMatchesBruteForce) {

@@ -378,6 +378,44 @@ TEST(SegmentBuilder, CrossingSearchEqualsExhaustiveTest) {
     EXPECT_GT(validShapes, 5);  // and has shapes without any
 }
 
+// A rulings-only build (no faces) measures its rulings exactly as the full build does.
+TEST(SegmentBuilder, RulingsOnlyBuildHasTheSameRulingMeasures) {
+    std::mt19937 random(17);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (const auto& [spec, samples] :
+         {std::pair{test::creaseB(), 81}, std::pair{test::creaseA(), 161}}) {
+        const SegmentBuilder builder = test::builderFor(spec, samples);
+        for (int trial = 0; trial < 20; ++trial) {
+            FoldParameters fold;
+            for (int k = 0; k < 5; ++k) {
+                fold.foldAngle.push_back((20 + 150 * unit(random)) * kDeg);
+                fold.torsion.push_back((unit(random) - 0.5) * (trial % 2 ? 1.2e-2 : 1e-3));
+            }
+            BuildOptions options;
+            if (trial % 4 == 0) {
+                options.flatLimitDirection = fold;  // the flat state, approached along `fold`
+                fold = FoldParameters{};
+            }
+            const SegmentMetrics full = measureRulings(builder.build(fold, options));
+            options.rulingsOnly = true;
+            SegmentShape partial;
+            builder.build(fold, options, partial);
+            EXPECT_TRUE(partial.faces.empty());
+            const SegmentMetrics rulings = measureRulings(partial);
+            ASSERT_EQ(rulings.crossings.size(), full.crossings.size()) << trial;
+            for (std::size_t c = 0; c < full.crossings.size(); ++c) {
+                EXPECT_EQ(rulings.crossings[c].first, full.crossings[c].first);
+                EXPECT_EQ(rulings.crossings[c].second, full.crossings[c].second);
+                EXPECT_EQ(rulings.crossings[c].withCrease, full.crossings[c].withCrease);
+            }
+            EXPECT_EQ(rulings.focal.violations, full.focal.violations);
+            EXPECT_EQ(rulings.focal.margin, full.focal.margin);
+            EXPECT_EQ(rulings.tangentRulings, full.tangentRulings);
+            EXPECT_EQ(rulings.valid(), full.valid());
+        }
+    }
+}
+
 TEST(SegmentBuilder, FocalMarginOfTheFlatLimitMatchesAppendix) {
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
     BuildOptions options;

@@ -49,6 +49,10 @@ struct CollisionReport {
 // `threads`: the copies are tested side by side on that many threads; the same report for any.
 CollisionReport findCollisions(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
                                const CollisionOptions& options = {}, int threads = 1);
+// Whether findCollisions() reports any collision, stopping at the first colliding pair: the
+// searches' check of a shape whose depth does not matter.
+bool collides(const SegmentShape& shape, const SegmentPose& pose, int segmentCount,
+              const CollisionOptions& options = {}, int threads = 1);
 
 // Exact test of two triangles in 3D. Returns false when they are disjoint, only touch, or are
 // coplanar without overlapping interiors; otherwise the penetration depth and a point on the

@@ -21,6 +21,10 @@ struct BuildOptions {
     // flat state is the limit of, usually the next key frame. Without it flat rulings are 90°.
     std::optional<FoldParameters> flatLimitDirection;
     RulingFormula rulingFormula = RulingFormula::Derived;
+    // Only what measureRulings() reads: the crease samples, the rulings and their flat ends,
+    // without the faces, the outline's corners and the boundary creases (half a build's time).
+    // The ruling measures of such a shape are those of the full one.
+    bool rulingsOnly = false;
 };
 
 // The inverse mode's fold angle and torsion as functions of arc length (math.md §1.8).
@@ -71,7 +75,8 @@ private:
     struct SampleAngles;
     // The mode-independent construction: Frenet integration, rulings, clipping, faces.
     template <class FoldAt, class AnglesAt>
-    void assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape) const;
+    void assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape,
+                  bool rulingsOnly = false) const;
 
     CreasePattern m_pattern;
     Sampling m_sampling;
