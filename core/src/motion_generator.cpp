@@ -239,19 +239,26 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
     // changed since its last call (those up to the keys around an edit), with results equal to a
     // full evaluation's, so a key added or removed costs its interval, not the whole motion.
     MotionEvaluator main, scratch;
-    // `first`: frames to judge before the others (where a removed key was: most candidates
-    // fail there, and then the rest need not be evaluated; the verdict is the same).
+    // A candidate's frames `first` alone, evaluated before the others (where a removed key
+    // was: most removals fail there, and then the rest need not be evaluated): the sum of their
+    // severities, a lower bound of the candidate's score.
+    auto severityOfFirst = [&](const Project& candidate, const std::vector<int>& first) {
+        if (first.empty()) {
+            return 0.0;
+        }
+        MotionEvaluationOptions firstOnly = evaluation;
+        firstOnly.onlyFrames = first;
+        scratch.evaluate(candidate, firstOnly, cancel);
+        double sum = 0.0;
+        for (const int f : first) {
+            sum += violation(scratch.frames()[f], options).severity;
+        }
+        return sum;
+    };
     auto acceptable = [&](const Project& candidate, const std::vector<int>& first) {
         MotionEvaluator& evaluator = scratch;
-        if (!first.empty()) {
-            MotionEvaluationOptions firstOnly = evaluation;
-            firstOnly.onlyFrames = first;
-            evaluator.evaluate(candidate, firstOnly, cancel);
-            for (const int f : first) {
-                if (violation(evaluator.frames()[f], options).severity > 0.0) {
-                    return false;
-                }
-            }
+        if (severityOfFirst(candidate, first) > 0.0) {
+            return false;  // the verdict of the full evaluation: severities are never negative
         }
         evaluator.evaluate(candidate, evaluation, cancel);
         for (const FrameResult& r : evaluator.frames()) {
@@ -283,18 +290,9 @@ MotionGeneration generateMotion(const Project& project, const MotionGenerationOp
             without.keyFrames.erase(without.keyFrames.begin() + static_cast<std::ptrdiff_t>(k));
             // The frames around the removed key first: their severities alone (a lower bound
             // of the score) often exceed the best so far, and the rest need not be evaluated.
-            const std::vector<int> first = framesAroundRemovedKey(motion, without, k);
-            if (!first.empty()) {
-                MotionEvaluationOptions firstOnly = evaluation;
-                firstOnly.onlyFrames = first;
-                scratch.evaluate(without, firstOnly, cancel);
-                double partial = 0.0;
-                for (const int f : first) {
-                    partial += violation(scratch.frames()[f], options).severity;
-                }
-                if (partial > chosenScore) {
-                    continue;
-                }
+            if (severityOfFirst(without, framesAroundRemovedKey(motion, without, k)) >
+                chosenScore) {
+                continue;
             }
             scratch.evaluate(without, evaluation, cancel);
             const double value = score(scratch);
