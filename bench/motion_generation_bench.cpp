@@ -44,7 +44,7 @@ BENCHMARK_CAPTURE(motionGeneration, bowl_8, kExamples + "/bowl-8.rfold")
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
-// The sphere from the closed state of the design notes (its final key before optimisation):
+// The sphere from the closed state of MATH.md §5.7 (its final key before optimisation):
 // the start of every measurement before the bundled motion was generated.
 BENCHMARK_CAPTURE(motionGeneration, origami_sphere_6_unoptimised_final,
                   std::string(ROTAFOLD_EXAMPLE_FILE))

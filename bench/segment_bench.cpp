@@ -14,7 +14,7 @@ namespace {
 
 using namespace rotafold;
 
-// The reference project of math.md §5.7 (key frames flat, dome, closed): the single-frame numbers
+// The reference project of MATH.md §5.7 (key frames flat, dome, closed): the single-frame numbers
 // stay comparable across issues.
 const Project& example() {
     static const Project project = readProjectFile(ROTAFOLD_REFERENCE_FILE);

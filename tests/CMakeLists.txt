@@ -157,3 +157,9 @@ if(ROTAFOLD_BUILD_GUI AND ROTAFOLD_SANITIZER STREQUAL "none")
   set_tests_properties(packaging.deb PROPERTIES LABELS packaging TIMEOUT 600
                        PASS_REGULAR_EXPRESSION "^OK|\nOK")
 endif()
+
+# The repository stands on its own: no file names a path outside it (docs/dev/MATH.md is the
+# specification the code cites).
+add_test(NAME repository.self_contained
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/self_contained_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(repository.self_contained PROPERTIES LABELS packaging TIMEOUT 120)

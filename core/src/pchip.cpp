@@ -15,7 +15,7 @@ int signOf(double x) {
 }
 
 // SciPy's end-slope rule: the three-point estimate, set to 0 if its sign differs from the
-// first secant, limited to 3 secants where the secants change sign (math.md §1.2).
+// first secant, limited to 3 secants where the secants change sign (MATH.md §1.2).
 double endSlope(double h0, double h1, double m0, double m1) {
     double d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1);
     if (signOf(d) != signOf(m0)) {

@@ -44,7 +44,7 @@ std::vector<SegmentEdge> segmentEdges(const SegmentShape& shape, const CreasePat
             }
         } else if (key.first < n && key.second == key.first + 1) {
             edge.kind = EdgeKind::CentralCrease;
-            // The face that runs a→b is on the left of the edge (math.md §1.6 sign).
+            // The face that runs a→b is on the left of the edge (MATH.md §1.6 sign).
             const Face* leftFace = nullptr;
             const Face* rightFace = nullptr;
             for (const auto& [f, isForward] : faces) {

@@ -100,7 +100,7 @@ Eigen::Quaterniond slerpShortest(const Eigen::Quaterniond& from, const Eigen::Qu
         q1 = -q1;
     }
     // The half angle from chord lengths: accurate also for nearly equal rotations, where acos of
-    // the dot product loses half the digits. math.md §6.2 switches to normalised lerp below
+    // the dot product loses half the digits. MATH.md §6.2 switches to normalised lerp below
     // cos θ = 0.9995, which is not constant-speed (5e-5 relative at 0.04 rad); here lerp is
     // used only once sin θ is too small to divide by, where the two agree to O(θ²) < 1e-12.
     const double theta = 2.0 * std::atan2((q1 - q0).norm(), (q1 + q0).norm());

@@ -340,7 +340,7 @@ TEST(Cli, EvaluateDetailListsGapSamplesAndCollisions) {
             .out);
     EXPECT_EQ(thick[0]["collisions"]["model_pairs"], 0);
     EXPECT_EQ(run({"evaluate", kExample, "--contact-tolerance", "-1"}).code, 2);
-    // The gap's sample count is a setting; the mean depends on it slightly (math.md §5.2).
+    // The gap's sample count is a setting; the mean depends on it slightly (MATH.md §5.2).
     const auto coarse = nlohmann::json::parse(
         run({"evaluate", kExample, "--frame", "dome", "--json", "--detail", "--gap-samples", "25"})
             .out);

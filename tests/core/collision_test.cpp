@@ -178,7 +178,7 @@ TEST_F(ExampleCollisions, FlatAndDomeHaveNone) {
     }
 }
 
-// The closed fan of math.md §5.7 passes through itself: the boundary fold crosses ±180° near
+// The closed fan of MATH.md §5.7 passes through itself: the boundary fold crosses ±180° near
 // u = 68 mm (ρ_b −179.8° → +179.7°), and the inner parts of neighbouring fins, 20 mm from the
 // axis, intersect by up to 0.45 mm. It is the reference state's geometry, not a detector
 // artefact: the symmetry-reduced report equals a brute-force test of all copies.

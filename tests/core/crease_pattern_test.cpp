@@ -1,4 +1,4 @@
-// The flat segment pattern: crease length by root finding, outline, ray casting (math.md §1.1–1.2).
+// The flat segment pattern: crease length by root finding, outline, ray casting (MATH.md §1.1–1.2).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -70,7 +70,7 @@ TEST(CreasePattern, CurvedBoundariesAndArcRim) {
 }
 
 // castRay skips runs of outline edges by their bounding boxes; it must find exactly the hit that
-// testing every edge finds (math.md §3.4), from inside, from the outline and from outside.
+// testing every edge finds (MATH.md §3.4), from inside, from the outline and from outside.
 TEST(CreasePattern, RayCastingFindsTheSameHitAsTestingEveryEdge) {
     CreasePatternSpec spec = test::creaseA();
     spec.segmentCount = 5;

@@ -1,4 +1,4 @@
-// Degenerate cases (math.md §2, §7 test 10): flat limit, straight pieces, inflections, bad input.
+// Degenerate cases (MATH.md §2, §7 test 10): flat limit, straight pieces, inflections, bad input.
 #include <gtest/gtest.h>
 
 #include "core/test_support.h"

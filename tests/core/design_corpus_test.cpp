@@ -98,7 +98,7 @@ TEST(DesignCorpus, RefusesBadOptions) {
 }
 
 TEST(CreaseStartAngle, FindsTheBundledSpheresStartAngle) {
-    // The sphere's crease was placed to end on the rim's middle (math.md §4.2, crease A).
+    // The sphere's crease was placed to end on the rim's middle (MATH.md §4.2, crease A).
     CreasePatternSpec spec = test::creaseA();
     const double expected = spec.creaseStartAngle;
     spec.creaseStartAngle = 0.0;

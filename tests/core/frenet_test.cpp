@@ -1,4 +1,4 @@
-// math.md §7 test 2: the SE(3) exponential and the Magnus-4 integrator.
+// MATH.md §7 test 2: the SE(3) exponential and the Magnus-4 integrator.
 #include <gtest/gtest.h>
 
 #include "rotafold/frenet.h"
@@ -46,7 +46,7 @@ TEST(Frenet, ExponentialOfSmallTwistUsesSeries) {
     EXPECT_NEAR(translation.x(), 1.0, 1e-11);
 }
 
-// The written-out step against its definition (math.md §3.2): Ω from the Gauss-node Darboux
+// The written-out step against its definition (MATH.md §3.2): Ω from the Gauss-node Darboux
 // vectors and the commutator, then X += F p, F ← F R with the general expSe3(). Short and long
 // steps, so both the Taylor and the closed-form branch are compared.
 TEST(Frenet, MagnusStepMatchesTheExponentialOfItsTwist) {

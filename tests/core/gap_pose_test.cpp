@@ -1,4 +1,4 @@
-// Pose, gauge and gap metric (math.md §5, §6.2, §7 tests 12–13 for the stored reference poses).
+// Pose, gauge and gap metric (MATH.md §5, §6.2, §7 tests 12–13 for the stored reference poses).
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -132,7 +132,7 @@ TEST(Pose, SlerpBetweenDomeAndClosed) {
     const Eigen::Quaterniond closed = test::referencePose("closed", 161).rotation;
     EXPECT_LT(slerpShortest(dome, closed, 0.0).angularDistance(dome), 1e-12);
     EXPECT_LT(slerpShortest(dome, closed, 1.0).angularDistance(closed), 1e-12);
-    // 109.312233° in the design notes (6 decimals); 109.31223293° from the stored poses.
+    // 109.312233° in MATH.md §7 test 13 (6 decimals); 109.31223293° from the stored poses.
     EXPECT_NEAR(dome.angularDistance(closed) / kDeg, 109.312233, 1e-6);
     const Eigen::Quaterniond half = slerpShortest(dome, closed, 0.5);
     EXPECT_NEAR(half.angularDistance(dome) / kDeg, 0.5 * dome.angularDistance(closed) / kDeg, 1e-9);

@@ -1,4 +1,4 @@
-// The inverse mode (math.md §1.8, §4.5, §7 test 9).
+// The inverse mode (MATH.md §1.8, §4.5, §7 test 9).
 #include <gtest/gtest.h>
 
 #include "core/test_support.h"

@@ -1,4 +1,4 @@
-// math.md §7 test 14 and the appendix: the linear flat → dome → closed reference motion has valid
+// MATH.md §7 test 14 and the appendix: the linear flat → dome → closed reference motion has valid
 // rulings in every frame and its re-optimised gaps match the table; per-parameter PCHIP in time
 // makes the first in-between frames cross (§6.3), so monotone cubic falls back to linear there.
 #include <gtest/gtest.h>

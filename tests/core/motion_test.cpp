@@ -1,4 +1,4 @@
-// The motion (math.md §6): interpolation between key frames, the evaluation of every frame
+// The motion (MATH.md §6): interpolation between key frames, the evaluation of every frame
 // (parallel, cancellable, incremental) and the bundled example's motion.
 #include <gtest/gtest.h>
 

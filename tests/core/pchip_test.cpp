@@ -1,4 +1,4 @@
-// math.md §7 test 1: PCHIP against SciPy's PchipInterpolator.
+// MATH.md §7 test 1: PCHIP against SciPy's PchipInterpolator.
 #include <gtest/gtest.h>
 
 #include "core/test_support.h"

@@ -1,4 +1,4 @@
-// Pose optimisation and the two gap definitions (math.md §5.2–§5.7, §7 tests 12, 13, 15).
+// Pose optimisation and the two gap definitions (MATH.md §5.2–§5.7, §7 tests 12, 13, 15).
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -196,7 +196,7 @@ struct OptimumCase {
 
 class ReferenceOptimum : public ::testing::TestWithParam<OptimumCase> {};
 
-// math.md §7 test 12: the optimised gaps of the reference states at n = 81, K = 100, reached from
+// MATH.md §7 test 12: the optimised gaps of the reference states at n = 81, K = 100, reached from
 // the identity and the screw-axis guess alone (no hint of the answer).
 TEST_P(ReferenceOptimum, FoundFromScratch) {
     const OptimumCase& c = GetParam();
@@ -260,7 +260,7 @@ TEST(PoseOptimizer, ReturnsToTheReferenceGapsFromPerturbedPoses) {
     }
 }
 
-// math.md §7 test 15: the sheet centre held on the symmetry axis.
+// MATH.md §7 test 15: the sheet centre held on the symmetry axis.
 TEST(PoseOptimizer, ApexOnAxisReferenceGaps) {
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
     PoseOptimizerOptions options = unhurried();
@@ -284,7 +284,7 @@ TEST(PoseOptimizer, ApexOnAxisReferenceGaps) {
     }
 }
 
-// math.md §5.5 on the verification segments of §4.2 (n = 81): optimised mean gaps 4.70 (A),
+// MATH.md §5.5 on the verification segments of §4.2 (n = 81): optimised mean gaps 4.70 (A),
 // 4.46 (B), 4.07 mm (C), max 18.3–18.9 mm, 25–27 mm at the identity; C's optimum has the apex
 // 18.7 mm off the axis, and 6.45 mm with the axis forced through the apex.
 TEST(PoseOptimizer, VerificationSegments) {
@@ -318,7 +318,7 @@ TEST(PoseOptimizer, VerificationSegments) {
     }
 }
 
-// math.md §5.6: gap versus torsion, crease A, n = 81, optimised pose (mean / max).
+// MATH.md §5.6: gap versus torsion, crease A, n = 81, optimised pose (mean / max).
 TEST(PoseOptimizer, GapVersusTorsionTable) {
     const SegmentBuilder builder = test::builderFor(test::creaseA(), 81);
     PoseOptimizer optimizer(unhurried());

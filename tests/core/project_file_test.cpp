@@ -40,7 +40,7 @@ TEST(ProjectFile, ExampleIsAMotionFromFlatToClosed) {
 }
 
 TEST(ProjectFile, VersionOneIsMigrated) {
-    // The reference project of math.md §5.7 in format version 1: key frames at times 0, 0.5, 1.
+    // The reference project of MATH.md §5.7 in format version 1: key frames at times 0, 0.5, 1.
     const Project project = readProjectFile(test::dataPath(kReferenceV1));
     EXPECT_EQ(project.motion.frameCount, 41);  // the prototype's frame count
     ASSERT_EQ(project.keyFrames.size(), 3u);

@@ -1,4 +1,4 @@
-// The forward mode on the verification segments: math.md §7 tests 3–8 and the reference states.
+// The forward mode on the verification segments: MATH.md §7 tests 3–8 and the reference states.
 #include <gtest/gtest.h>
 
 #include <random>

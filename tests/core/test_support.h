@@ -1,5 +1,5 @@
 #pragma once
-// Shared fixtures for the core tests: the verification patterns of math.md §4.2 and the
+// Shared fixtures for the core tests: the verification patterns of MATH.md §4.2 and the
 // reference data files.
 
 #include <nlohmann/json.hpp>
@@ -32,8 +32,8 @@ SegmentBuilder builderFor(const CreasePatternSpec& spec, int creaseSamples);
 FoldParameters referenceFold(const std::string& state);
 SegmentPose referencePose(const std::string& state, int creaseSamples);
 
-const nlohmann::json& referenceValues();   // math.md reference_values.json
-const nlohmann::json& referenceExample();  // math.md reference_example.json
+const nlohmann::json& referenceValues();   // tests/data/reference/reference_values.json (MATH.md §7)
+const nlohmann::json& referenceExample();  // tests/data/reference/reference_example.json (MATH.md §5.7)
 std::string dataPath(const std::string& relative);
 // Parses a JSON file under tests/data.
 nlohmann::json readJson(const std::string& relative);

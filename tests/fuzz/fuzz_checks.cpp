@@ -22,12 +22,12 @@ namespace {
 constexpr int kMaxBuiltCreaseSamples = 400;
 constexpr std::size_t kMaxBuiltKeyFrames = 3;
 // The largest isometry error of a valid segment, relative to its boundary length. The error is
-// the discretisation's crease-chord defect h³(κ² − κ2D²)/24 (math.md §4.3), 1e-4 mm on the
+// the discretisation's crease-chord defect h³(κ² − κ2D²)/24 (MATH.md §4.3), 1e-4 mm on the
 // examples at n = 41; a torn mesh is off by a good part of the segment.
 constexpr double kRelativeIsometryTolerance = 1e-2;
 // Below this sampling the mesh does not resolve the fold's variation along the crease (found
 // by fuzzing: n = 3 with the fold going 0 → 57° → 0 is 4 mm off, reported as such by the
-// isometry metric); the bound is a property of the converged discretisation (math.md §4.3).
+// isometry metric); the bound is a property of the converged discretisation (MATH.md §4.3).
 constexpr int kMinIsometricSamples = 21;
 
 void require(bool condition, const std::string& what) {
@@ -74,7 +74,7 @@ void checkBuilds(const Project& project) {
         const SegmentShape shape = builder.build(project.keyFrames[k].fold, options);
         require(!shape.vertices3d.empty(), "a built segment has no vertices");
         const SegmentMetrics metrics = measureSegment(shape);
-        // Developable by construction while the rulings do not cross (math.md §3.5); crossing
+        // Developable by construction while the rulings do not cross (MATH.md §3.5); crossing
         // rulings make faces that cannot unfold, and the frame is reported invalid instead.
         require(std::isfinite(metrics.isometryMax), "a segment's isometry error is not a number");
         const double tolerance = kRelativeIsometryTolerance * project.pattern.boundaryLength;

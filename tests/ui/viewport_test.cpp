@@ -224,7 +224,7 @@ TEST_F(ViewportTest, GapColoursAndLegend) {
     EXPECT_EQ(window->viewport()->gapLegendMaximum(), 0.0);
 }
 
-// Crease A folded at 60° with τ = 3e-3 has crossing rulings (math.md §7 test 11): they are drawn
+// Crease A folded at 60° with τ = 3e-3 has crossing rulings (MATH.md §7 test 11): they are drawn
 // in the warning colour on every copy.
 TEST_F(ViewportTest, CrossingRulingsAreDrawnInTheWarningColour) {
     EXPECT_EQ(fractionNear(render(), Viewport3D::crossingColour(), 25), 0.0);

@@ -105,7 +105,7 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     });
     layout->addWidget(profileBox);
 
-    // The pose in the reduced form of math.md §5.3.
+    // The pose in the reduced form of MATH.md §5.3.
     auto* poseBox = new QGroupBox(tr("Pose of segment 0"));
     auto* poseGrid = new QGridLayout(poseBox);
     const QStringList names = {tr("tilt a"),   tr("tilt b"),   tr("turn ψ"),

@@ -1,5 +1,5 @@
 #pragma once
-// Fold angle across a boundary crease between segment 0 and its neighbour (math.md §5.4's ρ_b).
+// Fold angle across a boundary crease between segment 0 and its neighbour (MATH.md §5.4's ρ_b).
 
 #include <map>
 #include <utility>

@@ -1,5 +1,5 @@
 #pragma once
-// The flat crease pattern of one segment (math.md §1.1, §1.2): two boundary creases 2π/N apart,
+// The flat crease pattern of one segment (MATH.md §1.1, §1.2): two boundary creases 2π/N apart,
 // the rim between their far ends, and the central curved crease from the apex to the rim.
 
 #include <Eigen/Core>
@@ -38,7 +38,7 @@ enum class LoopLabel : unsigned char {
 
 const char* loopLabelName(LoopLabel label);  // "B-", "edge", "B+"
 
-// The counter-clockwise outline A → B− → C− → rim → C+ → B+ reversed → A (math.md §1.1).
+// The counter-clockwise outline A → B− → C− → rim → C+ → B+ reversed → A (MATH.md §1.1).
 struct BoundaryLoop {
     std::vector<Eigen::Vector2d> points;  // points[0] is the apex A; the loop closes back to it
     std::vector<LoopLabel> edgeLabels;    // edge k runs from points[k] to points[k+1 mod size]
@@ -115,7 +115,7 @@ private:
     std::vector<EdgeRun> m_edgeRuns;
 };
 
-// The 2D crease by the same integrator as the 3D one (κ = κ2D, τ = 0), math.md §3.2: positions,
+// The 2D crease by the same integrator as the 3D one (κ = κ2D, τ = 0), MATH.md §3.2: positions,
 // unit tangents t and left normals n2 at n evenly spaced arc lengths, the last one snapped onto
 // the rim.
 struct FlatCrease {

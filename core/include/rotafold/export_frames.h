@@ -50,7 +50,7 @@ struct SheetMesh {
     std::vector<std::vector<int>> faces;  // counter-clockwise in the flat sheet
     std::vector<std::array<int, 2>> edges;
     std::vector<EdgeKind> edgeKinds;
-    std::vector<double> edgeFoldAngles;   // [rad], math.md §1.6 sign (valley > 0)
+    std::vector<double> edgeFoldAngles;   // [rad], MATH.md §1.6 sign (valley > 0)
     std::vector<Eigen::Vector2d> flat;    // [mm], the sheet's centre at the origin
     std::vector<Eigen::Vector3d> folded;  // [mm], posed
     std::vector<int> vertexSegment;

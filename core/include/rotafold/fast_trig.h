@@ -2,7 +2,7 @@
 // Sine and cosine of a half fold angle, |x| <= π/2, without a library call.
 //
 // The segment rebuild evaluates cos α at every Gauss point of the crease integration and sin α,
-// cos α at every crease sample (math.md §3.2, §3.3): these library calls (with tan and atan2) were
+// cos α at every crease sample (MATH.md §3.2, §3.3): these library calls (with tan and atan2) were
 // a quarter of a rebuild's time, and the polynomials take half as long. α = ρ/2 with |ρ| < π, so no
 // general range reduction is needed: one reflection about π/4 and two short Taylor polynomials give
 // the correctly rounded result to within 2 ulp (tests/core/fast_trig_test.cpp checks it against

@@ -1,5 +1,5 @@
 #pragma once
-// The fold of one segment, given at evenly spaced control points along the crease (math.md §1.3,
+// The fold of one segment, given at evenly spaced control points along the crease (MATH.md §1.3,
 // §1.5); PCHIP between them. One value means constant along the crease.
 
 #include <cstddef>
@@ -25,7 +25,7 @@ struct FoldParameters {
 // count outside 1 … 1000.
 FoldParameters resampleFold(const FoldParameters& fold, std::size_t controlValues);
 
-// The ruling angles of the inverse mode (math.md §1.8), at evenly spaced control points.
+// The ruling angles of the inverse mode (MATH.md §1.8), at evenly spaced control points.
 struct RulingParameters {
     std::vector<double> leftAngle;   // βL [rad], in (0, π)
     std::vector<double> rightAngle;  // βR [rad], in (0, π)

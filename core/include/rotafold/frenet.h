@@ -1,5 +1,5 @@
 #pragma once
-// Frenet–Serret integration on SE(3) with the 4th-order Magnus scheme of math.md §3.2.
+// Frenet–Serret integration on SE(3) with the 4th-order Magnus scheme of MATH.md §3.2.
 // The frame F = [T N B] stays orthonormal to round-off, and constant curvature and torsion
 // (a helix) are integrated exactly whatever the step.
 
@@ -14,7 +14,7 @@ struct FrenetFrame {
     Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
 };
 
-// Closed-form exponential of the twist (w, v): rotation R and translation p (math.md §3.2).
+// Closed-form exponential of the twist (w, v): rotation R and translation p (MATH.md §3.2).
 void expSe3(const Eigen::Vector3d& w, const Eigen::Vector3d& v, Eigen::Matrix3d& rotation,
             Eigen::Vector3d& translation);
 
@@ -58,7 +58,7 @@ inline void se3Rotation(double x, double y, double z, double a, double b, double
 }
 }  // namespace detail
 
-// Gauss–Legendre nodes of a Magnus-4 step, as fractions of the step (math.md §3.2).
+// Gauss–Legendre nodes of a Magnus-4 step, as fractions of the step (MATH.md §3.2).
 inline constexpr double kMagnusNode1 = 0.5 - 1.7320508075688772 / 6.0;
 inline constexpr double kMagnusNode2 = 0.5 + 1.7320508075688772 / 6.0;
 

@@ -1,5 +1,5 @@
 #pragma once
-// The connectivity (gap) metric between neighbouring segments (math.md §5.2): samples on B+ of
+// The connectivity (gap) metric between neighbouring segments (MATH.md §5.2): samples on B+ of
 // segment 0, distance to B− of segment 1.
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// Developability and validity measures of a folded segment (math.md §2.5, §4.1), in mm and
+// Developability and validity measures of a folded segment (MATH.md §2.5, §4.1), in mm and
 // degrees.
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// The folding motion: the frames between key frames (math.md §6) and their evaluation.
+// The folding motion: the frames between key frames (MATH.md §6) and their evaluation.
 //
 // A frame's fold angle and torsion are interpolated per control point between the bracketing
 // key frames, its pose by quaternion slerp between the keys' gauge-fixed poses (§6.2); frames

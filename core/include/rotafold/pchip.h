@@ -1,7 +1,7 @@
 #pragma once
 // Monotone piecewise cubic Hermite interpolation (PCHIP, Fritsch–Butland slopes) of control
 // values at evenly spaced positions over [0, length]; identical to SciPy's PchipInterpolator
-// (math.md §1.2). One control value means a constant, two mean a straight line.
+// (MATH.md §1.2). One control value means a constant, two mean a straight line.
 
 #include <array>
 #include <vector>
@@ -56,7 +56,7 @@ private:
 };
 
 // PCHIP slopes (the same Fritsch–Butland rule) at strictly increasing positions that need not be
-// evenly spaced: key frames in time (math.md §6). Monotone data give a monotone interpolant.
+// evenly spaced: key frames in time (MATH.md §6). Monotone data give a monotone interpolant.
 std::vector<double> pchipSlopes(const std::vector<double>& x, const std::vector<double>& y);
 // The cubic Hermite interpolant through (0, y0) and (h, y1) with slopes d0, d1, at u·h, u ∈ [0, 1].
 double hermite(double y0, double y1, double d0, double d1, double h, double u);

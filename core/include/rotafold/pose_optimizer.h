@@ -1,6 +1,6 @@
 #pragma once
 // Optimises the pose of segment 0 so that its boundary crease B+ meets the neighbour's B−
-// (math.md §5.3–§5.5): Levenberg–Marquardt on the K gap distances over the 4 pose degrees of
+// (MATH.md §5.3–§5.5): Levenberg–Marquardt on the K gap distances over the 4 pose degrees of
 // freedom that matter under the symmetry, then a polish of the mean gap with nlopt.
 
 #include <optional>
@@ -32,7 +32,7 @@ enum class PoseStopReason : unsigned char {
 };
 
 struct PoseOptimizerOptions {
-    int gapSamples = 100;  // K of math.md §5.2
+    int gapSamples = 100;  // K of MATH.md §5.2
     GapDefinition definition = GapDefinition::PointToPolyline;
     PoseConstraint constraint = PoseConstraint::Free;
     // Also optimise from the identity and the screw-axis guess (both branches, open and

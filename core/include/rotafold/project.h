@@ -12,7 +12,7 @@
 
 namespace rotafold {
 
-// How fold angle, torsion and pose change between key frames (math.md §6).
+// How fold angle, torsion and pose change between key frames (MATH.md §6).
 enum class Interpolation {
     Linear,         // the paper's; always valid between valid keys in the bundled motions
     MonotoneCubic,  // PCHIP in time, C¹ at keys; falls back to linear on an interval with an
@@ -61,7 +61,7 @@ struct Project {
     void validate() const;
     // The motion and key-frame part of validate(), without the (costlier) pattern check.
     void validateMotion() const;
-    // The flat-limit direction of key frame `index` (math.md §2.3): the linear path tangent, i.e.
+    // The flat-limit direction of key frame `index` (MATH.md §2.3): the linear path tangent, i.e.
     // the next key frame's fold (or the previous one's) when this one is flat, nothing otherwise.
     std::optional<FoldParameters> flatLimitDirection(int index) const;
 

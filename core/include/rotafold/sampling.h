@@ -1,5 +1,5 @@
 #pragma once
-// How densely a segment is discretised (math.md §3.1, §5.2). Defaults are the editing density.
+// How densely a segment is discretised (MATH.md §3.1, §5.2). Defaults are the editing density.
 
 namespace rotafold {
 
@@ -22,7 +22,7 @@ struct Sampling {
 
 // Magnus-4 steps over the whole crease beyond which more sub-steps no longer improve it: 640 is
 // the export sampling's n = 161 with 4 sub-steps, whose crease is within 2e-11 mm of the exact
-// curve (math.md §3.2). At n = 1000 one sub-step is finer than that (1e-12 mm).
+// curve (MATH.md §3.2). At n = 1000 one sub-step is finer than that (1e-12 mm).
 inline constexpr int kFinestCreaseSteps = 640;
 
 // The sub-steps per crease interval the integrator takes: the requested ones, but no more than
@@ -38,7 +38,7 @@ inline int integrationSubsteps(const Sampling& sampling) {
 }
 
 // The default for evaluation and export: meets 1e-4 mm flatness/isometry and 1e-4° angle sums
-// on every bundled state (math.md §4.3: the closed state needs n > 81).
+// on every bundled state (MATH.md §4.3: the closed state needs n > 81).
 inline Sampling exportSampling() {
     Sampling sampling;
     sampling.creaseSamples = 161;

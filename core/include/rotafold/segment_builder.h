@@ -1,6 +1,6 @@
 #pragma once
 // Builds the folded segment from fold angle and torsion (forward mode) or from ruling angles
-// given on the flat pattern (inverse mode), math.md §1.4–§1.8, §2, §3.
+// given on the flat pattern (inverse mode), MATH.md §1.4–§1.8, §2, §3.
 
 #include <optional>
 
@@ -13,11 +13,11 @@
 namespace rotafold {
 
 // The sign variants of the ruling formula. Only `Derived` is developable; the others exist so
-// that tests can show the metrics detect a wrong sign (math.md §4.4).
+// that tests can show the metrics detect a wrong sign (MATH.md §4.4).
 enum class RulingFormula { Derived, TorsionSignFlipped, FoldRateSignFlipped };
 
 struct BuildOptions {
-    // Direction of approach for the flat state (math.md §2.3): the fold whose ε-multiple the
+    // Direction of approach for the flat state (MATH.md §2.3): the fold whose ε-multiple the
     // flat state is the limit of, usually the next key frame. Without it flat rulings are 90°.
     std::optional<FoldParameters> flatLimitDirection;
     RulingFormula rulingFormula = RulingFormula::Derived;
@@ -27,7 +27,7 @@ struct BuildOptions {
     bool rulingsOnly = false;
 };
 
-// The inverse mode's fold angle and torsion as functions of arc length (math.md §1.8).
+// The inverse mode's fold angle and torsion as functions of arc length (MATH.md §1.8).
 class InverseFold {
 public:
     InverseFold(const CreasePattern& pattern, const RulingParameters& rulings, int gridIntervals);

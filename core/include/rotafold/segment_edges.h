@@ -18,7 +18,7 @@ struct SegmentEdge {
     // For a boundary crease: which one (B+ of this segment is B− of the next).
     LoopLabel outlinePart = LoopLabel::Edge;
     // [rad] in this frame: the mesh dihedral for the central crease, the dihedral to the
-    // neighbouring segment for boundary creases (math.md §1.6 sign: valley > 0), else 0.
+    // neighbouring segment for boundary creases (MATH.md §1.6 sign: valley > 0), else 0.
     double foldAngle = 0.0;
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// The rigid pose of segment 0 and its N−1 rotated clones (math.md §5.1, §5.3, §6.2).
+// The rigid pose of segment 0 and its N−1 rotated clones (MATH.md §5.1, §5.3, §6.2).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

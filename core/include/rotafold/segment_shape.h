@@ -1,6 +1,6 @@
 #pragma once
 // The discrete folded segment: a ruling-aligned polygon mesh of the left and right surfaces of
-// the central crease, with its flat development (math.md §3).
+// the central crease, with its flat development (MATH.md §3).
 
 #include <Eigen/Core>
 #include <cmath>
@@ -78,7 +78,7 @@ struct SegmentShape {
     std::vector<double> torsion;          // τ(s_i)
     std::vector<double> curvature2d;      // κ2D(s_i)
     std::vector<Eigen::Matrix3d> frames;  // [T N B] at X_i
-    // Front-face normals of the left and right surfaces at X_i (math.md §1.6):
+    // Front-face normals of the left and right surfaces at X_i (MATH.md §1.6):
     // n_L = cos α B − sin α N, n_R = cos α B + sin α N; n_L·n_R = cos ρ.
     std::vector<Eigen::Vector3d> surfaceNormalLeft;
     std::vector<Eigen::Vector3d> surfaceNormalRight;

@@ -41,7 +41,7 @@ struct ShapeOptimizerOptions {
     double maxGapWeight = 0.0;
     // Weight of the distance from the start, in the same units (keeps the frame recognisable).
     double stayNearWeight = 1e-4;
-    // Rulings must stop this fraction of their length before their focal point (math.md §2).
+    // Rulings must stop this fraction of their length before their focal point (MATH.md §2).
     double focalMargin = 0.06;
     bool avoidCollisions = true;
     CollisionOptions collisions;  // what counts as a collision (contact tolerance)

@@ -126,7 +126,7 @@ public:
     void setPaperThickness(double millimetres);
     // The crease samples n of the editing sampling (the density of every interactive frame).
     void setEditCreaseSamples(int samples);
-    // Optimises the pose of a key frame (math.md §5.5) and pushes it as one command; returns the
+    // Optimises the pose of a key frame (MATH.md §5.5) and pushes it as one command; returns the
     // optimiser's report (gap before/after). Nothing is pushed when the gap does not improve.
     PoseOptimization optimisePose(int keyIndex);
     // Sets the poses of several key frames as one undo step (Motion ▸ Optimise Pose in All Frames:
