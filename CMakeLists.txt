@@ -13,7 +13,12 @@ endif()
 
 option(ROTAFOLD_STRICT_BUILD "Treat warnings as errors (-Wall -Wextra -Wshadow -Werror)" OFF)
 set(ROTAFOLD_SANITIZER "none" CACHE STRING "Sanitizer: none, address, undefined, address,undefined")
+# The core alone (geometry, motion, file formats): no Qt, no VTK; its tests and benchmarks only.
+option(ROTAFOLD_CORE_ONLY "Build and test only the Qt-free core (rotafold::core)" OFF)
 option(ROTAFOLD_BUILD_GUI "Build the Qt/VTK desktop application" ON)
+if(ROTAFOLD_CORE_ONLY)
+  set(ROTAFOLD_BUILD_GUI OFF)
+endif()
 option(ROTAFOLD_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(BUILD_TESTING "Build the test suite" ON)
 option(ROTAFOLD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
@@ -44,7 +49,9 @@ find_package(NLopt 2.7 REQUIRED CONFIG
              HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui)
+if(NOT ROTAFOLD_CORE_ONLY)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui)
+endif()
 if(ROTAFOLD_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets)
   # Always name the components: a bare find_package(VTK) looks for Qt5 and fails.
@@ -53,17 +60,24 @@ if(ROTAFOLD_BUILD_GUI)
                RenderingAnnotation InteractionStyle IOImage IOGeometry IOPLY)
 endif()
 
-set(CMAKE_AUTOMOC ON)
-set(CMAKE_AUTORCC ON)
-
+# The layers, each in its own top-level folder (docs/dev/ARCHITECTURE.md):
+#   core    geometry, motion, file formats — C++20, Eigen, nlopt, nlohmann-json; no Qt
+#   model   the document: undo, files, autosave, background evaluation — QtCore/QtGui
+#   render  offscreen VTK rendering of frames (animations) — no Qt
+#   ui      widgets and the VTK viewport — Qt Widgets
+#   app     the two executables, rotafold and rotafold-cli
 add_subdirectory(core)
-add_subdirectory(core/model)
-if(ROTAFOLD_BUILD_GUI)
-  add_subdirectory(render)
-  add_subdirectory(ui)
+if(NOT ROTAFOLD_CORE_ONLY)
+  set(CMAKE_AUTOMOC ON)
+  set(CMAKE_AUTORCC ON)
+  add_subdirectory(model)
+  if(ROTAFOLD_BUILD_GUI)
+    add_subdirectory(render)
+    add_subdirectory(ui)
+  endif()
+  add_subdirectory(app)
+  add_subdirectory(packaging/linux)
 endif()
-add_subdirectory(app)
-add_subdirectory(packaging/linux)
 
 include(CTest)
 if(BUILD_TESTING)
@@ -82,6 +96,7 @@ message(STATUS "  sanitizer      ${ROTAFOLD_SANITIZER}")
 message(STATUS "  Eigen          ${Eigen3_VERSION}")
 message(STATUS "  nlopt          ${NLopt_VERSION}")
 message(STATUS "  nlohmann_json  ${nlohmann_json_VERSION}")
+message(STATUS "  core only      ${ROTAFOLD_CORE_ONLY}")
 message(STATUS "  Qt             ${Qt6_VERSION}")
 message(STATUS "  GUI (VTK)      ${ROTAFOLD_BUILD_GUI} ${VTK_VERSION}")
 message(STATUS "  tests          ${BUILD_TESTING}")

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds with strict warnings, and runs the whole test suite headless
-# (the GUI tests under a virtual X server), then the same tests again (but the slow acceptance
+# Installs what is missing, builds the Qt-free core alone and runs its tests, builds everything
+# with strict warnings and runs the whole test suite headless (the GUI tests under a virtual X
+# server), then the same tests again (but the slow acceptance
 # label) under AddressSanitizer + UndefinedBehaviorSanitizer, then the libFuzzer targets for a
 # bounded time.
 # This is what CI runs (.ci/run); docs/dev/TESTING.md describes each part.
@@ -8,6 +9,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash packaging/install-deps.sh
+
+# The Qt-free core alone (ROTAFOLD_CORE_ONLY), configured with Qt and VTK hidden from CMake: it
+# must build and pass its tests without them.
+cmake --preset core
+cmake --build --preset core
+ctest --preset core
+
 cmake --preset dev
 cmake --build --preset dev
 # The GUI and rendering tests need a display: xvfb-run provides one; Mesa llvmpipe renders.

@@ -56,6 +56,16 @@ target_link_libraries(rotafold_acceptance_tests PRIVATE rotafold_test_support GT
 gtest_discover_tests(rotafold_acceptance_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS acceptance TIMEOUT 1800)
 
+# The repository stands on its own: no file names a path outside it (docs/dev/MATH.md is the
+# specification the code cites).
+add_test(NAME repository.self_contained
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/self_contained_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(repository.self_contained PROPERTIES LABELS packaging TIMEOUT 120)
+
+if(ROTAFOLD_CORE_ONLY)
+  return()  # the core alone: its tests above, nothing that needs Qt
+endif()
+
 add_executable(rotafold_cli_tests cli/cli_test.cpp)
 set_target_properties(rotafold_cli_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_cli_tests PRIVATE rotafold_test_support rotafold_cli_lib
@@ -158,8 +168,3 @@ if(ROTAFOLD_BUILD_GUI AND ROTAFOLD_SANITIZER STREQUAL "none")
                        PASS_REGULAR_EXPRESSION "^OK|\nOK")
 endif()
 
-# The repository stands on its own: no file names a path outside it (docs/dev/MATH.md is the
-# specification the code cites).
-add_test(NAME repository.self_contained
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/self_contained_test.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(repository.self_contained PROPERTIES LABELS packaging TIMEOUT 120)

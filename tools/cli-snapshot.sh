@@ -8,7 +8,7 @@
 #   diff -r /tmp/before /tmp/after
 #
 # Only what is measured by the clock is masked (evaluate's "(0.123 s)", optimize-pose's "ms"
-# column) and the PDF's creation date; everything else must be byte-identical. The animation
+# column, optimize-motion's seconds) and the PDF's creation date; everything else must be byte-identical. The animation
 # exports need a display (run under xvfb-run -a).
 set -euo pipefail
 cli=$(realpath "$1")
@@ -21,7 +21,8 @@ trap 'rm -rf "$work"' EXIT
 # The clock's numbers, masked.
 mask() {
     sed -E -e 's/\([0-9]+\.[0-9]+ s\)/(T s)/' \
-        -e 's/^([0-9]+ .*[0-9]) +[0-9]+\.[0-9]  ([A-Za-z].* \/ .*)$/\1 T  \2/'
+        -e 's/^([0-9]+ .*[0-9]) +[0-9]+\.[0-9]  ([A-Za-z].* \/ .*)$/\1 T  \2/' \
+        -e 's/ in [0-9]+(\.[0-9]+)? s([,;)]|$)/ in T s\2/g' -e 's/; [0-9]+(\.[0-9]+)? s;/; T s;/g'
 }
 
 # run NAME ARGS...: stdout, stderr (masked) and the exit code of one command.
