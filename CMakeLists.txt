@@ -3,6 +3,10 @@ cmake_minimum_required(VERSION 3.24)
 project(Rotafold VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Folding motion of rotationally symmetric curved-crease origami")
 
+# The date of this version's entry in packaging/debian/changelog (the manual pages carry it).
+set(ROTAFOLD_RELEASE_DATE 2026-12-18)
+include(GNUInstallDirs)
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -35,6 +39,13 @@ if(NOT ROTAFOLD_SANITIZER STREQUAL "none")
   add_compile_options(-fsanitize=${ROTAFOLD_SANITIZER} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${ROTAFOLD_SANITIZER})
+endif()
+if(ROTAFOLD_SANITIZER STREQUAL "none" AND NOT ROTAFOLD_FUZZ AND
+   NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  # Debian's hardening (as dpkg-buildflags sets it): checked libc calls, relocations resolved
+  # and made read-only at start. No stack protector: it would cost the per-sample loops.
+  add_compile_definitions(_FORTIFY_SOURCE=2)
+  add_link_options(-Wl,-z,relro -Wl,-z,now)
 endif()
 if(ROTAFOLD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

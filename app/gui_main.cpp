@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "gui_spec.h"
 #include "rotafold/model/document.h"
 #include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/main_window.h"
@@ -76,19 +77,27 @@ void identifyOnTheDesktop(QApplication& app) {
     QGuiApplication::setDesktopFileName("org.rotafold.Rotafold");
 }
 
+// A QCommandLineOption from the option table (gui_spec.cpp): its names without the dashes, its
+// help as a sentence.
+QCommandLineOption commandLineOption(rotafold::app::GuiOption which) {
+    const rotafold::app::OptionSpec& option = rotafold::app::spec(which);
+    QStringList names;
+    if (!option.alias.empty()) {
+        names << QString::fromUtf8(option.alias.substr(1));
+    }
+    names << QString::fromUtf8(option.name.substr(2));
+    QString help = QString::fromUtf8(option.help);
+    help[0] = help[0].toUpper();
+    return QCommandLineOption(names, help + '.', QString::fromUtf8(option.argument));
+}
+
 struct Arguments {
     QCommandLineParser parser;
-    QCommandLineOption keyFrame{
-        {"k", "key-frame"}, "Show this key frame (index or name) first.", "key frame"};
-    QCommandLineOption frame{{"f", "frame"}, "Show this frame of the motion first.", "frame"};
-    QCommandLineOption screenshots{
-        "screenshots",
-        "Save a picture of the window and of each pane into this folder, then quit (for the "
-        "documentation).",
-        "folder"};
-    QCommandLineOption firstFrame{
-        "quit-after-first-frame",
-        "Print how long the 3D view took to show its first frame, then quit (start-up timing)."};
+    QCommandLineOption keyFrame = commandLineOption(rotafold::app::GuiOption::KeyFrame);
+    QCommandLineOption frame = commandLineOption(rotafold::app::GuiOption::Frame);
+    QCommandLineOption screenshots = commandLineOption(rotafold::app::GuiOption::Screenshots);
+    QCommandLineOption firstFrame =
+        commandLineOption(rotafold::app::GuiOption::QuitAfterFirstFrame);
     Arguments() {
         parser.setApplicationDescription(
             "Folding motion of rotationally symmetric curved-crease origami.");

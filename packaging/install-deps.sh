@@ -36,6 +36,8 @@ PACKAGES=(
   file                 # CPack's strip step and the packaging test look at the binaries
   desktop-file-utils   # desktop-file-validate: the packaging test checks the desktop entry
   appstream            # appstreamcli: the packaging test validates the AppStream metadata
+  lintian              # Debian's package checker: the packaging test wants no errors or warnings
+  man-db               # man: the packaging test renders the manual pages
   clang                # clang 14: the libFuzzer targets (tests/fuzz, the fuzz preset)
   libclang-rt-14-dev   # libFuzzer and clang's sanitizer runtimes
 )

@@ -143,6 +143,10 @@ if(ROTAFOLD_BUILD_GUI)
                    $<TARGET_FILE:rotafold> ${ROTAFOLD_EXAMPLES_DIR}/origami-sphere-6.rfold)
   set_tests_properties(ui.no_display PROPERTIES LABELS ui
                        PASS_REGULAR_EXPRESSION "no display found.*xvfb-run")
+  # The application's --help is made from its option table (app/gui_spec.cpp), as rotafold(1).
+  add_test(NAME ui.help_lists_options COMMAND rotafold --help)
+  set_tests_properties(ui.help_lists_options PROPERTIES LABELS ui PASS_REGULAR_EXPRESSION
+                       "--key-frame <KEY>.*--frame <K>.*--screenshots <FOLDER>.*--quit-after-first-frame")
   # Without a file the application opens the bundled example (a resource of the ui library):
   # the pictures of every pane are written and it exits 0. An error dialog would hang: timeout.
   add_test(NAME ui.opens_bundled_example

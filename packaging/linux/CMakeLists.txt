@@ -32,20 +32,37 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/user-guide ${PROJECT_SOURCE_DIR}/do
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/rotafold
         COMPONENT applications)
 
+# Debian's own files: the machine-readable copyright and the changelog (native package:
+# changelog.gz, compressed without name or time stamp so that the package is reproducible).
+install(FILES ${PROJECT_SOURCE_DIR}/packaging/debian/copyright
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/rotafold COMPONENT applications)
+set(ROTAFOLD_CHANGELOG_GZ ${CMAKE_CURRENT_BINARY_DIR}/changelog.gz)
+add_custom_command(
+    OUTPUT ${ROTAFOLD_CHANGELOG_GZ}
+    COMMAND gzip -9n -c ${PROJECT_SOURCE_DIR}/packaging/debian/changelog > ${ROTAFOLD_CHANGELOG_GZ}
+    DEPENDS ${PROJECT_SOURCE_DIR}/packaging/debian/changelog
+    COMMENT "Compressing the Debian changelog")
+add_custom_target(debian_changelog ALL DEPENDS ${ROTAFOLD_CHANGELOG_GZ})
+install(FILES ${ROTAFOLD_CHANGELOG_GZ} DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/rotafold
+        COMPONENT applications)
+
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME rotafold)
 set(CPACK_PACKAGE_VENDOR "Rotafold")
 set(CPACK_PACKAGE_CONTACT "Rotafold maintainers <maintainers@rotafold.invalid>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
     "folding motion of rotationally symmetric curved-crease origami")
+# The extended description (the synopsis above is the Description field's first line; CPack
+# indents these lines).
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "${CPACK_PACKAGE_DESCRIPTION_SUMMARY}
- Rotafold designs and inspects the folding motion of curved-crease origami
- such as the origami sphere, lamp shades and bowls: analytic developable
- segment shapes, key-frame motions, per-frame metrics (gaps, flatness,
- ruling crossings, collisions), motion generation and exports (FOLD,
- meshes, printable crease patterns, animations). Includes the desktop
- application rotafold and the command-line tool rotafold-cli.")
+    "Rotafold designs and inspects the folding motion of curved-crease origami
+such as the origami sphere, lamp shades and bowls: analytic developable
+segment shapes, key-frame motions, per-frame metrics (gaps, flatness,
+ruling crossings, collisions), motion generation and exports (FOLD,
+meshes, printable crease patterns, animations).
+.
+This package holds the desktop application rotafold and the command-line
+tool rotafold-cli.")
 set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # rotafold_<version>_<arch>.deb
 # Dependencies come from the binaries' shared libraries (dpkg-shlibdeps), never from a list.

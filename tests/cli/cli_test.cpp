@@ -7,7 +7,9 @@
 #include <set>
 #include <sstream>
 
-#include "cli.h"
+#include "cli/arguments.h"
+#include "cli/cli.h"
+#include "gui_spec.h"
 #include "core/test_support.h"
 #include "rotafold/project_file.h"
 
@@ -385,6 +387,103 @@ TEST(Cli, OptimizePoseRestoresAPerturbedProject) {
         nlohmann::json::parse(run({"evaluate", material.string(), "--frame", "60", "--json"}).out);
     EXPECT_LT(materialFrames[0]["material_gap_mean_mm"].get<double>(),
               materialAtPaperOptimum - 0.01);
+}
+
+// The option table drives the parser, --help and the manual page: each option of the table is
+// in all three, and an option is accepted exactly by the commands the table gives it.
+std::string exampleValue(const app::OptionSpec& option) {
+    switch (option.kind) {
+    case app::ValueKind::Flag:
+        return "";
+    case app::ValueKind::Length:
+        return "1.5";
+    case app::ValueKind::PositiveInt:
+        return "3";
+    case app::ValueKind::Choice:
+        return std::string(option.argument.substr(0, option.argument.find('|')));
+    case app::ValueKind::Text:
+        return "x";
+    }
+    return "";
+}
+
+TEST(CliOptions, EveryParsedOptionIsInTheHelpAndTheManualPage) {
+    const Result help = run({"--help"});
+    ASSERT_EQ(help.code, 0);
+    EXPECT_EQ(help.out, cli::usageText());
+    const std::string page = app::manualPage(cli::program(), "9.9", "2026-01-01");
+    // roff writes an option's leading dashes as minus signs.
+    auto roffName = [](std::string_view name) {
+        std::string escaped;
+        for (; name.starts_with('-'); name.remove_prefix(1)) {
+            escaped += "\\-";
+        }
+        return escaped + std::string(name);
+    };
+    for (const app::OptionSpec& option : cli::program().options) {
+        const std::string label =
+            (option.alias.empty() ? "" : std::string(option.alias) + ", ") +
+            std::string(option.name);
+        EXPECT_NE(help.out.find("\n  " + label), std::string::npos)
+            << option.name << " is parsed but not in --help";
+        EXPECT_NE(page.find("\\fB" + roffName(option.name) + "\\fR"), std::string::npos)
+            << option.name << " is parsed but not in rotafold-cli(1)";
+    }
+    for (const app::CommandSpec& command : cli::program().commands) {
+        EXPECT_NE(help.out.find("\n  " + std::string(command.name) + " FILE"), std::string::npos);
+        EXPECT_NE(page.find("\\fB" + roffName(command.name) + "\\fR FILE"), std::string::npos);
+    }
+    // It had drifted before the table: parsed, but missing from the hand-written help.
+    EXPECT_NE(help.out.find("--all-frames"), std::string::npos);
+    const std::string guiPage = app::manualPage(app::guiProgram(), "9.9", "2026-01-01");
+    for (const app::OptionSpec& option : app::guiProgram().options) {
+        EXPECT_NE(guiPage.find("\\fB" + roffName(option.name) + "\\fR"), std::string::npos)
+            << option.name << " is not in rotafold(1)";
+    }
+}
+
+TEST(CliOptions, EachOptionAppliesExactlyToTheCommandsOfTheTable) {
+    const app::ProgramSpec& program = cli::program();
+    for (const app::OptionSpec& option : program.options) {
+        if (option.name == "--help" || option.name == "--version") {
+            continue;  // answered before any parsing
+        }
+        for (std::size_t c = 0; c < program.commands.size(); ++c) {
+            std::vector<std::string> arguments{std::string(program.commands[c].name), "f.rfold",
+                                               std::string(option.name)};
+            if (option.kind != app::ValueKind::Flag) {
+                arguments.push_back(exampleValue(option));
+            }
+            const bool applies = option.commands & app::commandBit(static_cast<int>(c));
+            if (applies) {
+                EXPECT_NO_THROW(cli::Arguments::parse(arguments))
+                    << option.name << " with " << program.commands[c].name;
+                const cli::Arguments parsed = cli::Arguments::parse(arguments);
+                EXPECT_EQ(static_cast<std::size_t>(parsed.command()), c);
+                EXPECT_EQ(parsed.file(), "f.rfold");
+            } else {
+                try {
+                    cli::Arguments::parse(arguments);
+                    ADD_FAILURE() << option.name << " accepted by " << program.commands[c].name;
+                } catch (const cli::UsageError& error) {
+                    EXPECT_NE(std::string(error.what()).find("does not apply to"),
+                              std::string::npos)
+                        << error.what();
+                }
+            }
+        }
+    }
+    // Values are checked when they are read, with the option named.
+    try {
+        cli::Arguments::parse({"evaluate", "f.rfold", "--frames", "some"});
+        ADD_FAILURE();
+    } catch (const cli::UsageError& error) {
+        EXPECT_STREQ(error.what(), "--frames takes all or keys (got 'some')");
+    }
+    const Result wrongCommand = run({"optimize-motion", kExample, "--samples", "41"});
+    EXPECT_EQ(wrongCommand.code, 2);
+    EXPECT_NE(wrongCommand.err.find("--samples does not apply to optimize-motion"),
+              std::string::npos);
 }
 
 TEST(Cli, ExitCodes) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Issue 8's packaging check: builds the .deb from a build directory with CPack, checks its
-# metadata (dependencies derived by dpkg-shlibdeps), unpacks it into a scratch root, validates
+# metadata (dependencies derived by dpkg-shlibdeps), runs lintian on it (no errors, no
+# warnings), unpacks it into a scratch root, validates
 # the desktop entry and AppStream metadata there, and runs the installed rotafold-cli on an
 # installed example.
 #   tests/packaging/deb_package_test.sh BUILD_DIR
@@ -57,6 +58,25 @@ for page in "$root"/usr/share/doc/rotafold/user-guide/*.md; do
 done
 file "$root/usr/bin/rotafold-cli" | grep -q 'stripped' || fail "rotafold-cli: not an executable"
 file "$root/usr/bin/rotafold-cli" | grep -q 'not stripped' && fail "rotafold-cli is not stripped"
+
+# Debian's own checker: no errors and no warnings (informational tags are listed, not failed).
+lintian_log="$scratch/lintian.log"
+status=0
+lintian --fail-on error,warning --tag-display-limit 0 --display-info --pedantic "$deb" >"$lintian_log" 2>&1 || status=$?
+cat "$lintian_log"
+[ "$status" -eq 0 ] || fail "lintian reports errors or warnings on $(basename "$deb") (exit $status)"
+
+# The manual pages, made from the option tables at build time, render without a warning.
+for page in rotafold rotafold-cli; do
+  manual="$root/usr/share/man/man1/$page.1.gz"
+  [ -s "$manual" ] || fail "the package does not install the manual page $page(1)"
+  warnings=$(MANWIDTH=80 LC_ALL=C.UTF-8 man --warnings -E UTF-8 -l "$manual" 2>&1 >/dev/null)
+  [ -z "$warnings" ] || fail "$page(1) renders with warnings: $warnings"
+  MANWIDTH=80 man -l "$manual" 2>/dev/null | grep -q -- '--version' || fail "$page(1) lists no --version"
+done
+for file in usr/share/doc/rotafold/copyright usr/share/doc/rotafold/changelog.gz; do
+  [ -s "$root/$file" ] || fail "the package does not install /$file"
+done
 
 desktop-file-validate "$root/usr/share/applications/org.rotafold.Rotafold.desktop" ||
   fail "desktop-file-validate rejects the desktop entry"
