@@ -1,4 +1,5 @@
-// rotafold-cli export FILE -o OUT: every export format.
+// rotafold-cli export FILE -o OUT: the command line made into an export job (export_job.h), run
+// by the same runExport as File ▸ Export….
 #include <QGuiApplication>
 #include <algorithm>
 #include <cctype>
@@ -6,17 +7,10 @@
 #include <ostream>
 
 #include "cli/common.h"
-#include "rotafold/atomic_file.h"
 #include "rotafold/crease_pattern_print.h"
-#include "rotafold/data_export.h"
 #include "rotafold/error.h"
-#include "rotafold/export_frames.h"
-#include "rotafold/fold_format.h"
-#include "rotafold/mesh_export.h"
-#include "rotafold/metrics_chart_page.h"
+#include "rotafold/export_job.h"
 #include "rotafold/model/page_painter.h"
-#include "rotafold/motion.h"
-#include "rotafold/vector_page.h"
 #ifdef ROTAFOLD_HAVE_RENDER
 #include "rotafold/render/animation_export.h"
 #endif
@@ -58,168 +52,206 @@ std::string exportFormat(const Arguments& arguments) {
                      "parameters-csv, chart-svg, chart-png)");
 }
 
-// The frames a FOLD or mesh export writes: --frame K, --frames all|keys (--all-frames), or
-// by default the key frames.
-void selectExportFrames(const Project& project, const Arguments& arguments, ExportOptions& exported) {
-    if (arguments.flag(Option::AllFrames) || arguments.text(Option::Frames)) {
-        exported.frames = selectedFrames(project, arguments);
-    } else if (arguments.text(Option::Frame) && project.keyFrameAt(findFrame(project, *arguments.text(Option::Frame))) < 0) {
-        exported.frames = {findFrame(project, *arguments.text(Option::Frame))};
-    } else {
-        exported.keyFrames = selectedKeyFrames(project, arguments);
+// --format's kind of export, and whether OUT's extension is one it writes.
+ExportKind exportKind(const std::string& format) {
+    if (format == "fold") {
+        return ExportKind::Fold;
+    }
+    if (format == "obj" || format == "ply" || format == "stl" || format == "gltf" ||
+        format == "glb") {
+        return ExportKind::Mesh;
+    }
+    if (format == "svg" || format == "pdf") {
+        return ExportKind::CreasePattern;
+    }
+    if (format == "metrics-csv") {
+        return ExportKind::MetricsTable;
+    }
+    if (format == "parameters-csv") {
+        return ExportKind::ParametersTable;
+    }
+    if (format == "chart-svg" || format == "chart-png") {
+        return ExportKind::MetricsChart;
+    }
+    if (format == "png" || format == "gif" || format == "video") {
+        return ExportKind::Animation;
+    }
+    throw UsageError("unknown export format '" + format +
+                     "' (use fold, obj, ply, stl, gltf, glb, svg, pdf, metrics-csv, "
+                     "parameters-csv, chart-svg, chart-png, png, gif or video)");
+}
+
+// An explicit --format must agree with OUT's extension: the job's format is the extension's.
+void checkExtension(const std::string& format, const std::filesystem::path& target) {
+    std::string extension = target.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string wanted = format == "chart-svg"   ? ".svg"
+                               : format == "chart-png" ? ".png"
+                               : format.ends_with("-csv") ? ".csv"
+                                                          : "." + format;
+    const bool video = extension == ".mp4" || extension == ".mkv" || extension == ".webm" ||
+                       extension == ".ogv";
+    if (format == "video" ? !video : extension != wanted) {
+        throw UsageError("--format " + format + " writes " +
+                         (format == "video" ? std::string(".mp4, .mkv, .webm or .ogv") : wanted) +
+                         " files, not '" + target.string() + "'");
     }
 }
 
-void evaluateAll(const Project& project, const Sampling& sampling, MotionEvaluator& evaluator) {
-    MotionEvaluationOptions evaluation;
-    evaluation.sampling = sampling;
-    evaluator.evaluate(project, evaluation);
+// The frames a FOLD or mesh export writes: --frame K, --frames all|keys (--all-frames), or
+// by default the key frames.
+void selectExportFrames(const Project& project, const Arguments& arguments, ExportJob& job) {
+    if (arguments.flag(Option::AllFrames) || arguments.has(Option::Frames)) {
+        job.frames = selectedFrames(project, arguments);
+    } else if (const auto frame = arguments.text(Option::Frame);
+               frame && project.keyFrameAt(findFrame(project, *frame)) < 0) {
+        job.frames = {findFrame(project, *frame)};
+    } else {
+        job.keyFrames = selectedKeyFrames(project, arguments);
+    }
 }
 
-int exportAnimationCommand(const Project& project, const Sampling& sampling, const Arguments& arguments,
-                           const std::string& format, const std::filesystem::path& target,
-                           std::ostream& out) {
-#ifdef ROTAFOLD_HAVE_RENDER
-    render::AnimationOptions animation;
-    if (arguments.text(Option::Resolution)) {
-        const auto [width, height] = parseSize(*arguments.text(Option::Resolution), "--resolution");
-        animation.width = static_cast<int>(width);
-        animation.height = static_cast<int>(height);
-        if (animation.width != width || animation.height != height) {
+// The crease pattern's page and style options.
+void setPage(const Arguments& arguments, ExportJob& job) {
+    PageSetup setup = pageSetupFromName(arguments.text(Option::Page).value_or("A4"));
+    if (arguments.flag(Option::Landscape)) {
+        std::swap(setup.widthMm, setup.heightMm);
+    }
+    setup.marginMm = arguments.length(Option::Margin).value_or(setup.marginMm);
+    setup.overlapMm = arguments.length(Option::Overlap).value_or(setup.overlapMm);
+    job.page = setup;
+    const std::string styleName = arguments.text(Option::Style).value_or("colour");
+    if (styleName == "dashes") {
+        job.style.mountainValley = MountainValleyStyle::Dashes;
+    } else if (styleName != "colour" && styleName != "color") {
+        throw UsageError("--style takes colour or dashes (got '" + styleName + "')");
+    }
+    job.rulings = arguments.flag(Option::Rulings);
+}
+
+void setAnimation(const Arguments& arguments, ExportJob& job) {
+    if (const auto resolution = arguments.text(Option::Resolution)) {
+        const auto [width, height] = parseSize(*resolution, "--resolution");
+        job.animation.width = static_cast<int>(width);
+        job.animation.height = static_cast<int>(height);
+        if (job.animation.width != width || job.animation.height != height) {
             throw UsageError("--resolution takes whole pixels, e.g. 960x720");
         }
     }
-    animation.framesPerSecond = arguments.length(Option::Fps).value_or(animation.framesPerSecond);
-    if (arguments.text(Option::Frame)) {
-        throw UsageError("an animation shows several frames: use --frames all|keys");
-    }
-    animation.frames = selectedFrames(project, arguments);
-    const render::AnimationFormat kind = format == "png"   ? render::AnimationFormat::PngSequence
-                                         : format == "gif" ? render::AnimationFormat::Gif
-                                                           : render::AnimationFormat::Video;
-    if (kind == render::AnimationFormat::Video) {
-        render::animationFormatFor(target);  // a video container the extension names
-    }
-    const auto paths = render::exportAnimation(project, kind, target, sampling, animation);
+    job.animation.framesPerSecond =
+        arguments.length(Option::Fps).value_or(job.animation.framesPerSecond);
+}
+
+// The animation: the renderer first (without a display nothing is evaluated in vain), the
+// frames evaluated by runExport, drawn by the render loop every animation export shares.
+int exportAnimation(const Project& project, const ExportJob& job, std::ostream& out) {
+#ifdef ROTAFOLD_HAVE_RENDER
+    validate(job, project);
+    render::OffscreenRenderer renderer(job.animation.width, job.animation.height);
+    const ExportResult evaluated = runExport(project, job, {});
+    const auto paths = render::writeAnimation(renderer, project, evaluated.animationFrames,
+                                              evaluated.animationResults, job.path,
+                                              job.animation, {}, job.sampling.curveSegments);
     out << "wrote "
         << (paths.size() == 1 ? paths.front().string()
                               : paths.front().string() + " … " + paths.back().string())
-        << " (" << animation.frames.size() << " frames, " << animation.width << " x "
-        << animation.height << " pixels, " << animation.framesPerSecond << " fps)\n";
+        << " (" << evaluated.animationFrames.size() << " frames, " << job.animation.width
+        << " x " << job.animation.height << " pixels, " << job.animation.framesPerSecond
+        << " fps)\n";
     return kOk;
 #else
     (void)project;
-    (void)sampling;
-    (void)arguments;
-    (void)format;
-    (void)target;
+    (void)job;
     (void)out;
     throw Error(
         "this build of rotafold-cli has no renderer (it was built without VTK): "
         "animations cannot be exported");
 #endif
 }
+
 }  // namespace
 
 int exportCommand(const Arguments& arguments, std::ostream& out) {
-    if (!arguments.text(Option::Output)) {
+    if (!arguments.has(Option::Output)) {
         throw UsageError("export needs an output file: -o OUT");
     }
     const std::string format = exportFormat(arguments);
+    ExportJob job;
+    job.kind = exportKind(format);
+    job.path = *arguments.text(Option::Output);
+    if (arguments.has(Option::Format)) {
+        checkExtension(format, job.path);
+    }
     const Project project = loadProject(arguments.file());
-    const Sampling sampling = samplingFor(project, arguments);
-    const std::filesystem::path target(*arguments.text(Option::Output));
-    ExportOptions exportOptions;
-    exportOptions.sampling = sampling;
-    exportOptions.creator = "Rotafold " ROTAFOLD_VERSION;
-
-    if (format == "fold") {
-        selectExportFrames(project, arguments, exportOptions);
-        writeTextFileAtomically(target, exportFold(project, exportOptions));
-        out << "wrote " << target.string() << " (FOLD 1.2, "
-            << exportOptions.frames.size() + exportOptions.keyFrames.size()
-            << " folded frame(s))\n";
-        return kOk;
-    }
-    if (format == "obj" || format == "ply" || format == "stl" || format == "gltf" ||
-        format == "glb") {
-        selectExportFrames(project, arguments, exportOptions);
-        for (const auto& path :
-             exportMeshFiles(project, exportOptions, meshFormatFromName(format), target)) {
-            out << "wrote " << path.string() << '\n';
-        }
-        return kOk;
-    }
-    if (format == "svg" || format == "pdf") {
-        if (arguments.text(Option::Frames) || arguments.flag(Option::AllFrames)) {
-            throw UsageError("a crease pattern shows one frame's rulings: use --frame K");
-        }
-        PageSetup setup = pageSetupFromName(arguments.text(Option::Page).value_or("A4"));
-        if (arguments.flag(Option::Landscape)) {
-            std::swap(setup.widthMm, setup.heightMm);
-        }
-        setup.marginMm = arguments.length(Option::Margin).value_or(setup.marginMm);
-        setup.overlapMm = arguments.length(Option::Overlap).value_or(setup.overlapMm);
-        PrintStyle style;
-        const std::string styleName = arguments.text(Option::Style).value_or("colour");
-        if (styleName == "dashes") {
-            style.mountainValley = MountainValleyStyle::Dashes;
-        } else if (styleName != "colour" && styleName != "color") {
-            throw UsageError("--style takes colour or dashes (got '" + styleName + "')");
-        }
-        // The rulings of --frame K, by default of the last key frame (the folded target).
-        if (arguments.text(Option::Frame)) {
-            exportOptions.frames = {findFrame(project, *arguments.text(Option::Frame))};
-        } else {
-            exportOptions.keyFrames = {static_cast<int>(project.keyFrames.size()) - 1};
-        }
-        const ExportedFrame frame = collectExportFrames(project, exportOptions).front();
-        const auto gui = format == "pdf" ? guiApplication() : nullptr;
-        const model::CreasePatternFiles written = model::writeCreasePatternFiles(
-            target, project, frame, sampling, setup, style, arguments.flag(Option::Rulings),
-            QStringLiteral("Rotafold " ROTAFOLD_VERSION));
-        for (const auto& path : written.files) {
-            out << "wrote " << path.string() << '\n';
-        }
-        out << "(" << written.pages << " page(s) of " << written.pageWidthMm << " x "
-            << written.pageHeightMm << " mm)\n";
-        return kOk;
-    }
-    if (format == "metrics-csv" || format == "parameters-csv" || format == "chart-svg" ||
-        format == "chart-png") {
-        if (arguments.text(Option::Frame) || arguments.text(Option::Frames) || arguments.flag(Option::AllFrames)) {
-            throw UsageError(
-                "tables and charts cover every frame of the motion: drop --frame "
-                "and --frames");
-        }
-        MotionEvaluator evaluator;
-        evaluateAll(project, sampling, evaluator);
-        if (format == "metrics-csv") {
-            writeTextFileAtomically(target, metricsCsv(project, evaluator.frames()));
-        } else if (format == "parameters-csv") {
-            const CreasePattern pattern(project.pattern, sampling.curveSegments);
-            writeTextFileAtomically(
-                target, parametersCsv(project, evaluator.frames(), pattern.creaseLength()));
-        } else {
-            const auto [width, height] = parseSize(arguments.text(Option::Size).value_or("160x90"), "--size");
-            const VectorPage chart = metricsChartPage(project, evaluator.frames(), width, height);
-            if (format == "chart-svg") {
-                writeTextFileAtomically(target,
-                                        vectorPageToSvg(chart, project.title + " — metrics"));
-            } else {
-                const auto gui = guiApplication();
-                model::writeVectorPagePng(target, chart, arguments.length(Option::Dpi).value_or(150.0) / 25.4);
+    job.sampling = samplingFor(project, arguments);
+    job.creator = "Rotafold " ROTAFOLD_VERSION;
+    const bool someFrames = arguments.has(Option::Frames) || arguments.flag(Option::AllFrames);
+    switch (job.kind) {
+        case ExportKind::Fold:
+        case ExportKind::Mesh:
+            selectExportFrames(project, arguments, job);
+            break;
+        case ExportKind::CreasePattern:
+            if (someFrames) {
+                throw UsageError("a crease pattern shows one frame's rulings: use --frame K");
             }
+            // The rulings of --frame K, by default of the last key frame (the folded target).
+            if (const auto frame = arguments.text(Option::Frame)) {
+                job.frames = {findFrame(project, *frame)};
+            }
+            setPage(arguments, job);
+            break;
+        case ExportKind::MetricsTable:
+        case ExportKind::ParametersTable:
+        case ExportKind::MetricsChart: {
+            if (arguments.has(Option::Frame) || someFrames) {
+                throw UsageError(
+                    "tables and charts cover every frame of the motion: drop --frame "
+                    "and --frames");
+            }
+            const auto [width, height] =
+                parseSize(arguments.text(Option::Size).value_or("160x90"), "--size");
+            job.chartWidthMm = width;
+            job.chartHeightMm = height;
+            job.dotsPerInch = arguments.length(Option::Dpi).value_or(job.dotsPerInch);
+            break;
         }
-        out << "wrote " << target.string() << " (" << project.motion.frameCount << " frames)\n";
-        return kOk;
+        case ExportKind::Animation:
+            if (arguments.has(Option::Frame)) {
+                throw UsageError("an animation shows several frames: use --frames all|keys");
+            }
+            job.frames = selectedFrames(project, arguments);
+            setAnimation(arguments, job);
+            return exportAnimation(project, job, out);
     }
-    if (format == "png" || format == "gif" || format == "video") {
-        return exportAnimationCommand(project, sampling, arguments, format, target, out);
+    // PDF pages and PNG charts are painted by QPainter, which needs a QGuiApplication.
+    const bool painted = format == "pdf" || format == "chart-png";
+    const auto gui = painted ? guiApplication() : nullptr;
+    const ExportResult result = runExport(project, job, model::pageWriters());
+    switch (job.kind) {
+        case ExportKind::Fold:
+            out << "wrote " << job.path.string() << " (FOLD 1.2, " << result.frameCount
+                << " folded frame(s))\n";
+            break;
+        case ExportKind::Mesh:
+            for (const auto& path : result.files) {
+                out << "wrote " << path.string() << '\n';
+            }
+            break;
+        case ExportKind::CreasePattern:
+            for (const auto& path : result.files) {
+                out << "wrote " << path.string() << '\n';
+            }
+            out << "(" << result.pages << " page(s) of " << result.pageWidthMm << " x "
+                << result.pageHeightMm << " mm)\n";
+            break;
+        default:
+            out << "wrote " << job.path.string() << " (" << project.motion.frameCount
+                << " frames)\n";
+            break;
     }
-    throw UsageError("unknown export format '" + format +
-                     "' (use fold, obj, ply, stl, gltf, glb, svg, pdf, metrics-csv, "
-                     "parameters-csv, chart-svg, chart-png, png, gif or video)");
+    return kOk;
 }
 
 }  // namespace rotafold::cli

@@ -175,35 +175,17 @@ void writeVectorPagePng(const std::filesystem::path& path, const VectorPage& pag
     writeFileAtomically(path, std::string_view(bytes.constData(), bytes.size()));
 }
 
-CreasePatternFiles writeCreasePatternFiles(const std::filesystem::path& path,
-                                           const Project& project, const ExportedFrame& frame,
-                                           const Sampling& sampling, const PageSetup& setup,
-                                           const PrintStyle& style, bool rulings,
-                                           const QString& creator) {
-    const std::string extension = path.extension().string();
-    if (extension != ".pdf" && extension != ".svg") {
-        throw InvalidInputError("a crease pattern is written as .pdf or .svg, not '" + extension +
-                                "'");
-    }
-    const std::vector<VectorPage> pages =
-        composePrintPages(creasePatternDrawing(project, frame, sampling, rulings), setup, style);
-    const std::string title = project.title + " — crease pattern";
-    CreasePatternFiles result{
-        {}, static_cast<int>(pages.size()), pages.front().widthMm, pages.front().heightMm};
-    if (extension == ".pdf") {
-        writeVectorPagesPdf(path, pages, QString::fromStdString(title), creator);
-        result.files = {path};
-        return result;
-    }
-    std::vector<int> numbers;
-    for (std::size_t k = 0; k < pages.size(); ++k) {
-        numbers.push_back(static_cast<int>(k) + 1);
-    }
-    result.files = seriesPaths(path, numbers, static_cast<int>(pages.size()) + 1);
-    for (std::size_t k = 0; k < pages.size(); ++k) {
-        writeTextFileAtomically(result.files[k], vectorPageToSvg(pages[k], title));
-    }
-    return result;
+PageWriters pageWriters() {
+    PageWriters writers;
+    writers.pdf = [](const std::filesystem::path& path, const std::vector<VectorPage>& pages,
+                     const std::string& title, const std::string& creator) {
+        writeVectorPagesPdf(path, pages, QString::fromStdString(title),
+                            QString::fromStdString(creator));
+    };
+    writers.png = [](const std::filesystem::path& path, const VectorPage& page, double dotsPerMm) {
+        writeVectorPagePng(path, page, dotsPerMm);
+    };
+    return writers;
 }
 
 }  // namespace rotafold::model

@@ -407,61 +407,69 @@ Eigen::AlignedBox3d motionBounds(const std::vector<FrameResult>& frames, int seg
     return bounds;
 }
 
-std::vector<fs::path> exportAnimation(const Project& project, AnimationFormat format,
-                                      const fs::path& path, const Sampling& sampling,
-                                      const AnimationOptions& options) {
-    project.validate();
-    std::vector<int> frames = options.frames;
-    if (frames.empty()) {
-        for (int f = 0; f < project.motion.frameCount; ++f) {
-            frames.push_back(f);
-        }
+std::vector<fs::path> writeAnimation(OffscreenRenderer& renderer, const Project& project,
+                                     const std::vector<int>& frames,
+                                     const std::vector<FrameResult>& results,
+                                     const fs::path& path, const AnimationSettings& settings,
+                                     const AnimationView& view, int curveSegments,
+                                     const std::function<bool(int done, int total)>& progress) {
+    if (frames.size() != results.size() || frames.empty()) {
+        throw InvalidInputError("an animation needs its frames and their evaluations");
     }
-    for (int f : frames) {
-        if (f < 0 || f >= project.motion.frameCount) {
-            throw InvalidInputError("frame " + std::to_string(f) + " is not in the motion");
-        }
-    }
-    // The renderer first: without a display nothing is evaluated in vain.
-    OffscreenRenderer renderer(options.width, options.height);
-    AnimationWriter writer(format, path, options.width, options.height, options.framesPerSecond,
-                           frames, project.motion.frameCount, options.loop);
-    const int total = 2 * static_cast<int>(frames.size());
-    MotionEvaluationOptions evaluation;
-    evaluation.sampling = sampling;
-    evaluation.onlyFrames = frames;
-    MotionEvaluator evaluator;
-    auto evaluated = [&](int done, int) {
-        if (options.progress) {
-            options.progress(done, total);
-        }
-    };
-    if (evaluator.evaluate(project, evaluation, options.cancel, evaluated).cancelled) {
-        throw CancelledError();
-    }
-    std::vector<FrameResult> shown;
-    for (int f : frames) {
-        shown.push_back(evaluator.frames()[f]);
-    }
-    if (options.camera) {
-        renderer.setCameraView(*options.camera);
+    AnimationWriter writer(animationFormatFor(path), path, settings.width, settings.height,
+                           settings.framesPerSecond, frames, project.motion.frameCount,
+                           settings.loop);
+    if (view.camera) {
+        renderer.setCameraView(*view.camera);
     } else {
-        renderer.frameCamera(motionBounds(shown, project.pattern.segmentCount),
+        renderer.frameCamera(motionBounds(results, project.pattern.segmentCount),
                              defaultViewDirection(), Eigen::Vector3d::UnitZ());
     }
-    const CreasePattern pattern(project.pattern, sampling.curveSegments);
-    for (std::size_t k = 0; k < shown.size(); ++k) {
-        if (options.cancel && options.cancel->load()) {
-            throw CancelledError();
-        }
-        renderer.scene().show(pattern, shown[k].evaluation.shape, shown[k].pose,
-                              frameDiagnostics(shown[k], options.gapColours), options.display);
+    const CreasePattern pattern(project.pattern, curveSegments);
+    const int total = static_cast<int>(results.size());
+    for (int k = 0; k < total; ++k) {
+        const FrameResult& frame = results[static_cast<std::size_t>(k)];
+        renderer.scene().show(pattern, frame.evaluation.shape, frame.pose,
+                              frameDiagnostics(frame, view.gapColours), view.display);
         writer.add(renderer.render());
-        if (options.progress) {
-            options.progress(static_cast<int>(frames.size() + k + 1), total);
+        if (progress && !progress(k + 1, total)) {
+            throw CancelledError();  // the writer removes what it began
         }
     }
     return writer.finish();
+}
+
+std::vector<fs::path> exportAnimation(const Project& project, AnimationFormat format,
+                                      const fs::path& path, const Sampling& sampling,
+                                      const AnimationOptions& options) {
+    if (animationFormatFor(path) != format) {
+        throw InvalidInputError("the animation format does not match '" + path.string() + "'");
+    }
+    ExportJob job;
+    job.kind = ExportKind::Animation;
+    job.path = path;
+    job.frames = options.frames;
+    job.sampling = sampling;
+    job.animation = {options.width, options.height, options.framesPerSecond, options.loop};
+    validate(job, project);
+    OffscreenRenderer renderer(options.width, options.height);
+    // Progress over both halves: the frames evaluated, then rendered.
+    const int shown = static_cast<int>(options.frames.empty() ? project.motion.frameCount
+                                                              : options.frames.size());
+    const ExportResult evaluated =
+        runExport(project, job, {}, options.cancel, [&](int done, int) {
+            if (options.progress) {
+                options.progress(done, 2 * shown);
+            }
+        });
+    return writeAnimation(renderer, project, evaluated.animationFrames, evaluated.animationResults,
+                          path, job.animation, {options.camera, options.display, options.gapColours},
+                          sampling.curveSegments, [&](int done, int) {
+                              if (options.progress) {
+                                  options.progress(shown + done, 2 * shown);
+                              }
+                              return !(options.cancel && options.cancel->load());
+                          });
 }
 
 }  // namespace rotafold::render

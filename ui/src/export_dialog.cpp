@@ -85,23 +85,58 @@ QString withExtension(const QString& path, const QString& extension) {
 
 }  // namespace
 
-QStringList exportExtensions(Kind kind) {
-    switch (kind) {
-        case Kind::Fold:
-            return {"fold"};
-        case Kind::Mesh:
-            return {"obj", "ply", "stl", "gltf", "glb"};
+QStringList exportSuffixes(Kind kind) {
+    QStringList extensions;
+    for (const std::string& extension : rotafold::exportExtensions(kind)) {
+        extensions << QString::fromStdString(extension);
+    }
+    return extensions;
+}
+
+ExportJob exportJob(const ExportRequest& request, const Project& project, int current) {
+    ExportJob job;
+    job.kind = request.kind;
+    job.path = request.path.toStdString();
+    job.sampling = project.exportSampling;
+    job.creator = "Rotafold " ROTAFOLD_VERSION;
+    switch (request.kind) {
         case Kind::CreasePattern:
-            return {"pdf", "svg"};
+            job.frames = {current};  // the rulings of the frame on screen
+            break;
+        case Kind::Fold:
+        case Kind::Mesh:
         case Kind::Animation:
-            return {"gif", "mp4", "webm", "mkv", "ogv", "png"};
+            switch (request.frames) {
+                case ExportRequest::Frames::Current:
+                    job.frames = {current};
+                    break;
+                case ExportRequest::Frames::KeyFrames:
+                    for (int k = 0; k < static_cast<int>(project.keyFrames.size()); ++k) {
+                        job.keyFrames.push_back(k);
+                    }
+                    break;
+                case ExportRequest::Frames::All:
+                    for (int f = 0; f < project.motion.frameCount; ++f) {
+                        job.frames.push_back(f);
+                    }
+                    break;
+            }
+            break;
         case Kind::MetricsTable:
         case Kind::ParametersTable:
-            return {"csv"};
         case Kind::MetricsChart:
-            return {"png", "svg"};
+            break;  // every frame
     }
-    return {"fold"};
+    job.page = request.page;
+    job.style = request.style;
+    job.rulings = request.rulings;
+    job.chartWidthMm = request.chartWidthMm;
+    job.chartHeightMm = request.chartHeightMm;
+    job.dotsPerInch = request.dotsPerInch;
+    job.animation.width = request.width;
+    job.animation.height = request.height;
+    job.animation.framesPerSecond = request.framesPerSecond;
+    return job;
 }
 
 ExportDialog::ExportDialog(const QString& folder, const QString& baseName, QWidget* parent)
@@ -290,7 +325,7 @@ void ExportDialog::kindChanged() {
     }
     const QSignalBlocker blocker(m_format);
     m_format->clear();
-    for (const QString& extension : exportExtensions(kind)) {
+    for (const QString& extension : exportSuffixes(kind)) {
         QString title = formatTitle(extension);
         if (extension == "png") {
             title = kind == Kind::Animation ? tr("PNG sequence (.png, numbered)")
@@ -400,7 +435,7 @@ ExportRequest ExportDialog::remembered(const QString& folder, const QString& bas
     settings.beginGroup("export");
     request.kind = static_cast<Kind>(
         std::clamp(settings.value("kind", 0).toInt(), 0, static_cast<int>(Kind::MetricsChart)));
-    const QStringList extensions = exportExtensions(request.kind);
+    const QStringList extensions = exportSuffixes(request.kind);
     QString extension = settings.value("extension", extensions.front()).toString();
     if (!extensions.contains(extension)) {
         extension = extensions.front();

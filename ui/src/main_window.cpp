@@ -35,14 +35,9 @@
 #include <numbers>
 #include <string_view>
 
-#include "rotafold/atomic_file.h"
 #include "rotafold/crease_pattern_print.h"
-#include "rotafold/data_export.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
-#include "rotafold/fold_format.h"
-#include "rotafold/mesh_export.h"
-#include "rotafold/metrics_chart_page.h"
 #include "rotafold/model/document.h"
 #include "rotafold/model/page_painter.h"
 #include "rotafold/motion.h"
@@ -1109,39 +1104,6 @@ DisplayOptions MainWindow::displayOptions() const {
     return display;
 }
 
-namespace {
-
-// The frames an export covers, as the core's options take them.
-void selectFrames(const Project& project, ExportRequest::Frames frames, int current,
-                  ExportOptions& options) {
-    switch (frames) {
-        case ExportRequest::Frames::Current:
-            options.frames = {current};
-            break;
-        case ExportRequest::Frames::KeyFrames:
-            for (int k = 0; k < static_cast<int>(project.keyFrames.size()); ++k) {
-                options.keyFrames.push_back(k);
-            }
-            break;
-        case ExportRequest::Frames::All:
-            for (int f = 0; f < project.motion.frameCount; ++f) {
-                options.frames.push_back(f);
-            }
-            break;
-    }
-}
-
-std::vector<int> motionFrames(const Project& project, ExportRequest::Frames frames, int current) {
-    ExportOptions options;
-    selectFrames(project, frames, current, options);
-    for (int key : options.keyFrames) {
-        options.frames.push_back(project.keyFrames[key].frame);
-    }
-    return options.frames;
-}
-
-}  // namespace
-
 bool MainWindow::startExport(const ExportRequest& request, QString* why) {
     auto refuse = [why](const QString& reason) {
         if (why) {
@@ -1149,201 +1111,82 @@ bool MainWindow::startExport(const ExportRequest& request, QString* why) {
         }
         return false;
     };
-    if (m_document->keyFrameCount() == 0) {
-        return refuse(tr("The project has no key frames."));
-    }
     if (m_task->running()) {
         return refuse(tr("Another long task is running; wait for it or cancel it."));
     }
-    if (request.path.isEmpty()) {
-        return refuse(tr("Choose a file to export to."));
-    }
-    const QString extension = QFileInfo(request.path).suffix().toLower();
-    if (!exportExtensions(request.kind).contains(extension)) {
-        return refuse(tr("A %1 file cannot hold this export; use %2.")
-                          .arg(extension.isEmpty() ? tr("nameless") : "." + extension,
-                               "." + exportExtensions(request.kind).join(", .")));
-    }
-    try {
-        if (request.kind == ExportRequest::Kind::CreasePattern) {
-            request.page.validate();
-        }
-        if (request.kind == ExportRequest::Kind::Animation) {
-            // Size, rate and (for a video) even dimensions, before any work.
-            if ((extension != "gif" && extension != "png") &&
-                (request.width % 2 != 0 || request.height % 2 != 0)) {
-                throw InvalidInputError("a video needs an even width and height");
-            }
-            if (!(request.framesPerSecond >= 1.0 && request.framesPerSecond <= 120.0)) {
-                throw InvalidInputError("the frame rate must be from 1 to 120 frames per second");
-            }
-        }
-    } catch (const Error& error) {
-        return refuse(QString::fromStdString(error.what()));
-    }
     auto snapshot = std::make_shared<Project>(m_document->project());
-    const int current = m_document->currentFrame();
-    const std::filesystem::path path = request.path.toStdString();
-    auto written = std::make_shared<std::vector<std::filesystem::path>>();
-    auto evaluated = std::make_shared<std::vector<FrameResult>>();
-    const QString creator = QStringLiteral("Rotafold " ROTAFOLD_VERSION);
-    BackgroundTask::Work work = [snapshot, request, current, path, written, evaluated, creator](
-                                    const std::atomic<bool>& cancel,
-                                    const BackgroundTask::Progress& progress) {
-        const Project& project = *snapshot;
-        ExportOptions options;
-        options.sampling = project.exportSampling;
-        options.cancel = &cancel;
-        options.progress = progress;
-        options.creator = creator.toStdString();
-        // Every frame measured at the export sampling (tables, chart, animation).
-        auto evaluateFrames = [&](std::vector<int> frames) {
-            MotionEvaluator evaluator;
-            MotionEvaluationOptions evaluation;
-            evaluation.sampling = project.exportSampling;
-            evaluation.onlyFrames = std::move(frames);
-            if (evaluator.evaluate(project, evaluation, &cancel, progress).cancelled) {
-                throw CancelledError();
-            }
-            return std::vector<FrameResult>(evaluator.frames());
-        };
-        // A Cancel that arrives after the frames are done but before a file is written still
-        // writes nothing, so "Export cancelled: nothing written" is true whenever it is shown.
-        auto stopIfCancelled = [&cancel] {
-            if (cancel.load()) {
-                throw CancelledError();
-            }
-        };
-        // The single file of the export, unless cancelled meanwhile.
-        auto writeTheFile = [&](std::string_view bytes) {
-            stopIfCancelled();
-            writeFileAtomically(path, bytes);
-            written->push_back(path);
-        };
-        switch (request.kind) {
-            case ExportRequest::Kind::Fold: {
-                selectFrames(project, request.frames, current, options);
-                writeTheFile(exportFold(project, options));
-                break;
-            }
-            case ExportRequest::Kind::Mesh:
-                selectFrames(project, request.frames, current, options);
-                *written = exportMeshFiles(project, options,
-                                           meshFormatFromName(path.extension().string()), path);
-                break;
-            case ExportRequest::Kind::CreasePattern: {
-                options.frames = {current};
-                const ExportedFrame frame = collectExportFrames(project, options).front();
-                stopIfCancelled();
-                *written = model::writeCreasePatternFiles(path, project, frame, options.sampling,
-                                                          request.page, request.style,
-                                                          request.rulings, creator)
-                               .files;
-                break;
-            }
-            case ExportRequest::Kind::MetricsTable:
-                writeTheFile(metricsCsv(project, evaluateFrames({})));
-                break;
-            case ExportRequest::Kind::ParametersTable: {
-                const CreasePattern pattern(project.pattern, options.sampling.curveSegments);
-                writeTheFile(parametersCsv(project, evaluateFrames({}), pattern.creaseLength()));
-                break;
-            }
-            case ExportRequest::Kind::MetricsChart: {
-                const VectorPage chart = metricsChartPage(
-                    project, evaluateFrames({}), request.chartWidthMm, request.chartHeightMm);
-                if (path.extension() == ".svg") {
-                    writeTheFile(vectorPageToSvg(chart, project.title));
-                } else {
-                    stopIfCancelled();
-                    model::writeVectorPagePng(path, chart, request.dotsPerInch / 25.4);
-                    written->push_back(path);
-                }
-                break;
-            }
-            case ExportRequest::Kind::Animation:
-                // Evaluated here; rendered on the GUI thread afterwards (OpenGL lives there).
-                *evaluated = evaluateFrames(motionFrames(project, request.frames, current));
-                break;
-        }
+    const ExportJob job = exportJob(request, *snapshot, m_document->currentFrame());
+    try {
+        validate(job, *snapshot);  // before any work, with the reason
+    } catch (const Error& error) {
+        QString reason = QString::fromStdString(error.what());
+        reason[0] = reason[0].toUpper();
+        return refuse(reason + '.');
+    }
+    auto result = std::make_shared<ExportResult>();
+    BackgroundTask::Work work = [snapshot, job, result](const std::atomic<bool>& cancel,
+                                                        const BackgroundTask::Progress& progress) {
+        *result = runExport(*snapshot, job, model::pageWriters(), &cancel, progress);
     };
-    const render::CameraView camera = m_viewport->cameraView();
-    const DisplayOptions display = displayOptions();
-    const bool gapColours = m_gapColoursAction->isChecked();
+    render::AnimationView view;
+    if (request.fromCurrentView) {
+        view.camera = m_viewport->cameraView();
+    }
+    view.display = displayOptions();
+    view.gapColours = m_gapColoursAction->isChecked();
     return m_task->start(
         tr("Exporting %1").arg(QFileInfo(request.path).fileName()), std::move(work),
-        [this, request, snapshot, current, path, written, evaluated, camera, display, gapColours](
-            bool cancelled, const QString& error) {
+        [this, job, snapshot, result, view](bool cancelled, const QString& error) {
             if (!error.isEmpty()) {
                 showError(tr("The export failed; nothing was written."), error);
                 return;
             }
             // A Cancel after the files were written came too late: they are reported as exported.
-            if (cancelled && written->empty()) {
+            if (cancelled && result->files.empty()) {
                 statusBar()->showMessage(tr("Export cancelled: nothing written"), 10000);
                 return;
             }
-            if (request.kind == ExportRequest::Kind::Animation) {
-                renderAnimation(request, *snapshot,
-                                motionFrames(*snapshot, request.frames, current), *evaluated,
-                                camera, display, gapColours);
+            if (job.kind == ExportKind::Animation) {
+                renderAnimation(job, *snapshot, *result, view);
                 return;
             }
-            const QString shown = QString::fromStdString(written->front().string());
-            statusBar()->showMessage(written->size() == 1 ? tr("Exported %1").arg(shown)
-                                                          : tr("Exported %n files: %1 …", nullptr,
-                                                               static_cast<int>(written->size()))
-                                                                .arg(shown),
-                                     10000);
-            emit exportFinished(static_cast<int>(written->size()));
+            const QString shown = QString::fromStdString(result->files.front().string());
+            const int count = static_cast<int>(result->files.size());
+            statusBar()->showMessage(
+                count == 1 ? tr("Exported %1").arg(shown)
+                           : tr("Exported %n files: %1 …", nullptr, count).arg(shown),
+                10000);
+            emit exportFinished(count);
         });
 }
 
-void MainWindow::renderAnimation(const ExportRequest& request, const Project& project,
-                                 const std::vector<int>& frames,
-                                 const std::vector<FrameResult>& results,
-                                 const render::CameraView& camera, const DisplayOptions& display,
-                                 bool gapColours) {
-    const std::filesystem::path path = request.path.toStdString();
-    QProgressDialog progress(tr("Rendering %1…").arg(QFileInfo(request.path).fileName()),
-                             tr("Cancel"), 0, static_cast<int>(frames.size()), this);
+// The evaluated frames drawn on the GUI thread (OpenGL lives there) by the render loop every
+// animation export shares, with a progress dialog whose Cancel stops it.
+void MainWindow::renderAnimation(const ExportJob& job, const Project& project,
+                                 const ExportResult& evaluated,
+                                 const render::AnimationView& view) {
+    const int frames = static_cast<int>(evaluated.animationFrames.size());
+    QProgressDialog progress(
+        tr("Rendering %1…").arg(QString::fromStdString(job.path.filename().string())),
+        tr("Cancel"), 0, frames, this);
     progress.setObjectName("AnimationProgress");
     progress.setWindowModality(Qt::WindowModal);
     progress.setMinimumDuration(300);
     try {
-        render::OffscreenRenderer renderer(request.width, request.height);
-        if (request.fromCurrentView) {
-            renderer.setCameraView(camera);
-        } else {
-            std::vector<FrameResult> shown;
-            for (int f : frames) {
-                shown.push_back(results[f]);
-            }
-            renderer.frameCamera(render::motionBounds(shown, project.pattern.segmentCount),
-                                 render::defaultViewDirection(), Eigen::Vector3d::UnitZ());
-        }
-        const auto format = render::animationFormatFor(path);
-        render::AnimationWriter writer(format, path, request.width, request.height,
-                                       request.framesPerSecond, frames, project.motion.frameCount);
-        const CreasePattern pattern(project.pattern, project.exportSampling.curveSegments);
-        for (std::size_t k = 0; k < frames.size(); ++k) {
-            progress.setValue(static_cast<int>(k));
-            if (progress.wasCanceled()) {
-                statusBar()->showMessage(tr("Export cancelled: nothing written"), 10000);
-                return;  // the writer removes what it began
-            }
-            const FrameResult& frame = results[frames[k]];
-            renderer.scene().show(pattern, frame.evaluation.shape, frame.pose,
-                                  render::frameDiagnostics(frame, gapColours), display);
-            writer.add(renderer.render());
-        }
-        const auto files = writer.finish();
-        progress.setValue(static_cast<int>(frames.size()));
-        statusBar()->showMessage(
-            tr("Exported %1 (%n frame(s))", nullptr, static_cast<int>(frames.size()))
-                .arg(QString::fromStdString(files.front().string())),
-            10000);
+        render::OffscreenRenderer renderer(job.animation.width, job.animation.height);
+        const auto files = render::writeAnimation(
+            renderer, project, evaluated.animationFrames, evaluated.animationResults, job.path,
+            job.animation, view, job.sampling.curveSegments, [&progress](int done, int) {
+                progress.setValue(done);
+                return !progress.wasCanceled();
+            });
+        progress.setValue(frames);
+        statusBar()->showMessage(tr("Exported %1 (%n frame(s))", nullptr, frames)
+                                     .arg(QString::fromStdString(files.front().string())),
+                                 10000);
         emit exportFinished(static_cast<int>(files.size()));
+    } catch (const CancelledError&) {
+        statusBar()->showMessage(tr("Export cancelled: nothing written"), 10000);
     } catch (const Error& error) {
         progress.cancel();
         showError(tr("The animation could not be written; nothing was written."),

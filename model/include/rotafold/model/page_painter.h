@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rotafold/crease_pattern_print.h"
+#include "rotafold/export_job.h"
 #include "rotafold/vector_page.h"
 
 class QPainter;
@@ -34,21 +35,7 @@ void writeVectorPagesPdf(const std::filesystem::path& path,
 void writeVectorPagePng(const std::filesystem::path& path, const rotafold::VectorPage& page,
                         double dotsPerMm);
 
-struct CreasePatternFiles {
-    std::vector<std::filesystem::path> files;
-    int pages = 0;
-    double pageWidthMm = 0.0, pageHeightMm = 0.0;
-};
-
-// The printed crease pattern of `frame` in files: one PDF of every page (.pdf), or one SVG per
-// page (.svg; OUT-0001.svg … when there are several). Throws like composePrintPages,
-// InvalidInputError for another extension, Error when a file cannot be written.
-CreasePatternFiles writeCreasePatternFiles(const std::filesystem::path& path,
-                                           const rotafold::Project& project,
-                                           const rotafold::ExportedFrame& frame,
-                                           const rotafold::Sampling& sampling,
-                                           const rotafold::PageSetup& setup,
-                                           const rotafold::PrintStyle& style, bool rulings,
-                                           const QString& creator);
+// The writers an export job needs for PDF and PNG pages (export_job.h): the two above.
+rotafold::PageWriters pageWriters();
 
 }  // namespace rotafold::model

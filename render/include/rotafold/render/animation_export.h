@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "rotafold/export_job.h"
 #include "rotafold/motion.h"
 #include "rotafold/project.h"
 #include "rotafold/render/offscreen_renderer.h"
@@ -65,7 +66,29 @@ struct AnimationOptions {
     std::function<void(int done, int total)> progress;
 };
 
-// Evaluates the motion at `sampling` and writes the animation. Throws Error without a display,
+// How the frames are drawn: from a camera (none: the default view framing every frame shown),
+// with the 3D view's display options and gap colours.
+struct AnimationView {
+    std::optional<CameraView> camera;
+    DisplayOptions display;
+    bool gapColours = true;
+};
+
+// The one render loop of every animation export: draws the evaluated `results` of the motion's
+// `frames` (an animation ExportJob's result, runExport) with `renderer` and writes them to `path`
+// in the format its extension names. `progress(done, total)` after each frame; returning false
+// stops the export (CancelledError; nothing is left behind). Runs on the renderer's thread (the
+// GUI thread in the workbench). Throws InvalidInputError for bad settings, Error when encoding
+// fails.
+std::vector<std::filesystem::path> writeAnimation(
+    OffscreenRenderer& renderer, const Project& project, const std::vector<int>& frames,
+    const std::vector<FrameResult>& results, const std::filesystem::path& path,
+    const AnimationSettings& settings, const AnimationView& view, int curveSegments,
+    const std::function<bool(int done, int total)>& progress = {});
+
+// An animation ExportJob run start to end on this thread: a renderer (first, so that without a
+// display nothing is evaluated in vain), runExport's evaluation, writeAnimation. `format` must be
+// the one `path`'s extension names. Throws Error without a display,
 // CancelledError when cancelled (nothing written), InvalidInputError for bad options.
 std::vector<std::filesystem::path> exportAnimation(const Project& project, AnimationFormat format,
                                                    const std::filesystem::path& path,

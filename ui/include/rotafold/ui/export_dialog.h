@@ -1,12 +1,14 @@
 #pragma once
 // File ▸ Export…: what to export (FOLD, a 3D mesh, the printable crease pattern, an animation,
 // the tables, the metrics chart), its options and the file. The dialog only describes the
-// export (ExportRequest); MainWindow::startExport runs it with progress and Cancel.
+// export (ExportRequest); MainWindow::startExport makes it an ExportJob (export_job.h) and runs
+// it with progress and Cancel.
 
 #include <QDialog>
 #include <QString>
 
 #include "rotafold/crease_pattern_print.h"
+#include "rotafold/export_job.h"
 
 class QCheckBox;
 class QComboBox;
@@ -18,15 +20,7 @@ class QStackedWidget;
 namespace rotafold::ui {
 
 struct ExportRequest {
-    enum class Kind {
-        Fold,             // FOLD 1.2: crease pattern + frames
-        Mesh,             // OBJ, PLY, STL, glTF, GLB (by the file's extension)
-        CreasePattern,    // PDF or SVG at 1:1 (by the extension)
-        Animation,        // GIF, video (.mp4, .webm, .mkv, .ogv) or a PNG sequence (.png)
-        MetricsTable,     // CSV
-        ParametersTable,  // CSV
-        MetricsChart,     // PNG or SVG (by the extension)
-    };
+    using Kind = rotafold::ExportKind;  // the core's export kinds (export_job.h)
     enum class Frames { Current, KeyFrames, All };
 
     Kind kind = Kind::Fold;
@@ -44,8 +38,11 @@ struct ExportRequest {
     double chartWidthMm = 160.0, chartHeightMm = 90.0, dotsPerInch = 150.0;
 };
 
-// The extensions a kind writes, the first the default ("fold"; "obj", "ply", …).
-QStringList exportExtensions(ExportRequest::Kind kind);
+// The extensions a kind writes, the first the default ("fold"; "obj", "ply", …): the core's.
+QStringList exportSuffixes(ExportRequest::Kind kind);
+
+// The job the request describes, for `project` shown at frame `current`.
+ExportJob exportJob(const ExportRequest& request, const Project& project, int current);
 
 class ExportDialog : public QDialog {
     Q_OBJECT

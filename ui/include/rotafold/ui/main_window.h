@@ -23,6 +23,10 @@ class QLabel;
 class QMenu;
 class QUndoView;
 
+namespace rotafold::render {
+struct AnimationView;
+}
+
 namespace rotafold::model {
 class Document;
 }
@@ -115,10 +119,8 @@ private:
     void refreshRecentFiles();
     void showPreferences();
     void exportProject();
-    void renderAnimation(const ExportRequest& request, const Project& project,
-                         const std::vector<int>& frames, const std::vector<FrameResult>& results,
-                         const render::CameraView& camera, const DisplayOptions& display,
-                         bool gapColours);
+    void renderAnimation(const ExportJob& job, const Project& project,
+                         const ExportResult& evaluated, const render::AnimationView& view);
     DisplayOptions displayOptions() const;
     void openUserGuide();
     void optimisePoseOfCurrentFrame();
