@@ -1,20 +1,16 @@
 #include "rotafold/model/document.h"
 
-#include <signal.h>
-
 #include <QCoreApplication>
-#include <QCryptographicHash>
 #include <QDeadlineTimer>
-#include <QDir>
-#include <QFile>
 #include <QFileInfo>
-#include <QJsonDocument>
-#include <QJsonObject>
 #include <QStandardPaths>
 #include <QThread>
 #include <cmath>
 
-#include "commands.h"
+#include "commands/key_frame_commands.h"
+#include "commands/motion_commands.h"
+#include "commands/pattern_commands.h"
+#include "commands/undo_macro.h"
 #include "rotafold/error.h"
 #include "rotafold/fold_format.h"
 #include "rotafold/project_file.h"
@@ -39,15 +35,13 @@ void checkIndex(int index, int count, const char* what) {
     }
 }
 
-QString sidecarPath(const QString& recoveryPath) {
-    return recoveryPath + ".json";
-}
-
 }  // namespace
 
-Document::Document(QObject* parent) : QObject(parent) {
-    m_recoveryDirectory =
-        QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation) + "/recovery";
+Document::Document(QObject* parent)
+    : QObject(parent),
+      m_recovery(QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation) +
+                     "/recovery",
+                 reinterpret_cast<quintptr>(this)) {
     connect(&m_undoStack, &QUndoStack::cleanChanged, this,
             [this](bool clean) { emit modifiedChanged(!clean); });
     connect(&m_autosaveTimer, &QTimer::timeout, this, &Document::autosaveNow);
@@ -141,37 +135,19 @@ void Document::setAutosaveInterval(int seconds) {
 
 void Document::setRecoveryDirectory(const QString& directory) {
     removeRecoveryFile();
-    m_recoveryDirectory = directory;
+    m_recovery.setDirectory(directory);
 }
 
 QString Document::recoveryFilePath() const {
-    // One file per document: the saved file's path hashed, or the process for an untitled one.
-    const QString key = m_filePath.isEmpty() ? QStringLiteral("untitled-%1-%2")
-                                                   .arg(QCoreApplication::applicationPid())
-                                                   .arg(reinterpret_cast<quintptr>(this), 0, 16)
-                                             : m_filePath;
-    const QString hash = QString::fromLatin1(
-        QCryptographicHash::hash(key.toUtf8(), QCryptographicHash::Sha1).toHex().left(16));
-    return m_recoveryDirectory + "/" + hash + ".rfold";
+    return m_recovery.filePath(m_filePath);
 }
 
 void Document::autosaveNow() {
     if (!isModified() || m_autosavedRevision == m_revision || m_project.keyFrames.empty()) {
         return;
     }
-    const QString path = recoveryFilePath();
     try {
-        if (!QDir().mkpath(m_recoveryDirectory)) {
-            throw Error("cannot create the recovery folder '" + m_recoveryDirectory.toStdString() +
-                        "'");
-        }
-        writeProjectFile(path.toStdString(), m_project);
-        const QJsonObject sidecar{
-            {"original_path", m_filePath},
-            {"saved_at", QDateTime::currentDateTimeUtc().toString(Qt::ISODate)},
-            {"pid", QCoreApplication::applicationPid()}};
-        writeFileAtomically(sidecarPath(path).toStdString(),
-                            QJsonDocument(sidecar).toJson().toStdString());
+        m_recovery.save(m_project, m_filePath);
         m_autosavedRevision = m_revision;
     } catch (const std::exception& error) {
         emit autosaveFailed(tr("Autosave failed: %1").arg(QString::fromUtf8(error.what())));
@@ -179,33 +155,7 @@ void Document::autosaveNow() {
 }
 
 void Document::removeRecoveryFile() {
-    const QString path = recoveryFilePath();
-    QFile::remove(path);
-    QFile::remove(sidecarPath(path));
-}
-
-std::vector<RecoveryFile> Document::findRecoveryFiles(const QString& directory) {
-    std::vector<RecoveryFile> found;
-    const QDir folder(directory);
-    for (const QFileInfo& info : folder.entryInfoList({"*.rfold"}, QDir::Files, QDir::Time)) {
-        QFile sidecar(sidecarPath(info.absoluteFilePath()));
-        if (!sidecar.open(QIODevice::ReadOnly)) {
-            continue;  // a save in progress, or not ours
-        }
-        const QJsonObject meta = QJsonDocument::fromJson(sidecar.read(1 << 16)).object();
-        const auto pid = static_cast<qint64>(meta.value("pid").toDouble(-1));
-        // A live process is still working on it (another window or instance): not a crash.
-        if (pid > 0 && pid != QCoreApplication::applicationPid() &&
-            ::kill(static_cast<pid_t>(pid), 0) == 0) {
-            continue;
-        }
-        if (pid == QCoreApplication::applicationPid()) {
-            continue;
-        }
-        found.push_back({info.absoluteFilePath(), meta.value("original_path").toString(),
-                         QDateTime::fromString(meta.value("saved_at").toString(), Qt::ISODate)});
-    }
-    return found;
+    m_recovery.remove(m_filePath);
 }
 
 void Document::restore(const RecoveryFile& recovery) {
@@ -214,11 +164,6 @@ void Document::restore(const RecoveryFile& recovery) {
     // Recovered work is unsaved work: mark it modified until the user saves.
     m_undoStack.resetClean();
     discardRecoveryFile(recovery);
-}
-
-void Document::discardRecoveryFile(const RecoveryFile& recovery) {
-    QFile::remove(recovery.recoveryPath);
-    QFile::remove(sidecarPath(recovery.recoveryPath));
 }
 
 // ---- Frames and evaluation --------------------------------------------------------------------
@@ -384,10 +329,7 @@ void Document::beginGesture() {
 
 void Document::endGesture() {
     m_gesture = 0;
-    if (m_gestureMacro) {
-        m_gestureMacro = false;
-        m_undoStack.endMacro();
-    }
+    m_gestureMacro.reset();  // the key frame the gesture made and its edits: one undo step
     if (m_evaluationPending && !m_worker.joinable()) {
         scheduleMotionEvaluation();
     }
@@ -399,17 +341,17 @@ int Document::editableKeyFrame() {
         return current;
     }
     const int frame = m_currentFrame;
-    if (m_gesture != 0 && !m_gestureMacro) {
-        m_undoStack.beginMacro(tr("Edit frame %1 (made a key frame)").arg(frame));
-        m_gestureMacro = true;
+    if (m_gesture == 0) {
+        return addFrameAsKeyFrame(frame);
+    }
+    if (!m_gestureMacro) {
+        m_gestureMacro = std::make_unique<UndoMacro>(
+            m_undoStack, tr("Edit frame %1 (made a key frame)").arg(frame));
     }
     try {
         return addFrameAsKeyFrame(frame);
     } catch (...) {
-        if (m_gestureMacro) {
-            m_gestureMacro = false;
-            m_undoStack.endMacro();
-        }
+        m_gestureMacro.reset();  // nothing was pushed: the empty macro closes
         throw;
     }
 }
@@ -448,128 +390,113 @@ void Document::push(std::unique_ptr<QUndoCommand> command) {
     m_undoStack.push(command.release());
 }
 
-namespace {
-
-// Pushes a value change after checking the changed project; a change to the same value pushes
-// nothing.
-template <class T>
-void pushValue(Document& document, const typename SetValueCommand<T>::Target& target, T value,
-               typename SetValueCommand<T>::Access access, const QString& text,
-               const std::function<void(const Project&)>& check) {
-    Project candidate = document.project();
-    T& slot = access(candidate);
-    if (slot == value) {
+template <class Command>
+void Document::pushEdit(std::unique_ptr<Command> command,
+                        const std::function<void(const Project&)>& check) {
+    Project candidate = m_project;
+    auto& slot = command->valueIn(candidate);
+    if (slot == command->newValue()) {
         return;
     }
-    slot = value;
+    slot = command->newValue();
     check(candidate);
-    document.undoStack()->push(
-        new SetValueCommand<T>(document, target, std::move(value), std::move(access), text));
+    push(std::move(command));
 }
-
-}  // namespace
 
 namespace {
 
-// Fold angle and torsion are edited the same way: one value of a key frame's profile.
-void pushProfileValue(Document& document, CommandId id, int gesture, int keyIndex, int point,
-                      double value, std::vector<double> FoldParameters::*profile,
-                      const char* pointName, const QString& text) {
+void checkMotion(const Project& project) {
+    project.validateMotion();
+}
+
+void checkNothing(const Project&) {}
+
+void checkPoint(const Document& document, int keyIndex, int point,
+                std::vector<double> FoldParameters::*profile, const char* pointName) {
     checkIndex(keyIndex, document.keyFrameCount(), "key frame");
     checkIndex(point,
                static_cast<int>((document.project().keyFrames[keyIndex].fold.*profile).size()),
                pointName);
-    pushValue<double>(
-        document, {id, keyIndex * 100000 + point, gesture, Change::KeyFrame, keyIndex}, value,
-        [keyIndex, point, profile](Project& p) -> double& {
-            return (p.keyFrames[keyIndex].fold.*profile)[point];
-        },
-        text.arg(pointText(point)).arg(document.project().keyFrames[keyIndex].frame),
-        [](const Project& p) { p.validateMotion(); });
 }
 
 }  // namespace
 
 void Document::setFoldAngle(int keyIndex, int point, double radians) {
-    pushProfileValue(*this, CommandId::FoldAngle, m_gesture, keyIndex, point, radians,
-                     &FoldParameters::foldAngle, "fold-angle control point",
-                     tr("Change fold angle at point %1 of key frame %2"));
+    checkPoint(*this, keyIndex, point, &FoldParameters::foldAngle, "fold-angle control point");
+    pushEdit(std::make_unique<FoldAngleCommand>(
+                 *this, keyIndex, point, radians, m_gesture,
+                 tr("Change fold angle at point %1 of key frame %2")
+                     .arg(pointText(point))
+                     .arg(m_project.keyFrames[keyIndex].frame)),
+             checkMotion);
 }
 
 void Document::setTorsion(int keyIndex, int point, double perMillimetre) {
-    pushProfileValue(*this, CommandId::Torsion, m_gesture, keyIndex, point, perMillimetre,
-                     &FoldParameters::torsion, "torsion control point",
-                     tr("Change torsion at point %1 of key frame %2"));
+    checkPoint(*this, keyIndex, point, &FoldParameters::torsion, "torsion control point");
+    pushEdit(std::make_unique<TorsionCommand>(*this, keyIndex, point, perMillimetre, m_gesture,
+                                              tr("Change torsion at point %1 of key frame %2")
+                                                  .arg(pointText(point))
+                                                  .arg(m_project.keyFrames[keyIndex].frame)),
+             checkMotion);
 }
 
 void Document::setPose(int keyIndex, const SegmentPose& pose) {
     checkIndex(keyIndex, keyFrameCount(), "key frame");
     SegmentPose normalised = pose;
     normalised.rotation.normalize();
-    pushValue<SegmentPose>(
-        *this, {CommandId::Pose, keyIndex, m_gesture, Change::KeyFrame, keyIndex}, normalised,
-        [keyIndex](Project& p) -> SegmentPose& { return p.keyFrames[keyIndex].pose; },
-        tr("Move the segment of key frame %1").arg(m_project.keyFrames[keyIndex].frame),
-        [](const Project& p) { p.validateMotion(); });
+    pushEdit(std::make_unique<PoseCommand>(
+                 *this, keyIndex, normalised, m_gesture,
+                 tr("Move the segment of key frame %1").arg(m_project.keyFrames[keyIndex].frame)),
+             checkMotion);
 }
 
 void Document::setSegmentCount(int segments) {
-    pushValue<int>(
-        *this, {CommandId::SegmentCount, 0, m_gesture, Change::Pattern, -1}, segments,
-        [](Project& p) -> int& { return p.pattern.segmentCount; },
-        tr("Change the number of segments to %1").arg(segments),
-        [this](const Project& p) { checkedBuilder(p); });
+    pushEdit(std::make_unique<SegmentCountCommand>(
+                 *this, segments, m_gesture, tr("Change the number of segments to %1").arg(segments)),
+             [this](const Project& p) { checkedBuilder(p); });
 }
 
 void Document::setBoundaryCurvature(double perMillimetre) {
-    pushValue<double>(
-        *this, {CommandId::BoundaryCurvature, 0, m_gesture, Change::Pattern, -1}, perMillimetre,
-        [](Project& p) -> double& { return p.pattern.boundaryCurvature; },
-        tr("Change the boundary crease curvature"),
-        [this](const Project& p) { checkedBuilder(p); });
+    pushEdit(std::make_unique<BoundaryCurvatureCommand>(
+                 *this, perMillimetre, m_gesture, tr("Change the boundary crease curvature")),
+             [this](const Project& p) { checkedBuilder(p); });
 }
 
 void Document::setCreaseCurvature(int point, double perMillimetre) {
     checkIndex(point, static_cast<int>(m_project.pattern.creaseCurvature.size()),
                "crease control point");
-    pushValue<double>(
-        *this, {CommandId::CreaseCurvature, point, m_gesture, Change::Pattern, -1}, perMillimetre,
-        [point](Project& p) -> double& { return p.pattern.creaseCurvature[point]; },
-        tr("Change crease curvature at point %1").arg(pointText(point)),
-        [this](const Project& p) { checkedBuilder(p); });
+    pushEdit(std::make_unique<CreaseCurvatureCommand>(
+                 *this, point, perMillimetre, m_gesture,
+                 tr("Change crease curvature at point %1").arg(pointText(point))),
+             [this](const Project& p) { checkedBuilder(p); });
 }
 
 void Document::setInterpolation(Interpolation interpolation) {
-    pushValue<Interpolation>(
-        *this, {CommandId::Interpolation, 0, 0, Change::Motion, -1}, interpolation,
-        [](Project& p) -> Interpolation& { return p.motion.interpolation; },
-        interpolation == Interpolation::Linear ? tr("Interpolate linearly")
-                                               : tr("Interpolate with monotone cubics"),
-        [](const Project&) {});
+    pushEdit(std::make_unique<InterpolationCommand>(
+                 *this, interpolation,
+                 interpolation == Interpolation::Linear ? tr("Interpolate linearly")
+                                                        : tr("Interpolate with monotone cubics")),
+             checkNothing);
 }
 
 void Document::setOptimisePoseEveryFrame(bool enabled) {
-    pushValue<bool>(
-        *this, {CommandId::OptimisePose, 0, 0, Change::Motion, -1}, enabled,
-        [](Project& p) -> bool& { return p.motion.optimisePoseEveryFrame; },
-        enabled ? tr("Optimise the pose in every frame") : tr("Interpolate the pose between keys"),
-        [](const Project&) {});
+    pushEdit(std::make_unique<OptimisePoseEveryFrameCommand>(
+                 *this, enabled,
+                 enabled ? tr("Optimise the pose in every frame")
+                         : tr("Interpolate the pose between keys")),
+             checkNothing);
 }
 
 void Document::setPaperThickness(double thickness) {
-    pushValue<double>(
-        *this, {CommandId::PaperThickness, 0, 0, Change::Motion, -1}, thickness,
-        [](Project& p) -> double& { return p.motion.paperThickness; },
-        tr("Set the paper thickness to %1 mm").arg(thickness),
-        [](const Project& p) { p.validateMotion(); });
+    pushEdit(std::make_unique<PaperThicknessCommand>(
+                 *this, thickness, tr("Set the paper thickness to %1 mm").arg(thickness)),
+             checkMotion);
 }
 
 void Document::setEditCreaseSamples(int samples) {
-    pushValue<int>(
-        *this, {CommandId::EditSampling, 0, 0, Change::Pattern, -1}, samples,
-        [](Project& p) -> int& { return p.editSampling.creaseSamples; },
-        tr("Edit at %1 crease samples").arg(samples),
-        [](const Project& p) { p.editSampling.validate(); });
+    pushEdit(std::make_unique<EditSamplingCommand>(*this, samples,
+                                                   tr("Edit at %1 crease samples").arg(samples)),
+             [](const Project& p) { p.editSampling.validate(); });
 }
 
 PoseOptimization Document::optimisePose(int keyIndex) {
@@ -588,14 +515,8 @@ PoseOptimization Document::optimisePose(int keyIndex) {
                                  .arg(m_project.keyFrames[keyIndex].frame)
                                  .arg(result.gapBefore, 0, 'f', 3)
                                  .arg(result.gapAfter, 0, 'f', 3);
-        m_undoStack.beginMacro(text);
-        try {
-            setPose(keyIndex, result.pose);
-        } catch (...) {
-            m_undoStack.endMacro();
-            throw;
-        }
-        m_undoStack.endMacro();
+        const UndoMacro macro(m_undoStack, text);
+        setPose(keyIndex, result.pose);
     }
     return result;
 }
@@ -613,41 +534,37 @@ void Document::applyOptimisedPoses(const std::vector<std::optional<PoseOptimizat
     if (!changes) {
         return;  // an empty undo step would only confuse
     }
-    m_undoStack.beginMacro(tr("Optimise the pose in all frames"));
+    const UndoMacro macro(m_undoStack, tr("Optimise the pose in all frames"));
     for (int k = 0; k < keyFrameCount(); ++k) {
         if (poses[k]) {
             setPose(k, poses[k]->pose);
         }
     }
     setOptimisePoseEveryFrame(true);
-    m_undoStack.endMacro();
 }
 
 void Document::setFrameCount(int frames) {
-    pushValue<int>(
-        *this, {CommandId::FrameCount, 0, m_gesture, Change::Motion, -1}, frames,
-        [](Project& p) -> int& { return p.motion.frameCount; },
-        tr("Change the motion to %1 frames").arg(frames),
-        [](const Project& p) { p.validateMotion(); });
+    pushEdit(std::make_unique<FrameCountCommand>(*this, frames, m_gesture,
+                                                 tr("Change the motion to %1 frames").arg(frames)),
+             checkMotion);
 }
 
 void Document::moveKeyFrame(int keyIndex, int frame) {
     checkIndex(keyIndex, keyFrameCount(), "key frame");
-    pushValue<int>(
-        *this, {CommandId::MoveKeyFrame, keyIndex, m_gesture, Change::KeyFrame, keyIndex}, frame,
-        [keyIndex](Project& p) -> int& { return p.keyFrames[keyIndex].frame; },
-        tr("Move key frame %1 to frame %2").arg(m_project.keyFrames[keyIndex].frame).arg(frame),
-        [](const Project& p) { p.validateMotion(); });
+    pushEdit(std::make_unique<MoveKeyFrameCommand>(*this, keyIndex, frame, m_gesture,
+                                                   tr("Move key frame %1 to frame %2")
+                                                       .arg(m_project.keyFrames[keyIndex].frame)
+                                                       .arg(frame)),
+             checkMotion);
 }
 
 void Document::renameKeyFrame(int keyIndex, const QString& name) {
     checkIndex(keyIndex, keyFrameCount(), "key frame");
-    pushValue<std::string>(
-        *this, {CommandId::RenameKeyFrame, keyIndex, 0, Change::KeyFrame, keyIndex},
-        name.toStdString(),
-        [keyIndex](Project& p) -> std::string& { return p.keyFrames[keyIndex].name; },
-        tr("Rename key frame %1 to “%2”").arg(m_project.keyFrames[keyIndex].frame).arg(name),
-        [](const Project&) {});
+    pushEdit(std::make_unique<RenameKeyFrameCommand>(*this, keyIndex, name.toStdString(),
+                                                     tr("Rename key frame %1 to “%2”")
+                                                         .arg(m_project.keyFrames[keyIndex].frame)
+                                                         .arg(name)),
+             checkNothing);
 }
 
 void Document::addKeyFrame(const KeyFrame& key) {
@@ -658,8 +575,8 @@ void Document::addKeyFrame(const KeyFrame& key) {
     const int index = candidate.keyFrameInsertionIndex(key.frame);
     candidate.keyFrames.insert(candidate.keyFrames.begin() + index, key);
     candidate.validateMotion();
-    push(std::make_unique<KeyFrameListCommand>(*this, index, key, true,
-                                               tr("Add key frame %1").arg(key.frame)));
+    push(std::make_unique<AddKeyFrameCommand>(*this, index, key,
+                                              tr("Add key frame %1").arg(key.frame)));
 }
 
 void Document::removeKeyFrame(int keyIndex) {
@@ -667,22 +584,21 @@ void Document::removeKeyFrame(int keyIndex) {
     if (keyFrameCount() == 1) {
         throw InvalidInputError("the last key frame cannot be removed: a motion needs one");
     }
-    push(std::make_unique<KeyFrameListCommand>(
-        *this, keyIndex, m_project.keyFrames[keyIndex], false,
+    push(std::make_unique<RemoveKeyFrameCommand>(
+        *this, keyIndex, m_project.keyFrames[keyIndex],
         tr("Remove key frame %1").arg(m_project.keyFrames[keyIndex].frame)));
 }
 
 void Document::setKeyFrameShape(int keyIndex, const FoldParameters& fold) {
     checkIndex(keyIndex, keyFrameCount(), "key frame");
     fold.validate();
-    pushValue<FoldParameters>(
-        *this, {CommandId::Shape, keyIndex, m_gesture, Change::KeyFrame, keyIndex}, fold,
-        [keyIndex](Project& p) -> FoldParameters& { return p.keyFrames[keyIndex].fold; },
-        tr("Change the shape of key frame %1").arg(m_project.keyFrames[keyIndex].frame),
-        [this, keyIndex](const Project& p) {
-            p.validateMotion();
-            buildKeyFrame(editBuilder(), p, keyIndex);
-        });
+    pushEdit(std::make_unique<KeyFrameShapeCommand>(
+                 *this, keyIndex, fold, m_gesture,
+                 tr("Change the shape of key frame %1").arg(m_project.keyFrames[keyIndex].frame)),
+             [this, keyIndex](const Project& p) {
+                 p.validateMotion();
+                 buildKeyFrame(editBuilder(), p, keyIndex);
+             });
 }
 
 bool Document::applyOptimisedShape(int frame, const ShapeOptimization& result) {
@@ -708,7 +624,7 @@ bool Document::applyOptimisedShape(int frame, const ShapeOptimization& result) {
         candidate.keyFrames.insert(candidate.keyFrames.begin() + index, added);
         candidate.validateMotion();
         buildKeyFrame(editBuilder(), candidate, index);
-        push(std::make_unique<KeyFrameListCommand>(*this, index, added, true, text));
+        push(std::make_unique<AddKeyFrameCommand>(*this, index, added, text));
         return true;
     }
     // Checked whole before anything is pushed, so that the step is never half done.
@@ -719,15 +635,9 @@ bool Document::applyOptimisedShape(int frame, const ShapeOptimization& result) {
     result.fold.validate();
     candidate.validateMotion();
     buildKeyFrame(editBuilder(), candidate, key);
-    m_undoStack.beginMacro(text);
-    try {
-        setKeyFrameShape(key, result.fold);
-        setPose(key, result.pose);
-    } catch (...) {
-        m_undoStack.endMacro();
-        throw;
-    }
-    m_undoStack.endMacro();
+    const UndoMacro macro(m_undoStack, text);
+    setKeyFrameShape(key, result.fold);
+    setPose(key, result.pose);
     return true;
 }
 
@@ -755,28 +665,21 @@ bool Document::applyGeneratedMotion(const Project& generated, const QString& tex
     // Built from the existing commands, so that every view hears of each change and one undo
     // restores the motion exactly: the inner keys go, the first and the last change in place,
     // the generated inner keys come in.
-    m_undoStack.beginMacro(text);
-    try {
-        setOptimisePoseEveryFrame(true);
-        while (keyFrameCount() > 2) {
-            removeKeyFrame(1);
-        }
-        for (int end : {0, 1}) {
-            const KeyFrame& key =
-                end == 0 ? generated.keyFrames.front() : generated.keyFrames.back();
-            setKeyFrameShape(end, key.fold);
-            setPose(end, key.pose);
-            renameKeyFrame(end, QString::fromStdString(key.name));
-        }
-        for (std::size_t k = 1; k + 1 < generated.keyFrames.size(); ++k) {
-            addKeyFrame(generated.keyFrames[k]);
-        }
-    } catch (...) {
-        m_undoStack.endMacro();
-        m_undoStack.undo();  // never leave half a motion behind
-        throw;
+    // Never half a motion: an exception undoes what was pushed.
+    const UndoMacro macro(m_undoStack, text, UndoMacro::OnException::Undo);
+    setOptimisePoseEveryFrame(true);
+    while (keyFrameCount() > 2) {
+        removeKeyFrame(1);
     }
-    m_undoStack.endMacro();
+    for (int end : {0, 1}) {
+        const KeyFrame& key = end == 0 ? generated.keyFrames.front() : generated.keyFrames.back();
+        setKeyFrameShape(end, key.fold);
+        setPose(end, key.pose);
+        renameKeyFrame(end, QString::fromStdString(key.name));
+    }
+    for (std::size_t k = 1; k + 1 < generated.keyFrames.size(); ++k) {
+        addKeyFrame(generated.keyFrames[k]);
+    }
     return true;
 }
 
@@ -786,8 +689,8 @@ int Document::addFrameAsKeyFrame(int frame) {
     const int index = candidate.keyFrameInsertionIndex(frame);
     candidate.keyFrames.insert(candidate.keyFrames.begin() + index, key);
     candidate.validateMotion();
-    push(std::make_unique<KeyFrameListCommand>(*this, index, key, true,
-                                               tr("Add frame %1 as key frame").arg(frame)));
+    push(std::make_unique<AddKeyFrameCommand>(*this, index, key,
+                                              tr("Add frame %1 as key frame").arg(frame)));
     return index;
 }
 

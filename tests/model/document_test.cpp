@@ -2,6 +2,8 @@
 // background evaluation of the motion.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <QCoreApplication>
 #include <QDeadlineTimer>
 #include <QDir>
@@ -159,11 +161,12 @@ TEST_F(DocumentTest, ADragIsOneCommandAndADragBackIsNone) {
     document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
     const std::string original = text();
     const double start = document.project().keyFrames[1].fold.foldAngle[0];
-    document.beginGesture();
-    for (int step = 1; step <= 20; ++step) {
-        document.setFoldAngle(1, 0, start + 0.01 * step);
+    {
+        const Document::Gesture gesture(document);
+        for (int step = 1; step <= 20; ++step) {
+            document.setFoldAngle(1, 0, start + 0.01 * step);
+        }
     }
-    document.endGesture();
     EXPECT_EQ(document.undoStack()->count(), 1);
     EXPECT_DOUBLE_EQ(document.project().keyFrames[1].fold.foldAngle[0], start + 0.2);
     document.undoStack()->undo();
@@ -172,10 +175,11 @@ TEST_F(DocumentTest, ADragIsOneCommandAndADragBackIsNone) {
     EXPECT_DOUBLE_EQ(document.project().keyFrames[1].fold.foldAngle[0], start + 0.2);
 
     // A second drag does not merge into the first; one that returns to its start vanishes.
-    document.beginGesture();
-    document.setFoldAngle(1, 0, start + 0.3);
-    document.setFoldAngle(1, 0, start + 0.2);
-    document.endGesture();
+    {
+        const Document::Gesture gesture(document);
+        document.setFoldAngle(1, 0, start + 0.3);
+        document.setFoldAngle(1, 0, start + 0.2);
+    }
     EXPECT_EQ(document.undoStack()->count(), 1);
     // Outside a gesture every edit is its own command.
     document.setFoldAngle(1, 0, start);
@@ -224,13 +228,13 @@ TEST_F(DocumentTest, EditingAnInterpolatedFrameInAGestureIsOneUndoStepWithItsNew
     const std::string opened = text();
     document.setCurrentFrame(64);
     ASSERT_EQ(document.currentKeyFrame(), -1);
-    document.beginGesture();
+    auto gesture = std::make_optional<Document::Gesture>(document);
     const int key = document.editableKeyFrame();
     EXPECT_EQ(document.editableKeyFrame(), key) << "the second edit goes to the same key frame";
     for (int step = 1; step <= 5; ++step) {
         document.setFoldAngle(key, 2, 1.6 + 0.01 * step);
     }
-    document.endGesture();
+    gesture.reset();
     EXPECT_EQ(document.undoStack()->count(), 1);
     EXPECT_EQ(document.undoStack()->undoText(), "Edit frame 64 (made a key frame)");
     EXPECT_DOUBLE_EQ(document.project().keyFrames[key].fold.foldAngle[2], 1.6 + 0.05);
@@ -407,8 +411,9 @@ TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
         const int startIndex = stack.index();
         const int length = 1 + pick(6);
         const bool gesture = pick(4) == 0;
+        std::optional<Document::Gesture> drag;
         if (gesture) {
-            document.beginGesture();
+            drag.emplace(document);
         }
         for (int e = 0; e < length; ++e) {
             const int keys = document.keyFrameCount();
@@ -498,9 +503,7 @@ TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
                 ++refused;  // refused edits must leave no trace either
             }
         }
-        if (gesture) {
-            document.endGesture();
-        }
+        drag.reset();
         const std::string endText = text();
         const int endIndex = stack.index();
         stack.setIndex(startIndex);

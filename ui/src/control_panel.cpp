@@ -243,13 +243,15 @@ void ControlPanel::editCurrentFrame(const std::function<void(int keyIndex)>& edi
         refresh();
         return;
     }
-    m_document->beginGesture();
-    try {
-        edit(m_document->editableKeyFrame());
-    } catch (const Error& error) {
-        emit statusMessage(tr("Not applied: %1").arg(QString::fromStdString(error.what())));
+    {
+        // The key frame the edit may make and the edit: one undo step.
+        const model::Document::Gesture gesture(*m_document);
+        try {
+            edit(m_document->editableKeyFrame());
+        } catch (const Error& error) {
+            emit statusMessage(tr("Not applied: %1").arg(QString::fromStdString(error.what())));
+        }
     }
-    m_document->endGesture();
     refresh();
 }
 

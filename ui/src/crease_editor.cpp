@@ -226,7 +226,7 @@ void CreaseCanvas::mousePressEvent(QMouseEvent* event) {
     creaseAt(controlPointArcLength(nearest), point, m_drag.normal);
     const QPointF mouse = m_toWidget.inverted().map(event->position());
     m_drag.startPoint = Eigen::Vector2d(mouse.x(), mouse.y());
-    m_document->beginGesture();
+    m_gesture.emplace(*m_document);
     update();
 }
 
@@ -268,7 +268,7 @@ void CreaseCanvas::mouseMoveEvent(QMouseEvent* event) {
 
 void CreaseCanvas::mouseReleaseEvent(QMouseEvent* event) {
     if (event->button() == Qt::LeftButton && m_drag.point >= 0) {
-        m_document->endGesture();
+        m_gesture.reset();
         m_drag.point = -1;
         fitView();
         update();

@@ -174,11 +174,11 @@ void MainWindow::createDocks() {
                                                  !confirmNewKeyFrame(m_document->currentFrame()))) {
             return;
         }
-        m_document->beginGesture();
+        m_poseGesture.emplace(*m_document);
         try {
             m_poseDragKey = m_document->editableKeyFrame();
         } catch (const Error& error) {
-            m_document->endGesture();
+            m_poseGesture.reset();
             statusBar()->showMessage(
                 tr("Cannot move this frame: %1").arg(QString::fromStdString(error.what())), 8000);
         }
@@ -195,7 +195,7 @@ void MainWindow::createDocks() {
     });
     connect(m_viewport, &Viewport3D::poseDragFinished, this, [this] {
         if (m_poseDragKey >= 0) {
-            m_document->endGesture();
+            m_poseGesture.reset();
             const FrameEvaluation& e = m_document->currentEvaluation();
             statusBar()->showMessage(tr("Segment moved: mean gap %1 mm").arg(e.gap.mean, 0, 'f', 3),
                                      5000);
@@ -529,17 +529,18 @@ void MainWindow::optimisePoseOfCurrentFrame() {
         return;
     }
     try {
-        m_document->beginGesture();
-        const int key = m_document->editableKeyFrame();
-        const PoseOptimization result = m_document->optimisePose(key);
-        m_document->endGesture();
+        PoseOptimization result;
+        {
+            // The key frame it may make and the new pose: one undo step.
+            const model::Document::Gesture gesture(*m_document);
+            result = m_document->optimisePose(m_document->editableKeyFrame());
+        }
         statusBar()->showMessage(tr("Pose optimised: mean gap %1 → %2 mm (%3)")
                                      .arg(result.gapBefore, 0, 'f', 4)
                                      .arg(result.gapAfter, 0, 'f', 4)
                                      .arg(QString::fromStdString(toString(result.stopReason))),
                                  10000);
     } catch (const Error& error) {
-        m_document->endGesture();
         showError(tr("The pose could not be optimised."), QString::fromStdString(error.what()));
     }
 }

@@ -266,11 +266,11 @@ bool ParameterGraphs::eventFilter(QObject* watched, QEvent* event) {
             return true;
         }
         const int keysBefore = m_document->keyFrameCount();
-        m_document->beginGesture();
+        m_gesture.emplace(*m_document);
         try {
             m_drag = {index, nearest, m_document->editableKeyFrame()};
         } catch (const Error& error) {
-            m_document->endGesture();
+            m_gesture.reset();
             emit statusMessage(
                 tr("Cannot edit this frame: %1").arg(QString::fromStdString(error.what())));
             return true;
@@ -299,7 +299,7 @@ bool ParameterGraphs::eventFilter(QObject* watched, QEvent* event) {
         return true;
     }
     if (event->type() == QEvent::MouseButtonRelease && m_drag.point >= 0) {
-        m_document->endGesture();
+        m_gesture.reset();
         m_drag = {};
         refresh();
         return true;

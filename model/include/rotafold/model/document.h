@@ -9,11 +9,13 @@
 #include <QTimer>
 #include <QUndoStack>
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <thread>
 #include <vector>
 
+#include "rotafold/model/recovery_store.h"
 #include "rotafold/motion.h"
 #include "rotafold/project.h"
 #include "rotafold/shape_optimizer.h"
@@ -21,13 +23,7 @@
 namespace rotafold::model {
 
 class DocumentEditor;
-
-// A recovery file left by a Rotafold that did not exit cleanly.
-struct RecoveryFile {
-    QString recoveryPath;  // the autosaved project
-    QString originalPath;  // the file it was autosaved for; empty for an untitled project
-    QDateTime savedAt;
-};
+class UndoMacro;
 
 class Document : public QObject {
     Q_OBJECT
@@ -63,16 +59,20 @@ public:
     void setAutosaveInterval(int seconds);
     int autosaveInterval() const { return m_autosaveSeconds; }
     void setRecoveryDirectory(const QString& directory);
-    const QString& recoveryDirectory() const { return m_recoveryDirectory; }
+    const QString& recoveryDirectory() const { return m_recovery.directory(); }
     // Writes the recovery file now (what the timer does). Errors are reported by
     // autosaveFailed(), never thrown: autosave must not interrupt the user.
     void autosaveNow();
     QString recoveryFilePath() const;
-    // Recovery files of sessions that ended without a clean exit (their process is gone).
-    static std::vector<RecoveryFile> findRecoveryFiles(const QString& directory);
+    // Recovery files of sessions that ended without a clean exit (RecoveryStore::find).
+    static std::vector<RecoveryFile> findRecoveryFiles(const QString& directory) {
+        return RecoveryStore::find(directory);
+    }
     // Opens a recovery file as a modified project that saves to its original path.
     void restore(const RecoveryFile& recovery);
-    static void discardRecoveryFile(const RecoveryFile& recovery);
+    static void discardRecoveryFile(const RecoveryFile& recovery) {
+        RecoveryStore::discard(recovery);
+    }
 
     // ---- Frames and evaluation ---------------------------------------------------------------
     int frameCount() const { return m_project.motion.frameCount; }
@@ -103,10 +103,19 @@ public:
 
     // ---- Edits: each pushes one undoable command ---------------------------------------------
     // Edits validate first and throw InvalidInputError / GeometryError without changing anything.
-    // Between beginGesture() and endGesture() (a mouse drag) repeated edits of the same value
-    // merge into one command.
-    void beginGesture();
-    void endGesture();
+    // While a Gesture lives (a mouse drag: held from the press to the release) repeated edits
+    // of the same value merge into one command, and the background evaluation of the motion
+    // waits for its end.
+    class Gesture {
+    public:
+        explicit Gesture(Document& document) : m_document(document) { m_document.beginGesture(); }
+        ~Gesture() { m_document.endGesture(); }
+        Gesture(const Gesture&) = delete;
+        Gesture& operator=(const Gesture&) = delete;
+
+    private:
+        Document& m_document;
+    };
     bool inGesture() const { return m_gesture != 0; }
     // The key frame an edit at the current frame goes to: the current key frame, or the current
     // frame made a key frame first (Document::addFrameAsKeyFrame), as in the paper. Inside a
@@ -173,6 +182,14 @@ signals:
 
 private:
     friend class DocumentEditor;
+    friend class Gesture;
+    void beginGesture();
+    void endGesture();
+    // Checks the project with `command`'s value in it and pushes the command; the same value
+    // pushes nothing.
+    template <class Command>
+    void pushEdit(std::unique_ptr<Command> command,
+                  const std::function<void(const Project&)>& check);
     enum class Change { Pattern, Motion, KeyFrameAdded, KeyFrameRemoved, KeyFrame };
     // Called by the commands after they changed m_project.
     void changed(Change change, int keyIndex = -1);
@@ -190,9 +207,10 @@ private:
     QString m_filePath;
     QUndoStack m_undoStack;
     int m_currentFrame = 0;
-    int m_gesture = 0;            // 0: no gesture; otherwise the id of the running one
-    bool m_gestureMacro = false;  // the gesture made a key frame: its commands form a macro
+    int m_gesture = 0;  // 0: no gesture; otherwise the id of the running one
     int m_nextGesture = 1;
+    // Open while a gesture that made a key frame lasts: its commands form one undo step.
+    std::unique_ptr<UndoMacro> m_gestureMacro;
     mutable std::unique_ptr<SegmentBuilder> m_builder;  // built on demand after a pattern edit
     MotionEvaluator m_currentEvaluator;                 // the current frame, on the GUI thread
     std::unique_ptr<FrameResult> m_current;
@@ -209,7 +227,7 @@ private:
 
     QTimer m_autosaveTimer;
     int m_autosaveSeconds = 0;
-    QString m_recoveryDirectory;
+    RecoveryStore m_recovery;
     quint64 m_autosavedRevision = 0;
 };
 

@@ -6,6 +6,9 @@
 #include <Eigen/Core>
 #include <QTransform>
 #include <QWidget>
+#include <optional>
+
+#include "rotafold/model/document.h"
 
 class QCheckBox;
 class QDoubleSpinBox;
@@ -56,6 +59,7 @@ private:
         Eigen::Vector2d startPoint, normal;
         double scale = 0.0;  // curvature change per mm of normal displacement [1/mm²]
     } m_drag;
+    std::optional<model::Document::Gesture> m_gesture;  // while a control point is dragged
 };
 
 class CreaseEditor : public QWidget {

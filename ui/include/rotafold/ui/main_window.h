@@ -7,8 +7,10 @@
 #include <QMainWindow>
 #include <QStringList>
 #include <functional>
+#include <optional>
 #include <vector>
 
+#include "rotafold/model/document.h"
 #include "rotafold/motion.h"
 #include "rotafold/motion_generator.h"
 #include "rotafold/shape_optimizer.h"
@@ -153,6 +155,7 @@ private:
     QActionGroup* m_othersGroup = nullptr;
     QMenu* m_recentMenu = nullptr;
     int m_poseDragKey = -1;  // the key frame a running pose drag edits, −1 when refused
+    std::optional<model::Document::Gesture> m_poseGesture;
 };
 
 }  // namespace rotafold::ui

@@ -6,9 +6,11 @@
 
 #include <QWidget>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "rotafold/fold_parameters.h"
+#include "rotafold/model/document.h"
 
 class QChart;
 class QChartView;
@@ -76,6 +78,7 @@ private:
         int point = -1;
         int keyIndex = -1;
     } m_drag;
+    std::optional<model::Document::Gesture> m_gesture;  // while a point is dragged
 };
 
 }  // namespace rotafold::ui
