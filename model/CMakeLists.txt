@@ -3,6 +3,8 @@
 add_library(rotafold_model STATIC
     include/rotafold/model/document.h
     src/document.cpp
+    include/rotafold/model/motion_scheduler.h
+    src/motion_scheduler.cpp
     include/rotafold/model/recovery_store.h
     src/recovery_store.cpp
     src/commands/undo_macro.h

@@ -1,10 +1,8 @@
 #include "rotafold/model/document.h"
 
 #include <QCoreApplication>
-#include <QDeadlineTimer>
 #include <QFileInfo>
 #include <QStandardPaths>
-#include <QThread>
 #include <cmath>
 
 #include "commands/key_frame_commands.h"
@@ -14,7 +12,6 @@
 #include "rotafold/error.h"
 #include "rotafold/fold_format.h"
 #include "rotafold/project_file.h"
-#include "rotafold/thread_priority.h"
 
 namespace rotafold::model {
 
@@ -39,17 +36,24 @@ void checkIndex(int index, int count, const char* what) {
 
 Document::Document(QObject* parent)
     : QObject(parent),
+      m_scheduler([this]() -> std::optional<MotionScheduler::Job> {
+          if (m_project.keyFrames.empty()) {
+              return std::nullopt;
+          }
+          return MotionScheduler::Job{m_project, editOptions()};
+      }),
       m_recovery(QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation) +
                      "/recovery",
                  reinterpret_cast<quintptr>(this)) {
+    connect(&m_scheduler, &MotionScheduler::progress, this, &Document::motionEvaluationProgress);
+    connect(&m_scheduler, &MotionScheduler::ready, this, &Document::motionEvaluationReady);
     connect(&m_undoStack, &QUndoStack::cleanChanged, this,
             [this](bool clean) { emit modifiedChanged(!clean); });
     connect(&m_autosaveTimer, &QTimer::timeout, this, &Document::autosaveNow);
 }
 
 Document::~Document() {
-    cancelMotionEvaluation();
-    joinWorker();
+    m_scheduler.cancel();
     // A clean exit leaves no recovery file behind (unsaved changes were the user's choice).
     removeRecoveryFile();
 }
@@ -79,7 +83,7 @@ std::unique_ptr<SegmentBuilder> Document::checkedBuilder(const Project& candidat
 void Document::setProject(Project project, const QString& filePath) {
     // Build first: a pattern that cannot be built must not replace the open one.
     auto builder = checkedBuilder(project);
-    cancelMotionEvaluation();
+    m_scheduler.cancel();
     removeRecoveryFile();
     m_project = std::move(project);
     m_builder = std::move(builder);
@@ -91,10 +95,8 @@ void Document::setProject(Project project, const QString& filePath) {
     m_currentFrame = m_project.keyFrames.back().frame;
     m_current.reset();
     m_currentEvaluator.clear();
-    m_motionFrames.clear();
-    ++m_revision;
-    m_autosavedRevision = m_revision;
-    scheduleMotionEvaluation();
+    m_scheduler.replaced();
+    m_autosavedRevision = m_scheduler.revision();
     if (pathChanged) {
         emit filePathChanged(m_filePath);
     }
@@ -109,7 +111,7 @@ void Document::save() {
     writeProjectFile(m_filePath.toStdString(), m_project);
     m_undoStack.setClean();
     removeRecoveryFile();
-    m_autosavedRevision = m_revision;
+    m_autosavedRevision = m_scheduler.revision();
 }
 
 void Document::saveAs(const QString& path) {
@@ -118,7 +120,7 @@ void Document::saveAs(const QString& path) {
     removeRecoveryFile();  // named after the old path
     m_filePath = absolute;
     m_undoStack.setClean();
-    m_autosavedRevision = m_revision;
+    m_autosavedRevision = m_scheduler.revision();
     emit filePathChanged(m_filePath);
 }
 
@@ -143,12 +145,13 @@ QString Document::recoveryFilePath() const {
 }
 
 void Document::autosaveNow() {
-    if (!isModified() || m_autosavedRevision == m_revision || m_project.keyFrames.empty()) {
+    if (!isModified() || m_autosavedRevision == m_scheduler.revision() ||
+        m_project.keyFrames.empty()) {
         return;
     }
     try {
         m_recovery.save(m_project, m_filePath);
-        m_autosavedRevision = m_revision;
+        m_autosavedRevision = m_scheduler.revision();
     } catch (const std::exception& error) {
         emit autosaveFailed(tr("Autosave failed: %1").arg(QString::fromUtf8(error.what())));
     }
@@ -201,8 +204,8 @@ const FrameResult& Document::currentFrameResult() const {
 
 void Document::evaluateCurrent() {
     // The background results serve when they are current; otherwise this frame alone.
-    if (motionEvaluationCurrent() && m_currentFrame < static_cast<int>(m_motionFrames.size())) {
-        m_current = std::make_unique<FrameResult>(m_motionFrames[m_currentFrame]);
+    if (motionEvaluationCurrent() && m_currentFrame < static_cast<int>(motionFrames().size())) {
+        m_current = std::make_unique<FrameResult>(motionFrames()[m_currentFrame]);
         return;
     }
     MotionEvaluationOptions options = editOptions();
@@ -223,116 +226,28 @@ const SegmentBuilder& Document::editBuilder() const {
 }
 
 void Document::setBackgroundEvaluation(bool enabled) {
-    m_backgroundEvaluation = enabled;
-    if (!enabled) {
-        cancelMotionEvaluation();
-    } else {
-        scheduleMotionEvaluation();
-    }
+    m_scheduler.setEnabled(enabled);
 }
 
 void Document::cancelMotionEvaluation() {
-    m_evaluationPending = false;
-    m_cancel = true;
-}
-
-void Document::joinWorker() {
-    if (m_worker.joinable()) {
-        m_worker.join();
-    }
-}
-
-void Document::scheduleMotionEvaluation() {
-    if (!m_backgroundEvaluation || m_project.keyFrames.empty()) {
-        return;
-    }
-    if (m_worker.joinable()) {
-        // One worker at a time: stop the running one, start again when it has finished.
-        m_cancel = true;
-        m_evaluationPending = true;
-        return;
-    }
-    if (m_gesture != 0) {
-        // A drag gets the whole machine for its live updates; the motion follows when it ends.
-        m_evaluationPending = true;
-        return;
-    }
-    startMotionEvaluation();
-}
-
-void Document::startMotionEvaluation() {
-    m_cancel = false;
-    m_evaluationPending = false;
-    if (!m_motionEvaluator) {
-        m_motionEvaluator = std::make_unique<MotionEvaluator>();
-    }
-    const quint64 revision = m_revision;
-    m_worker = std::thread([this, project = m_project, options = editOptions(), revision] {
-        lowerThisThreadPriority();  // the GUI thread keeps its core while the motion is evaluated
-        auto frames = std::make_shared<std::vector<FrameResult>>();
-        bool finished = false;
-        QString failure;
-        try {
-            const MotionEvaluationReport report = m_motionEvaluator->evaluate(
-                project, options, &m_cancel, [this](int done, int total) {
-                    QMetaObject::invokeMethod(
-                        this, [this, done, total] { emit motionEvaluationProgress(done, total); },
-                        Qt::QueuedConnection);
-                });
-            finished = !report.cancelled;
-            if (finished) {
-                *frames = m_motionEvaluator->frames();
-            }
-        } catch (const std::exception& error) {
-            failure = QString::fromUtf8(error.what());
-        }
-        QMetaObject::invokeMethod(
-            this,
-            [this, frames, finished, revision] {
-                joinWorker();
-                if (finished && revision == m_revision) {
-                    m_motionFrames = std::move(*frames);
-                    m_motionRevision = revision;
-                    emit motionEvaluationReady();
-                }
-                if (m_evaluationPending || (finished && revision != m_revision)) {
-                    scheduleMotionEvaluation();
-                }
-            },
-            Qt::QueuedConnection);
-    });
+    m_scheduler.cancel();
 }
 
 bool Document::waitForMotionEvaluation(int timeoutMilliseconds) {
-    if (!m_backgroundEvaluation) {
-        return false;
-    }
-    const QDeadlineTimer deadline(timeoutMilliseconds);
-    while (!motionEvaluationCurrent()) {
-        if (deadline.hasExpired()) {
-            return false;
-        }
-        if (!m_worker.joinable() && (!m_evaluationPending || m_gesture != 0)) {
-            startMotionEvaluation();  // also inside a gesture: the caller asked to wait for it
-        }
-        QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
-        QThread::msleep(1);
-    }
-    return true;
+    return m_scheduler.waitUntilCurrent(timeoutMilliseconds);
 }
 
 // ---- Edits ------------------------------------------------------------------------------------
 
 void Document::beginGesture() {
     m_gesture = m_nextGesture++;
+    m_scheduler.setHeld(true);
 }
 
 void Document::endGesture() {
     m_gesture = 0;
     m_gestureMacro.reset();  // the key frame the gesture made and its edits: one undo step
-    if (m_evaluationPending && !m_worker.joinable()) {
-        scheduleMotionEvaluation();
-    }
+    m_scheduler.setHeld(false);
 }
 
 int Document::editableKeyFrame() {
@@ -357,7 +272,7 @@ int Document::editableKeyFrame() {
 }
 
 void Document::changed(Change change, int keyIndex) {
-    ++m_revision;
+    m_scheduler.changed();  // a new revision first: the old results no longer count
     m_current.reset();
     if (change == Change::Pattern) {
         m_builder.reset();  // rebuilt when next needed: undoing a burst of edits builds once
@@ -366,7 +281,6 @@ void Document::changed(Change change, int keyIndex) {
         m_currentFrame = frameCount() - 1;
         emit currentFrameChanged(m_currentFrame);
     }
-    scheduleMotionEvaluation();
     switch (change) {
         case Change::Pattern:
             emit patternChanged();

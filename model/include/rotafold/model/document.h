@@ -12,9 +12,9 @@
 #include <functional>
 #include <memory>
 #include <optional>
-#include <thread>
 #include <vector>
 
+#include "rotafold/model/motion_scheduler.h"
 #include "rotafold/model/recovery_store.h"
 #include "rotafold/motion.h"
 #include "rotafold/project.h"
@@ -90,9 +90,9 @@ public:
 
     // Every frame at the editing sampling, from the last finished background evaluation; check
     // motionEvaluationCurrent() to know whether it reflects the latest edit.
-    const std::vector<FrameResult>& motionFrames() const { return m_motionFrames; }
-    bool motionEvaluationCurrent() const { return m_motionRevision == m_revision; }
-    bool motionEvaluationRunning() const { return m_worker.joinable(); }
+    const std::vector<FrameResult>& motionFrames() const { return m_scheduler.frames(); }
+    bool motionEvaluationCurrent() const { return m_scheduler.current(); }
+    bool motionEvaluationRunning() const { return m_scheduler.running(); }
     // Evaluates the whole motion in the background after every change (on by default); during a
     // gesture (a drag) it waits for the gesture's end.
     void setBackgroundEvaluation(bool enabled);
@@ -197,9 +197,6 @@ private:
     // Throws when `candidate` is not a usable project; returns its editing builder.
     std::unique_ptr<SegmentBuilder> checkedBuilder(const Project& candidate) const;
     void evaluateCurrent();
-    void scheduleMotionEvaluation();
-    void startMotionEvaluation();
-    void joinWorker();
     void removeRecoveryFile();
     MotionEvaluationOptions editOptions() const;
 
@@ -215,15 +212,8 @@ private:
     MotionEvaluator m_currentEvaluator;                 // the current frame, on the GUI thread
     std::unique_ptr<FrameResult> m_current;
 
-    // Background evaluation of every frame: one worker at a time on a copy of the project.
-    std::unique_ptr<MotionEvaluator> m_motionEvaluator;
-    std::vector<FrameResult> m_motionFrames;
-    std::thread m_worker;
-    std::atomic<bool> m_cancel{false};
-    bool m_backgroundEvaluation = true;
-    bool m_evaluationPending = false;
-    quint64 m_revision = 0;            // increases with every change of the project
-    quint64 m_motionRevision = ~0ull;  // the revision motionFrames() belongs to
+    // Every frame evaluated in the background; it also counts the project's revisions.
+    MotionScheduler m_scheduler;
 
     QTimer m_autosaveTimer;
     int m_autosaveSeconds = 0;
