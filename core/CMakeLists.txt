@@ -24,6 +24,7 @@ add_library(rotafold_core STATIC
     src/metrics.cpp
     src/motion.cpp
     src/motion_generator.cpp
+    src/motion_generator_final.cpp
     src/parallel.cpp
     src/pchip.cpp
     src/pose_optimizer.cpp
