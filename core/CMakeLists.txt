@@ -30,6 +30,7 @@ add_library(rotafold_core STATIC
     src/pose_optimizer.cpp
     src/sampling.cpp
     src/segment_builder.cpp
+    src/segment_shape.cpp
     src/segment_edges.cpp
     src/segment_pose.cpp
     src/seam_closure.cpp

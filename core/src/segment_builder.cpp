@@ -260,21 +260,19 @@ SegmentShape SegmentBuilder::buildFromRulings(const RulingParameters& rulings) c
     return shape;
 }
 
-template <class FoldAt, class AnglesAt>
-void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape,
-                              bool rulingsOnly) const {
-    const int n = m_sampling.creaseSamples;
-    const double length = m_pattern.creaseLength();
-    const double h = length / (n - 1);
-    const BoundaryLoop& loop = m_pattern.loop();
+namespace {
 
-    // Empty what is appended to below. The per-sample arrays are only resized: every field of
-    // them is written again, so a rebuild into the same shape constructs no rulings (building 2n
-    // fresh ones was a twentieth of a rebuild).
+// ---- The stages of a build (SegmentBuilder::assemble) ------------------------------------------
+
+// Empties what the stages append to. The per-sample arrays are only resized: every field of them
+// is written again, so a rebuild into the same shape constructs no rulings (building 2n fresh
+// ones was a twentieth of a rebuild).
+void prepareShape(const CreasePattern& pattern, const FlatCrease& flat, int n,
+                  SegmentShape& shape) {
     shape.clearMesh();
     shape.creaseSampleCount = n;
-    shape.arcLength = m_flat.arcLength;
-    shape.curvature2d = m_flat.curvature;
+    shape.arcLength = flat.arcLength;
+    shape.curvature2d = flat.curvature;
     shape.foldAngle.resize(n);
     shape.torsion.resize(n);
     shape.frames.resize(n);
@@ -287,42 +285,49 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
     shape.vertices3d.reserve(3 * n + 8);
     shape.vertexKinds.reserve(3 * n + 8);
     shape.faces.reserve(2 * n + 4);
-    shape.faceVertexIndices.reserve(8 * n + 4 * m_pattern.loop().points.size());
+    shape.faceVertexIndices.reserve(8 * n + 4 * pattern.loop().points.size());
+}
 
-    // --- 3D crease: κ = κ2D / cos α with the torsion τ (§1.4, §3.2), same s-samples and the same
-    // Magnus-4 steps as the 2D crease (their nodes and κ2D there are cached by the builder).
-    // First κ and τ at every node, then the steps: the node loop has independent iterations that
-    // the processor overlaps, the stepping loop only the frame products that depend on each other.
+// The 3D crease: κ = κ2D / cos α with the torsion τ (MATH.md §1.4, §3.2), at the same s-samples
+// and with the same Magnus-4 steps as the 2D crease (their nodes and κ2D there are cached by the
+// builder). First κ and τ at every node, then the steps: the node loop has independent
+// iterations that the processor overlaps, the stepping loop only the frame products that depend
+// on each other.
+template <class FoldAt>
+void integrateCrease(FoldAt&& foldAt, const std::vector<double>& nodeArcLength,
+                     const std::vector<double>& nodeCurvature, int substeps, double h,
+                     const CreasePattern& pattern, const FlatCrease& flat, SegmentShape& shape) {
+    const int n = shape.creaseSampleCount;
     // Per-thread scratch arrays: builds run concurrently (motion evaluation) and reuse them.
     thread_local std::vector<double> nodeKappa, nodeTau;
-    const std::size_t nodes = m_nodeArcLength.size();
+    const std::size_t nodes = nodeArcLength.size();
     nodeKappa.resize(nodes);
     nodeTau.resize(nodes);
     for (std::size_t node = 0; node < nodes; ++node) {
         double alpha = 0.0;
-        foldAt(m_nodeArcLength[node], alpha, nodeTau[node]);
-        nodeKappa[node] = m_nodeCurvature[node] / cosHalfTurn(alpha);
+        foldAt(nodeArcLength[node], alpha, nodeTau[node]);
+        nodeKappa[node] = nodeCurvature[node] / cosHalfTurn(alpha);
     }
     FrenetFrame state;
     {
-        const Eigen::Vector2d& t0 = m_flat.tangent[0];
-        const Eigen::Vector2d& n0 = m_flat.normal[0];
-        state.position << m_flat.position[0], 0.0;
+        const Eigen::Vector2d& t0 = flat.tangent[0];
+        const Eigen::Vector2d& n0 = flat.normal[0];
+        state.position << flat.position[0], 0.0;
         state.frame << t0.x(), n0.x(), 0.0, t0.y(), n0.y(), 0.0, 0.0, 0.0, 1.0;
     }
     std::vector<double>& vertexSigma = shape.vertexSigma;
     vertexSigma.reserve(3 * n + 8);
     // Vertices 0..n−1 are the crease samples; the last 2D one was snapped onto the rim, the 3D
     // end keeps its integrated position.
-    shape.vertices2d.assign(m_flat.position.begin(), m_flat.position.end());
+    shape.vertices2d.assign(flat.position.begin(), flat.position.end());
     shape.vertices3d.resize(n);
     shape.vertexKinds.assign(n, VertexKind::Crease);
     vertexSigma.assign(n, std::numeric_limits<double>::quiet_NaN());
     std::size_t node = 0;
     for (int i = 0; i < n; ++i) {
         if (i > 0) {
-            const double step = (i * h - (i - 1) * h) / m_substeps;
-            for (int k = 0; k < m_substeps; ++k, node += 2) {
+            const double step = (i * h - (i - 1) * h) / substeps;
+            for (int k = 0; k < substeps; ++k, node += 2) {
                 magnus4Step(state, step, nodeKappa[node], nodeTau[node], nodeKappa[node + 1],
                             nodeTau[node + 1]);
             }
@@ -331,18 +336,25 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
         shape.vertices3d[i] = state.position;
     }
     vertexSigma[0] = 0.0;  // the apex; B+ sees it at σ = P
-    vertexSigma[n - 1] = m_pattern.creaseEndSigma();
+    vertexSigma[n - 1] = pattern.creaseEndSigma();
+}
 
-    // --- Rulings (§1.7, §3.3) and their clipping against the outline (§2.6, §3.4). The angles
-    // first, in a loop of independent iterations, as for the nodes above.
-    thread_local std::vector<SampleAngles> sampleAngles;
+// The rulings (MATH.md §1.7, §3.3) and their clipping against the outline (§2.6, §3.4). The
+// angles first, in a loop of independent iterations, as for the crease's nodes.
+template <class Angles, class AnglesAt>
+void placeRulings(AnglesAt&& anglesAt, const CreasePattern& pattern, const FlatCrease& flat,
+                  SegmentShape& shape) {
+    const int n = shape.creaseSampleCount;
+    const BoundaryLoop& loop = pattern.loop();
+    std::vector<double>& vertexSigma = shape.vertexSigma;
+    thread_local std::vector<Angles> sampleAngles;
     sampleAngles.resize(n);
     for (int i = 0; i < n; ++i) {
-        sampleAngles[i] = SampleAngles{};
+        sampleAngles[i] = Angles{};
         anglesAt(shape.arcLength[i], shape.curvature2d[i], sampleAngles[i]);
     }
     for (int i = 0; i < n; ++i) {
-        const SampleAngles& angles = sampleAngles[i];
+        const Angles& angles = sampleAngles[i];
         shape.foldAngle[i] = 2.0 * angles.alpha;
         shape.torsion[i] = angles.torsion;
         const Eigen::Matrix3d& frame = shape.frames[i];
@@ -352,8 +364,8 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
         const Eigen::Vector3d dRight = -cosAlpha * frame.col(1) + sinAlpha * frame.col(2);
         shape.surfaceNormalLeft[i] = cosAlpha * frame.col(2) - sinAlpha * frame.col(1);
         shape.surfaceNormalRight[i] = cosAlpha * frame.col(2) + sinAlpha * frame.col(1);
-        const Eigen::Vector2d& t2 = m_flat.tangent[i];
-        const Eigen::Vector2d& n2 = m_flat.normal[i];
+        const Eigen::Vector2d& t2 = flat.tangent[i];
+        const Eigen::Vector2d& n2 = flat.normal[i];
         for (Side side : {Side::Left, Side::Right}) {
             const bool left = side == Side::Left;
             Ruling& ruling = left ? shape.rulingsLeft[i] : shape.rulingsRight[i];
@@ -364,13 +376,13 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
             ruling.direction2d =
                 left ? Eigen::Vector2d(c * t2 + sn * n2) : Eigen::Vector2d(c * t2 - sn * n2);
             ruling.direction3d = c * tangent + sn * (left ? dLeft : dRight);
-            const Eigen::Vector2d& origin = m_flat.position[i];
-            const std::optional<RayHit> hit = m_pattern.castRay(origin, ruling.direction2d);
+            const Eigen::Vector2d& origin = flat.position[i];
+            const std::optional<RayHit> hit = pattern.castRay(origin, ruling.direction2d);
             bool inside = hit.has_value();
             if (inside && (i == 0 || i == n - 1)) {
                 // The crease point is on the outline: the ruling exists only if it points inwards.
                 const double probe = std::min(0.5 * hit->distance, 1e-3);
-                inside = m_pattern.contains(origin + probe * ruling.direction2d);
+                inside = pattern.contains(origin + probe * ruling.direction2d);
             }
             if (inside) {
                 ruling.length = hit->distance;
@@ -391,7 +403,7 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
                 if (i == 0) {
                     ruling.endSigma = left ? loop.perimeter : 0.0;
                 } else if (i == n - 1) {
-                    ruling.endSigma = m_pattern.creaseEndSigma();
+                    ruling.endSigma = pattern.creaseEndSigma();
                 } else {
                     // An interior crease point always sees the outline; keep the order intact.
                     const auto& previous =
@@ -402,15 +414,78 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
         }
     }
 
-    if (rulingsOnly) {
-        return;  // BuildOptions::rulingsOnly: no faces
+}
+
+// The faces (MATH.md §3.6): a start fill, the ruling faces of each interval, an end fill, on
+// both sides. Outline corners are created by the first face that contains them.
+class FaceAssembler {
+public:
+    FaceAssembler(const CreasePattern& pattern, const FlatCrease& flat, SegmentShape& shape)
+        : m_pattern(pattern),
+          m_flat(flat),
+          m_shape(shape),
+          m_loop(pattern.loop()),
+          m_cornerVertex(m_loop.points.size(), -1) {}
+
+    void build() {
+        const int n = m_shape.creaseSampleCount;
+        const double perimeter = m_loop.perimeter;
+        const double endSigma = m_pattern.creaseEndSigma();
+        const auto& left = m_shape.rulingsLeft;
+        const auto& right = m_shape.rulingsRight;
+        {
+            const DevelopmentMap map = developmentOfRuling(0, Side::Left);
+            m_polygon = {0, left[0].endVertex};
+            appendCorners(left[0].endSigma, perimeter);
+            addFace(Side::Left, FaceKind::StartFill, 0, &map);
+        }
+        {
+            const DevelopmentMap map = developmentOfRuling(0, Side::Right);
+            m_polygon = {0};
+            appendCorners(0.0, right[0].endSigma);
+            m_polygon.push_back(right[0].endVertex);
+            addFace(Side::Right, FaceKind::StartFill, 0, &map);
+        }
+        for (int i = 0; i + 1 < n; ++i) {
+            if (onOneEdge(left[i], left[i + 1])) {
+                addQuad(Side::Left, i, i, i + 1, left[i + 1].endVertex, left[i].endVertex);
+            } else {
+                m_polygon = {i, i + 1, left[i + 1].endVertex};
+                appendCorners(left[i + 1].endSigma, left[i].endSigma);
+                m_polygon.push_back(left[i].endVertex);
+                addFace(Side::Left, FaceKind::Ruling, i, nullptr);
+            }
+            if (onOneEdge(right[i], right[i + 1])) {
+                addQuad(Side::Right, i, i, right[i].endVertex, right[i + 1].endVertex, i + 1);
+            } else {
+                m_polygon = {i, right[i].endVertex};
+                appendCorners(right[i].endSigma, right[i + 1].endSigma);
+                m_polygon.push_back(right[i + 1].endVertex);
+                m_polygon.push_back(i + 1);
+                addFace(Side::Right, FaceKind::Ruling, i, nullptr);
+            }
+        }
+        {
+            const DevelopmentMap map = developmentOfRuling(n - 1, Side::Left);
+            m_polygon = {n - 1};
+            appendCorners(endSigma, left[n - 1].endSigma);
+            m_polygon.push_back(left[n - 1].endVertex);
+            addFace(Side::Left, FaceKind::EndFill, n - 1, &map);
+        }
+        {
+            const DevelopmentMap map = developmentOfRuling(n - 1, Side::Right);
+            m_polygon = {n - 1, right[n - 1].endVertex};
+            appendCorners(right[n - 1].endSigma, endSigma);
+            addFace(Side::Right, FaceKind::EndFill, n - 1, &map);
+        }
     }
 
+private:
     // Tangent-plane development of ruling j's face, for the planar fills (§3.6).
-    auto developmentOfRuling = [&](int j, Side side) {
+    DevelopmentMap developmentOfRuling(int j, Side side) const {
         DevelopmentMap map;
-        const Eigen::Matrix3d& frame = shape.frames[j];
-        const double alpha = 0.5 * shape.foldAngle[j];
+        const Eigen::Matrix3d& frame = m_shape.frames[j];
+        const double alpha = 0.5 * m_shape.foldAngle[j];
         const Eigen::Vector3d bAxis =
             side == Side::Left
                 ? Eigen::Vector3d(std::cos(alpha) * frame.col(1) + std::sin(alpha) * frame.col(2))
@@ -425,39 +500,37 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
         const Eigen::Matrix<double, 3, 2> toFolded = linear * flatFrame.transpose();
         map.rotation.leftCols<2>() = toFolded;
         map.rotation.col(2) = toFolded.col(0).cross(toFolded.col(1));
-        map.translation = shape.vertices3d[j] - toFolded * m_flat.position[j];
+        map.translation = m_shape.vertices3d[j] - toFolded * m_flat.position[j];
         return map;
-    };
+    }
 
-    // --- Faces (§3.6). Outline corners are created by the first face that contains them.
-    std::vector<int> cornerVertex(loop.points.size(), -1);
-    std::vector<int> corners;
-    std::vector<int> polygon;
-    std::vector<int> unique;  // reused by every face
-    auto addFace = [&](Side side, FaceKind kind, int interval, const DevelopmentMap* fillMap) {
+    // The polygon m_polygon as a face: repeated vertices dropped, new outline corners placed by
+    // `fillMap` (a fill), the tangent plane of the interval's ruling (fewer than 3 crease or
+    // ruling vertices) or the rigid best fit of the face's vertices.
+    void addFace(Side side, FaceKind kind, int interval, const DevelopmentMap* fillMap) {
         // Drop repeated consecutive vertices (a zero-length ruling's end is its crease vertex).
-        unique.clear();
-        for (int v : polygon) {
+        m_unique.clear();
+        for (int v : m_polygon) {
             if (v < 0) {
-                unique.push_back(v);  // an outline corner to insert, encoded as -(loop index + 1)
-            } else if (unique.empty() || unique.back() != v) {
-                unique.push_back(v);
+                m_unique.push_back(v);  // an outline corner to insert, encoded as -(loop index + 1)
+            } else if (m_unique.empty() || m_unique.back() != v) {
+                m_unique.push_back(v);
             }
         }
-        while (unique.size() > 1 && unique.front() == unique.back()) {
-            unique.pop_back();
+        while (m_unique.size() > 1 && m_unique.front() == m_unique.back()) {
+            m_unique.pop_back();
         }
-        if (unique.size() < 3) {
+        if (m_unique.size() < 3) {
             return;
         }
         bool hasNewCorner = false;
-        for (int v : unique) {
-            hasNewCorner = hasNewCorner || (v < 0 && cornerVertex[-(v + 1)] < 0);
+        for (int v : m_unique) {
+            hasNewCorner = hasNewCorner || (v < 0 && m_cornerVertex[-(v + 1)] < 0);
         }
         DevelopmentMap map;
         if (hasNewCorner) {
             int baseCount = 0;
-            for (int v : unique) {
+            for (int v : m_unique) {
                 baseCount += v >= 0 ? 1 : 0;
             }
             if (fillMap) {
@@ -466,12 +539,12 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
                 map = developmentOfRuling(interval, side);
             } else {
                 // Rigid best fit (Kabsch) of the face's flat vertices onto their 3D images.
-                Eigen::Matrix3Xd flat(3, unique.size()), folded(3, unique.size());
+                Eigen::Matrix3Xd flat(3, m_unique.size()), folded(3, m_unique.size());
                 int count = 0;
-                for (int v : unique) {
+                for (int v : m_unique) {
                     if (v >= 0) {
-                        flat.col(count) << shape.vertices2d[v], 0.0;
-                        folded.col(count) = shape.vertices3d[v];
+                        flat.col(count) << m_shape.vertices2d[v], 0.0;
+                        folded.col(count) = m_shape.vertices3d[v];
                         ++count;
                     }
                 }
@@ -485,99 +558,69 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
         face.side = side;
         face.kind = kind;
         face.interval = interval;
-        face.firstIndex = static_cast<int>(shape.faceVertexIndices.size());
-        face.vertexCount = static_cast<int>(unique.size());
-        for (int v : unique) {
+        face.firstIndex = static_cast<int>(m_shape.faceVertexIndices.size());
+        face.vertexCount = static_cast<int>(m_unique.size());
+        for (int v : m_unique) {
             if (v < 0) {
                 const int corner = -(v + 1);
-                if (cornerVertex[corner] < 0) {
-                    cornerVertex[corner] = static_cast<int>(shape.vertices2d.size());
-                    shape.vertices2d.push_back(loop.points[corner]);
-                    shape.vertices3d.push_back(map.apply(loop.points[corner]));
-                    shape.vertexKinds.push_back(VertexKind::Corner);
-                    vertexSigma.push_back(loop.sigma[corner]);
+                if (m_cornerVertex[corner] < 0) {
+                    m_cornerVertex[corner] = static_cast<int>(m_shape.vertices2d.size());
+                    m_shape.vertices2d.push_back(m_loop.points[corner]);
+                    m_shape.vertices3d.push_back(map.apply(m_loop.points[corner]));
+                    m_shape.vertexKinds.push_back(VertexKind::Corner);
+                    m_shape.vertexSigma.push_back(m_loop.sigma[corner]);
                 }
-                v = cornerVertex[corner];
+                v = m_cornerVertex[corner];
             }
-            shape.faceVertexIndices.push_back(v);
+            m_shape.faceVertexIndices.push_back(v);
         }
-        shape.faces.push_back(std::move(face));
-    };
-    auto appendCorners = [&](double from, double to) {
-        m_pattern.cornersBetween(from, to, corners);
-        for (int corner : corners) {
-            polygon.push_back(-(corner + 1));
+        m_shape.faces.push_back(std::move(face));
+    }
+
+    void appendCorners(double from, double to) {
+        m_pattern.cornersBetween(from, to, m_corners);
+        for (int corner : m_corners) {
+            m_polygon.push_back(-(corner + 1));
         }
-    };
-    const double perimeter = loop.perimeter;
-    const double endSigma = m_pattern.creaseEndSigma();
-    const auto& left = shape.rulingsLeft;
-    const auto& right = shape.rulingsRight;
-    {
-        const DevelopmentMap map = developmentOfRuling(0, Side::Left);
-        polygon = {0, left[0].endVertex};
-        appendCorners(left[0].endSigma, perimeter);
-        addFace(Side::Left, FaceKind::StartFill, 0, &map);
     }
-    {
-        const DevelopmentMap map = developmentOfRuling(0, Side::Right);
-        polygon = {0};
-        appendCorners(0.0, right[0].endSigma);
-        polygon.push_back(right[0].endVertex);
-        addFace(Side::Right, FaceKind::StartFill, 0, &map);
-    }
-    // The usual ruling face: both rulings end on the same outline edge, so no corner lies between
-    // their ends and neither end is its crease vertex; the quad needs none of addFace's checks.
-    auto addQuad = [&](Side side, int interval, int a, int b, int c, int d) {
+
+    // The usual ruling face: both rulings end on the same outline edge, so no corner lies
+    // between their ends and neither end is its crease vertex; the quad needs none of addFace's
+    // checks.
+    void addQuad(Side side, int interval, int a, int b, int c, int d) {
         Face face;
         face.side = side;
         face.kind = FaceKind::Ruling;
         face.interval = interval;
-        face.firstIndex = static_cast<int>(shape.faceVertexIndices.size());
+        face.firstIndex = static_cast<int>(m_shape.faceVertexIndices.size());
         face.vertexCount = 4;
         // Into reserved memory (an initializer-list insert was a call per quad).
         for (int v : {a, b, c, d}) {
-            shape.faceVertexIndices.push_back(v);
+            m_shape.faceVertexIndices.push_back(v);
         }
-        shape.faces.push_back(face);
-    };
-    auto onOneEdge = [](const Ruling& first, const Ruling& second) {
-        return first.endEdge >= 0 && first.endEdge == second.endEdge;
-    };
-    for (int i = 0; i + 1 < n; ++i) {
-        if (onOneEdge(left[i], left[i + 1])) {
-            addQuad(Side::Left, i, i, i + 1, left[i + 1].endVertex, left[i].endVertex);
-        } else {
-            polygon = {i, i + 1, left[i + 1].endVertex};
-            appendCorners(left[i + 1].endSigma, left[i].endSigma);
-            polygon.push_back(left[i].endVertex);
-            addFace(Side::Left, FaceKind::Ruling, i, nullptr);
-        }
-        if (onOneEdge(right[i], right[i + 1])) {
-            addQuad(Side::Right, i, i, right[i].endVertex, right[i + 1].endVertex, i + 1);
-        } else {
-            polygon = {i, right[i].endVertex};
-            appendCorners(right[i].endSigma, right[i + 1].endSigma);
-            polygon.push_back(right[i + 1].endVertex);
-            polygon.push_back(i + 1);
-            addFace(Side::Right, FaceKind::Ruling, i, nullptr);
-        }
-    }
-    {
-        const DevelopmentMap map = developmentOfRuling(n - 1, Side::Left);
-        polygon = {n - 1};
-        appendCorners(endSigma, left[n - 1].endSigma);
-        polygon.push_back(left[n - 1].endVertex);
-        addFace(Side::Left, FaceKind::EndFill, n - 1, &map);
-    }
-    {
-        const DevelopmentMap map = developmentOfRuling(n - 1, Side::Right);
-        polygon = {n - 1, right[n - 1].endVertex};
-        appendCorners(right[n - 1].endSigma, endSigma);
-        addFace(Side::Right, FaceKind::EndFill, n - 1, &map);
+        m_shape.faces.push_back(face);
     }
 
-    // --- Boundary creases in 3D (§3.7): the mesh vertices on B+ and B−, sorted by u.
+    static bool onOneEdge(const Ruling& first, const Ruling& second) {
+        return first.endEdge >= 0 && first.endEdge == second.endEdge;
+    }
+
+    const CreasePattern& m_pattern;
+    const FlatCrease& m_flat;
+    SegmentShape& m_shape;
+    const BoundaryLoop& m_loop;
+    std::vector<int> m_cornerVertex;  // the vertex of each outline corner, −1 before its face
+    std::vector<int> m_corners;
+    std::vector<int> m_polygon;  // the face being added; corners encoded as -(loop index + 1)
+    std::vector<int> m_unique;   // reused by every face
+};
+
+// The boundary creases in 3D (MATH.md §3.7): the mesh vertices on B+ and B−, sorted by u.
+void traceBoundaryCreases(const CreasePattern& pattern, SegmentShape& shape) {
+    const int n = shape.creaseSampleCount;
+    const BoundaryLoop& loop = pattern.loop();
+    const double perimeter = loop.perimeter;
+    const std::vector<double>& vertexSigma = shape.vertexSigma;
     const double sigmaCornerMinus = loop.sigma[loop.cornerMinus];
     const double sigmaCornerPlus = loop.sigma[loop.cornerPlus];
     constexpr double kOnBoundary = 1e-9;
@@ -609,100 +652,24 @@ void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape
     finish(onRight, shape.rightBoundary);
 }
 
-// ============================================================ shape helpers
+}  // namespace
 
-void SegmentShape::clearMesh() {
-    vertices2d.clear();
-    vertices3d.clear();
-    vertexKinds.clear();
-    vertexSigma.clear();
-    faces.clear();
-    faceVertexIndices.clear();
-    for (BoundaryCrease* crease : {&leftBoundary, &rightBoundary}) {
-        crease->arcLength.clear();
-        crease->vertices.clear();
-        crease->points.clear();
+// The mode-independent construction (both modes give the fold and the ruling angles along the
+// crease), in the stages of MATH.md §3.
+template <class FoldAt, class AnglesAt>
+void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape,
+                              bool rulingsOnly) const {
+    const int n = m_sampling.creaseSamples;
+    const double h = m_pattern.creaseLength() / (n - 1);
+    prepareShape(m_pattern, m_flat, n, shape);
+    integrateCrease(foldAt, m_nodeArcLength, m_nodeCurvature, m_substeps, h, m_pattern, m_flat,
+                    shape);
+    placeRulings<SampleAngles>(anglesAt, m_pattern, m_flat, shape);
+    if (rulingsOnly) {
+        return;  // BuildOptions::rulingsOnly: no faces
     }
-    foldInfeasible = false;
-}
-
-void SegmentShape::clear() {
-    clearMesh();
-    creaseSampleCount = 0;
-    for (auto* list : {&arcLength, &foldAngle, &torsion, &curvature2d, &foldAngleMidpoint}) {
-        list->clear();
-    }
-    frames.clear();
-    surfaceNormalLeft.clear();
-    surfaceNormalRight.clear();
-    rulingsLeft.clear();
-    rulingsRight.clear();
-}
-
-int SegmentShape::tangentRulingCount() const {
-    int count = 0;
-    for (const auto* list : {&rulingsLeft, &rulingsRight}) {
-        for (const Ruling& ruling : *list) {
-            count += (ruling.tangent && ruling.length > 0.0) ? 1 : 0;
-        }
-    }
-    return count;
-}
-
-Eigen::Vector3d BoundaryCrease::pointAt(double u) const {
-    ROTAFOLD_ASSERT(!points.empty(), "empty boundary crease");
-    if (points.size() == 1 || u <= arcLength.front()) {
-        return points.front();
-    }
-    if (u >= arcLength.back()) {
-        return points.back();
-    }
-    const auto it = std::upper_bound(arcLength.begin(), arcLength.end(), u);
-    const auto k = static_cast<std::size_t>(it - arcLength.begin()) - 1;
-    const double t = (u - arcLength[k]) / (arcLength[k + 1] - arcLength[k]);
-    return (1.0 - t) * points[k] + t * points[k + 1];
-}
-
-Eigen::Vector3d faceNormal(const SegmentShape& shape, const Face& face) {
-    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-    const auto vertices = shape.vertices(face);
-    const auto count = vertices.size();
-    for (std::size_t k = 0; k < count; ++k) {
-        const Eigen::Vector3d& a = shape.vertices3d[vertices[k]];
-        const Eigen::Vector3d& b = shape.vertices3d[vertices[(k + 1) % count]];
-        normal += a.cross(b);
-    }
-    const double norm = normal.norm();
-    return norm > 0.0 ? Eigen::Vector3d(normal / norm) : Eigen::Vector3d::UnitZ();
-}
-
-Triangulation triangulate(const SegmentShape& shape) {
-    Triangulation result;
-    result.triangles.reserve(shape.faces.size() * 2);
-    result.faceOfTriangle.reserve(shape.faces.size() * 2);
-    for (std::size_t f = 0; f < shape.faces.size(); ++f) {
-        const auto v = shape.vertices(shape.faces[f]);
-        const auto face = static_cast<int>(f);
-        if (v.size() == 4) {
-            const double d02 = (shape.vertices3d[v[0]] - shape.vertices3d[v[2]]).squaredNorm();
-            const double d13 = (shape.vertices3d[v[1]] - shape.vertices3d[v[3]]).squaredNorm();
-            if (d02 <= d13) {
-                result.triangles.emplace_back(v[0], v[1], v[2]);
-                result.triangles.emplace_back(v[0], v[2], v[3]);
-            } else {
-                result.triangles.emplace_back(v[0], v[1], v[3]);
-                result.triangles.emplace_back(v[1], v[2], v[3]);
-            }
-            result.faceOfTriangle.push_back(face);
-            result.faceOfTriangle.push_back(face);
-            continue;
-        }
-        for (std::size_t k = 1; k + 1 < v.size(); ++k) {
-            result.triangles.emplace_back(v[0], v[k], v[k + 1]);
-            result.faceOfTriangle.push_back(face);
-        }
-    }
-    return result;
+    FaceAssembler(m_pattern, m_flat, shape).build();
+    traceBoundaryCreases(m_pattern, shape);
 }
 
 }  // namespace rotafold
