@@ -45,6 +45,7 @@
 #include "rotafold/ui/crease_editor.h"
 #include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/main_window.h"
+#include "rotafold/ui/search_options_dialogs.h"
 #include "rotafold/ui/metrics_chart.h"
 #include "rotafold/ui/parameter_graphs.h"
 #include "rotafold/ui/timeline.h"
@@ -677,7 +678,7 @@ TEST_F(WorkbenchTest, CancellingTheMotionGenerationChangesNothing) {
 }
 
 TEST_F(WorkbenchTest, TheGenerationDialogRemembersItsOptions) {
-    MotionGenerationOptions options = MainWindow::rememberedGenerationOptions();
+    MotionGenerationOptions options = rememberedGenerationOptions();
     QTimer::singleShot(0, [] {
         auto* dialog = QApplication::activeModalWidget();
         ASSERT_NE(dialog, nullptr);
@@ -690,11 +691,11 @@ TEST_F(WorkbenchTest, TheGenerationDialogRemembersItsOptions) {
         mayMove->setChecked(false);
         dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok)->click();
     });
-    ASSERT_TRUE(window->askGenerationOptions(options));
+    ASSERT_TRUE(askGenerationOptions(window.get(), document.project().motion.paperThickness, options));
     EXPECT_DOUBLE_EQ(options.meanGapTolerance, 0.2);
     EXPECT_EQ(options.maxKeyFrames, 6);
     EXPECT_FALSE(options.finalFoldMayMove);
-    const MotionGenerationOptions remembered = MainWindow::rememberedGenerationOptions();
+    const MotionGenerationOptions remembered = rememberedGenerationOptions();
     EXPECT_DOUBLE_EQ(remembered.meanGapTolerance, 0.2);
     EXPECT_EQ(remembered.maxKeyFrames, 6);
     EXPECT_FALSE(remembered.finalFoldMayMove);

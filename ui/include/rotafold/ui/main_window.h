@@ -25,10 +25,6 @@ class QLabel;
 class QMenu;
 class QUndoView;
 
-namespace rotafold::render {
-struct AnimationView;
-}
-
 namespace rotafold::model {
 class Document;
 }
@@ -42,6 +38,7 @@ class MetricsChart;
 class ParameterGraphs;
 class Timeline;
 class Viewport3D;
+class WorkbenchTasks;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -73,28 +70,23 @@ public:
     bool newFromExample(const QString& name = QString());
     // Puts every dock where a new installation has it.
     void resetLayout();
-    // Starts the background optimisation of every key frame's pose (Motion menu); false while
-    // another long task runs.
+    // The long tasks (workbench_tasks.h): each false when it cannot start (another long task
+    // runs). The poses of every key frame (Motion menu); the shape of the current frame,
+    // searched at the editing sampling and checked at the export sampling (Motion ▸ Optimise
+    // Shape of This Frame…); Motion ▸ Generate Motion… (the result replaces the key frames as one
+    // undo step and the metrics chart keeps the gaps from before as a reference curve); every
+    // frame at the export sampling (the metrics chart's high curve); an export (File ▸ Export…:
+    // `why` says why it cannot start).
     bool optimisePoseInAllFrames();
-    // Starts the shape optimisation of the current frame in the background (Motion ▸ Optimise
-    // Shape of This Frame…): searched at the editing sampling, checked at the export sampling;
-    // the result is applied as one undo step. False while another long task runs.
     bool optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& options);
-    // The options of the last shape optimisation (QSettings), and asking for them.
-    static ShapeOptimizerOptions rememberedShapeOptions();
-    bool askShapeOptions(ShapeOptimizerOptions& options);
-    // Starts Motion ▸ Generate Motion… in the background (progress, Cancel); the result replaces
-    // the key frames as one undo step and the metrics chart keeps the gaps from before as a
-    // reference curve. False when there are not two key frames or another long task runs.
     bool generateMotion(const MotionGenerationOptions& options);
-    static MotionGenerationOptions rememberedGenerationOptions();
-    bool askGenerationOptions(MotionGenerationOptions& options);
-    // Starts the evaluation of every frame at the export sampling (metrics chart, high curve).
     bool evaluateAtHighSampling();
-    // Starts an export (File ▸ Export… asks for it): the work in the background with progress
-    // and Cancel; an animation's frames are then rendered with a progress dialog. False, with
-    // the reason in `why`, when it cannot start (another task runs, a bad file or option).
     bool startExport(const ExportRequest& request, QString* why = nullptr);
+
+    // What the 3D view shows of the segments (for exports that draw it).
+    DisplayOptions displayOptions() const;
+    // A warning with its details, over the window.
+    void showError(const QString& what, const QString& detail);
 
 signals:
     // An export finished and wrote `files` files (tests, scripting).
@@ -108,8 +100,6 @@ protected:
     void closeEvent(QCloseEvent* event) override;
 
 private:
-    // Runs an options' validate(); on failure shows why and returns false.
-    bool optionsUsable(const std::function<void()>& validate);
     void createDocks();
     void createActions();
     void refreshKeyFrames();
@@ -121,9 +111,6 @@ private:
     void refreshRecentFiles();
     void showPreferences();
     void exportProject();
-    void renderAnimation(const ExportJob& job, const Project& project,
-                         const ExportResult& evaluated, const render::AnimationView& view);
-    DisplayOptions displayOptions() const;
     void openUserGuide();
     void optimisePoseOfCurrentFrame();
     // With unsaved changes: asks Save / Discard / Cancel; true when the caller may go on.
@@ -133,7 +120,6 @@ private:
     // Saves to the document's file (asking for one when it has none, or when `askForPath`);
     // false when the user cancelled or the save failed (the error is shown).
     bool saveProject(bool askForPath);
-    void showError(const QString& what, const QString& detail);
     QDockWidget* addPane(QWidget* pane, const QString& title, const QString& name);
 
     model::Document* m_document;
@@ -147,6 +133,7 @@ private:
     QUndoView* m_undoView = nullptr;
     QList<QDockWidget*> m_docks;
     BackgroundTask* m_task = nullptr;
+    WorkbenchTasks* m_tasks = nullptr;
     QComboBox* m_keyFrameSelector = nullptr;
     QLabel* m_metrics = nullptr;
     QAction* m_gapColoursAction = nullptr;

@@ -1,0 +1,54 @@
+#pragma once
+// The workbench's long tasks, one at a time on the window's background task (progress in the
+// status bar, Cancel): the poses of every key frame, the shape of a frame, Generate Motion, the
+// evaluation at the export sampling, the exports. Each works on a snapshot of the project and
+// applies its result only when the project did not change meanwhile.
+
+#include <QObject>
+#include <QString>
+
+#include "rotafold/export_job.h"
+#include "rotafold/motion_generator.h"
+#include "rotafold/shape_optimizer.h"
+#include "rotafold/ui/export_dialog.h"
+
+namespace rotafold::model {
+class Document;
+}
+namespace rotafold::render {
+struct AnimationView;
+}
+
+namespace rotafold::ui {
+
+class BackgroundTask;
+class MainWindow;
+
+class WorkbenchTasks : public QObject {
+    Q_OBJECT
+
+public:
+    // Reports to `window` (status bar, errors, the metrics chart, the 3D view's camera).
+    WorkbenchTasks(MainWindow& window, model::Document& document, BackgroundTask& task);
+
+    // Each returns false when it cannot start (another long task runs, nothing to work on).
+    bool optimisePoseInAllFrames();
+    bool optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& options);
+    bool generateMotion(const MotionGenerationOptions& options);
+    bool evaluateAtHighSampling();
+    // `why`: the reason it cannot start (a bad file or option).
+    bool startExport(const ExportRequest& request, QString* why);
+
+signals:
+    void exportFinished(int files);
+
+private:
+    void renderAnimation(const ExportJob& job, const Project& project,
+                         const ExportResult& evaluated, const render::AnimationView& view);
+
+    MainWindow& m_window;
+    model::Document* m_document;
+    BackgroundTask& m_task;
+};
+
+}  // namespace rotafold::ui
