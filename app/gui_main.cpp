@@ -164,7 +164,7 @@ int saveScreenshots(rotafold::ui::MainWindow& window, rotafold::model::Document&
             modal->reject();
         }
     });
-    window.findChild<QAction*>("GenerateMotionAction")->trigger();
+    window.actions().generateMotion->trigger();
     ok = generationShown && ok;
     if (!ok) {
         std::fprintf(stderr, "rotafold: could not write the pictures into %s\n",

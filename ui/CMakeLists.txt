@@ -7,6 +7,8 @@ add_library(rotafold_ui STATIC
     include/rotafold/ui/crease_editor.h
     include/rotafold/ui/export_dialog.h
     include/rotafold/ui/main_window.h
+    include/rotafold/ui/preferences_dialog.h
+    include/rotafold/ui/workbench_actions.h
     include/rotafold/ui/search_options_dialogs.h
     include/rotafold/ui/workbench_tasks.h
     include/rotafold/ui/metrics_chart.h
@@ -18,6 +20,8 @@ add_library(rotafold_ui STATIC
     src/crease_editor.cpp
     src/export_dialog.cpp
     src/main_window.cpp
+    src/preferences_dialog.cpp
+    src/workbench_actions.cpp
     src/search_options_dialogs.cpp
     src/workbench_tasks.cpp
     src/metrics_chart.cpp

@@ -45,6 +45,7 @@
 #include "rotafold/ui/crease_editor.h"
 #include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/main_window.h"
+#include "rotafold/ui/workbench_actions.h"
 #include "rotafold/ui/search_options_dialogs.h"
 #include "rotafold/ui/metrics_chart.h"
 #include "rotafold/ui/parameter_graphs.h"
@@ -123,19 +124,25 @@ TEST_F(WorkbenchTest, EveryPaneIsADockWithAViewMenuToggle) {
         names << dock->objectName();
         EXPECT_TRUE(dock->features() & QDockWidget::DockWidgetFloatable);
         EXPECT_TRUE(dock->features() & QDockWidget::DockWidgetClosable);
-        EXPECT_NE(window->action(dock->objectName() + "Toggle"), nullptr);
+        EXPECT_EQ(dock->toggleViewAction()->objectName(), dock->objectName() + "Toggle");
+        EXPECT_FALSE(dock->toggleViewAction()->shortcut().isEmpty());
     }
     EXPECT_EQ(names, expected);
-    for (const char* name :
-         {"NewFromExampleAction", "OpenAction", "SaveAction", "SaveAsAction", "ExportAction",
-          "QuitAction", "UndoAction", "RedoAction", "PreferencesAction", "ResetCameraAction",
-          "AddKeyFrameAction", "RemoveKeyFrameAction", "OptimisePoseAction",
-          "OptimiseAllPosesAction", "PlayPauseAction", "UserGuideAction", "AboutAction"}) {
-        ASSERT_NE(window->action(name), nullptr) << name;
+    // Every named action exists and sits in a menu (or the toolbar).
+    const WorkbenchActions& a = window->actions();
+    for (QAction* action :
+         {a.newFromExample, a.open, a.save, a.saveAs, a.exportFiles, a.quit, a.undo, a.redo,
+          a.preferences, a.resetCamera, a.addKeyFrame, a.removeKeyFrame, a.optimisePose,
+          a.optimiseShape, a.generateMotion, a.optimiseAllPoses, a.highSampling, a.poseMode,
+          a.playPause, a.nextFrame, a.previousFrame, a.nextKeyFrame, a.previousKeyFrame,
+          a.firstFrame, a.lastFrame, a.resetLayout, a.gapColours, a.rulingsOnAll, a.othersSolid,
+          a.othersWireframe, a.othersHidden, a.userGuide, a.about}) {
+        ASSERT_NE(action, nullptr);
+        EXPECT_FALSE(action->associatedObjects().isEmpty()) << action->objectName().toStdString();
     }
-    EXPECT_EQ(window->action("UndoAction")->shortcut(), QKeySequence(QKeySequence::Undo));
-    EXPECT_EQ(window->action("SaveAction")->shortcut(), QKeySequence(QKeySequence::Save));
-    EXPECT_EQ(window->action("PlayPauseAction")->shortcut(), QKeySequence(Qt::Key_Space));
+    EXPECT_EQ(window->actions().undo->shortcut(), QKeySequence(QKeySequence::Undo));
+    EXPECT_EQ(window->actions().save->shortcut(), QKeySequence(QKeySequence::Save));
+    EXPECT_EQ(window->actions().playPause->shortcut(), QKeySequence(Qt::Key_Space));
 }
 
 TEST_F(WorkbenchTest, ScrubbingTheTimelineShowsThatFrame) {
@@ -157,13 +164,13 @@ TEST_F(WorkbenchTest, ScrubbingTheTimelineShowsThatFrame) {
         segmentCopyTransform(result.pose, 0, 6) * result.evaluation.shape.vertices3d[5];
     EXPECT_LT((window->viewport()->shownVertex(0, 5) - expected).norm(), 1e-9);
     // Keyboard steps and jumps.
-    window->action("NextFrameAction")->trigger();
+    window->actions().nextFrame->trigger();
     EXPECT_EQ(document.currentFrame(), 67);
-    window->action("NextKeyFrameAction")->trigger();
+    window->actions().nextKeyFrame->trigger();
     EXPECT_EQ(document.currentFrame(), 70);
-    window->action("PreviousKeyFrameAction")->trigger();
+    window->actions().previousKeyFrame->trigger();
     EXPECT_EQ(document.currentFrame(), 60);
-    window->action("FirstFrameAction")->trigger();
+    window->actions().firstFrame->trigger();
     EXPECT_EQ(document.currentFrame(), 0);
 }
 
@@ -184,7 +191,7 @@ TEST_F(WorkbenchTest, DraggingAGraphPointEditsTheKeyFrameAndUndoRestoresItExactl
     EXPECT_GT(changed, original.keyFrames[key].fold.foldAngle[2] + 1e-3) << "dragged up: larger";
     EXPECT_EQ(document.undoStack()->count(), commands + 1) << "the drag is one undo step";
     EXPECT_GT(largestMove(before, shownVertices()), 0.1) << "the 3D mesh did not change";
-    window->action("UndoAction")->trigger();
+    window->actions().undo->trigger();
     EXPECT_EQ(document.project(), original);
     EXPECT_EQ(largestMove(before, shownVertices()), 0.0);
     const QImage afterUndo = window->viewport()->grabFramebuffer();
@@ -205,7 +212,7 @@ TEST_F(WorkbenchTest, EditingAnInterpolatedFrameMakesItAKeyFrameInTheSameUndoSte
     EXPECT_EQ(document.undoStack()->count(), commands + 1);
     EXPECT_NE(document.project().keyFrames[keyIndexAt(64)].fold.torsion[1],
               document.currentFrameResult().state.fold.torsion[1] + 1.0);
-    window->action("UndoAction")->trigger();
+    window->actions().undo->trigger();
     EXPECT_EQ(document.project(), original);
     EXPECT_EQ(document.currentKeyFrame(), -1);
 }
@@ -238,8 +245,8 @@ TEST_F(WorkbenchTest, APoseDragMovesAllSegmentsSymmetricallyAsOneUndoStep) {
             EXPECT_LT((view->shownVertex(copy, v) - turn * view->shownVertex(0, v)).norm(), 1e-9);
         }
     }
-    window->action("UndoAction")->trigger();
-    window->action("UndoAction")->trigger();
+    window->actions().undo->trigger();
+    window->actions().undo->trigger();
     EXPECT_EQ(document.project().keyFrames[key].pose, original);
     EXPECT_EQ(largestMove(before, shownVertices()), 0.0);
 }
@@ -248,7 +255,7 @@ TEST_F(WorkbenchTest, AddingAKeyFrameReinterpolatesItsNeighbours) {
     document.setCurrentFrame(64);
     auto foldAt = [this](int frame) { return document.motionFrames()[frame].state.fold; };
     const FoldParameters at62 = foldAt(62), at66 = foldAt(66), at50 = foldAt(50), at80 = foldAt(80);
-    window->action("AddKeyFrameAction")->trigger();
+    window->actions().addKeyFrame->trigger();
     const int key = keyIndexAt(64);
     ASSERT_GE(key, 0);
     // Made from the frame as shown: it pins the pose only (a square on the timeline) …
@@ -273,7 +280,7 @@ TEST_F(WorkbenchTest, DraggingACreaseControlPointBendsTheCreaseAndUndoes) {
     drag(canvas, point, QPoint(0, -6));
     EXPECT_NE(document.project().pattern.creaseCurvature, original.pattern.creaseCurvature);
     EXPECT_EQ(document.undoStack()->count(), 1);
-    window->action("UndoAction")->trigger();
+    window->actions().undo->trigger();
     EXPECT_EQ(document.project(), original);
 }
 
@@ -287,12 +294,12 @@ TEST_F(WorkbenchTest, TheCreaseEditorsControlsRebuildEveryPane) {
     EXPECT_GT(largestMove(before, shownVertices()), 0.01) << "no live 3D update";
     QTest::mouseRelease(canvas, Qt::LeftButton, Qt::NoModifier,
                         canvas->controlPointPosition(0).toPoint());
-    window->action("UndoAction")->trigger();
+    window->actions().undo->trigger();
     // N from the spin box: the 3D view shows that many copies, the sheet that many segments.
     window->creaseEditor()->segmentCount()->setValue(8);
     EXPECT_EQ(document.project().pattern.segmentCount, 8);
     EXPECT_EQ(window->viewport()->shownCopyCount(), 8);
-    window->action("UndoAction")->trigger();
+    window->actions().undo->trigger();
     EXPECT_EQ(window->viewport()->shownCopyCount(), 6);
     EXPECT_EQ(window->creaseEditor()->segmentCount()->value(), 6) << "the spin box follows undo";
 }
@@ -315,7 +322,7 @@ TEST_F(WorkbenchTest, EditingTheControlPanelsTableAndPoseIsUndoable) {
     EXPECT_NEAR(reducedFromPose(document.project().keyFrames[key].pose).tx, 5.0, 1e-9);
     EXPECT_EQ(document.undoStack()->count(), 3);
     for (int k = 0; k < 3; ++k) {
-        window->action("UndoAction")->trigger();
+        window->actions().undo->trigger();
     }
     EXPECT_EQ(document.project(), original);
     // At an interpolated frame the edit makes the frame a key frame, in the same step.
@@ -372,11 +379,11 @@ TEST_F(WorkbenchTest, UnsavedChangesAreKeptUnlessTheUserDiscardsThem) {
     EXPECT_FALSE(window->close());
     EXPECT_TRUE(window->isVisible());
     answer(QMessageBox::Cancel);
-    window->action("NewFromExampleAction")->trigger();
+    window->actions().newFromExample->trigger();
     EXPECT_EQ(document.project(), edited);
     EXPECT_TRUE(document.isModified());
     answer(QMessageBox::Discard);
-    window->action("NewFromExampleAction")->trigger();
+    window->actions().newFromExample->trigger();
     EXPECT_FALSE(document.isModified());
     // The bundled example (a resource of the ui library) replaced the edited project.
     EXPECT_EQ(document.project(), readProjectFile(ROTAFOLD_EXAMPLE_FILE));
@@ -411,7 +418,7 @@ TEST_F(WorkbenchTest, ThePaperThicknessFieldIsAnUndoableEdit) {
     field->setValue(0.3);
     EXPECT_DOUBLE_EQ(document.project().motion.paperThickness, 0.3);
     EXPECT_EQ(document.undoStack()->count(), 1);
-    window->action("UndoAction")->trigger();
+    window->actions().undo->trigger();
     EXPECT_EQ(document.project(), before);
     EXPECT_DOUBLE_EQ(field->value(), before.motion.paperThickness);
 }
@@ -419,12 +426,12 @@ TEST_F(WorkbenchTest, ThePaperThicknessFieldIsAnUndoableEdit) {
 TEST_F(WorkbenchTest, PlaybackAdvancesAndPauses) {
     document.setCurrentFrame(0);
     window->timeline()->setFrameRate(50);
-    window->action("PlayPauseAction")->trigger();
+    window->actions().playPause->trigger();
     EXPECT_TRUE(window->timeline()->isPlaying());
     // Three frames however slowly this machine renders them (software GL, sanitizers, a loaded
     // CI runner): a fixed wait made this test depend on the machine's speed.
     EXPECT_TRUE(QTest::qWaitFor([&] { return document.currentFrame() >= 3; }, 20000));
-    window->action("PlayPauseAction")->trigger();
+    window->actions().playPause->trigger();
     EXPECT_FALSE(window->timeline()->isPlaying());
     const int reached = document.currentFrame();
     EXPECT_GE(reached, 3);
@@ -451,7 +458,7 @@ TEST_F(WorkbenchTest, OptimisePoseInAllFramesRunsInTheBackgroundAsOneUndoStep) {
     ASSERT_TRUE(document.waitForMotionEvaluation());
     EXPECT_LT(document.motionFrames()[60].evaluation.gap.mean, 0.6)
         << "the dome key frame's gap is closed again";
-    window->action("UndoAction")->trigger();
+    window->actions().undo->trigger();
     EXPECT_EQ(document.project(), disturbed);
 }
 
@@ -590,8 +597,8 @@ TEST_F(WorkbenchTest, EveryExportKindWritesItsFiles) {
 }
 
 TEST_F(WorkbenchTest, OptimisingTheShapeOfAFrameRunsInTheBackgroundAndIsOneStep) {
-    ASSERT_NE(window->action("OptimiseShapeAction"), nullptr);
-    EXPECT_EQ(window->action("OptimiseShapeAction")->shortcut(),
+    ASSERT_NE(window->actions().optimiseShape, nullptr);
+    EXPECT_EQ(window->actions().optimiseShape->shortcut(),
               QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_J));
     document.setCurrentFrame(64);
     QTest::qWait(20);
@@ -611,8 +618,8 @@ TEST_F(WorkbenchTest, OptimisingTheShapeOfAFrameRunsInTheBackgroundAndIsOneStep)
 }
 
 TEST_F(WorkbenchTest, GeneratingTheMotionRunsInTheBackgroundAndIsOneStep) {
-    ASSERT_NE(window->action("GenerateMotionAction"), nullptr);
-    EXPECT_EQ(window->action("GenerateMotionAction")->shortcut(),
+    ASSERT_NE(window->actions().generateMotion, nullptr);
+    EXPECT_EQ(window->actions().generateMotion->shortcut(),
               QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_G));
     const Project before = document.project();
     MotionGenerationOptions options;
@@ -749,7 +756,7 @@ TEST_F(WorkbenchTest, APoseDragAtAnInterpolatedFrameAddsTheKeyFrameInTheSameStep
     ASSERT_EQ(document.keyFrameCount(), static_cast<int>(original.keyFrames.size()) + 1);
     EXPECT_EQ(document.undoStack()->count(), 1);
     EXPECT_EQ(document.undoStack()->undoText(), "Edit frame 90 (made a key frame)");
-    window->action("UndoAction")->trigger();
+    window->actions().undo->trigger();
     EXPECT_EQ(document.project(), original);
 }
 
@@ -765,12 +772,12 @@ TEST_F(WorkbenchTest, SpaceInThe3DViewPlaysAndTheModeActionSwitchesDragging) {
     EXPECT_FALSE(window->timeline()->isPlaying());
     // With "Drag Moves Segment" on, a plain drag moves the segment instead of the camera.
     document.setCurrentFrame(60);
-    window->action("PoseModeAction")->setChecked(true);
+    window->actions().poseMode->setChecked(true);
     EXPECT_TRUE(window->viewport()->poseDragMode());
     const SegmentPose before = document.project().keyFrames[keyIndexAt(60)].pose;
     drag(window->viewport(), window->viewport()->rect().center(), QPoint(20, 0));
     EXPECT_FALSE(document.project().keyFrames[keyIndexAt(60)].pose == before);
-    window->action("PoseModeAction")->setChecked(false);
+    window->actions().poseMode->setChecked(false);
     EXPECT_FALSE(window->viewport()->poseDragMode());
 }
 
@@ -783,10 +790,10 @@ TEST_F(WorkbenchTest, TheHistoryListsEveryEditAndSelectingAnEntryGoesBackThere) 
     drag(chart, window->parameterGraphs()->controlPointPosition(Profile::FoldAngle, 1).toPoint(),
          QPoint(0, -20));
     document.setCurrentFrame(90);
-    window->action("AddKeyFrameAction")->trigger();
+    window->actions().addKeyFrame->trigger();
     drag(window->viewport(), window->viewport()->rect().center(), QPoint(15, 5), 5, Qt::LeftButton,
          Qt::ControlModifier);
-    window->action("OptimisePoseAction")->trigger();
+    window->actions().optimisePose->trigger();
     const Project edited = document.project();
     QUndoView* history = window->undoView();
     ASSERT_EQ(history->model()->rowCount(), 5);  // "<opened>" and four edits
@@ -845,12 +852,12 @@ TEST_F(WorkbenchTest, OneSegmentModeHidesTheOtherSegments) {
     document.setCurrentFrame(60);
     QTest::qWait(20);
     const int all = paper();
-    window->action("OthersHiddenAction")->trigger();
+    window->actions().othersHidden->trigger();
     QTest::qWait(20);
     const int one = paper();
     EXPECT_LT(one, all / 2);
     EXPECT_GT(one, all / 12);
-    window->action("OthersSolidAction")->trigger();
+    window->actions().othersSolid->trigger();
     QTest::qWait(20);
     EXPECT_EQ(paper(), all);
 }

@@ -5,43 +5,32 @@
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
-#include <QCheckBox>
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDesktopServices>
 #include <QDialog>
-#include <QDialogButtonBox>
 #include <QDir>
 #include <QDockWidget>
-#include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QFormLayout>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
-#include <QProgressDialog>
-#include <QPushButton>
 #include <QSettings>
 #include <QSignalBlocker>
-#include <QSpinBox>
 #include <QStatusBar>
 #include <QStyle>
 #include <QToolBar>
 #include <QUndoView>
 #include <QUrl>
 #include <memory>
-#include <numbers>
 #include <string_view>
 
-#include "rotafold/crease_pattern_print.h"
 #include "rotafold/error.h"
-#include "rotafold/evaluation.h"
 #include "rotafold/model/document.h"
-#include "rotafold/model/page_painter.h"
-#include "rotafold/motion.h"
 #include "rotafold/project_file.h"
+#include "rotafold/motion.h"
 #include "rotafold/render/animation_export.h"
 #include "rotafold/ui/background_task.h"
 #include "rotafold/ui/control_panel.h"
@@ -49,9 +38,11 @@
 #include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/metrics_chart.h"
 #include "rotafold/ui/parameter_graphs.h"
+#include "rotafold/ui/preferences_dialog.h"
 #include "rotafold/ui/timeline.h"
 #include "rotafold/ui/search_options_dialogs.h"
 #include "rotafold/ui/viewport_3d.h"
+#include "rotafold/ui/workbench_actions.h"
 #include "rotafold/ui/workbench_tasks.h"
 
 // The bundled resources live in this static library: without registering them the linker may
@@ -246,241 +237,112 @@ QList<QDockWidget*> MainWindow::docks() const {
     return m_docks;
 }
 
-QAction* MainWindow::action(const QString& objectName) const {
-    return findChild<QAction*>(objectName);
-}
-
+// Every action of the menus (workbench_actions.cpp) connected to what it does, and the toolbar.
 void MainWindow::createActions() {
-    auto make = [this](QMenu* menu, const QString& text, const char* name,
-                       const QKeySequence& shortcut, const QString& tip, auto slot) {
-        QAction* a = menu->addAction(text);
-        a->setObjectName(name);
-        a->setShortcut(shortcut);
-        a->setStatusTip(tip);
-        a->setToolTip(tip);
-        connect(a, &QAction::triggered, this, slot);
-        return a;
+    WorkbenchActions& a = m_actions;
+    a.createFileEditAndMotionMenus(*this, *m_document->undoStack());
+    auto on = [this](QAction* action, auto slot) {
+        connect(action, &QAction::triggered, this, slot);
     };
 
     // File
-    QMenu* file = menuBar()->addMenu(tr("&File"));
-    make(file, tr("&New from Example"), "NewFromExampleAction", QKeySequence::New,
-         tr("Start from the bundled origami sphere (6 segments)"), [this] {
-             if (maybeSave()) {
-                 newFromExample();
-             }
-         });
-    QMenu* examples = file->addMenu(tr("New from Other E&xample"));
-    examples->setObjectName("ExamplesMenu");
-    const std::pair<const char*, QString> bundled[] = {
-        {"origami-sphere-6.rfold", tr("Origami Sphere (6 segments)")},
-        {"lamp-shade-5.rfold", tr("Lamp Shade (5 segments, curved boundary creases)")},
-        {"bowl-8.rfold", tr("Bowl (8 segments, arc rim)")},
-    };
-    for (const auto& [fileName, title] : bundled) {
-        QAction* example = examples->addAction(title);
-        example->setObjectName(QString("Example:") + fileName);
-        connect(example, &QAction::triggered, this, [this, name = QString(fileName)] {
+    on(a.newFromExample, [this] {
+        if (maybeSave()) {
+            newFromExample();
+        }
+    });
+    for (QAction* example : a.examples) {
+        on(example, [this, name = example->data().toString()] {
             if (maybeSave()) {
                 newFromExample(name);
             }
         });
     }
-    QAction* open = make(file, tr("&Open…"), "OpenAction", QKeySequence::Open,
-                         tr("Open a Rotafold project"), [this] {
-                             if (!maybeSave()) {
-                                 return;
-                             }
-                             const QString path = QFileDialog::getOpenFileName(
-                                 this, tr("Open Rotafold project"), QString(),
-                                 tr("Rotafold projects and FOLD exports (*.rfold *.fold);;"
-                                    "Rotafold projects (*.rfold);;"
-                                    "FOLD files exported by Rotafold (*.fold);;All files (*)"));
-                             if (!path.isEmpty()) {
-                                 openFile(path);
-                             }
-                         });
-    m_recentMenu = file->addMenu(tr("Open &Recent"));
-    m_recentMenu->setObjectName("RecentMenu");
+    on(a.open, [this] {
+        if (!maybeSave()) {
+            return;
+        }
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Open Rotafold project"), QString(),
+            tr("Rotafold projects and FOLD exports (*.rfold *.fold);;"
+               "Rotafold projects (*.rfold);;"
+               "FOLD files exported by Rotafold (*.fold);;All files (*)"));
+        if (!path.isEmpty()) {
+            openFile(path);
+        }
+    });
     refreshRecentFiles();
-    QAction* save = make(file, tr("&Save"), "SaveAction", QKeySequence::Save,
-                         tr("Save the project"), [this] { saveProject(false); });
-    make(file, tr("Save &As…"), "SaveAsAction", QKeySequence::SaveAs,
-         tr("Save the project under a new name"), [this] { saveProject(true); });
-    file->addSeparator();
-    make(file, tr("&Export…"), "ExportAction", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E),
-         tr("Export FOLD, meshes, the printable crease pattern, an animation, tables or the "
-            "metrics chart"),
-         [this] { exportProject(); });
-    file->addSeparator();
-    QAction* quit = make(file, tr("&Quit"), "QuitAction", QKeySequence::Quit, tr("Quit Rotafold"),
-                         [] { QApplication::closeAllWindows(); });
-    quit->setMenuRole(QAction::QuitRole);
+    on(a.save, [this] { saveProject(false); });
+    on(a.saveAs, [this] { saveProject(true); });
+    on(a.exportFiles, [this] { exportProject(); });
+    on(a.quit, [] { QApplication::closeAllWindows(); });
 
-    // Edit: Undo/Redo carry the command's text ("Undo Change fold angle at point 3 of …").
-    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-    QAction* undo = m_document->undoStack()->createUndoAction(this, tr("&Undo"));
-    undo->setObjectName("UndoAction");
-    undo->setShortcut(QKeySequence::Undo);
-    QAction* redo = m_document->undoStack()->createRedoAction(this, tr("&Redo"));
-    redo->setObjectName("RedoAction");
-    redo->setShortcut(QKeySequence::Redo);
-    edit->addAction(undo);
-    edit->addAction(redo);
-    edit->addSeparator();
-    QAction* preferences =
-        make(edit, tr("&Preferences…"), "PreferencesAction", QKeySequence::Preferences,
-             tr("Autosave, playback and editing preferences"), [this] { showPreferences(); });
-    if (preferences->shortcut().isEmpty()) {
-        preferences->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Comma));
-    }
-    preferences->setMenuRole(QAction::PreferencesRole);
+    // Edit
+    on(a.preferences, [this] { showPreferences(); });
 
-    // Motion (before the docks' control panel, which shows some of these as buttons).
-    QMenu* motion = menuBar()->addMenu(tr("&Motion"));
-    QAction* addKey = make(
-        motion, tr("&Add Key Frame"), "AddKeyFrameAction", QKeySequence(Qt::CTRL | Qt::Key_K),
-        tr("Make the current frame a key frame (its shape and pose as shown)"), [this] {
-            try {
-                m_document->addFrameAsKeyFrame(m_document->currentFrame());
-            } catch (const Error& error) {
-                showError(tr("Cannot add a key frame here."), QString::fromStdString(error.what()));
-            }
-        });
-    make(motion, tr("&Remove Key Frame"), "RemoveKeyFrameAction",
-         QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_K),
-         tr("Remove the current key frame; its frames are interpolated again"), [this] {
-             try {
-                 m_document->removeKeyFrame(m_document->currentKeyFrame());
-             } catch (const Error& error) {
-                 showError(tr("Cannot remove this key frame."),
-                           QString::fromStdString(error.what()));
-             }
-         });
-    motion->addSeparator();
-    QAction* optimise =
-        make(motion, tr("&Optimise Pose"), "OptimisePoseAction", QKeySequence(Qt::CTRL | Qt::Key_J),
-             tr("Move the segment so that it meets its neighbours (this frame)"),
-             [this] { optimisePoseOfCurrentFrame(); });
-    QAction* optimiseShape = make(
-        motion, tr("Optimise &Shape of This Frame…"), "OptimiseShapeAction",
-        QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_J),
-        tr("Adjust the fold angle and torsion (and the pose) so that the segments meet, within "
-           "bounds, keeping the rulings valid and the frame's mean fold"),
-        [this] {
-            ShapeOptimizerOptions options = rememberedShapeOptions();
-            if (askShapeOptions(this, options) && !optimiseShapeOfCurrentFrame(options)) {
-                showError(tr("The shape optimisation cannot start now."),
-                          tr("Another long task is running; wait for it or cancel it."));
-            }
-        });
-    QAction* generate =
-        make(motion, tr("&Generate Motion…"), "GenerateMotionAction",
-             QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_G),
-             tr("Propose the whole motion from the flat and the final key frame: key frames with "
-                "optimised shapes where frames miss the gap tolerances, break rulings or collide"),
-             [this] {
-                 MotionGenerationOptions options = rememberedGenerationOptions();
-                 if (askGenerationOptions(this, m_document->project().motion.paperThickness,
-                                          options) &&
-                     !generateMotion(options)) {
-                     showError(tr("The motion generation cannot start now."),
-                               tr("It needs two key frames, and no other long task running."));
-                 }
-             });
-    QAction* optimiseAll =
-        make(motion, tr("Optimise Pose in A&ll Frames"), "OptimiseAllPosesAction",
-             QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_J),
-             tr("Optimise every key frame's pose and re-optimise every interpolated frame's"),
-             [this] { optimisePoseInAllFrames(); });
-    QAction* high = make(motion, tr("Evaluate at &High Sampling"), "HighSamplingAction",
-                         QKeySequence(Qt::CTRL | Qt::Key_R),
-                         tr("Measure every frame at the export sampling (metrics chart)"),
-                         [this] { evaluateAtHighSampling(); });
-    m_poseModeAction =
-        make(motion, tr("&Drag Moves Segment"), "PoseModeAction", QKeySequence(Qt::Key_M),
-             tr("Mouse drags in the 3D view move the segment instead of the camera "
-                "(or hold Ctrl): left rotates, right translates, Shift for the "
-                "third axis"),
-             [] {});
-    m_poseModeAction->setCheckable(true);
-    connect(m_poseModeAction, &QAction::toggled, m_viewport, &Viewport3D::setPoseDragMode);
-    motion->addSeparator();
-    QAction* play = make(motion, tr("&Play/Pause"), "PlayPauseAction", QKeySequence(Qt::Key_Space),
-                         tr("Play the motion"), [this] { m_timeline->togglePlay(); });
-    connect(m_timeline, &Timeline::playingChanged, play,
-            [play](bool playing) { play->setText(playing ? tr("&Pause") : tr("&Play")); });
-    play->setText(tr("&Play"));
-    make(motion, tr("&Next Frame"), "NextFrameAction", QKeySequence(Qt::Key_Right),
-         tr("Step one frame forward"), [this] { m_timeline->stepFrames(1); });
-    make(motion, tr("P&revious Frame"), "PreviousFrameAction", QKeySequence(Qt::Key_Left),
-         tr("Step one frame back"), [this] { m_timeline->stepFrames(-1); });
-    make(motion, tr("Next &Key Frame"), "NextKeyFrameAction", QKeySequence(Qt::Key_PageDown),
-         tr("Jump to the next key frame"), [this] { m_timeline->jumpToKeyFrame(1); });
-    make(motion, tr("Previous K&ey Frame"), "PreviousKeyFrameAction", QKeySequence(Qt::Key_PageUp),
-         tr("Jump to the previous key frame"), [this] { m_timeline->jumpToKeyFrame(-1); });
-    make(motion, tr("&First Frame"), "FirstFrameAction", QKeySequence(Qt::Key_Home),
-         tr("Jump to the first frame"), [this] { m_timeline->jumpToEnd(-1); });
-    make(motion, tr("&Last Frame"), "LastFrameAction", QKeySequence(Qt::Key_End),
-         tr("Jump to the last frame"), [this] { m_timeline->jumpToEnd(1); });
+    // Motion
+    on(a.addKeyFrame, [this] {
+        try {
+            m_document->addFrameAsKeyFrame(m_document->currentFrame());
+        } catch (const Error& error) {
+            showError(tr("Cannot add a key frame here."), QString::fromStdString(error.what()));
+        }
+    });
+    on(a.removeKeyFrame, [this] {
+        try {
+            m_document->removeKeyFrame(m_document->currentKeyFrame());
+        } catch (const Error& error) {
+            showError(tr("Cannot remove this key frame."), QString::fromStdString(error.what()));
+        }
+    });
+    on(a.optimisePose, [this] { optimisePoseOfCurrentFrame(); });
+    on(a.optimiseShape, [this] {
+        ShapeOptimizerOptions options = rememberedShapeOptions();
+        if (askShapeOptions(this, options) && !optimiseShapeOfCurrentFrame(options)) {
+            showError(tr("The shape optimisation cannot start now."),
+                      tr("Another long task is running; wait for it or cancel it."));
+        }
+    });
+    on(a.generateMotion, [this] {
+        MotionGenerationOptions options = rememberedGenerationOptions();
+        if (askGenerationOptions(this, m_document->project().motion.paperThickness, options) &&
+            !generateMotion(options)) {
+            showError(tr("The motion generation cannot start now."),
+                      tr("It needs two key frames, and no other long task running."));
+        }
+    });
+    on(a.optimiseAllPoses, [this] { optimisePoseInAllFrames(); });
+    on(a.highSampling, [this] { evaluateAtHighSampling(); });
+    connect(a.poseMode, &QAction::toggled, m_viewport, &Viewport3D::setPoseDragMode);
+    on(a.playPause, [this] { m_timeline->togglePlay(); });
+    connect(m_timeline, &Timeline::playingChanged, a.playPause, [play = a.playPause](bool playing) {
+        play->setText(playing ? tr("&Pause") : tr("&Play"));
+    });
+    on(a.nextFrame, [this] { m_timeline->stepFrames(1); });
+    on(a.previousFrame, [this] { m_timeline->stepFrames(-1); });
+    on(a.nextKeyFrame, [this] { m_timeline->jumpToKeyFrame(1); });
+    on(a.previousKeyFrame, [this] { m_timeline->jumpToKeyFrame(-1); });
+    on(a.firstFrame, [this] { m_timeline->jumpToEnd(-1); });
+    on(a.lastFrame, [this] { m_timeline->jumpToEnd(1); });
 
-    // The control panel needs the Motion actions.
-    m_controlPanel = new ControlPanel(
-        m_document, {optimise, optimiseShape, generate, optimiseAll, high, addKey});
+    // The control panel shows the Motion actions as buttons: its dock comes before the View menu.
+    m_controlPanel =
+        new ControlPanel(m_document, {a.optimisePose, a.optimiseShape, a.generateMotion,
+                                      a.optimiseAllPoses, a.highSampling, a.addKeyFrame});
     m_controlPanel->setConfirmNewKeyFrame([this](int frame) { return confirmNewKeyFrame(frame); });
     connect(m_controlPanel, &ControlPanel::statusMessage, this, &MainWindow::showStatusMessage);
     addPane(m_controlPanel, tr("Control panel"), "ControlPanelDock");
 
-    // View
-    QMenu* view = menuBar()->addMenu(tr("&View"));
-    int number = 1;
-    for (QDockWidget* dock : m_docks) {
-        QAction* toggle = dock->toggleViewAction();
-        toggle->setObjectName(dock->objectName() + "Toggle");
-        toggle->setShortcut(QKeySequence(Qt::CTRL | static_cast<Qt::Key>(Qt::Key_0 + number++)));
-        view->addAction(toggle);
+    // View and Help
+    a.createViewAndHelpMenus(*this, m_docks);
+    on(a.resetLayout, [this] { resetLayout(); });
+    on(a.resetCamera, [this] { m_viewport->resetCamera(); });
+    for (QAction* display : {a.gapColours, a.rulingsOnAll}) {
+        connect(display, &QAction::toggled, this, [this] { showCurrentFrame(); });
     }
-    make(view, tr("Reset &Layout"), "ResetLayoutAction", QKeySequence(),
-         tr("Put every pane back where it started"), [this] { resetLayout(); });
-    view->addSeparator();
-    make(view, tr("&Reset Camera"), "ResetCameraAction", QKeySequence(Qt::CTRL | Qt::Key_0),
-         tr("Look at the whole model from the default direction"),
-         [this] { m_viewport->resetCamera(); });
-    m_gapColoursAction =
-        make(view, tr("&Gap Colours"), "GapColoursAction", QKeySequence(Qt::CTRL | Qt::Key_G),
-             tr("Colour the boundary creases by the gap to the neighbouring segment (legend in mm) "
-                "instead of mountain/valley"),
-             [] {});
-    m_gapColoursAction->setCheckable(true);
-    m_gapColoursAction->setChecked(true);
-    connect(m_gapColoursAction, &QAction::toggled, this, [this] { showCurrentFrame(); });
-    m_rulingsOnAllAction = make(view, tr("Rulings on &All Segments"), "RulingsOnAllAction",
-                                QKeySequence(), tr("Draw every segment's rulings"), [] {});
-    m_rulingsOnAllAction->setCheckable(true);
-    connect(m_rulingsOnAllAction, &QAction::toggled, this, [this] { showCurrentFrame(); });
-    QMenu* others = view->addMenu(tr("&Other Segments"));
-    m_othersGroup = new QActionGroup(this);
-    const std::pair<const char*, QString> modes[] = {
-        {"OthersSolidAction", tr("&Solid")},
-        {"OthersWireframeAction", tr("&Wireframe")},
-        {"OthersHiddenAction", tr("&Hidden (one segment)")}};
-    for (const auto& [name, text] : modes) {
-        QAction* a = others->addAction(text);
-        a->setObjectName(name);
-        a->setCheckable(true);
-        m_othersGroup->addAction(a);
-    }
-    m_othersGroup->actions().first()->setChecked(true);
-    m_othersGroup->actions().last()->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_U));
-    m_othersGroup->actions().last()->setStatusTip(
-        tr("Show only the highlighted segment (the paper's ONE mode)"));
-    connect(m_othersGroup, &QActionGroup::triggered, this, [this] { showCurrentFrame(); });
-
-    // Help
-    QMenu* help = menuBar()->addMenu(tr("&Help"));
-    make(help, tr("&User Guide"), "UserGuideAction", QKeySequence::HelpContents,
-         tr("Open the user guide"), [this] { openUserGuide(); });
-    make(help, tr("&About Rotafold"), "AboutAction", QKeySequence(), tr("About Rotafold"), [this] {
+    connect(a.otherSegments, &QActionGroup::triggered, this, [this] { showCurrentFrame(); });
+    on(a.userGuide, [this] { openUserGuide(); });
+    on(a.about, [this] {
         QMessageBox::about(this, tr("About Rotafold"),
                            tr("<b>Rotafold</b> %1<br>Folding motion of rotationally symmetric "
                               "curved-crease origami.<br>After Watanabe &amp; Mitani, "
@@ -491,10 +353,9 @@ void MainWindow::createActions() {
 
     QToolBar* toolbar = addToolBar(tr("Main"));
     toolbar->setObjectName("KeyFrameToolBar");
-    toolbar->addAction(open);
-    toolbar->addAction(save);
-    toolbar->addAction(undo);
-    toolbar->addAction(redo);
+    for (QAction* action : {a.open, a.save, a.undo, a.redo}) {
+        toolbar->addAction(action);
+    }
     toolbar->addSeparator();
     toolbar->addWidget(new QLabel(tr(" Key frame: ")));
     m_keyFrameSelector = new QComboBox;
@@ -509,10 +370,9 @@ void MainWindow::createActions() {
         }
     });
     toolbar->addSeparator();
-    toolbar->addAction(play);
-    toolbar->addAction(m_poseModeAction);
-    toolbar->addAction(optimise);
-    toolbar->addAction(addKey);
+    for (QAction* action : {a.playPause, a.poseMode, a.optimisePose, a.addKeyFrame}) {
+        toolbar->addAction(action);
+    }
 }
 
 void MainWindow::showStatusMessage(const QString& message) {
@@ -594,44 +454,22 @@ void MainWindow::exportProject() {
 
 DisplayOptions MainWindow::displayOptions() const {
     DisplayOptions display;
-    display.rulingsOnAll = m_rulingsOnAllAction->isChecked();
+    display.rulingsOnAll = m_actions.rulingsOnAll->isChecked();
     const int mode =
-        static_cast<int>(m_othersGroup->actions().indexOf(m_othersGroup->checkedAction()));
+        static_cast<int>(m_actions.otherSegments->actions().indexOf(m_actions.otherSegments->checkedAction()));
     display.others = static_cast<DisplayOptions::OtherSegments>(std::max(0, mode));
     return display;
 }
 
 void MainWindow::showPreferences() {
-    QSettings settings;
-    QDialog dialog(this);
-    dialog.setWindowTitle(tr("Preferences"));
-    auto* autosave = new QSpinBox;
-    autosave->setRange(0, 3600);
-    autosave->setSuffix(tr(" s"));
-    autosave->setSpecialValueText(tr("off"));
-    autosave->setValue(settings.value("autosave/intervalSeconds", 60).toInt());
-    auto* rate = new QSpinBox;
-    rate->setRange(1, 120);
-    rate->setSuffix(tr(" fps"));
-    rate->setValue(m_timeline->frameRate());
-    auto* ask = new QCheckBox(tr("Ask before an edit makes an interpolated frame a key frame"));
-    ask->setChecked(settings.value("editing/askBeforeNewKeyFrame", false).toBool());
-    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
-    connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
-    connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
-    auto* form = new QFormLayout(&dialog);
-    form->addRow(tr("Autosave every"), autosave);
-    form->addRow(tr("Playback frame rate"), rate);
-    form->addRow(ask);
-    form->addRow(buttons);
-    if (dialog.exec() != QDialog::Accepted) {
+    Preferences preferences = Preferences::remembered();
+    preferences.framesPerSecond = m_timeline->frameRate();
+    if (!askPreferences(this, preferences)) {
         return;
     }
-    settings.setValue("autosave/intervalSeconds", autosave->value());
-    settings.setValue("playback/framesPerSecond", rate->value());
-    settings.setValue("editing/askBeforeNewKeyFrame", ask->isChecked());
-    m_document->setAutosaveInterval(autosave->value());
-    m_timeline->setFrameRate(rate->value());
+    preferences.remember();
+    m_document->setAutosaveInterval(preferences.autosaveSeconds);
+    m_timeline->setFrameRate(preferences.framesPerSecond);
 }
 
 void MainWindow::openUserGuide() {
@@ -670,11 +508,11 @@ void MainWindow::addRecentFile(const QString& path) {
 }
 
 void MainWindow::refreshRecentFiles() {
-    m_recentMenu->clear();
+    m_actions.recentMenu->clear();
     const QStringList files = QSettings().value("recentFiles").toStringList();
     int number = 1;
     for (const QString& path : files) {
-        QAction* a = m_recentMenu->addAction(
+        QAction* a = m_actions.recentMenu->addAction(
             tr("&%1 %2").arg(number++).arg(QFileInfo(path).fileName()), this, [this, path] {
                 if (maybeSave()) {
                     openFile(path);
@@ -683,10 +521,10 @@ void MainWindow::refreshRecentFiles() {
         a->setStatusTip(path);
     }
     if (files.isEmpty()) {
-        m_recentMenu->addAction(tr("(none)"))->setEnabled(false);
+        m_actions.recentMenu->addAction(tr("(none)"))->setEnabled(false);
     } else {
-        m_recentMenu->addSeparator();
-        m_recentMenu->addAction(tr("&Clear"), this, [this] {
+        m_actions.recentMenu->addSeparator();
+        m_actions.recentMenu->addAction(tr("&Clear"), this, [this] {
             QSettings().remove("recentFiles");
             refreshRecentFiles();
         });
@@ -741,8 +579,8 @@ void MainWindow::refreshKeyFrames() {
 
 void MainWindow::updateActions() {
     const bool key = m_document->currentKeyFrame() >= 0;
-    action("AddKeyFrameAction")->setEnabled(!key);
-    action("RemoveKeyFrameAction")->setEnabled(key && m_document->keyFrameCount() > 1);
+    m_actions.addKeyFrame->setEnabled(!key);
+    m_actions.removeKeyFrame->setEnabled(key && m_document->keyFrameCount() > 1);
 }
 
 void MainWindow::showCurrentFrame() {
@@ -756,7 +594,7 @@ void MainWindow::showCurrentFrame() {
         keyIndex >= 0 ? QString::fromStdString(m_document->project().keyFrames[keyIndex].name)
                       : tr("frame %1").arg(m_document->currentFrame());
     const FrameDiagnostics diagnostics =
-        render::frameDiagnostics(result, m_gapColoursAction->isChecked());
+        render::frameDiagnostics(result, m_actions.gapColours->isChecked());
     m_viewport->showSegments(m_document->editBuilder().pattern(), frame.shape, result.pose,
                              diagnostics, displayOptions());
     const SegmentMetrics& m = frame.metrics;

@@ -16,6 +16,7 @@
 #include "rotafold/shape_optimizer.h"
 #include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/viewport_3d.h"
+#include "rotafold/ui/workbench_actions.h"
 
 class QAction;
 class QActionGroup;
@@ -57,9 +58,9 @@ public:
     QUndoView* undoView() const { return m_undoView; }
     BackgroundTask* backgroundTask() const { return m_task; }
     QComboBox* keyFrameSelector() const { return m_keyFrameSelector; }
-    QAction* gapColoursAction() const { return m_gapColoursAction; }
-    // Any action by its objectName ("OptimisePoseAction", …), or nullptr.
-    QAction* action(const QString& objectName) const;
+    // Every action of the menus, by name.
+    const WorkbenchActions& actions() const { return m_actions; }
+    QAction* gapColoursAction() const { return m_actions.gapColours; }
     // Every dock, in View-menu order.
     QList<QDockWidget*> docks() const;
 
@@ -136,11 +137,7 @@ private:
     WorkbenchTasks* m_tasks = nullptr;
     QComboBox* m_keyFrameSelector = nullptr;
     QLabel* m_metrics = nullptr;
-    QAction* m_gapColoursAction = nullptr;
-    QAction* m_rulingsOnAllAction = nullptr;
-    QAction* m_poseModeAction = nullptr;
-    QActionGroup* m_othersGroup = nullptr;
-    QMenu* m_recentMenu = nullptr;
+    WorkbenchActions m_actions;
     int m_poseDragKey = -1;  // the key frame a running pose drag edits, −1 when refused
     std::optional<model::Document::Gesture> m_poseGesture;
 };
