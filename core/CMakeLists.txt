@@ -35,6 +35,7 @@ add_library(rotafold_core STATIC
     src/segment_pose.cpp
     src/seam_closure.cpp
     src/shape_optimizer.cpp
+    src/shape_search_problem.h
 )
 add_library(rotafold::core ALIAS rotafold_core)
 set_target_properties(rotafold_core PROPERTIES AUTOMOC OFF AUTORCC OFF)
