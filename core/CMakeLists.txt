@@ -13,6 +13,7 @@ add_library(rotafold_core STATIC
     src/gap.cpp
     src/export_frames.cpp
     src/export_job.cpp
+    src/file_extension.cpp
     src/fold_format.cpp
     src/mesh_export.cpp
     src/crease_pattern_print.cpp

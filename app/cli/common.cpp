@@ -2,21 +2,18 @@
 
 #include <QGuiApplication>
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <iostream>
 
 #include "rotafold/error.h"
+#include "rotafold/file_extension.h"
 #include "rotafold/fold_format.h"
 #include "rotafold/project_file.h"
 
 namespace rotafold::cli {
 
 bool isFoldFile(const std::string& path) {
-    std::string extension = std::filesystem::path(path).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return extension == ".fold";
+    return lowerCaseExtension(path) == ".fold";
 }
 
 Project loadProject(const std::string& path) {

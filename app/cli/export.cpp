@@ -2,7 +2,6 @@
 // by the same runExport as File ▸ Export….
 #include <QGuiApplication>
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <ostream>
 
@@ -10,6 +9,7 @@
 #include "rotafold/crease_pattern_print.h"
 #include "rotafold/error.h"
 #include "rotafold/export_job.h"
+#include "rotafold/file_extension.h"
 #include "rotafold/model/page_painter.h"
 #ifdef ROTAFOLD_HAVE_RENDER
 #include "rotafold/render/animation_export.h"
@@ -24,9 +24,7 @@ std::string exportFormat(const Arguments& arguments) {
     if (arguments.text(Option::Format)) {
         return *arguments.text(Option::Format);
     }
-    std::string extension = std::filesystem::path(*arguments.text(Option::Output)).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string extension = lowerCaseExtension(*arguments.text(Option::Output));
     for (const char* known : {".fold", ".obj", ".ply", ".stl", ".gltf", ".glb", ".svg", ".pdf"}) {
         if (extension == known) {
             return extension.substr(1);
@@ -83,9 +81,7 @@ ExportKind exportKind(const std::string& format) {
 
 // An explicit --format must agree with OUT's extension: the job's format is the extension's.
 void checkExtension(const std::string& format, const std::filesystem::path& target) {
-    std::string extension = target.extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string extension = lowerCaseExtension(target);
     const std::string wanted = format == "chart-svg"   ? ".svg"
                                : format == "chart-png" ? ".png"
                                : format.ends_with("-csv") ? ".csv"

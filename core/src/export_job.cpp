@@ -1,13 +1,13 @@
 #include "rotafold/export_job.h"
 
 #include <algorithm>
-#include <cctype>
 
 #include "rotafold/atomic_file.h"
 #include "rotafold/crease_pattern.h"
 #include "rotafold/data_export.h"
 #include "rotafold/error.h"
 #include "rotafold/export_frames.h"
+#include "rotafold/file_extension.h"
 #include "rotafold/fold_format.h"
 #include "rotafold/mesh_export.h"
 #include "rotafold/metrics_chart_page.h"
@@ -18,10 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Without its dot, as exportExtensions() lists them.
 std::string lowerExtension(const fs::path& path) {
-    std::string extension = path.extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string extension = lowerCaseExtension(path);
     return extension.empty() ? extension : extension.substr(1);
 }
 

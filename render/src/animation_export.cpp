@@ -9,7 +9,6 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstring>
 
@@ -23,6 +22,7 @@ extern "C" {
 
 #include "rotafold/atomic_file.h"
 #include "rotafold/error.h"
+#include "rotafold/file_extension.h"
 #include "rotafold/mesh_export.h"
 
 namespace rotafold::render {
@@ -30,9 +30,7 @@ namespace rotafold::render {
 namespace fs = std::filesystem;
 
 AnimationFormat animationFormatFor(const fs::path& path) {
-    std::string extension = path.extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string extension = lowerCaseExtension(path);
     if (extension == ".png") {
         return AnimationFormat::PngSequence;
     }

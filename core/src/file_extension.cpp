@@ -1,0 +1,15 @@
+#include "rotafold/file_extension.h"
+
+#include <algorithm>
+#include <cctype>
+
+namespace rotafold {
+
+std::string lowerCaseExtension(const std::filesystem::path& path) {
+    std::string extension = path.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return extension;
+}
+
+}  // namespace rotafold
