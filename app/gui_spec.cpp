@@ -35,8 +35,10 @@ constexpr SectionSpec kSections[] = {
      "Rotafold needs a display (X11 or Wayland) with OpenGL 3.2; without one it says so and "
      "exits. For pictures without a screen run it under xvfb-run -a.",
      false},
-    {"Exit status", "0 success, 1 the file could not be opened or there is no display, 2 a bad "
-                    "option value.", false},
+    {"Exit status",
+     "0 success, 1 the file could not be opened or there is no display, 2 a bad "
+     "option value.",
+     false},
 };
 
 }  // namespace

@@ -54,21 +54,21 @@ bool isChoice(std::string_view argument, const std::string& value) {
 void checkValue(const app::OptionSpec& option, const std::string& value) {
     const std::string name(option.name);
     switch (option.kind) {
-    case app::ValueKind::Length:
-        parseLength(value, name);
-        break;
-    case app::ValueKind::PositiveInt:
-        parsePositiveInt(value, name);
-        break;
-    case app::ValueKind::Choice:
-        if (!isChoice(option.argument, value)) {
-            throw UsageError(name + " takes " + choices(option.argument) + " (got '" + value +
-                             "')");
-        }
-        break;
-    case app::ValueKind::Flag:
-    case app::ValueKind::Text:
-        break;
+        case app::ValueKind::Length:
+            parseLength(value, name);
+            break;
+        case app::ValueKind::PositiveInt:
+            parsePositiveInt(value, name);
+            break;
+        case app::ValueKind::Choice:
+            if (!isChoice(option.argument, value)) {
+                throw UsageError(name + " takes " + choices(option.argument) + " (got '" + value +
+                                 "')");
+            }
+            break;
+        case app::ValueKind::Flag:
+        case app::ValueKind::Text:
+            break;
     }
 }
 
@@ -145,7 +145,8 @@ Arguments Arguments::parse(const std::vector<std::string>& arguments) {
             throw UsageError(std::string(spec(option).name) + " does not apply to " + commandName);
         }
     }
-    if (parsed.has(Option::Frame) && (parsed.has(Option::Frames) || parsed.has(Option::AllFrames))) {
+    if (parsed.has(Option::Frame) &&
+        (parsed.has(Option::Frames) || parsed.has(Option::AllFrames))) {
         throw UsageError(
             "--frame selects one frame; it cannot be combined with --frames or --all-frames");
     }

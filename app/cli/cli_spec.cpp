@@ -90,8 +90,7 @@ constexpr std::array<app::OptionSpec, static_cast<std::size_t>(Option::Count)> k
      "the project's paper thickness)"},
     {"--apex-on-axis", "", "", ValueKind::Flag, on(Command::OptimizePose),
      "hold the sheet's centre on the symmetry axis"},
-    {"--material-gap", "", "", ValueKind::Flag,
-     on(Command::OptimizePose, Command::OptimizeMotion),
+    {"--material-gap", "", "", ValueKind::Flag, on(Command::OptimizePose, Command::OptimizeMotion),
      "judge the material gap (the same point of paper seen from both segments) instead of the "
      "paper's point-to-crease gap"},
     {"--tolerance", "", "MM", ValueKind::Length, on(Command::OptimizeMotion),

@@ -118,8 +118,8 @@ int evaluate(const Arguments& arguments, std::ostream& out) {
             << " frames, " << interpolationName(project.motion.interpolation) << ", pose "
             << (project.motion.optimisePoseEveryFrame ? "re-optimised" : "interpolated")
             << ", contact below "
-            << arguments.length(Option::ContactTolerance).value_or(project.motion.paperThickness) << " mm ("
-            << std::fixed << std::setprecision(3) << report.seconds << " s)\n"
+            << arguments.length(Option::ContactTolerance).value_or(project.motion.paperThickness)
+            << " mm (" << std::fixed << std::setprecision(3) << report.seconds << " s)\n"
             << std::defaultfloat << std::setprecision(6);
         out << std::left << std::setw(6) << "frame" << std::setw(keyNameWidth(project))
             << "key frame" << std::right << std::setw(13) << "flatness mm" << std::setw(14)
@@ -132,7 +132,8 @@ int evaluate(const Arguments& arguments, std::ostream& out) {
         const FrameResult& result = evaluator.frames()[f];
         const FrameEvaluation& e = result.evaluation;
         if (arguments.flag(Option::Json)) {
-            results.push_back(frameJson(result, project, f, sampling, arguments.flag(Option::Detail)));
+            results.push_back(
+                frameJson(result, project, f, sampling, arguments.flag(Option::Detail)));
             continue;
         }
         const int key = result.state.keyIndex;

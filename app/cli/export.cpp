@@ -82,12 +82,12 @@ ExportKind exportKind(const std::string& format) {
 // An explicit --format must agree with OUT's extension: the job's format is the extension's.
 void checkExtension(const std::string& format, const std::filesystem::path& target) {
     const std::string extension = lowerCaseExtension(target);
-    const std::string wanted = format == "chart-svg"   ? ".svg"
-                               : format == "chart-png" ? ".png"
+    const std::string wanted = format == "chart-svg"      ? ".svg"
+                               : format == "chart-png"    ? ".png"
                                : format.ends_with("-csv") ? ".csv"
                                                           : "." + format;
-    const bool video = extension == ".mp4" || extension == ".mkv" || extension == ".webm" ||
-                       extension == ".ogv";
+    const bool video =
+        extension == ".mp4" || extension == ".mkv" || extension == ".webm" || extension == ".ogv";
     if (format == "video" ? !video : extension != wanted) {
         throw UsageError("--format " + format + " writes " +
                          (format == "video" ? std::string(".mp4, .mkv, .webm or .ogv") : wanted) +
@@ -147,14 +147,13 @@ int exportAnimation(const Project& project, const ExportJob& job, std::ostream& 
     render::OffscreenRenderer renderer(job.animation.width, job.animation.height);
     const ExportResult evaluated = runExport(project, job, {});
     const auto paths = render::writeAnimation(renderer, project, evaluated.animationFrames,
-                                              evaluated.animationResults, job.path,
-                                              job.animation, {}, job.sampling.curveSegments);
+                                              evaluated.animationResults, job.path, job.animation,
+                                              {}, job.sampling.curveSegments);
     out << "wrote "
         << (paths.size() == 1 ? paths.front().string()
                               : paths.front().string() + " … " + paths.back().string())
-        << " (" << evaluated.animationFrames.size() << " frames, " << job.animation.width
-        << " x " << job.animation.height << " pixels, " << job.animation.framesPerSecond
-        << " fps)\n";
+        << " (" << evaluated.animationFrames.size() << " frames, " << job.animation.width << " x "
+        << job.animation.height << " pixels, " << job.animation.framesPerSecond << " fps)\n";
     return kOk;
 #else
     (void)project;

@@ -11,12 +11,17 @@ namespace rotafold::cli {
 int optimizeMotion(const Arguments& arguments, std::ostream& out) {
     const Project project = loadProject(arguments.file());
     MotionGenerationOptions generation;
-    generation.meanGapTolerance = arguments.length(Option::Tolerance).value_or(generation.meanGapTolerance);
-    generation.maxGapTolerance = arguments.length(Option::MaxTolerance).value_or(generation.maxGapTolerance);
-    generation.maxKeyFrames = arguments.count(Option::MaxKeyFrames).value_or(generation.maxKeyFrames);
-    generation.shape.maxEvaluations = arguments.count(Option::Evaluations).value_or(generation.shape.maxEvaluations);
+    generation.meanGapTolerance =
+        arguments.length(Option::Tolerance).value_or(generation.meanGapTolerance);
+    generation.maxGapTolerance =
+        arguments.length(Option::MaxTolerance).value_or(generation.maxGapTolerance);
+    generation.maxKeyFrames =
+        arguments.count(Option::MaxKeyFrames).value_or(generation.maxKeyFrames);
+    generation.shape.maxEvaluations =
+        arguments.count(Option::Evaluations).value_or(generation.shape.maxEvaluations);
     generation.contactTolerance = arguments.length(Option::ContactTolerance);
-    generation.gap = arguments.flag(Option::MaterialGap) ? GapDefinition::Material : GapDefinition::PointToPolyline;
+    generation.gap = arguments.flag(Option::MaterialGap) ? GapDefinition::Material
+                                                         : GapDefinition::PointToPolyline;
     generation.finalFoldMayMove = !arguments.flag(Option::KeepFinalFold);
     const std::string target = projectTarget(arguments);
     const MotionGeneration result = generateMotion(

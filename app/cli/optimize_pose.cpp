@@ -19,8 +19,9 @@ int optimizePose(const Arguments& arguments, std::ostream& out) {
     optimizerOptions.gapSamples = sampling.gapSamples;
     optimizerOptions.constraint =
         arguments.flag(Option::ApexOnAxis) ? PoseConstraint::ApexOnAxis : PoseConstraint::Free;
-    optimizerOptions.definition =
-        arguments.flag(Option::MaterialGap) ? GapDefinition::Material : GapDefinition::PointToPolyline;
+    optimizerOptions.definition = arguments.flag(Option::MaterialGap)
+                                      ? GapDefinition::Material
+                                      : GapDefinition::PointToPolyline;
     PoseOptimizer optimizer(optimizerOptions);
     out << "n = " << sampling.creaseSamples << " crease samples, K = " << sampling.gapSamples
         << (arguments.flag(Option::MaterialGap) ? " material" : "") << " gap samples"

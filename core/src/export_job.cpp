@@ -152,10 +152,9 @@ void validate(const ExportJob& job, const Project& project) {
         for (std::size_t k = 0; k < accepted.size(); ++k) {
             list += (k == 0 ? "." : k + 1 == accepted.size() ? " or ." : ", .") + accepted[k];
         }
-        throw InvalidInputError(
-            (extension.empty() ? std::string("a file without an extension")
-                               : "a ." + extension + " file") +
-            " cannot hold " + kindName(job.kind) + "; use " + list);
+        throw InvalidInputError((extension.empty() ? std::string("a file without an extension")
+                                                   : "a ." + extension + " file") +
+                                " cannot hold " + kindName(job.kind) + "; use " + list);
     }
     if (job.kind == ExportKind::CreasePattern) {
         job.page.validate();
@@ -163,7 +162,8 @@ void validate(const ExportJob& job, const Project& project) {
     if (job.kind == ExportKind::Animation) {
         const AnimationSettings& a = job.animation;
         if (a.width < 16 || a.height < 16 || a.width > 8192 || a.height > 8192) {
-            throw InvalidInputError("an animation's frames must be 16 to 8192 pixels wide and high");
+            throw InvalidInputError(
+                "an animation's frames must be 16 to 8192 pixels wide and high");
         }
         if (extension != "gif" && extension != "png" && (a.width % 2 != 0 || a.height % 2 != 0)) {
             throw InvalidInputError("a video needs an even width and height");
@@ -195,16 +195,15 @@ ExportResult runExport(const Project& project, const ExportJob& job, const PageW
     switch (job.kind) {
         case ExportKind::Fold: {
             const ExportOptions options = frameOptions(project, job, cancel, progress);
-            result.frameCount =
-                static_cast<int>(options.frames.empty() ? options.keyFrames.size()
-                                                        : options.frames.size());
+            result.frameCount = static_cast<int>(options.frames.empty() ? options.keyFrames.size()
+                                                                        : options.frames.size());
             writeTheFile(exportFold(project, options));
             break;
         }
         case ExportKind::Mesh: {
             const ExportOptions options = frameOptions(project, job, cancel, progress);
-            result.files = exportMeshFiles(project, options, meshFormatFromName(extension),
-                                           job.path);
+            result.files =
+                exportMeshFiles(project, options, meshFormatFromName(extension), job.path);
             result.frameCount = static_cast<int>(result.files.size());
             break;
         }
@@ -212,9 +211,9 @@ ExportResult runExport(const Project& project, const ExportJob& job, const PageW
             const ExportOptions options = frameOptions(project, job, cancel, progress);
             const ExportedFrame frame = collectExportFrames(project, options).front();
             stopIfCancelled(cancel);
-            const std::vector<VectorPage> pages = composePrintPages(
-                creasePatternDrawing(project, frame, job.sampling, job.rulings), job.page,
-                job.style);
+            const std::vector<VectorPage> pages =
+                composePrintPages(creasePatternDrawing(project, frame, job.sampling, job.rulings),
+                                  job.page, job.style);
             const std::string title = project.title + " — crease pattern";
             result.pages = static_cast<int>(pages.size());
             result.pageWidthMm = pages.front().widthMm;
@@ -267,8 +266,7 @@ ExportResult runExport(const Project& project, const ExportJob& job, const PageW
             result.animationFrames = animationFrames(project, job);
             for (int f : result.animationFrames) {
                 if (f < 0 || f >= project.motion.frameCount) {
-                    throw InvalidInputError("frame " + std::to_string(f) +
-                                            " is not in the motion");
+                    throw InvalidInputError("frame " + std::to_string(f) + " is not in the motion");
                 }
             }
             const std::vector<FrameResult> evaluated =

@@ -235,8 +235,7 @@ double MotionGenerator::intervalPenalty(const FoldParameters& candidate, int fra
                     (1.0 - t) * candidate.torsion[j] + t * neighbour.fold.torsion[j];
             }
             if (posesFrom && m_options.shape.avoidCollisions && k <= kMaxCollisionSamples) {
-                check.collisionFrame =
-                    frame + direction * static_cast<int>(std::lround(t * span));
+                check.collisionFrame = frame + direction * static_cast<int>(std::lround(t * span));
             }
             checks.push_back(std::move(check));
         }
@@ -253,8 +252,7 @@ double MotionGenerator::intervalPenalty(const FoldParameters& candidate, int fra
     framePose.definition = GapDefinition::PointToPolyline;
     const int workers = std::max(1, std::min(threads, static_cast<int>(checks.size())));
     std::vector<SegmentShape> between(static_cast<std::size_t>(workers));
-    std::vector<PoseOptimizer> poses(static_cast<std::size_t>(workers),
-                                     PoseOptimizer(framePose));
+    std::vector<PoseOptimizer> poses(static_cast<std::size_t>(workers), PoseOptimizer(framePose));
     const SegmentBuilder& judge = m_verify ? *m_verify : m_search;
     parallelFor(static_cast<int>(checks.size()), workers, nullptr, [&](int index, int worker) {
         Check& check = checks[static_cast<std::size_t>(index)];
@@ -352,13 +350,12 @@ bool MotionGenerator::addKeyFrameAt(int frame, const Violation& worst,
     ShapeOptimizerOptions keyOptions = m_shapeOptions;
     keyOptions.globalSamples = m_options.keyGlobalSamples;
     keyOptions.localStarts = m_options.keyLocalStarts;
-    keyOptions.candidatePenalty =
-        [this, frame,
-         neighbours = std::vector<KeyFrame>{motion().keyFrames[after - 1],
-                                            motion().keyFrames[after]}](
-            const FoldParameters& candidate, int threads) {
-            return intervalPenalty(candidate, frame, neighbours, nullptr, threads);
-        };
+    keyOptions.candidatePenalty = [this, frame,
+                                   neighbours = std::vector<KeyFrame>{motion().keyFrames[after - 1],
+                                                                      motion().keyFrames[after]}](
+                                      const FoldParameters& candidate, int threads) {
+        return intervalPenalty(candidate, frame, neighbours, nullptr, threads);
+    };
     const ShapeOptimization shape =
         optimiseShape(m_search, start.state.fold, start.pose, keyOptions, m_cancel, m_verify);
     ++m_searchesDone;
@@ -420,8 +417,8 @@ bool MotionGenerator::refineKeyNear(int frame, const MotionEvaluator& evaluator,
     const int after = motion().keyFrameInsertionIndex(frame);
     std::vector<int> keys;  // the nearer key first (not the flat one)
     const int previous = after - 1, next = after;
-    const bool previousFirst = frame - motion().keyFrames[previous].frame <=
-                               motion().keyFrames[next].frame - frame;
+    const bool previousFirst =
+        frame - motion().keyFrames[previous].frame <= motion().keyFrames[next].frame - frame;
     for (int k :
          previousFirst ? std::vector<int>{previous, next} : std::vector<int>{next, previous}) {
         const bool last = k + 1 == static_cast<int>(motion().keyFrames.size());
@@ -520,10 +517,9 @@ void MotionGenerator::measureTheResult() {
                      [](const auto& a, const auto& b) { return a.first.worseThan(b.first); });
     for (const auto& [v, f] : misses) {
         const FrameEvaluation& e = evaluator.frames()[f].evaluation;
-        m_result.misses.push_back({f, v.why, judgedGap(e, m_options).mean,
-                                   judgedGap(e, m_options).max,
-                                   e.collisions.empty() ? 0.0 : e.collisions.maxDepth,
-                                   e.metrics.rulingCrossingCount()});
+        m_result.misses.push_back(
+            {f, v.why, judgedGap(e, m_options).mean, judgedGap(e, m_options).max,
+             e.collisions.empty() ? 0.0 : e.collisions.maxDepth, e.metrics.rulingCrossingCount()});
     }
     if (!withinTolerance && m_result.stop == MotionGenerationStop::WithinTolerance) {
         m_result.stop = MotionGenerationStop::NoProgress;

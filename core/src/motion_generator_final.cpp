@@ -51,11 +51,11 @@ std::function<double(const FoldParameters&, int)> MotionGenerator::pathPenalty(
     const std::vector<KeyFrame>& keys = m_result.project.keyFrames;
     KeyFrame from = keys[keys.size() - 2];
     from.fold = resampleFold(from.fold, controls);
-    return [this, framesBetween, frame = keys.back().frame,
-            neighbours = std::vector<KeyFrame>{from}](const FoldParameters& candidate,
-                                                      int threads) {
-        return intervalPenalty(candidate, frame, neighbours, nullptr, threads, framesBetween);
-    };
+    return
+        [this, framesBetween, frame = keys.back().frame, neighbours = std::vector<KeyFrame>{from}](
+            const FoldParameters& candidate, int threads) {
+            return intervalPenalty(candidate, frame, neighbours, nullptr, threads, framesBetween);
+        };
 }
 
 // One search of the final state from `from` (its pose `pose`), the mean fold kept within the
@@ -141,8 +141,8 @@ bool MotionGenerator::moveToWhereTheSeamCloses(FinalState& chosen, double design
     if (m_options.progress) {
         // The levels, as one key search's part of the progress.
         closure.progress = [this](int done, int levels) {
-            m_options.progress(std::min(m_searchesDone * kPart + kPart * done / levels, m_total - 1),
-                               m_total);
+            m_options.progress(
+                std::min(m_searchesDone * kPart + kPart * done / levels, m_total - 1), m_total);
         };
     }
     say("looking for the fold at which the design's seam closes");

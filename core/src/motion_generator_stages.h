@@ -120,9 +120,9 @@ private:
     std::function<void(const std::string&)> m_report;
     MotionGenerationOptions m_options;
     Clock::time_point m_began;
-    MotionGeneration m_result;  // its project is the motion being generated
-    SegmentBuilder m_search;        // the shape searches' sampling (editing)
-    SegmentBuilder m_verification;  // the export sampling
+    MotionGeneration m_result;       // its project is the motion being generated
+    SegmentBuilder m_search;         // the shape searches' sampling (editing)
+    SegmentBuilder m_verification;   // the export sampling
     const SegmentBuilder* m_verify;  // the verification builder when verified, else none
     // Progress in parts of a thousand per key search.
     static constexpr int kPart = 1000;

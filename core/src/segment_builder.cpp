@@ -413,7 +413,6 @@ void placeRulings(AnglesAt&& anglesAt, const CreasePattern& pattern, const FlatC
             }
         }
     }
-
 }
 
 // The faces (MATH.md §3.6): a start fill, the ruling faces of each interval, an end fill, on

@@ -21,11 +21,11 @@ namespace rotafold {
 
 namespace {
 
+using detail::kDegrees;
+using detail::kTorsionUnit;
 using shape_search::Candidate;
 using shape_search::Clock;
 using shape_search::Problem;
-using detail::kDegrees;
-using detail::kTorsionUnit;
 
 }  // namespace
 

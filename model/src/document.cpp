@@ -42,9 +42,9 @@ Document::Document(QObject* parent)
           }
           return MotionScheduler::Job{m_project, editOptions()};
       }),
-      m_recovery(QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation) +
-                     "/recovery",
-                 reinterpret_cast<quintptr>(this)) {
+      m_recovery(
+          QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation) + "/recovery",
+          reinterpret_cast<quintptr>(this)) {
     connect(&m_scheduler, &MotionScheduler::progress, this, &Document::motionEvaluationProgress);
     connect(&m_scheduler, &MotionScheduler::ready, this, &Document::motionEvaluationReady);
     connect(&m_undoStack, &QUndoStack::cleanChanged, this,
@@ -337,11 +337,10 @@ void checkPoint(const Document& document, int keyIndex, int point,
 
 void Document::setFoldAngle(int keyIndex, int point, double radians) {
     checkPoint(*this, keyIndex, point, &FoldParameters::foldAngle, "fold-angle control point");
-    pushEdit(std::make_unique<FoldAngleCommand>(
-                 *this, keyIndex, point, radians, m_gesture,
-                 tr("Change fold angle at point %1 of key frame %2")
-                     .arg(pointText(point))
-                     .arg(m_project.keyFrames[keyIndex].frame)),
+    pushEdit(std::make_unique<FoldAngleCommand>(*this, keyIndex, point, radians, m_gesture,
+                                                tr("Change fold angle at point %1 of key frame %2")
+                                                    .arg(pointText(point))
+                                                    .arg(m_project.keyFrames[keyIndex].frame)),
              checkMotion);
 }
 
@@ -365,14 +364,15 @@ void Document::setPose(int keyIndex, const SegmentPose& pose) {
 }
 
 void Document::setSegmentCount(int segments) {
-    pushEdit(std::make_unique<SegmentCountCommand>(
-                 *this, segments, m_gesture, tr("Change the number of segments to %1").arg(segments)),
-             [this](const Project& p) { checkedBuilder(p); });
+    pushEdit(
+        std::make_unique<SegmentCountCommand>(
+            *this, segments, m_gesture, tr("Change the number of segments to %1").arg(segments)),
+        [this](const Project& p) { checkedBuilder(p); });
 }
 
 void Document::setBoundaryCurvature(double perMillimetre) {
-    pushEdit(std::make_unique<BoundaryCurvatureCommand>(
-                 *this, perMillimetre, m_gesture, tr("Change the boundary crease curvature")),
+    pushEdit(std::make_unique<BoundaryCurvatureCommand>(*this, perMillimetre, m_gesture,
+                                                        tr("Change the boundary crease curvature")),
              [this](const Project& p) { checkedBuilder(p); });
 }
 
@@ -386,9 +386,9 @@ void Document::setCreaseCurvature(int point, double perMillimetre) {
 }
 
 void Document::setInterpolation(Interpolation interpolation) {
-    pushEdit(std::make_unique<InterpolationCommand>(
-                 *this, interpolation,
-                 interpolation == Interpolation::Linear ? tr("Interpolate linearly")
+    pushEdit(std::make_unique<InterpolationCommand>(*this, interpolation,
+                                                    interpolation == Interpolation::Linear
+                                                        ? tr("Interpolate linearly")
                                                         : tr("Interpolate with monotone cubics")),
              checkNothing);
 }
@@ -474,11 +474,11 @@ void Document::moveKeyFrame(int keyIndex, int frame) {
 
 void Document::renameKeyFrame(int keyIndex, const QString& name) {
     checkIndex(keyIndex, keyFrameCount(), "key frame");
-    pushEdit(std::make_unique<RenameKeyFrameCommand>(*this, keyIndex, name.toStdString(),
-                                                     tr("Rename key frame %1 to “%2”")
-                                                         .arg(m_project.keyFrames[keyIndex].frame)
-                                                         .arg(name)),
-             checkNothing);
+    pushEdit(
+        std::make_unique<RenameKeyFrameCommand>(
+            *this, keyIndex, name.toStdString(),
+            tr("Rename key frame %1 to “%2”").arg(m_project.keyFrames[keyIndex].frame).arg(name)),
+        checkNothing);
 }
 
 void Document::addKeyFrame(const KeyFrame& key) {

@@ -407,9 +407,9 @@ Eigen::AlignedBox3d motionBounds(const std::vector<FrameResult>& frames, int seg
 
 std::vector<fs::path> writeAnimation(OffscreenRenderer& renderer, const Project& project,
                                      const std::vector<int>& frames,
-                                     const std::vector<FrameResult>& results,
-                                     const fs::path& path, const AnimationSettings& settings,
-                                     const AnimationView& view, int curveSegments,
+                                     const std::vector<FrameResult>& results, const fs::path& path,
+                                     const AnimationSettings& settings, const AnimationView& view,
+                                     int curveSegments,
                                      const std::function<bool(int done, int total)>& progress) {
     if (frames.size() != results.size() || frames.empty()) {
         throw InvalidInputError("an animation needs its frames and their evaluations");
@@ -454,14 +454,14 @@ std::vector<fs::path> exportAnimation(const Project& project, AnimationFormat fo
     // Progress over both halves: the frames evaluated, then rendered.
     const int shown = static_cast<int>(options.frames.empty() ? project.motion.frameCount
                                                               : options.frames.size());
-    const ExportResult evaluated =
-        runExport(project, job, {}, options.cancel, [&](int done, int) {
-            if (options.progress) {
-                options.progress(done, 2 * shown);
-            }
-        });
+    const ExportResult evaluated = runExport(project, job, {}, options.cancel, [&](int done, int) {
+        if (options.progress) {
+            options.progress(done, 2 * shown);
+        }
+    });
     return writeAnimation(renderer, project, evaluated.animationFrames, evaluated.animationResults,
-                          path, job.animation, {options.camera, options.display, options.gapColours},
+                          path, job.animation,
+                          {options.camera, options.display, options.gapColours},
                           sampling.curveSegments, [&](int done, int) {
                               if (options.progress) {
                                   options.progress(shown + done, 2 * shown);

@@ -9,8 +9,8 @@
 
 #include "cli/arguments.h"
 #include "cli/cli.h"
-#include "gui_spec.h"
 #include "core/test_support.h"
+#include "gui_spec.h"
 #include "rotafold/project_file.h"
 
 namespace rotafold {
@@ -393,16 +393,16 @@ TEST(Cli, OptimizePoseRestoresAPerturbedProject) {
 // in all three, and an option is accepted exactly by the commands the table gives it.
 std::string exampleValue(const app::OptionSpec& option) {
     switch (option.kind) {
-    case app::ValueKind::Flag:
-        return "";
-    case app::ValueKind::Length:
-        return "1.5";
-    case app::ValueKind::PositiveInt:
-        return "3";
-    case app::ValueKind::Choice:
-        return std::string(option.argument.substr(0, option.argument.find('|')));
-    case app::ValueKind::Text:
-        return "x";
+        case app::ValueKind::Flag:
+            return "";
+        case app::ValueKind::Length:
+            return "1.5";
+        case app::ValueKind::PositiveInt:
+            return "3";
+        case app::ValueKind::Choice:
+            return std::string(option.argument.substr(0, option.argument.find('|')));
+        case app::ValueKind::Text:
+            return "x";
     }
     return "";
 }
@@ -421,9 +421,8 @@ TEST(CliOptions, EveryParsedOptionIsInTheHelpAndTheManualPage) {
         return escaped + std::string(name);
     };
     for (const app::OptionSpec& option : cli::program().options) {
-        const std::string label =
-            (option.alias.empty() ? "" : std::string(option.alias) + ", ") +
-            std::string(option.name);
+        const std::string label = (option.alias.empty() ? "" : std::string(option.alias) + ", ") +
+                                  std::string(option.name);
         EXPECT_NE(help.out.find("\n  " + label), std::string::npos)
             << option.name << " is parsed but not in --help";
         EXPECT_NE(page.find("\\fB" + roffName(option.name) + "\\fR"), std::string::npos)

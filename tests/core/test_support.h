@@ -32,8 +32,9 @@ SegmentBuilder builderFor(const CreasePatternSpec& spec, int creaseSamples);
 FoldParameters referenceFold(const std::string& state);
 SegmentPose referencePose(const std::string& state, int creaseSamples);
 
-const nlohmann::json& referenceValues();   // tests/data/reference/reference_values.json (MATH.md §7)
-const nlohmann::json& referenceExample();  // tests/data/reference/reference_example.json (MATH.md §5.7)
+const nlohmann::json& referenceValues();  // tests/data/reference/reference_values.json (MATH.md §7)
+const nlohmann::json&
+referenceExample();  // tests/data/reference/reference_example.json (MATH.md §5.7)
 std::string dataPath(const std::string& relative);
 // Parses a JSON file under tests/data.
 nlohmann::json readJson(const std::string& relative);

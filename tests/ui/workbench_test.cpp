@@ -45,12 +45,12 @@
 #include "rotafold/ui/crease_editor.h"
 #include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/main_window.h"
-#include "rotafold/ui/workbench_actions.h"
-#include "rotafold/ui/search_options_dialogs.h"
 #include "rotafold/ui/metrics_chart.h"
 #include "rotafold/ui/parameter_graphs.h"
+#include "rotafold/ui/search_options_dialogs.h"
 #include "rotafold/ui/timeline.h"
 #include "rotafold/ui/viewport_3d.h"
+#include "rotafold/ui/workbench_actions.h"
 
 namespace rotafold::ui {
 namespace {
@@ -130,13 +130,39 @@ TEST_F(WorkbenchTest, EveryPaneIsADockWithAViewMenuToggle) {
     EXPECT_EQ(names, expected);
     // Every named action exists and sits in a menu (or the toolbar).
     const WorkbenchActions& a = window->actions();
-    for (QAction* action :
-         {a.newFromExample, a.open, a.save, a.saveAs, a.exportFiles, a.quit, a.undo, a.redo,
-          a.preferences, a.resetCamera, a.addKeyFrame, a.removeKeyFrame, a.optimisePose,
-          a.optimiseShape, a.generateMotion, a.optimiseAllPoses, a.highSampling, a.poseMode,
-          a.playPause, a.nextFrame, a.previousFrame, a.nextKeyFrame, a.previousKeyFrame,
-          a.firstFrame, a.lastFrame, a.resetLayout, a.gapColours, a.rulingsOnAll, a.othersSolid,
-          a.othersWireframe, a.othersHidden, a.userGuide, a.about}) {
+    for (QAction* action : {a.newFromExample,
+                            a.open,
+                            a.save,
+                            a.saveAs,
+                            a.exportFiles,
+                            a.quit,
+                            a.undo,
+                            a.redo,
+                            a.preferences,
+                            a.resetCamera,
+                            a.addKeyFrame,
+                            a.removeKeyFrame,
+                            a.optimisePose,
+                            a.optimiseShape,
+                            a.generateMotion,
+                            a.optimiseAllPoses,
+                            a.highSampling,
+                            a.poseMode,
+                            a.playPause,
+                            a.nextFrame,
+                            a.previousFrame,
+                            a.nextKeyFrame,
+                            a.previousKeyFrame,
+                            a.firstFrame,
+                            a.lastFrame,
+                            a.resetLayout,
+                            a.gapColours,
+                            a.rulingsOnAll,
+                            a.othersSolid,
+                            a.othersWireframe,
+                            a.othersHidden,
+                            a.userGuide,
+                            a.about}) {
         ASSERT_NE(action, nullptr);
         EXPECT_FALSE(action->associatedObjects().isEmpty()) << action->objectName().toStdString();
     }
@@ -698,7 +724,8 @@ TEST_F(WorkbenchTest, TheGenerationDialogRemembersItsOptions) {
         mayMove->setChecked(false);
         dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok)->click();
     });
-    ASSERT_TRUE(askGenerationOptions(window.get(), document.project().motion.paperThickness, options));
+    ASSERT_TRUE(
+        askGenerationOptions(window.get(), document.project().motion.paperThickness, options));
     EXPECT_DOUBLE_EQ(options.meanGapTolerance, 0.2);
     EXPECT_EQ(options.maxKeyFrames, 6);
     EXPECT_FALSE(options.finalFoldMayMove);

@@ -29,8 +29,8 @@
 
 #include "rotafold/error.h"
 #include "rotafold/model/document.h"
-#include "rotafold/project_file.h"
 #include "rotafold/motion.h"
+#include "rotafold/project_file.h"
 #include "rotafold/render/animation_export.h"
 #include "rotafold/ui/background_task.h"
 #include "rotafold/ui/control_panel.h"
@@ -39,8 +39,8 @@
 #include "rotafold/ui/metrics_chart.h"
 #include "rotafold/ui/parameter_graphs.h"
 #include "rotafold/ui/preferences_dialog.h"
-#include "rotafold/ui/timeline.h"
 #include "rotafold/ui/search_options_dialogs.h"
+#include "rotafold/ui/timeline.h"
 #include "rotafold/ui/viewport_3d.h"
 #include "rotafold/ui/workbench_actions.h"
 #include "rotafold/ui/workbench_tasks.h"
@@ -455,8 +455,8 @@ void MainWindow::exportProject() {
 DisplayOptions MainWindow::displayOptions() const {
     DisplayOptions display;
     display.rulingsOnAll = m_actions.rulingsOnAll->isChecked();
-    const int mode =
-        static_cast<int>(m_actions.otherSegments->actions().indexOf(m_actions.otherSegments->checkedAction()));
+    const int mode = static_cast<int>(
+        m_actions.otherSegments->actions().indexOf(m_actions.otherSegments->checkedAction()));
     display.others = static_cast<DisplayOptions::OtherSegments>(std::max(0, mode));
     return display;
 }

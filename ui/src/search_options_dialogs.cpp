@@ -160,7 +160,7 @@ bool askShapeOptions(QWidget* parent, ShapeOptimizerOptions& options) {
     const ShapeOptionRows rows(form, options, true);
     form->addRow(
         new QLabel(QObject::tr("The frame's mean fold angle is held and its rulings must stay "
-                      "valid at the export sampling.")));
+                               "valid at the export sampling.")));
     addDialogButtons(dialog, form, QObject::tr("Optimise"));
     if (dialog.exec() != QDialog::Accepted) {
         return false;
@@ -211,10 +211,10 @@ bool askGenerationOptions(QWidget* parent, double paperThickness,
     dialog.setObjectName("MotionGenerationDialog");
     dialog.setWindowTitle(QObject::tr("Generate Motion"));
     auto* form = new QFormLayout(&dialog);
-    form->addRow(new QLabel(
-        QObject::tr("From the flat and the final key frame, key frames with optimised shapes are added "
-           "where frames miss these tolerances; the motion replaces the key frames in one undo "
-           "step.")));
+    form->addRow(new QLabel(QObject::tr(
+        "From the flat and the final key frame, key frames with optimised shapes are added "
+        "where frames miss these tolerances; the motion replaces the key frames in one undo "
+        "step.")));
     auto* mean = numberBox(options.meanGapTolerance, 0.001, 100.0, 3, " mm");
     mean->setObjectName("MeanGapTolerance");
     auto* max = numberBox(options.maxGapTolerance, 0.001, 100.0, 3, " mm");
@@ -226,13 +226,14 @@ bool askGenerationOptions(QWidget* parent, double paperThickness,
     auto* material = new QCheckBox(QObject::tr("Judge the material gap"));
     material->setObjectName("JudgeMaterialGap");
     material->setChecked(options.gap == GapDefinition::Material);
-    material->setToolTip(
-        QObject::tr("The tolerances judge, and the key frames close, the distance between the same point "
-           "of paper as both segments place it, instead of the paper's metric (a boundary to the "
-           "nearest point of its neighbour's)"));
-    auto* contact = new QLabel(QObject::tr("Faces crossing by less than the paper's thickness, %1 mm (set "
-                                  "under Motion), touch rather than collide.")
-                                   .arg(paperThickness));
+    material->setToolTip(QObject::tr(
+        "The tolerances judge, and the key frames close, the distance between the same point "
+        "of paper as both segments place it, instead of the paper's metric (a boundary to the "
+        "nearest point of its neighbour's)"));
+    auto* contact =
+        new QLabel(QObject::tr("Faces crossing by less than the paper's thickness, %1 mm (set "
+                               "under Motion), touch rather than collide.")
+                       .arg(paperThickness));
     contact->setObjectName("GenerationContact");
     auto* exportSampling = new QCheckBox(QObject::tr("Check every frame at the export sampling"));
     exportSampling->setChecked(options.verifyAtExportSampling);
@@ -240,9 +241,9 @@ bool askGenerationOptions(QWidget* parent, double paperThickness,
     finalSamples->setObjectName("FinalGlobalSamples");
     finalSamples->setRange(0, 10000);
     finalSamples->setValue(options.finalGlobalSamples);
-    finalSamples->setToolTip(
-        QObject::tr("Start shapes the final state's search measures before its local searches (0: only "
-           "the design's own)"));
+    finalSamples->setToolTip(QObject::tr(
+        "Start shapes the final state's search measures before its local searches (0: only "
+        "the design's own)"));
     auto* finalStarts = new QSpinBox;
     finalStarts->setObjectName("FinalLocalStarts");
     finalStarts->setRange(1, 100);
@@ -251,23 +252,23 @@ bool askGenerationOptions(QWidget* parent, double paperThickness,
     finalFold->setObjectName("FinalMeanFoldTolerance");
     finalFold->setToolTip(
         QObject::tr("How far the final state's mean fold angle may move from the "
-           "design's to close the seam"));
-    auto* mayMove =
-        new QCheckBox(QObject::tr("Fold to where the seam closes when it does not close near this fold"));
+                    "design's to close the seam"));
+    auto* mayMove = new QCheckBox(
+        QObject::tr("Fold to where the seam closes when it does not close near this fold"));
     mayMove->setObjectName("FinalFoldMayMove");
     mayMove->setChecked(options.finalFoldMayMove);
-    mayMove->setToolTip(
-        QObject::tr("A final key frame's fold is a guess: when no shape near it closes the seam, look for "
-           "the mean fold at which it closes (without the segments passing through each other) "
-           "and fold the final key frame there; otherwise it keeps its fold and the result says "
-           "where it would close"));
+    mayMove->setToolTip(QObject::tr(
+        "A final key frame's fold is a guess: when no shape near it closes the seam, look for "
+        "the mean fold at which it closes (without the segments passing through each other) "
+        "and fold the final key frame there; otherwise it keeps its fold and the result says "
+        "where it would close"));
     auto* controlValues = new QSpinBox;
     controlValues->setObjectName("MaxControlValues");
     controlValues->setRange(0, 41);
     controlValues->setValue(options.maxControlValues);
-    controlValues->setToolTip(
-        QObject::tr("While the final seam stays open the fold-angle and torsion control values are raised "
-           "two at a time up to this (0: never)"));
+    controlValues->setToolTip(QObject::tr(
+        "While the final seam stays open the fold-angle and torsion control values are raised "
+        "two at a time up to this (0: never)"));
     form->addRow(QObject::tr("Mean gap of every frame at most:"), mean);
     form->addRow(QObject::tr("Largest gap at most:"), max);
     form->addRow(QObject::tr("At most key frames:"), keys);

@@ -32,9 +32,9 @@ QString tr(const char* text) {
 void WorkbenchActions::createFileEditAndMotionMenus(QMainWindow& window, QUndoStack& undoStack) {
     // File
     QMenu* file = window.menuBar()->addMenu(tr("&File"));
-    newFromExample = makeAction(file, tr("&New from Example"), "NewFromExampleAction",
-                                QKeySequence::New,
-                                tr("Start from the bundled origami sphere (6 segments)"));
+    newFromExample =
+        makeAction(file, tr("&New from Example"), "NewFromExampleAction", QKeySequence::New,
+                   tr("Start from the bundled origami sphere (6 segments)"));
     QMenu* others = file->addMenu(tr("New from Other E&xample"));
     others->setObjectName("ExamplesMenu");
     const std::pair<const char*, QString> bundled[] = {
@@ -75,9 +75,9 @@ void WorkbenchActions::createFileEditAndMotionMenus(QMainWindow& window, QUndoSt
     edit->addAction(undo);
     edit->addAction(redo);
     edit->addSeparator();
-    preferences = makeAction(edit, tr("&Preferences…"), "PreferencesAction",
-                             QKeySequence::Preferences,
-                             tr("Autosave, playback and editing preferences"));
+    preferences =
+        makeAction(edit, tr("&Preferences…"), "PreferencesAction", QKeySequence::Preferences,
+                   tr("Autosave, playback and editing preferences"));
     if (preferences->shortcut().isEmpty()) {
         preferences->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Comma));
     }
@@ -85,9 +85,9 @@ void WorkbenchActions::createFileEditAndMotionMenus(QMainWindow& window, QUndoSt
 
     // Motion
     QMenu* motion = window.menuBar()->addMenu(tr("&Motion"));
-    addKeyFrame = makeAction(motion, tr("&Add Key Frame"), "AddKeyFrameAction",
-                             QKeySequence(Qt::CTRL | Qt::Key_K),
-                             tr("Make the current frame a key frame (its shape and pose as shown)"));
+    addKeyFrame = makeAction(
+        motion, tr("&Add Key Frame"), "AddKeyFrameAction", QKeySequence(Qt::CTRL | Qt::Key_K),
+        tr("Make the current frame a key frame (its shape and pose as shown)"));
     removeKeyFrame = makeAction(motion, tr("&Remove Key Frame"), "RemoveKeyFrameAction",
                                 QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_K),
                                 tr("Remove the current key frame; its frames are interpolated "
@@ -113,11 +113,11 @@ void WorkbenchActions::createFileEditAndMotionMenus(QMainWindow& window, QUndoSt
     highSampling = makeAction(motion, tr("Evaluate at &High Sampling"), "HighSamplingAction",
                               QKeySequence(Qt::CTRL | Qt::Key_R),
                               tr("Measure every frame at the export sampling (metrics chart)"));
-    poseMode = makeAction(motion, tr("&Drag Moves Segment"), "PoseModeAction",
-                          QKeySequence(Qt::Key_M),
-                          tr("Mouse drags in the 3D view move the segment instead of the camera "
-                             "(or hold Ctrl): left rotates, right translates, Shift for the "
-                             "third axis"));
+    poseMode =
+        makeAction(motion, tr("&Drag Moves Segment"), "PoseModeAction", QKeySequence(Qt::Key_M),
+                   tr("Mouse drags in the 3D view move the segment instead of the camera "
+                      "(or hold Ctrl): left rotates, right translates, Shift for the "
+                      "third axis"));
     poseMode->setCheckable(true);
     motion->addSeparator();
     playPause = makeAction(motion, tr("&Play/Pause"), "PlayPauseAction",

@@ -55,13 +55,14 @@ bool WorkbenchTasks::optimisePoseInAllFrames() {
             }
             if (cancelled) {
                 // The finished key frames are applied; the others keep their poses.
-                m_window.statusBar()->showMessage(tr("Cancelled: the finished key frames are applied"),
-                                         10000);
+                m_window.statusBar()->showMessage(
+                    tr("Cancelled: the finished key frames are applied"), 10000);
             }
             try {
                 m_document->applyOptimisedPoses(*results);
             } catch (const Error& e) {
-                m_window.showError(tr("The poses could not be applied."), QString::fromStdString(e.what()));
+                m_window.showError(tr("The poses could not be applied."),
+                                   QString::fromStdString(e.what()));
             }
         });
 }
@@ -99,13 +100,15 @@ bool WorkbenchTasks::generateMotion(const MotionGenerationOptions& options) {
                 return;
             }
             if (cancelled || result->stop == MotionGenerationStop::Cancelled) {
-                m_window.statusBar()->showMessage(tr("Motion generation cancelled: nothing changed"), 10000);
+                m_window.statusBar()->showMessage(
+                    tr("Motion generation cancelled: nothing changed"), 10000);
                 return;
             }
             if (m_document->project() != *snapshot) {
-                m_window.statusBar()->showMessage(tr("The project changed during the motion generation: "
-                                            "nothing applied; run it again"),
-                                         10000);
+                m_window.statusBar()->showMessage(
+                    tr("The project changed during the motion generation: "
+                       "nothing applied; run it again"),
+                    10000);
                 return;
             }
             const QString summary = QString::fromStdString(result->summary());
@@ -118,8 +121,8 @@ bool WorkbenchTasks::generateMotion(const MotionGenerationOptions& options) {
                         .arg(result->worstMeanGap, 0, 'f', 3);
                 if (m_document->applyGeneratedMotion(result->project, text)) {
                     if (static_cast<int>(before->size()) == snapshot->motion.frameCount) {
-                        m_window.metricsChart()->setComparisonGaps(*before,
-                                                          tr("mean gap before generation [mm]"));
+                        m_window.metricsChart()->setComparisonGaps(
+                            *before, tr("mean gap before generation [mm]"));
                     }
                 }
                 m_window.statusBar()->showMessage(tr("Motion generated: %1").arg(summary), 30000);
@@ -181,7 +184,7 @@ bool WorkbenchTasks::generateMotion(const MotionGenerationOptions& options) {
                 }
             } catch (const Error& e) {
                 m_window.showError(tr("The generated motion could not be applied."),
-                          QString::fromStdString(e.what()));
+                                   QString::fromStdString(e.what()));
             }
         });
 }
@@ -213,9 +216,10 @@ bool WorkbenchTasks::optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& op
                 return;
             }
             if (m_document->project() != *snapshot) {
-                m_window.statusBar()->showMessage(tr("The project changed during the shape optimisation: "
-                                            "nothing applied; run it again"),
-                                         10000);
+                m_window.statusBar()->showMessage(
+                    tr("The project changed during the shape optimisation: "
+                       "nothing applied; run it again"),
+                    10000);
                 return;
             }
             try {
@@ -230,7 +234,7 @@ bool WorkbenchTasks::optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& op
                     20000);
             } catch (const Error& e) {
                 m_window.showError(tr("The optimised shape could not be applied."),
-                          QString::fromStdString(e.what()));
+                                   QString::fromStdString(e.what()));
             }
         });
 }
@@ -261,7 +265,8 @@ bool WorkbenchTasks::evaluateAtHighSampling() {
             if (!error.isEmpty()) {
                 m_window.showError(tr("The motion could not be evaluated."), error);
             } else if (!cancelled && m_document->project() == *snapshot) {
-                m_window.metricsChart()->setHighSamplingGaps(*gaps, snapshot->exportSampling.creaseSamples);
+                m_window.metricsChart()->setHighSamplingGaps(
+                    *gaps, snapshot->exportSampling.creaseSamples);
                 m_window.statusBar()->showMessage(
                     tr("Largest mean gap at n = %1: %2 mm")
                         .arg(snapshot->exportSampling.creaseSamples)
@@ -330,12 +335,12 @@ bool WorkbenchTasks::startExport(const ExportRequest& request, QString* why) {
 // The evaluated frames drawn on the GUI thread (OpenGL lives there) by the render loop every
 // animation export shares, with a progress dialog whose Cancel stops it.
 void WorkbenchTasks::renderAnimation(const ExportJob& job, const Project& project,
-                                 const ExportResult& evaluated,
-                                 const render::AnimationView& view) {
+                                     const ExportResult& evaluated,
+                                     const render::AnimationView& view) {
     const int frames = static_cast<int>(evaluated.animationFrames.size());
     QProgressDialog progress(
-        tr("Rendering %1…").arg(QString::fromStdString(job.path.filename().string())),
-        tr("Cancel"), 0, frames, &m_window);
+        tr("Rendering %1…").arg(QString::fromStdString(job.path.filename().string())), tr("Cancel"),
+        0, frames, &m_window);
     progress.setObjectName("AnimationProgress");
     progress.setWindowModality(Qt::WindowModal);
     progress.setMinimumDuration(300);
@@ -349,15 +354,15 @@ void WorkbenchTasks::renderAnimation(const ExportJob& job, const Project& projec
             });
         progress.setValue(frames);
         m_window.statusBar()->showMessage(tr("Exported %1 (%n frame(s))", nullptr, frames)
-                                     .arg(QString::fromStdString(files.front().string())),
-                                 10000);
+                                              .arg(QString::fromStdString(files.front().string())),
+                                          10000);
         emit exportFinished(static_cast<int>(files.size()));
     } catch (const CancelledError&) {
         m_window.statusBar()->showMessage(tr("Export cancelled: nothing written"), 10000);
     } catch (const Error& error) {
         progress.cancel();
         m_window.showError(tr("The animation could not be written; nothing was written."),
-                  QString::fromStdString(error.what()));
+                           QString::fromStdString(error.what()));
     }
     m_window.viewport()->update();  // the 3D view's context was not current while rendering
 }

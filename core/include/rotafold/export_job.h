@@ -66,8 +66,7 @@ struct PageWriters {
     std::function<void(const std::filesystem::path& path, const std::vector<VectorPage>& pages,
                        const std::string& title, const std::string& creator)>
         pdf;
-    std::function<void(const std::filesystem::path& path, const VectorPage& page,
-                       double dotsPerMm)>
+    std::function<void(const std::filesystem::path& path, const VectorPage& page, double dotsPerMm)>
         png;
 };
 

@@ -93,8 +93,8 @@ private:
 class RenameKeyFrameCommand final : public SetValueCommand<std::string> {
 public:
     RenameKeyFrameCommand(Document& document, int keyIndex, std::string name, const QString& text)
-        : SetValueCommand(document, CommandId::RenameKeyFrame, {keyIndex, -1}, 0,
-                          Change::KeyFrame, std::move(name), text),
+        : SetValueCommand(document, CommandId::RenameKeyFrame, {keyIndex, -1}, 0, Change::KeyFrame,
+                          std::move(name), text),
           m_keyIndex(keyIndex) {}
     std::string& valueIn(Project& project) const override {
         return project.keyFrames[m_keyIndex].name;

@@ -11,9 +11,7 @@ public:
     InterpolationCommand(Document& document, Interpolation interpolation, const QString& text)
         : SetValueCommand(document, CommandId::Interpolation, {}, 0, Change::Motion, interpolation,
                           text) {}
-    Interpolation& valueIn(Project& project) const override {
-        return project.motion.interpolation;
-    }
+    Interpolation& valueIn(Project& project) const override { return project.motion.interpolation; }
 };
 
 class OptimisePoseEveryFrameCommand final : public SetValueCommand<bool> {
@@ -21,9 +19,7 @@ public:
     OptimisePoseEveryFrameCommand(Document& document, bool enabled, const QString& text)
         : SetValueCommand(document, CommandId::OptimisePose, {}, 0, Change::Motion, enabled, text) {
     }
-    bool& valueIn(Project& project) const override {
-        return project.motion.optimisePoseEveryFrame;
-    }
+    bool& valueIn(Project& project) const override { return project.motion.optimisePoseEveryFrame; }
 };
 
 class PaperThicknessCommand final : public SetValueCommand<double> {

@@ -41,8 +41,8 @@ private:
 class EditSamplingCommand final : public SetValueCommand<int> {
 public:
     EditSamplingCommand(Document& document, int samples, const QString& text)
-        : SetValueCommand(document, CommandId::EditSampling, {}, 0, Change::Pattern, samples, text) {
-    }
+        : SetValueCommand(document, CommandId::EditSampling, {}, 0, Change::Pattern, samples,
+                          text) {}
     int& valueIn(Project& project) const override { return project.editSampling.creaseSamples; }
 };
 

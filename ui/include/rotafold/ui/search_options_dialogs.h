@@ -17,7 +17,6 @@ bool askShapeOptions(QWidget* parent, ShapeOptimizerOptions& options);
 // Motion ▸ Generate Motion…: the same for the motion generation; `paperThickness` [mm] is shown
 // as the contact tolerance.
 MotionGenerationOptions rememberedGenerationOptions();
-bool askGenerationOptions(QWidget* parent, double paperThickness,
-                          MotionGenerationOptions& options);
+bool askGenerationOptions(QWidget* parent, double paperThickness, MotionGenerationOptions& options);
 
 }  // namespace rotafold::ui

@@ -48,8 +48,8 @@ struct WorkbenchActions {
     // View (and a toggle per dock, Ctrl+1 …)
     QAction* resetLayout = nullptr;
     QAction* resetCamera = nullptr;
-    QAction* gapColours = nullptr;    // checkable, on
-    QAction* rulingsOnAll = nullptr;  // checkable
+    QAction* gapColours = nullptr;          // checkable, on
+    QAction* rulingsOnAll = nullptr;        // checkable
     QActionGroup* otherSegments = nullptr;  // exclusive: solid, wireframe, hidden
     QAction* othersSolid = nullptr;
     QAction* othersWireframe = nullptr;
