@@ -59,6 +59,16 @@ QDoubleSpinBox* numberBox(double value, double lo, double hi, int decimals, cons
     return box;
 }
 
+// A whole-number field named `name` (the tests find it by that name).
+QSpinBox* countBox(const char* name, int value, int lo, int hi, const QString& tip = QString()) {
+    auto* box = new QSpinBox;
+    box->setObjectName(name);
+    box->setRange(lo, hi);
+    box->setValue(value);
+    box->setToolTip(tip);
+    return box;
+}
+
 // The rows of a form that edit the shape-search options; read() gives them back.
 class ShapeOptionRows {
 public:
@@ -71,9 +81,7 @@ public:
         m_smooth->setToolTip(
             QObject::tr("Weight of the bending of the fold-angle and torsion profiles: larger "
                         "keeps them smoother, smaller lets the gap close further"));
-        m_evaluations = new QSpinBox;
-        m_evaluations->setRange(10, 100000);
-        m_evaluations->setValue(options.maxEvaluations);
+        m_evaluations = countBox("MaxEvaluations", options.maxEvaluations, 10, 100000);
         m_collisions = new QCheckBox(QObject::tr("No collisions between the segments"));
         m_collisions->setChecked(options.avoidCollisions);
         form->addRow(QObject::tr("Fold angle from:"), m_foldMin);
@@ -219,10 +227,7 @@ bool askGenerationOptions(QWidget* parent, double paperThickness,
     mean->setObjectName("MeanGapTolerance");
     auto* max = numberBox(options.maxGapTolerance, 0.001, 100.0, 3, " mm");
     max->setObjectName("MaxGapTolerance");
-    auto* keys = new QSpinBox;
-    keys->setObjectName("MaxKeyFrames");
-    keys->setRange(2, 64);
-    keys->setValue(options.maxKeyFrames);
+    auto* keys = countBox("MaxKeyFrames", options.maxKeyFrames, 2, 64);
     auto* material = new QCheckBox(QObject::tr("Judge the material gap"));
     material->setObjectName("JudgeMaterialGap");
     material->setChecked(options.gap == GapDefinition::Material);
@@ -237,17 +242,11 @@ bool askGenerationOptions(QWidget* parent, double paperThickness,
     contact->setObjectName("GenerationContact");
     auto* exportSampling = new QCheckBox(QObject::tr("Check every frame at the export sampling"));
     exportSampling->setChecked(options.verifyAtExportSampling);
-    auto* finalSamples = new QSpinBox;
-    finalSamples->setObjectName("FinalGlobalSamples");
-    finalSamples->setRange(0, 10000);
-    finalSamples->setValue(options.finalGlobalSamples);
-    finalSamples->setToolTip(QObject::tr(
-        "Start shapes the final state's search measures before its local searches (0: only "
-        "the design's own)"));
-    auto* finalStarts = new QSpinBox;
-    finalStarts->setObjectName("FinalLocalStarts");
-    finalStarts->setRange(1, 100);
-    finalStarts->setValue(options.finalLocalStarts);
+    auto* finalSamples = countBox(
+        "FinalGlobalSamples", options.finalGlobalSamples, 0, 10000,
+        QObject::tr("Start shapes the final state's search measures before its local searches "
+                    "(0: only the design's own)"));
+    auto* finalStarts = countBox("FinalLocalStarts", options.finalLocalStarts, 1, 100);
     auto* finalFold = numberBox(options.finalMeanFoldTolerance / kDegree, 0.0, 90.0, 1, " °");
     finalFold->setObjectName("FinalMeanFoldTolerance");
     finalFold->setToolTip(
@@ -262,13 +261,10 @@ bool askGenerationOptions(QWidget* parent, double paperThickness,
         "the mean fold at which it closes (without the segments passing through each other) "
         "and fold the final key frame there; otherwise it keeps its fold and the result says "
         "where it would close"));
-    auto* controlValues = new QSpinBox;
-    controlValues->setObjectName("MaxControlValues");
-    controlValues->setRange(0, 41);
-    controlValues->setValue(options.maxControlValues);
-    controlValues->setToolTip(QObject::tr(
-        "While the final seam stays open the fold-angle and torsion control values are raised "
-        "two at a time up to this (0: never)"));
+    auto* controlValues = countBox(
+        "MaxControlValues", options.maxControlValues, 0, 41,
+        QObject::tr("While the final seam stays open the fold-angle and torsion control values "
+                    "are raised two at a time up to this (0: never)"));
     form->addRow(QObject::tr("Mean gap of every frame at most:"), mean);
     form->addRow(QObject::tr("Largest gap at most:"), max);
     form->addRow(QObject::tr("At most key frames:"), keys);
