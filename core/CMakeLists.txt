@@ -22,6 +22,7 @@ add_library(rotafold_core STATIC
     src/metrics_chart_page.cpp
     src/project.cpp
     src/project_file.cpp
+    src/ruling_design.cpp
     src/metrics.cpp
     src/motion.cpp
     src/motion_generator.cpp

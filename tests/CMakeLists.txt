@@ -28,6 +28,7 @@ add_executable(rotafold_core_tests
     core/crease_pattern_test.cpp
     core/segment_builder_test.cpp
     core/inverse_test.cpp
+    core/ruling_design_test.cpp
     core/degenerate_test.cpp
     core/gap_pose_test.cpp
     core/pose_optimizer_test.cpp

@@ -77,8 +77,12 @@ InverseFold::InverseFold(const CreasePattern& pattern, const RulingParameters& r
         m_rate[k] = logSinAlphaRate(k * m_step);
         m_logSin[k] = m_logSin[k - 1] + m_step / 6.0 * (m_rate[k - 1] + 4.0 * middle + m_rate[k]);
     }
-    for (double logSin : m_logSin) {
-        m_maxSinAlpha = std::max(m_maxSinAlpha, std::exp(logSin));
+    for (std::size_t k = 0; k < m_logSin.size(); ++k) {
+        const double sinAlpha = std::exp(m_logSin[k]);
+        if (sinAlpha > m_maxSinAlpha) {
+            m_maxSinAlpha = sinAlpha;
+            m_maxSinAlphaArcLength = static_cast<double>(k) * m_step;
+        }
     }
     m_infeasible = m_maxSinAlpha >= 1.0;
 }

@@ -31,6 +31,7 @@ struct RulingParameters {
     std::vector<double> rightAngle;  // βR [rad], in (0, π)
     double foldAngleAtStart = 0.0;   // ρ(0) [rad], must not be 0
 
+    bool operator==(const RulingParameters&) const = default;
     void validate() const;
 };
 

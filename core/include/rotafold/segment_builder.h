@@ -38,6 +38,8 @@ public:
     FoldParameters toFoldParameters(int controlPoints) const;
     bool infeasible() const { return m_infeasible; }
     double maxSinAlpha() const { return m_maxSinAlpha; }
+    // Where |sin α| is largest [mm]: where infeasible rulings first fold the paper through.
+    double maxSinAlphaArcLength() const { return m_maxSinAlphaArcLength; }
 
 private:
     double logSinAlphaRate(double s) const;  // (κ2D/2)(cot βL − cot βR)
@@ -50,6 +52,7 @@ private:
     std::vector<double> m_rate;    // its derivative on the grid
     bool m_infeasible = false;
     double m_maxSinAlpha = 0.0;
+    double m_maxSinAlphaArcLength = 0.0;
 };
 
 // Reuses the flat crease between rebuilds: it depends only on the pattern and the sampling.
