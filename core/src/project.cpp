@@ -5,6 +5,7 @@
 #include <string>
 
 #include "rotafold/error.h"
+#include "rotafold/ruling_design.h"
 
 namespace rotafold {
 
@@ -28,6 +29,12 @@ void Project::validateMotion() const {
     }
     if (keyFrames.empty()) {
         throw InvalidInputError("a project needs at least one key frame");
+    }
+    if (rulingControlPoints < 0 || rulingControlPoints > kMaxRulingControlPoints) {
+        throw InvalidInputError("the number of ruling control points must be between 1 and " +
+                                std::to_string(kMaxRulingControlPoints) +
+                                " (or 0 for the default; got " +
+                                std::to_string(rulingControlPoints) + ")");
     }
     for (std::size_t k = 0; k < keyFrames.size(); ++k) {
         const KeyFrame& key = keyFrames[k];
@@ -55,6 +62,13 @@ void Project::validateMotion() const {
                                     std::to_string(keyFrames[0].fold.torsion.size()) +
                                     "; all key frames need the same control points");
         }
+        if (key.rulings) {
+            try {
+                validateRulingDesign(*key.rulings);
+            } catch (const InvalidInputError& error) {
+                throw InvalidInputError(which + "its rulings: " + error.what());
+            }
+        }
         if (!key.pose.rotation.coeffs().allFinite() || !key.pose.translation.allFinite()) {
             throw InvalidInputError(which + "its pose contains NaN or Inf");
         }
@@ -77,6 +91,15 @@ std::optional<FoldParameters> Project::flatLimitDirection(int index) const {
         }
     }
     return std::nullopt;
+}
+
+int Project::rulingControlCount() const {
+    if (rulingControlPoints > 0) {
+        return rulingControlPoints;
+    }
+    const int controlValues =
+        keyFrames.empty() ? 1 : static_cast<int>(keyFrames[0].fold.foldAngle.size());
+    return std::min(2 * controlValues - 1, kMaxRulingControlPoints);
 }
 
 double Project::frameTime(int frame) const {

@@ -8,6 +8,7 @@
 
 #include "rotafold/atomic_file.h"
 #include "rotafold/error.h"
+#include "rotafold/ruling_design.h"
 
 namespace rotafold {
 
@@ -248,6 +249,56 @@ MotionSettings readMotion(const FieldReader& reader, const json& object) {
     return motion;
 }
 
+// A key frame designed by its rulings (version 3): the design, read and checked.
+RulingParameters readRulingDesign(const FieldReader& reader, const json& object,
+                                  const std::string& path) {
+    RulingParameters design;
+    const auto count = static_cast<std::size_t>(kMaxRulingControlPoints);
+    design.leftAngle =
+        reader.numbers(reader.member(object, path, "left_rad"), path + "/left_rad", 1, count);
+    design.rightAngle =
+        reader.numbers(reader.member(object, path, "right_rad"), path + "/right_rad", 1, count);
+    design.foldAngleAtStart =
+        reader.number(reader.member(object, path, "fold_angle_at_start_rad"),
+                      path + "/fold_angle_at_start_rad");
+    reader.check(path, [&] { validateRulingDesign(design); });
+    return design;
+}
+
+// The fold of a key frame designed by its rulings is derived from them (MATH.md §1.9). The file
+// also holds the fold the design gave when it was saved: when the rulings still give it (they
+// were not edited by hand), it is kept bit for bit, so that a project reads back exactly.
+void deriveFoldsFromRulings(const FieldReader& reader, Project& project) {
+    std::optional<CreasePattern> pattern;
+    for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
+        KeyFrame& key = project.keyFrames[k];
+        if (!key.rulings) {
+            continue;
+        }
+        const std::string path = "/key_frames/" + std::to_string(k) + "/rulings";
+        if (!pattern) {
+            try {
+                pattern.emplace(project.pattern);
+            } catch (const Error& error) {
+                reader.fail("/pattern", error.what());
+            }
+        }
+        try {
+            const RulingFit fit = fitFoldToRulings(*pattern, *key.rulings, key.fold);
+            bool same = fit.fold.foldAngle.size() == key.fold.foldAngle.size();
+            for (std::size_t j = 0; same && j < key.fold.foldAngle.size(); ++j) {
+                same = std::abs(fit.fold.foldAngle[j] - key.fold.foldAngle[j]) <= 1e-9 &&
+                       std::abs(fit.fold.torsion[j] - key.fold.torsion[j]) <= 1e-11;
+            }
+            if (!same) {
+                key.fold = fit.fold;
+            }
+        } catch (const Error& error) {
+            reader.fail(path, error.what());
+        }
+    }
+}
+
 Project readProject(const FieldReader& reader, const json& root, int version) {
     Project project;
     if (const json* title = reader.optionalMember(root, "title")) {
@@ -292,6 +343,16 @@ Project readProject(const FieldReader& reader, const json& root, int version) {
     if (version >= 2) {
         project.motion = readMotion(reader, reader.member(root, "", "motion"));
     }
+    if (const json* v = version >= 3 ? reader.optionalMember(root, "ruling_control_points")
+                                     : nullptr) {
+        project.rulingControlPoints = reader.integer(*v, "/ruling_control_points");
+        if (project.rulingControlPoints < 1 ||
+            project.rulingControlPoints > kMaxRulingControlPoints) {
+            reader.fail("/ruling_control_points",
+                        "must be between 1 and " + std::to_string(kMaxRulingControlPoints) +
+                            " (got " + std::to_string(project.rulingControlPoints) + ")");
+        }
+    }
 
     const json& keys = reader.member(root, "", "key_frames");
     if (!keys.is_array() || keys.empty()) {
@@ -330,12 +391,16 @@ Project readProject(const FieldReader& reader, const json& root, int version) {
                                             path + "/torsion_per_mm", 1, 1000);
         reader.check(path, [&] { frame.fold.validate(); });
         frame.pose = readPose(reader, reader.member(key, path, "pose"), path + "/pose");
+        if (const json* rulings = version >= 3 ? reader.optionalMember(key, "rulings") : nullptr) {
+            frame.rulings = readRulingDesign(reader, *rulings, path + "/rulings");
+        }
         project.keyFrames.push_back(std::move(frame));
     }
     if (version == 1) {
         migrateTimesToFrames(reader, times, project);
     }
     reader.check("/key_frames", [&] { project.validate(); });
+    deriveFoldsFromRulings(reader, project);
     return project;
 }
 
@@ -404,7 +469,7 @@ std::string serializeProject(const Project& project) {
     nlohmann::ordered_json keys = nlohmann::ordered_json::array();
     for (const KeyFrame& key : project.keyFrames) {
         const Eigen::Quaterniond& q = key.pose.rotation;
-        keys.push_back(nlohmann::ordered_json{
+        nlohmann::ordered_json entry{
             {"name", key.name},
             {"frame", key.frame},
             {"fold_angle_rad", key.fold.foldAngle},
@@ -412,10 +477,17 @@ std::string serializeProject(const Project& project) {
             {"pose", nlohmann::ordered_json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
                                             {"translation_mm",
                                              {key.pose.translation.x(), key.pose.translation.y(),
-                                              key.pose.translation.z()}}}}});
+                                              key.pose.translation.z()}}}}};
+        if (key.rulings) {
+            entry["rulings"] = nlohmann::ordered_json{
+                {"left_rad", key.rulings->leftAngle},
+                {"right_rad", key.rulings->rightAngle},
+                {"fold_angle_at_start_rad", key.rulings->foldAngleAtStart}};
+        }
+        keys.push_back(std::move(entry));
     }
     const CreasePatternSpec& spec = project.pattern;
-    const nlohmann::ordered_json root{
+    nlohmann::ordered_json document{
         {"format", kFormatName},
         {"version", kProjectFormatVersion},
         {"title", project.title},
@@ -434,9 +506,12 @@ std::string serializeProject(const Project& project) {
              {"frame_count", project.motion.frameCount},
              {"interpolation", interpolationName(project.motion.interpolation)},
              {"optimise_pose_every_frame", project.motion.optimisePoseEveryFrame},
-             {"paper_thickness_mm", project.motion.paperThickness}}},
-        {"key_frames", keys}};
-    return root.dump(2) + "\n";
+             {"paper_thickness_mm", project.motion.paperThickness}}}};
+    if (project.rulingControlPoints > 0) {
+        document["ruling_control_points"] = project.rulingControlPoints;
+    }
+    document["key_frames"] = std::move(keys);
+    return document.dump(2) + "\n";
 }
 
 Project readProjectFile(const std::filesystem::path& path) {

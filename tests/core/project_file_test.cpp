@@ -1,4 +1,4 @@
-// Project file v2 (and the v1 migration): exact round trips, atomic writes, and a clear error for
+// Project file v3 (and the v1 and v2 migrations): exact round trips, atomic writes, and a clear error for
 // every bad file.
 #include <gtest/gtest.h>
 
@@ -10,6 +10,7 @@
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
 #include "rotafold/project_file.h"
+#include "rotafold/ruling_design.h"
 
 namespace rotafold {
 namespace {
@@ -48,9 +49,9 @@ TEST(ProjectFile, VersionOneIsMigrated) {
     EXPECT_EQ(project.keyFrames[1].frame, 20);
     EXPECT_EQ(project.keyFrames[2].frame, 40);
     EXPECT_EQ(project.motion.interpolation, Interpolation::Linear);
-    // Saved again it is version 2 and reads back identical.
+    // Saved again it is the current version and reads back identical.
     const std::string text = serializeProject(project);
-    EXPECT_NE(text.find("\"version\": 2"), std::string::npos);
+    EXPECT_NE(text.find("\"version\": " + std::to_string(kProjectFormatVersion)), std::string::npos);
     EXPECT_EQ(parseProject(text), project);
 
     // Times that do not land on 41 frames pick a finer motion; constants spread over profiles.
@@ -99,6 +100,79 @@ TEST(ProjectFile, RoundTripIsExact) {
     EXPECT_EQ(parseProject(serializeProject(odd)), odd);
 }
 
+// A key frame designed by its rulings keeps that form through a save and reads back exactly;
+// its fold is derived from the rulings on load (MATH.md §1.9).
+TEST(ProjectFile, AKeyFrameDesignedByRulingsReadsBackExactly) {
+    Project project = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
+    const CreasePattern pattern(project.pattern);
+    KeyFrame& key = project.keyFrames[1];
+    RulingParameters design = rulingsOfFold(pattern, key.fold, project.rulingControlCount());
+    design.leftAngle[4] += 2.0 * test::kDeg;  // a design no fold meets exactly
+    key.fold = fitFoldToRulings(pattern, design, key.fold).fold;
+    key.rulings = design;
+    project.rulingControlPoints = 9;
+    const std::string text = serializeProject(project);
+    EXPECT_NE(text.find("\"rulings\""), std::string::npos);
+    EXPECT_NE(text.find("\"ruling_control_points\": 9"), std::string::npos);
+    EXPECT_EQ(parseProject(text), project);
+
+    // Rulings edited by hand: the stored fold no longer agrees, the fold is derived again.
+    auto json = nlohmann::json::parse(text);
+    json["key_frames"][1]["rulings"]["left_rad"][4] = design.leftAngle[4] - 3.0 * test::kDeg;
+    const Project edited = parseProject(json.dump());
+    RulingParameters editedDesign = design;
+    editedDesign.leftAngle[4] -= 3.0 * test::kDeg;
+    EXPECT_EQ(edited.keyFrames[1].rulings, editedDesign);
+    const RulingFit expected = fitFoldToRulings(pattern, editedDesign, key.fold);
+    for (std::size_t j = 0; j < key.fold.foldAngle.size(); ++j) {
+        EXPECT_NEAR(edited.keyFrames[1].fold.foldAngle[j], expected.fold.foldAngle[j], 1e-9);
+    }
+    EXPECT_GT(std::abs(edited.keyFrames[1].fold.foldAngle[4] - key.fold.foldAngle[4]), 1e-4);
+
+    // A version-2 file has no rulings: every key frame is in the fold form.
+    const Project old = readProjectFile(test::handMadeSpherePath());
+    for (const KeyFrame& k : old.keyFrames) {
+        EXPECT_FALSE(k.rulings);
+    }
+}
+
+TEST(ProjectFile, BadRulingsAreRefusedNamingTheField) {
+    const Project project = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
+    auto json = nlohmann::json::parse(serializeProject(project));
+    auto expectError = [&](const nlohmann::json& rulings, const std::string& field,
+                           const std::string& words) {
+        auto bad = json;
+        bad["key_frames"][1]["rulings"] = rulings;
+        try {
+            parseProject(bad.dump(), "bad.rfold");
+            FAIL() << "accepted " << rulings.dump();
+        } catch (const FileFormatError& error) {
+            EXPECT_EQ(error.field(), field) << error.what();
+            EXPECT_NE(std::string(error.what()).find(words), std::string::npos) << error.what();
+        }
+    };
+    const nlohmann::json left = {1.2, 1.3, 1.4}, right = {1.6, 1.7, 1.8};
+    expectError({{"right_rad", right}, {"fold_angle_at_start_rad", 2.0}},
+                "/key_frames/1/rulings/left_rad", "missing");
+    expectError({{"left_rad", left}, {"right_rad", {1.6}}, {"fold_angle_at_start_rad", 2.0}},
+                "/key_frames/1/rulings", "as many left as right");
+    expectError({{"left_rad", {1.2, 0.01, 1.4}}, {"right_rad", right},
+                 {"fold_angle_at_start_rad", 2.0}},
+                "/key_frames/1/rulings", "left ruling 2");
+    expectError({{"left_rad", left}, {"right_rad", right}, {"fold_angle_at_start_rad", 0.0}},
+                "/key_frames/1/rulings", "flat");
+    expectError({{"left_rad", {0.35, 0.35, 0.35}}, {"right_rad", {2.8, 2.8, 2.8}},
+                 {"fold_angle_at_start_rad", 3.0}},
+                "/key_frames/1/rulings", "180°");
+    json["ruling_control_points"] = 0;
+    try {
+        parseProject(json.dump());
+        FAIL();
+    } catch (const FileFormatError& error) {
+        EXPECT_EQ(error.field(), "/ruling_control_points");
+    }
+}
+
 TEST(ProjectFile, BundledExampleIsWrittenByteForByte) {
     // The example is a golden file: saving it again reproduces it exactly.
     const std::string path = test::examplePath("origami-sphere-6.rfold");
@@ -106,7 +180,7 @@ TEST(ProjectFile, BundledExampleIsWrittenByteForByte) {
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_EQ(serializeProject(readProjectFile(path)), bytes);
     // Format and version come first, for people and tools that peek at the file.
-    EXPECT_EQ(bytes.rfind("{\n  \"format\": \"rotafold-project\",\n  \"version\": 2,", 0), 0u);
+    EXPECT_EQ(bytes.rfind("{\n  \"format\": \"rotafold-project\",\n  \"version\": 3,", 0), 0u);
 }
 
 std::string readBytes(const fs::path& path) {

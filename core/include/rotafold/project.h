@@ -43,6 +43,10 @@ struct KeyFrame {
     int frame = 0;  // position in the motion, 0 … frameCount − 1
     FoldParameters fold;
     SegmentPose pose;
+    // Set when the key frame is designed by its rulings (MATH.md §1.9): the ruling angles the
+    // user chose, and `fold` is derived from them (fitFoldToRulings). Edits keep this form; the
+    // motion interpolates `fold` like any other key frame's.
+    std::optional<RulingParameters> rulings;
 
     bool operator==(const KeyFrame&) const = default;
 };
@@ -53,6 +57,10 @@ struct Project {
     Sampling editSampling;                                 // while editing (interactive)
     Sampling exportSampling = rotafold::exportSampling();  // evaluation and export
     MotionSettings motion;
+    // Ruling control points of the designs by rulings; 0 means the default, 2M − 1 for M fold
+    // control values (at the fold's control points and halfway between: with only M a fold
+    // with a local extremum is not determined by its rulings, MATH.md §1.9).
+    int rulingControlPoints = 0;
     std::vector<KeyFrame> keyFrames;  // by increasing frame
 
     bool operator==(const Project&) const = default;
@@ -64,6 +72,9 @@ struct Project {
     // The flat-limit direction of key frame `index` (MATH.md §2.3): the linear path tangent, i.e.
     // the next key frame's fold (or the previous one's) when this one is flat, nothing otherwise.
     std::optional<FoldParameters> flatLimitDirection(int index) const;
+
+    // The number of ruling control points in use: the setting, or its default.
+    int rulingControlCount() const;
 
     // t = frame / (frameCount − 1), 0 for a one-frame motion.
     double frameTime(int frame) const;

@@ -11,7 +11,7 @@
 namespace rotafold {
 
 // The newest format version this build writes; it reads every version up to it.
-inline constexpr int kProjectFormatVersion = 2;
+inline constexpr int kProjectFormatVersion = 3;
 // Files larger than this are rejected before parsing.
 inline constexpr std::size_t kMaxProjectFileBytes = 64u << 20;
 
