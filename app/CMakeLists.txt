@@ -18,6 +18,8 @@ add_library(rotafold_cli_lib STATIC
     cli/optimize_motion.cpp
     cli/add_keyframe.cpp
     cli/export.cpp
+    cli/rulings.cpp
+    cli/import_prototype.cpp
 )
 target_include_directories(rotafold_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/cli)

@@ -22,7 +22,9 @@ add_library(rotafold_core STATIC
     src/metrics_chart_page.cpp
     src/project.cpp
     src/project_file.cpp
+    src/prototype_files.cpp
     src/ruling_design.cpp
+    src/ruling_edit.cpp
     src/metrics.cpp
     src/motion.cpp
     src/motion_generator.cpp

@@ -29,6 +29,7 @@ add_executable(rotafold_core_tests
     core/segment_builder_test.cpp
     core/inverse_test.cpp
     core/ruling_design_test.cpp
+    core/prototype_files_test.cpp
     core/degenerate_test.cpp
     core/gap_pose_test.cpp
     core/pose_optimizer_test.cpp
@@ -67,7 +68,7 @@ if(ROTAFOLD_CORE_ONLY)
   return()  # the core alone: its tests above, nothing that needs Qt
 endif()
 
-add_executable(rotafold_cli_tests cli/cli_test.cpp)
+add_executable(rotafold_cli_tests cli/cli_test.cpp cli/rulings_cli_test.cpp)
 set_target_properties(rotafold_cli_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_cli_tests PRIVATE rotafold_test_support rotafold_cli_lib
                       GTest::gtest_main rotafold_warnings)

@@ -13,12 +13,15 @@ using CommandFunction = int (*)(const Arguments&, std::ostream&);
 
 // Each command of the table (cli_spec.cpp) and the function that runs it, in the same order.
 constexpr CommandFunction kCommandFunctions[] = {
-    info,            // Command::Info
-    evaluate,        // Command::Evaluate
-    optimizePose,    // Command::OptimizePose
-    optimizeMotion,  // Command::OptimizeMotion
-    addKeyFrame,     // Command::AddKeyFrame
-    exportCommand,   // Command::Export
+    info,             // Command::Info
+    evaluate,         // Command::Evaluate
+    optimizePose,     // Command::OptimizePose
+    optimizeMotion,   // Command::OptimizeMotion
+    addKeyFrame,      // Command::AddKeyFrame
+    exportCommand,    // Command::Export
+    rulings,          // Command::Rulings
+    setRulings,       // Command::SetRulings
+    importPrototype,  // Command::ImportPrototype
 };
 static_assert(std::size(kCommandFunctions) == static_cast<std::size_t>(Command::Count),
               "every command of the table has its function");

@@ -55,12 +55,30 @@ constexpr std::array<app::CommandSpec, static_cast<std::size_t>(Command::Count)>
      "- png (a numbered sequence), gif, video (.mp4, .mkv, .webm, .ogv): the motion rendered "
      "from the default view (--resolution, --fps, --frames all|keys); needs a display: run "
      "under xvfb-run -a"},
+    {"rulings", "FILE",
+     "the ruling angles of frame K (default: every key frame) at the project's ruling control "
+     "points, in degrees from the crease tangent towards each side; for a key frame designed by "
+     "its rulings also the design and how far the fold meets it"},
+    {"set-rulings", "FILE",
+     "design frame K (--frame K) by its rulings: the ruling angles at evenly spaced ruling "
+     "control points on the left and right of the crease (--left and --right, radians or with "
+     "--degrees degrees; or --from a ruling file of the research prototype); the fold angle and "
+     "torsion are derived (the fold at the crease start stays), an interpolated frame becomes a "
+     "key frame; refused with the reason when the rulings need a fold of 180° or more or cross "
+     "inside the paper; writes FILE back, or OUT"},
+    {"import-prototype", "P.txt",
+     "a project from the research prototype's curve-parameter file (modes A and B) and its "
+     "pose file (--pose P_m2m3.txt), laid out for N segments (--segments N): a flat and the "
+     "file's state as key frames of a 41-frame motion; prints how the file was mapped and the "
+     "imported state's gap, crossings and collisions; writes OUT (default P.rfold)"},
 }};
 
 constexpr CommandMask kFrameCommands =
-    on(Command::Evaluate, Command::OptimizePose, Command::AddKeyFrame, Command::Export);
+    on(Command::Evaluate, Command::OptimizePose, Command::AddKeyFrame, Command::Export,
+       Command::Rulings, Command::SetRulings);
 constexpr CommandMask kWriters =
-    on(Command::OptimizePose, Command::OptimizeMotion, Command::AddKeyFrame, Command::Export);
+    on(Command::OptimizePose, Command::OptimizeMotion, Command::AddKeyFrame, Command::Export,
+       Command::SetRulings, Command::ImportPrototype);
 constexpr CommandMask kSampled = on(Command::Evaluate, Command::OptimizePose, Command::Export);
 
 constexpr std::array<app::OptionSpec, static_cast<std::size_t>(Option::Count)> kOptions{{
@@ -81,7 +99,8 @@ constexpr std::array<app::OptionSpec, static_cast<std::size_t>(Option::Count)> k
     {"--gap-samples", "", "COUNT", ValueKind::PositiveInt, kSampled,
      "samples along the boundary crease for the gap (default: the project's, normally 100; "
      "compare gaps at the same count)"},
-    {"--json", "", "", ValueKind::Flag, on(Command::Evaluate), "the results as JSON"},
+    {"--json", "", "", ValueKind::Flag, on(Command::Evaluate, Command::Rulings),
+     "the results as JSON"},
     {"--detail", "", "", ValueKind::Flag, on(Command::Evaluate),
      "also the gap at every sample, each ruling crossing and each colliding face pair"},
     {"--contact-tolerance", "", "MM", ValueKind::Length,
@@ -123,6 +142,21 @@ constexpr std::array<app::OptionSpec, static_cast<std::size_t>(Option::Count)> k
      "the animation's size in pixels (default 960x720)"},
     {"--fps", "", "F", ValueKind::Length, on(Command::Export),
      "the animation's frames per second (default 24)"},
+    {"--left", "", "A1,...,An", ValueKind::Text, on(Command::SetRulings),
+     "the left ruling angles at n evenly spaced ruling control points from the crease start to "
+     "its end (radians; degrees with --degrees)"},
+    {"--right", "", "B1,...,Bn", ValueKind::Text, on(Command::SetRulings),
+     "the right ruling angles, as many as --left"},
+    {"--degrees", "", "", ValueKind::Flag, on(Command::SetRulings),
+     "--left and --right are in degrees"},
+    {"--from", "", "RULINGS.txt", ValueKind::Text, on(Command::SetRulings),
+     "the rulings from a ruling file of the research prototype (left angles on the first line, "
+     "right ones on the second, radians) instead of --left and --right"},
+    {"--pose", "", "P_m2m3.txt", ValueKind::Text, on(Command::ImportPrototype),
+     "the prototype's pose file of the curve-parameter file; without it the imported state's "
+     "pose is the identity"},
+    {"--segments", "", "N", ValueKind::PositiveInt, on(Command::ImportPrototype),
+     "the number of segments N (3 or more) of the imported design"},
     {"--help", "-h", "", ValueKind::Flag, app::kEveryCommand, "this text"},
     {"--version", "", "", ValueKind::Flag, app::kEveryCommand, "the version"},
 }};
@@ -137,6 +171,9 @@ constexpr app::SectionSpec kSections[] = {
      "- rotafold-cli evaluate sphere.rfold --frames keys --json\n"
      "- rotafold-cli optimize-motion sphere.rfold -o generated.rfold\n"
      "- rotafold-cli export sphere.rfold -o pattern.pdf --page A3 --rulings\n"
+     "- rotafold-cli set-rulings sphere.rfold --frame closed --from rulings000.txt -o "
+     "by-rulings.rfold\n"
+     "- rotafold-cli import-prototype P1.txt --pose P1_m2m3.txt --segments 6 -o p1.rfold\n"
      "- xvfb-run -a rotafold-cli export sphere.rfold -o motion.mp4 --fps 30",
      false},
 };

@@ -6,7 +6,18 @@
 namespace rotafold::cli {
 
 // In the order of the command table (cli_spec.cpp).
-enum class Command { Info, Evaluate, OptimizePose, OptimizeMotion, AddKeyFrame, Export, Count };
+enum class Command {
+    Info,
+    Evaluate,
+    OptimizePose,
+    OptimizeMotion,
+    AddKeyFrame,
+    Export,
+    Rulings,
+    SetRulings,
+    ImportPrototype,
+    Count
+};
 
 // In the order of the option table; -h/--help and --version come last.
 enum class Option {
@@ -37,6 +48,12 @@ enum class Option {
     Dpi,
     Resolution,
     Fps,
+    Left,
+    Right,
+    Degrees,
+    From,
+    Pose,
+    Segments,
     Help,
     Version,
     Count

@@ -55,5 +55,8 @@ int optimizePose(const Arguments& arguments, std::ostream& out);
 int optimizeMotion(const Arguments& arguments, std::ostream& out);
 int addKeyFrame(const Arguments& arguments, std::ostream& out);
 int exportCommand(const Arguments& arguments, std::ostream& out);
+int rulings(const Arguments& arguments, std::ostream& out);
+int setRulings(const Arguments& arguments, std::ostream& out);
+int importPrototype(const Arguments& arguments, std::ostream& out);
 
 }  // namespace rotafold::cli

@@ -258,9 +258,8 @@ RulingParameters readRulingDesign(const FieldReader& reader, const json& object,
         reader.numbers(reader.member(object, path, "left_rad"), path + "/left_rad", 1, count);
     design.rightAngle =
         reader.numbers(reader.member(object, path, "right_rad"), path + "/right_rad", 1, count);
-    design.foldAngleAtStart =
-        reader.number(reader.member(object, path, "fold_angle_at_start_rad"),
-                      path + "/fold_angle_at_start_rad");
+    design.foldAngleAtStart = reader.number(reader.member(object, path, "fold_angle_at_start_rad"),
+                                            path + "/fold_angle_at_start_rad");
     reader.check(path, [&] { validateRulingDesign(design); });
     return design;
 }
@@ -343,8 +342,8 @@ Project readProject(const FieldReader& reader, const json& root, int version) {
     if (version >= 2) {
         project.motion = readMotion(reader, reader.member(root, "", "motion"));
     }
-    if (const json* v = version >= 3 ? reader.optionalMember(root, "ruling_control_points")
-                                     : nullptr) {
+    if (const json* v =
+            version >= 3 ? reader.optionalMember(root, "ruling_control_points") : nullptr) {
         project.rulingControlPoints = reader.integer(*v, "/ruling_control_points");
         if (project.rulingControlPoints < 1 ||
             project.rulingControlPoints > kMaxRulingControlPoints) {
@@ -479,10 +478,10 @@ std::string serializeProject(const Project& project) {
                                              {key.pose.translation.x(), key.pose.translation.y(),
                                               key.pose.translation.z()}}}}};
         if (key.rulings) {
-            entry["rulings"] = nlohmann::ordered_json{
-                {"left_rad", key.rulings->leftAngle},
-                {"right_rad", key.rulings->rightAngle},
-                {"fold_angle_at_start_rad", key.rulings->foldAngleAtStart}};
+            entry["rulings"] =
+                nlohmann::ordered_json{{"left_rad", key.rulings->leftAngle},
+                                       {"right_rad", key.rulings->rightAngle},
+                                       {"fold_angle_at_start_rad", key.rulings->foldAngleAtStart}};
         }
         keys.push_back(std::move(entry));
     }
@@ -501,12 +500,11 @@ std::string serializeProject(const Project& project) {
                                                {"curvature_per_mm", spec.creaseCurvature}}}}},
         {"sampling", nlohmann::ordered_json{{"edit", writeSampling(project.editSampling)},
                                             {"export", writeSampling(project.exportSampling)}}},
-        {"motion",
-         nlohmann::ordered_json{
-             {"frame_count", project.motion.frameCount},
-             {"interpolation", interpolationName(project.motion.interpolation)},
-             {"optimise_pose_every_frame", project.motion.optimisePoseEveryFrame},
-             {"paper_thickness_mm", project.motion.paperThickness}}}};
+        {"motion", nlohmann::ordered_json{
+                       {"frame_count", project.motion.frameCount},
+                       {"interpolation", interpolationName(project.motion.interpolation)},
+                       {"optimise_pose_every_frame", project.motion.optimisePoseEveryFrame},
+                       {"paper_thickness_mm", project.motion.paperThickness}}}};
     if (project.rulingControlPoints > 0) {
         document["ruling_control_points"] = project.rulingControlPoints;
     }

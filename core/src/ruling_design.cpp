@@ -48,9 +48,7 @@ struct FoldRulings {
 
     FoldRulings(const CreasePattern& p, const FoldParameters& fold,
                 const std::optional<FoldParameters>& direction)
-        : pattern(p),
-          rho(fold.foldAngle, p.creaseLength()),
-          tau(fold.torsion, p.creaseLength()) {
+        : pattern(p), rho(fold.foldAngle, p.creaseLength()), tau(fold.torsion, p.creaseLength()) {
         if (direction) {
             directionRho.emplace(direction->foldAngle, p.creaseLength());
             directionTau.emplace(direction->torsion, p.creaseLength());
@@ -246,7 +244,9 @@ Solution levenbergMarquardt(const FitProblem& problem, Eigen::VectorXd x) {
     return best;
 }
 
-double degrees(double radians) { return radians / kDegree; }
+double degrees(double radians) {
+    return radians / kDegree;
+}
 
 }  // namespace
 
@@ -261,15 +261,15 @@ std::string describeHandle(const RulingHandle& handle) {
 
 void validateRulingDesign(const RulingParameters& design) {
     if (design.leftAngle.empty() || design.leftAngle.size() != design.rightAngle.size()) {
-        throw InvalidInputError("a ruling design needs as many left as right ruling angles, at "
-                                "least one each (got " +
-                                std::to_string(design.leftAngle.size()) + " left and " +
-                                std::to_string(design.rightAngle.size()) + " right)");
+        throw InvalidInputError(
+            "a ruling design needs as many left as right ruling angles, at "
+            "least one each (got " +
+            std::to_string(design.leftAngle.size()) + " left and " +
+            std::to_string(design.rightAngle.size()) + " right)");
     }
     if (design.leftAngle.size() > static_cast<std::size_t>(kMaxRulingControlPoints)) {
         throw InvalidInputError("a ruling design may have at most " +
-                                std::to_string(kMaxRulingControlPoints) +
-                                " control points (got " +
+                                std::to_string(kMaxRulingControlPoints) + " control points (got " +
                                 std::to_string(design.leftAngle.size()) + ")");
     }
     const double low = kMinRulingAngleDegrees * kDegree, high = kPi - low;
@@ -340,14 +340,14 @@ RulingFit fitFoldToRulings(const CreasePattern& pattern, const RulingParameters&
     start.validate();
     const int controlValues = static_cast<int>(start.foldAngle.size());
     if (start.torsion.size() != start.foldAngle.size()) {
-        throw InvalidInputError("the fold to start from needs as many torsion as fold angle "
-                                "control values");
+        throw InvalidInputError(
+            "the fold to start from needs as many torsion as fold angle "
+            "control values");
     }
     if (controlValues > kMaxFittedFoldControlValues) {
-        throw InvalidInputError("designing by rulings supports up to " +
-                                std::to_string(kMaxFittedFoldControlValues) +
-                                " fold control values (the project has " +
-                                std::to_string(controlValues) + ")");
+        throw InvalidInputError(
+            "designing by rulings supports up to " + std::to_string(kMaxFittedFoldControlValues) +
+            " fold control values (the project has " + std::to_string(controlValues) + ")");
     }
     const int points = static_cast<int>(design.leftAngle.size());
     if (options.emphasised &&
@@ -359,12 +359,12 @@ RulingFit fitFoldToRulings(const CreasePattern& pattern, const RulingParameters&
     // below 1, or the rulings ask for the paper to be folded through itself.
     const InverseFold inverse(pattern, design, kInverseGridIntervals);
     if (inverse.infeasible()) {
-        throw GeometryError("these rulings need a fold of 180° or more (sin α reaches " +
-                            formatNumber(std::round(inverse.maxSinAlpha() * 1000.0) / 1000.0) +
-                            " at s = " +
-                            formatNumber(std::round(inverse.maxSinAlphaArcLength() * 10.0) / 10.0) +
-                            " mm, it must stay below 1): turn the rulings the other way or "
-                            "fold less at the crease start");
+        throw GeometryError(
+            "these rulings need a fold of 180° or more (sin α reaches " +
+            formatNumber(std::round(inverse.maxSinAlpha() * 1000.0) / 1000.0) +
+            " at s = " + formatNumber(std::round(inverse.maxSinAlphaArcLength() * 10.0) / 10.0) +
+            " mm, it must stay below 1): turn the rulings the other way or "
+            "fold less at the crease start");
     }
 
     const FitProblem problem(pattern, design, controlValues, options);
@@ -395,8 +395,8 @@ RulingFit fitFoldToRulings(const CreasePattern& pattern, const RulingParameters&
         const double missed = std::abs(deviations[problem.index(*options.emphasised)]);
         if (missed > kReachTolerance) {
             const int i = options.emphasised->index;
-            const double wanted = options.emphasised->side == Side::Left ? design.leftAngle[i]
-                                                                         : design.rightAngle[i];
+            const double wanted =
+                options.emphasised->side == Side::Left ? design.leftAngle[i] : design.rightAngle[i];
             const double reached = options.emphasised->side == Side::Left
                                        ? fit.achieved.leftAngle[i]
                                        : fit.achieved.rightAngle[i];

@@ -429,8 +429,13 @@ TEST(CliOptions, EveryParsedOptionIsInTheHelpAndTheManualPage) {
             << option.name << " is parsed but not in rotafold-cli(1)";
     }
     for (const app::CommandSpec& command : cli::program().commands) {
-        EXPECT_NE(help.out.find("\n  " + std::string(command.name) + " FILE"), std::string::npos);
-        EXPECT_NE(page.find("\\fB" + roffName(command.name) + "\\fR FILE"), std::string::npos);
+        const std::string arguments(command.arguments);
+        EXPECT_NE(help.out.find("\n  " + std::string(command.name) + " " + arguments),
+                  std::string::npos)
+            << command.name;
+        EXPECT_NE(page.find("\\fB" + roffName(command.name) + "\\fR " + arguments),
+                  std::string::npos)
+            << command.name;
     }
     // It had drifted before the table: parsed, but missing from the hand-written help.
     EXPECT_NE(help.out.find("--all-frames"), std::string::npos);

@@ -1,5 +1,5 @@
-// Project file v3 (and the v1 and v2 migrations): exact round trips, atomic writes, and a clear error for
-// every bad file.
+// Project file v3 (and the v1 and v2 migrations): exact round trips, atomic writes, and a clear
+// error for every bad file.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -51,7 +51,8 @@ TEST(ProjectFile, VersionOneIsMigrated) {
     EXPECT_EQ(project.motion.interpolation, Interpolation::Linear);
     // Saved again it is the current version and reads back identical.
     const std::string text = serializeProject(project);
-    EXPECT_NE(text.find("\"version\": " + std::to_string(kProjectFormatVersion)), std::string::npos);
+    EXPECT_NE(text.find("\"version\": " + std::to_string(kProjectFormatVersion)),
+              std::string::npos);
     EXPECT_EQ(parseProject(text), project);
 
     // Times that do not land on 41 frames pick a finer motion; constants spread over profiles.
@@ -156,12 +157,13 @@ TEST(ProjectFile, BadRulingsAreRefusedNamingTheField) {
                 "/key_frames/1/rulings/left_rad", "missing");
     expectError({{"left_rad", left}, {"right_rad", {1.6}}, {"fold_angle_at_start_rad", 2.0}},
                 "/key_frames/1/rulings", "as many left as right");
-    expectError({{"left_rad", {1.2, 0.01, 1.4}}, {"right_rad", right},
-                 {"fold_angle_at_start_rad", 2.0}},
-                "/key_frames/1/rulings", "left ruling 2");
+    expectError(
+        {{"left_rad", {1.2, 0.01, 1.4}}, {"right_rad", right}, {"fold_angle_at_start_rad", 2.0}},
+        "/key_frames/1/rulings", "left ruling 2");
     expectError({{"left_rad", left}, {"right_rad", right}, {"fold_angle_at_start_rad", 0.0}},
                 "/key_frames/1/rulings", "flat");
-    expectError({{"left_rad", {0.35, 0.35, 0.35}}, {"right_rad", {2.8, 2.8, 2.8}},
+    expectError({{"left_rad", {0.35, 0.35, 0.35}},
+                 {"right_rad", {2.8, 2.8, 2.8}},
                  {"fold_angle_at_start_rad", 3.0}},
                 "/key_frames/1/rulings", "180°");
     json["ruling_control_points"] = 0;

@@ -124,8 +124,10 @@ TEST(RulingDesign, TheRulingsOfAValidKeyFrameGiveItsFoldBack) {
             }
             const RulingFit fit = fitFoldToRulings(pattern, rulings, other);
             for (int j = 0; j < controlValues; ++j) {
-                worstFold = std::max(worstFold, std::abs(fit.fold.foldAngle[j] - fold.foldAngle[j]));
-                worstTorsion = std::max(worstTorsion, std::abs(fit.fold.torsion[j] - fold.torsion[j]));
+                worstFold =
+                    std::max(worstFold, std::abs(fit.fold.foldAngle[j] - fold.foldAngle[j]));
+                worstTorsion =
+                    std::max(worstTorsion, std::abs(fit.fold.torsion[j] - fold.torsion[j]));
             }
             worstMesh = std::max(worstMesh, maxDistance(builder.build(fit.fold), shape));
             EXPECT_LT(fit.worstDeviation, 1e-9) << design.name;

@@ -51,8 +51,8 @@ struct RulingFitOptions {
 };
 
 struct RulingFit {
-    FoldParameters fold;        // the key frame's fold angle and torsion control values
-    RulingParameters achieved;  // the rulings of `fold` at the design's control points
+    FoldParameters fold;          // the key frame's fold angle and torsion control values
+    RulingParameters achieved;    // the rulings of `fold` at the design's control points
     double worstDeviation = 0.0;  // max |achieved − design| [rad]
     RulingHandle worstHandle;     // where it occurs
     int iterations = 0;
