@@ -82,7 +82,7 @@ set_tests_properties(cli.binary.info PROPERTIES LABELS cli PASS_REGULAR_EXPRESSI
 set_tests_properties(cli.binary.usage cli.binary.bad_input PROPERTIES LABELS cli WILL_FAIL TRUE)
 
 find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
-add_executable(rotafold_model_tests model/document_test.cpp)
+add_executable(rotafold_model_tests model/document_test.cpp model/document_rulings_test.cpp)
 target_link_libraries(rotafold_model_tests PRIVATE rotafold_test_support rotafold::model Qt6::Test
                       GTest::gtest_main rotafold_warnings)
 gtest_discover_tests(rotafold_model_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS model)

@@ -4,6 +4,7 @@
 #include <QFileInfo>
 #include <QStandardPaths>
 #include <cmath>
+#include <optional>
 
 #include "commands/key_frame_commands.h"
 #include "commands/motion_commands.h"
@@ -317,6 +318,35 @@ void Document::pushEdit(std::unique_ptr<Command> command,
     push(std::move(command));
 }
 
+template <class Command>
+void Document::pushPatternEdit(std::unique_ptr<Command> command) {
+    Project candidate = m_project;
+    auto& slot = command->valueIn(candidate);
+    if (slot == command->newValue()) {
+        return;
+    }
+    slot = command->newValue();
+    checkedBuilder(candidate);
+    const std::vector<std::pair<int, KeyFrame>> designs = refittedDesigns(candidate);
+    if (designs.empty()) {
+        push(std::move(command));
+        return;
+    }
+    // The pattern and the folds that keep the designs' rulings: one undo step (the gesture's
+    // while a drag lasts).
+    std::optional<UndoMacro> macro;
+    if (m_gesture == 0) {
+        macro.emplace(m_undoStack, command->text());
+    } else if (!m_gestureMacro) {
+        m_gestureMacro = std::make_unique<UndoMacro>(m_undoStack, command->text());
+    }
+    push(std::move(command));
+    for (const auto& [index, key] : designs) {
+        push(std::make_unique<KeyFrameDesignCommand>(
+            *this, index, key, m_gesture, tr("Keep the rulings of key frame %1").arg(key.frame)));
+    }
+}
+
 namespace {
 
 void checkMotion(const Project& project) {
@@ -337,6 +367,14 @@ void checkPoint(const Document& document, int keyIndex, int point,
 
 void Document::setFoldAngle(int keyIndex, int point, double radians) {
     checkPoint(*this, keyIndex, point, &FoldParameters::foldAngle, "fold-angle control point");
+    FoldParameters fold = m_project.keyFrames[keyIndex].fold;
+    fold.foldAngle[point] = radians;
+    if (pushFoldKeepingDesign(keyIndex, fold,
+                              tr("Change fold angle at point %1 of key frame %2")
+                                  .arg(pointText(point))
+                                  .arg(m_project.keyFrames[keyIndex].frame))) {
+        return;
+    }
     pushEdit(std::make_unique<FoldAngleCommand>(*this, keyIndex, point, radians, m_gesture,
                                                 tr("Change fold angle at point %1 of key frame %2")
                                                     .arg(pointText(point))
@@ -346,6 +384,14 @@ void Document::setFoldAngle(int keyIndex, int point, double radians) {
 
 void Document::setTorsion(int keyIndex, int point, double perMillimetre) {
     checkPoint(*this, keyIndex, point, &FoldParameters::torsion, "torsion control point");
+    FoldParameters fold = m_project.keyFrames[keyIndex].fold;
+    fold.torsion[point] = perMillimetre;
+    if (pushFoldKeepingDesign(keyIndex, fold,
+                              tr("Change torsion at point %1 of key frame %2")
+                                  .arg(pointText(point))
+                                  .arg(m_project.keyFrames[keyIndex].frame))) {
+        return;
+    }
     pushEdit(std::make_unique<TorsionCommand>(*this, keyIndex, point, perMillimetre, m_gesture,
                                               tr("Change torsion at point %1 of key frame %2")
                                                   .arg(pointText(point))
@@ -364,25 +410,21 @@ void Document::setPose(int keyIndex, const SegmentPose& pose) {
 }
 
 void Document::setSegmentCount(int segments) {
-    pushEdit(
-        std::make_unique<SegmentCountCommand>(
-            *this, segments, m_gesture, tr("Change the number of segments to %1").arg(segments)),
-        [this](const Project& p) { checkedBuilder(p); });
+    pushPatternEdit(std::make_unique<SegmentCountCommand>(
+        *this, segments, m_gesture, tr("Change the number of segments to %1").arg(segments)));
 }
 
 void Document::setBoundaryCurvature(double perMillimetre) {
-    pushEdit(std::make_unique<BoundaryCurvatureCommand>(*this, perMillimetre, m_gesture,
-                                                        tr("Change the boundary crease curvature")),
-             [this](const Project& p) { checkedBuilder(p); });
+    pushPatternEdit(std::make_unique<BoundaryCurvatureCommand>(
+        *this, perMillimetre, m_gesture, tr("Change the boundary crease curvature")));
 }
 
 void Document::setCreaseCurvature(int point, double perMillimetre) {
     checkIndex(point, static_cast<int>(m_project.pattern.creaseCurvature.size()),
                "crease control point");
-    pushEdit(std::make_unique<CreaseCurvatureCommand>(
-                 *this, point, perMillimetre, m_gesture,
-                 tr("Change crease curvature at point %1").arg(pointText(point))),
-             [this](const Project& p) { checkedBuilder(p); });
+    pushPatternEdit(std::make_unique<CreaseCurvatureCommand>(
+        *this, point, perMillimetre, m_gesture,
+        tr("Change crease curvature at point %1").arg(pointText(point))));
 }
 
 void Document::setInterpolation(Interpolation interpolation) {
@@ -506,6 +548,12 @@ void Document::removeKeyFrame(int keyIndex) {
 void Document::setKeyFrameShape(int keyIndex, const FoldParameters& fold) {
     checkIndex(keyIndex, keyFrameCount(), "key frame");
     fold.validate();
+    if (fold.foldAngle.size() == m_project.keyFrames[keyIndex].fold.foldAngle.size() &&
+        pushFoldKeepingDesign(
+            keyIndex, fold,
+            tr("Change the shape of key frame %1").arg(m_project.keyFrames[keyIndex].frame))) {
+        return;
+    }
     pushEdit(std::make_unique<KeyFrameShapeCommand>(
                  *this, keyIndex, fold, m_gesture,
                  tr("Change the shape of key frame %1").arg(m_project.keyFrames[keyIndex].frame)),

@@ -77,6 +77,22 @@ private:
     int m_keyIndex;
 };
 
+// A key frame's fold together with its ruling design (set, changed or dropped): the edits of the
+// rulings mode, and the fold edits of a key frame designed by its rulings, which keep that form.
+// Its frame, name and pose are what the command found; other commands do not interleave with it.
+class KeyFrameDesignCommand final : public SetValueCommand<KeyFrame> {
+public:
+    KeyFrameDesignCommand(Document& document, int keyIndex, KeyFrame key, int gesture,
+                          const QString& text)
+        : SetValueCommand(document, CommandId::Design, {keyIndex, -1}, gesture, Change::KeyFrame,
+                          std::move(key), text),
+          m_keyIndex(keyIndex) {}
+    KeyFrame& valueIn(Project& project) const override { return project.keyFrames[m_keyIndex]; }
+
+private:
+    int m_keyIndex;
+};
+
 class MoveKeyFrameCommand final : public SetValueCommand<int> {
 public:
     MoveKeyFrameCommand(Document& document, int keyIndex, int frame, int gesture,

@@ -30,6 +30,15 @@ public:
     double& valueIn(Project& project) const override { return project.motion.paperThickness; }
 };
 
+// How many ruling control points the rulings mode shows (MATH.md §1.9).
+class RulingControlPointsCommand final : public SetValueCommand<int> {
+public:
+    RulingControlPointsCommand(Document& document, int count, const QString& text)
+        : SetValueCommand(document, CommandId::RulingControlPoints, {}, 0, Change::Motion, count,
+                          text) {}
+    int& valueIn(Project& project) const override { return project.rulingControlPoints; }
+};
+
 class FrameCountCommand final : public SetValueCommand<int> {
 public:
     FrameCountCommand(Document& document, int frames, int gesture, const QString& text)

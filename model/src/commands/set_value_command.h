@@ -29,7 +29,9 @@ enum class CommandId : int {
     RemoveKeyFrame,
     EditSampling,
     PaperThickness,
-    Shape,  // every fold angle and torsion of a key frame at once (shape optimisation)
+    Shape,   // every fold angle and torsion of a key frame at once (shape optimisation)
+    Design,  // a key frame's fold with its ruling design (MATH.md §1.9)
+    RulingControlPoints,  // the project's number of ruling control points
 };
 
 // What the commands may touch in the document.

@@ -18,6 +18,7 @@
 #include "rotafold/model/recovery_store.h"
 #include "rotafold/motion.h"
 #include "rotafold/project.h"
+#include "rotafold/ruling_design.h"
 #include "rotafold/shape_optimizer.h"
 
 namespace rotafold::model {
@@ -154,6 +155,27 @@ public:
     // InvalidInputError when `generated` has another pattern or frame count, or does not start
     // and end with key frames where the motion does.
     bool applyGeneratedMotion(const Project& generated, const QString& text);
+    // ---- Designing by rulings (MATH.md §1.9; document_rulings.cpp) ----------------------------
+    // Designs key frame `keyIndex` by `design` (its fold angle at the crease start is the key
+    // frame's): the fold is fitted to the rulings and the key frame keeps the design. Refused with
+    // GeometryError naming the reason, and nothing changed, when the rulings need a fold of 180°
+    // or more, cross inside the paper (at the editing sampling) where the key frame's present
+    // ones do not, or the emphasised handle cannot be reached.
+    RulingFit setKeyFrameRulings(int keyIndex, const RulingParameters& design,
+                                 const std::optional<RulingHandle>& emphasised = {});
+    // One ruling turned to `radians`: the key frame's design (or, in the fold form, the rulings
+    // it shows at the project's ruling control points) with that handle changed. What a drag in
+    // the crease editor and an edit of the ruling table do.
+    RulingFit setRuling(int keyIndex, const RulingHandle& handle, double radians);
+    // The key frame back in the fold form: its fold stays, its design is dropped.
+    void clearKeyFrameRulings(int keyIndex);
+    // The rulings key frame `keyIndex` shows at its ruling control points (its design's count, or
+    // the project's), and its design when it has one.
+    RulingParameters keyFrameRulings(int keyIndex) const;
+    // The number of ruling control points (0: the default, 2M − 1); designs are resampled to it
+    // and their folds fitted again, in the same undo step.
+    void setRulingControlPoints(int count);
+
     void addKeyFrame(const KeyFrame& key);
     void removeKeyFrame(int keyIndex);
     void moveKeyFrame(int keyIndex, int frame);
@@ -199,6 +221,16 @@ private:
     void evaluateCurrent();
     void removeRecoveryFile();
     MotionEvaluationOptions editOptions() const;
+    // A fold edit of a key frame designed by its rulings: the fold and the design that follows
+    // it, as one KeyFrameDesignCommand (the form stays). Returns false for a fold-form key.
+    bool pushFoldKeepingDesign(int keyIndex, const FoldParameters& fold, const QString& text);
+    // `candidate`'s pattern with every key frame designed by its rulings fitted again (their
+    // rulings stay on the paper, their folds follow the crease): the key frames to push with a
+    // pattern edit. Throws GeometryError naming the key frame when one cannot follow.
+    std::vector<std::pair<int, KeyFrame>> refittedDesigns(const Project& candidate) const;
+    // Pushes a pattern command, with the refitted designs in the same undo step.
+    template <class Command>
+    void pushPatternEdit(std::unique_ptr<Command> command);
 
     Project m_project;
     QString m_filePath;
