@@ -133,7 +133,8 @@ if(ROTAFOLD_BUILD_GUI)
   set_tests_properties(cli.animation_without_display PROPERTIES LABELS cli WILL_FAIL FALSE
                        PASS_REGULAR_EXPRESSION "needs a display.*xvfb-run")
 
-  add_executable(rotafold_ui_tests ui/ui_test_main.cpp ui/viewport_test.cpp ui/workbench_test.cpp)
+  add_executable(rotafold_ui_tests ui/ui_test_main.cpp ui/viewport_test.cpp ui/workbench_test.cpp
+                                   ui/rulings_mode_test.cpp)
   target_link_libraries(rotafold_ui_tests PRIVATE rotafold_test_support rotafold::ui Qt6::Test
                         GTest::gtest rotafold_warnings)
   # PRE_TEST: discovery at build time would start a QApplication where there is no display.

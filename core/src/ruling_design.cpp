@@ -272,7 +272,8 @@ void validateRulingDesign(const RulingParameters& design) {
                                 std::to_string(kMaxRulingControlPoints) + " control points (got " +
                                 std::to_string(design.leftAngle.size()) + ")");
     }
-    const double low = kMinRulingAngleDegrees * kDegree, high = kPi - low;
+    // A hair of slack: 178° converted to radians and back is 178.00000000000003°.
+    const double low = kMinRulingAngleDegrees * kDegree - 1e-12, high = kPi - low;
     for (Side side : {Side::Left, Side::Right}) {
         const auto& angles = side == Side::Left ? design.leftAngle : design.rightAngle;
         for (std::size_t i = 0; i < angles.size(); ++i) {

@@ -35,6 +35,16 @@ RulingParameters Document::keyFrameRulings(int keyIndex) const {
                          m_project.flatLimitDirection(keyIndex));
 }
 
+RulingParameters Document::currentRulings() const {
+    const int key = currentKeyFrame();
+    if (key >= 0) {
+        return keyFrameRulings(key);
+    }
+    const FrameState& state = currentFrameResult().state;
+    return rulingsOfFold(editBuilder().pattern(), state.fold, m_project.rulingControlCount(),
+                         state.flatLimitDirection);
+}
+
 RulingFit Document::setKeyFrameRulings(int keyIndex, const RulingParameters& design,
                                        const std::optional<RulingHandle>& emphasised) {
     checkKeyIndex(*this, keyIndex);

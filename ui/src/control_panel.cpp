@@ -16,7 +16,9 @@
 #include <QTableWidget>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <numbers>
+#include <optional>
 
 #include "rotafold/error.h"
 #include "rotafold/model/document.h"
@@ -104,6 +106,76 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
         });
     });
     layout->addWidget(profileBox);
+
+    // The ruling angles at the ruling control points (MATH.md §1.9).
+    auto* rulingBox = new QGroupBox(tr("Rulings at the ruling control points"));
+    auto* rulingLayout = new QVBoxLayout(rulingBox);
+    m_rulingForm = new QLabel;
+    m_rulingForm->setObjectName("RulingForm");
+    m_rulingForm->setWordWrap(true);
+    m_rulingTable = new QTableWidget(0, 3);
+    m_rulingTable->setObjectName("RulingTable");
+    m_rulingTable->setHorizontalHeaderLabels({tr("s [mm]"), tr("left β [°]"), tr("right β [°]")});
+    m_rulingTable->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    m_rulingTable->horizontalHeader()->setMinimumSectionSize(60);
+    m_rulingTable->verticalHeader()->setDefaultSectionSize(22);
+    m_rulingTable->setMinimumHeight(140);
+    m_rulingTable->setToolTip(
+        tr("Ruling angles from the crease tangent towards each side. Editing one designs the "
+           "frame by its rulings: the fold angle and torsion follow."));
+    m_rulingPoints = new QSpinBox;
+    m_rulingPoints->setObjectName("RulingControlPoints");
+    m_rulingPoints->setRange(0, kMaxRulingControlPoints);
+    m_rulingPoints->setKeyboardTracking(false);
+    m_rulingPoints->setToolTip(
+        tr("How many rulings a side the design by rulings uses (default: "
+           "twice the fold's control values less one)"));
+    auto* foldForm = new QToolButton;
+    m_foldForm = new QAction(tr("Design by fold angle and torsion"), this);
+    m_foldForm->setObjectName("UseFoldForm");
+    m_foldForm->setToolTip(tr("Keep this key frame's fold and drop its ruling design"));
+    foldForm->setDefaultAction(m_foldForm);
+    foldForm->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+    auto* pointsForm = new QFormLayout;
+    pointsForm->addRow(tr("Ruling control points"), m_rulingPoints);
+    rulingLayout->addWidget(m_rulingForm);
+    rulingLayout->addWidget(m_rulingTable);
+    rulingLayout->addLayout(pointsForm);
+    rulingLayout->addWidget(foldForm);
+    connect(m_rulingTable, &QTableWidget::itemChanged, this, [this](QTableWidgetItem* item) {
+        if (m_refreshing || item->column() == 0) {
+            return;
+        }
+        bool ok = false;
+        const double degrees = item->text().toDouble(&ok);
+        if (!ok) {
+            emit statusMessage(tr("“%1” is not a number").arg(item->text()));
+            refresh();
+            return;
+        }
+        const RulingHandle handle{item->row(), item->column() == 1 ? Side::Left : Side::Right};
+        editCurrentFrame([this, handle, degrees](int key) {
+            m_document->setRuling(key, handle, degrees / kDegreesPerRadian);
+        });
+    });
+    connect(m_rulingPoints, &QSpinBox::valueChanged, this, [this](int count) {
+        if (m_refreshing) {
+            return;
+        }
+        try {
+            m_document->setRulingControlPoints(count);
+        } catch (const Error& error) {
+            emit statusMessage(tr("Not applied: %1").arg(QString::fromStdString(error.what())));
+            refreshSettings();
+        }
+    });
+    connect(m_foldForm, &QAction::triggered, this, [this] {
+        const int key = m_document->currentKeyFrame();
+        if (key >= 0) {
+            m_document->clearKeyFrameRulings(key);
+        }
+    });
+    layout->addWidget(rulingBox);
 
     // The pose in the reduced form of MATH.md §5.3.
     auto* poseBox = new QGroupBox(tr("Pose of segment 0"));
@@ -280,7 +352,58 @@ void ControlPanel::refreshSettings() {
     m_frameCount->setValue(project.motion.frameCount);
     m_samples->setValue(project.editSampling.creaseSamples);
     m_paperThickness->setValue(project.motion.paperThickness);
+    m_rulingPoints->setSpecialValueText(
+        tr("default (%1)")
+            .arg(2 * static_cast<int>(project.keyFrames[0].fold.foldAngle.size()) - 1));
+    m_rulingPoints->setValue(project.rulingControlPoints);
     m_refreshing = false;
+}
+
+void ControlPanel::refreshRulings() {
+    const Project& project = m_document->project();
+    const int key = m_document->currentKeyFrame();
+    const RulingParameters shown = m_document->currentRulings();
+    const std::optional<RulingParameters> design =
+        key >= 0 ? project.keyFrames[key].rulings : std::nullopt;
+    const bool flat = m_document->currentFrameResult().state.fold.isFlat();
+    if (design) {
+        double worst = 0.0;
+        for (std::size_t i = 0; i < shown.leftAngle.size(); ++i) {
+            worst = std::max({worst, std::abs(shown.leftAngle[i] - design->leftAngle[i]),
+                              std::abs(shown.rightAngle[i] - design->rightAngle[i])});
+        }
+        m_rulingForm->setText(tr("Designed by its rulings: the fold meets the design within "
+                                 "%1°.")
+                                  .arg(worst * kDegreesPerRadian, 0, 'f', 2));
+    } else if (flat) {
+        m_rulingForm->setText(
+            tr("Flat: rulings do not determine how far flat paper is folded; "
+               "give the frame a fold first."));
+    } else {
+        m_rulingForm->setText(
+            tr("Designed by fold angle and torsion: these are its rulings. "
+               "Editing one designs the frame by its rulings."));
+    }
+    m_foldForm->setEnabled(design.has_value());
+    const double length = m_document->editBuilder().pattern().creaseLength();
+    const int rows = static_cast<int>(shown.leftAngle.size());
+    m_rulingTable->setRowCount(rows);
+    for (int i = 0; i < rows; ++i) {
+        const double values[3] = {rulingControlArcLength(i, rows, length),
+                                  shown.leftAngle[i] * kDegreesPerRadian,
+                                  shown.rightAngle[i] * kDegreesPerRadian};
+        for (int column = 0; column < 3; ++column) {
+            QTableWidgetItem* item = m_rulingTable->item(i, column);
+            if (item == nullptr) {
+                item = new QTableWidgetItem;
+                m_rulingTable->setItem(i, column, item);
+            }
+            item->setFlags(column == 0 || flat
+                               ? Qt::ItemIsSelectable | Qt::ItemIsEnabled
+                               : Qt::ItemIsSelectable | Qt::ItemIsEditable | Qt::ItemIsEnabled);
+            item->setText(QString::number(values[column], 'f', column == 0 ? 1 : 3));
+        }
+    }
 }
 
 void ControlPanel::refresh() {
@@ -334,6 +457,7 @@ void ControlPanel::refresh() {
             }
         }
     }
+    refreshRulings();
     double psi = 0.0, tz = 0.0;
     const ReducedPose reduced = reducedFromPose(result.pose, &psi, &tz);
     const double values[6] = {reduced.a * kDegreesPerRadian,

@@ -1,12 +1,14 @@
 #include "rotafold/ui/crease_editor.h"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QSettings>
 #include <QSignalBlocker>
 #include <QSpinBox>
 #include <QVBoxLayout>
@@ -23,6 +25,9 @@ namespace rotafold::ui {
 
 namespace {
 constexpr double kHitRadius = 9.0;  // [px]
+// How far from its crease point a ruling's handle sits [px]: far enough to turn it precisely.
+constexpr double kRulingHandleDistance = 38.0;
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 QPointF toQt(const Eigen::Vector2d& p) {
     return {p.x(), p.y()};
@@ -187,6 +192,10 @@ void CreaseCanvas::paintEvent(QPaintEvent*) {
     }
     // Control points (on segment 0), in widget coordinates.
     painter.resetTransform();
+    if (m_rulingsMode) {
+        paintRulingHandles(painter);
+        return;
+    }
     for (int j = 0; j < controlPointCount(); ++j) {
         const QPointF p = controlPointPosition(j);
         const bool active = j == m_hover || j == m_drag.point;
@@ -199,6 +208,10 @@ void CreaseCanvas::paintEvent(QPaintEvent*) {
 
 void CreaseCanvas::mousePressEvent(QMouseEvent* event) {
     if (event->button() != Qt::LeftButton || m_document->keyFrameCount() == 0) {
+        return;
+    }
+    if (m_rulingsMode) {
+        pressRulingHandle(event->position());
         return;
     }
     int nearest = -1;
@@ -231,6 +244,26 @@ void CreaseCanvas::mousePressEvent(QMouseEvent* event) {
 }
 
 void CreaseCanvas::mouseMoveEvent(QMouseEvent* event) {
+    if (m_rulingsMode) {
+        if (m_dragHandle) {
+            dragRulingHandle(event->position());
+            return;
+        }
+        const std::optional<RulingHandle> hover = rulingHandleAt(event->position());
+        if (hover != m_hoverHandle) {
+            m_hoverHandle = hover;
+            if (hover) {
+                const RulingParameters rulings = shownRulings();
+                const auto& angles =
+                    hover->side == Side::Left ? rulings.leftAngle : rulings.rightAngle;
+                emit statusMessage(tr("%1: %2° from the crease tangent — drag to turn it")
+                                       .arg(QString::fromStdString(describeHandle(*hover)))
+                                       .arg(angles[hover->index] / kDegree, 0, 'f', 2));
+            }
+            update();
+        }
+        return;
+    }
     if (m_drag.point < 0) {
         int hover = -1;
         for (int j = 0; j < controlPointCount(); ++j) {
@@ -267,12 +300,163 @@ void CreaseCanvas::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void CreaseCanvas::mouseReleaseEvent(QMouseEvent* event) {
+    if (event->button() == Qt::LeftButton && m_dragHandle) {
+        m_gesture.reset();
+        m_dragHandle.reset();
+        m_dragKey = -1;
+        update();
+        return;
+    }
     if (event->button() == Qt::LeftButton && m_drag.point >= 0) {
         m_gesture.reset();
         m_drag.point = -1;
         fitView();
         update();
     }
+}
+
+void CreaseCanvas::setRulingsMode(bool rulings) {
+    if (m_rulingsMode == rulings) {
+        return;
+    }
+    m_rulingsMode = rulings;
+    m_hover = -1;
+    m_hoverHandle.reset();
+    setToolTip(rulings ? tr("Drag a ruling's handle to turn it about its crease point")
+                       : tr("Drag a control point across the crease to change its curvature"));
+    update();
+}
+
+RulingParameters CreaseCanvas::shownRulings() const {
+    return m_document->currentRulings();
+}
+
+int CreaseCanvas::rulingHandleCount() const {
+    return m_document->keyFrameCount() > 0 ? static_cast<int>(shownRulings().leftAngle.size()) : 0;
+}
+
+QPointF CreaseCanvas::rulingHandlePosition(const RulingHandle& handle,
+                                           std::optional<double> angle) const {
+    const RulingParameters rulings = shownRulings();
+    const int count = static_cast<int>(rulings.leftAngle.size());
+    const double s = rulingControlArcLength(handle.index, count,
+                                            m_document->editBuilder().pattern().creaseLength());
+    Eigen::Vector2d point, normal;
+    creaseAt(s, point, normal);
+    const Eigen::Vector2d tangent(normal.y(), -normal.x());
+    const double beta =
+        angle ? *angle
+              : (handle.side == Side::Left ? rulings.leftAngle : rulings.rightAngle)[handle.index];
+    const double side = handle.side == Side::Left ? 1.0 : -1.0;
+    const Eigen::Vector2d direction = std::cos(beta) * tangent + side * std::sin(beta) * normal;
+    const QPointF from = m_toWidget.map(toQt(point));
+    const QPointF towards = m_toWidget.map(toQt(point + direction)) - from;
+    const double length = std::hypot(towards.x(), towards.y());
+    return from + towards * (kRulingHandleDistance / std::max(length, 1e-12));
+}
+
+double CreaseCanvas::rulingAngleTowards(const RulingHandle& handle, QPointF at) const {
+    const int count = static_cast<int>(shownRulings().leftAngle.size());
+    const double s = rulingControlArcLength(handle.index, count,
+                                            m_document->editBuilder().pattern().creaseLength());
+    Eigen::Vector2d point, normal;
+    creaseAt(s, point, normal);
+    const Eigen::Vector2d tangent(normal.y(), -normal.x());
+    const QPointF flat = m_toWidget.inverted().map(at);
+    const Eigen::Vector2d v = Eigen::Vector2d(flat.x(), flat.y()) - point;
+    const double side = handle.side == Side::Left ? 1.0 : -1.0;
+    // Measured from +t towards the ruling's side; the other side clamps to the nearest limit.
+    const double beta = std::atan2(side * v.dot(normal), v.dot(tangent));
+    const double low = kMinRulingAngleDegrees * kDegree,
+                 high = (180.0 - kMinRulingAngleDegrees) * kDegree;
+    if (beta < 0.0) {
+        return beta > -0.5 * 3.14159265358979323846 ? low : high;
+    }
+    return std::clamp(beta, low, high);
+}
+
+std::optional<RulingHandle> CreaseCanvas::rulingHandleAt(QPointF at) const {
+    std::optional<RulingHandle> nearest;
+    double best = kHitRadius;
+    const int count = rulingHandleCount();
+    for (Side side : {Side::Left, Side::Right}) {
+        for (int i = 0; i < count; ++i) {
+            const double distance = QLineF(rulingHandlePosition({i, side}), at).length();
+            if (distance <= best) {
+                best = distance;
+                nearest = RulingHandle{i, side};
+            }
+        }
+    }
+    return nearest;
+}
+
+void CreaseCanvas::paintRulingHandles(QPainter& painter) const {
+    const RulingParameters rulings = shownRulings();
+    const int count = static_cast<int>(rulings.leftAngle.size());
+    const double length = m_document->editBuilder().pattern().creaseLength();
+    const int key = m_document->currentKeyFrame();
+    const std::optional<RulingParameters>& design =
+        key >= 0 ? m_document->project().keyFrames[key].rulings : std::nullopt;
+    for (Side side : {Side::Left, Side::Right}) {
+        const QColor colour = side == Side::Left ? QColor(30, 110, 200) : QColor(200, 110, 30);
+        for (int i = 0; i < count; ++i) {
+            const RulingHandle handle{i, side};
+            Eigen::Vector2d point, normal;
+            creaseAt(rulingControlArcLength(i, count, length), point, normal);
+            const QPointF from = m_toWidget.map(toQt(point));
+            const QPointF at = rulingHandlePosition(handle);
+            // The design's angle where the fold cannot meet it: a dashed line to aim at.
+            if (design) {
+                const double wanted =
+                    (side == Side::Left ? design->leftAngle : design->rightAngle)[i];
+                const double shown =
+                    (side == Side::Left ? rulings.leftAngle : rulings.rightAngle)[i];
+                if (std::abs(wanted - shown) > 0.05 * kDegree) {
+                    painter.setPen(QPen(colour, 1.0, Qt::DashLine));
+                    painter.drawLine(from, rulingHandlePosition(handle, wanted));
+                }
+            }
+            const bool active = m_hoverHandle == handle || m_dragHandle == handle;
+            painter.setPen(QPen(colour, active ? 2.4 : 1.6));
+            painter.drawLine(from, at);
+            painter.setBrush(active ? palette().color(QPalette::Highlight) : QColor(255, 255, 255));
+            painter.setPen(QPen(colour.darker(140), 1.2));
+            const double r = active ? 5.5 : 4.0;
+            painter.drawRect(QRectF(at.x() - r, at.y() - r, 2 * r, 2 * r));
+        }
+    }
+}
+
+void CreaseCanvas::pressRulingHandle(QPointF at) {
+    const std::optional<RulingHandle> handle = rulingHandleAt(at);
+    if (!handle) {
+        return;
+    }
+    m_dragHandle = handle;
+    m_dragKey = -1;
+    m_gesture.emplace(*m_document);
+    update();
+}
+
+void CreaseCanvas::dragRulingHandle(QPointF at) {
+    try {
+        // The first move makes an interpolated frame a key frame (in the gesture's undo step).
+        if (m_dragKey < 0) {
+            m_dragKey = m_document->editableKeyFrame();
+        }
+        const double beta = rulingAngleTowards(*m_dragHandle, at);
+        const RulingFit fit = m_document->setRuling(m_dragKey, *m_dragHandle, beta);
+        emit statusMessage(tr("%1: %2°; the fold meets the design within %3°")
+                               .arg(QString::fromStdString(describeHandle(*m_dragHandle)))
+                               .arg(beta / kDegree, 0, 'f', 2)
+                               .arg(fit.worstDeviation / kDegree, 0, 'f', 2));
+    } catch (const Error& error) {
+        // Refused (the rulings would fold the paper through itself, cross, or cannot be met):
+        // the last valid state stays, and the status says why.
+        emit statusMessage(tr("Not applied: %1").arg(QString::fromStdString(error.what())));
+    }
+    update();
 }
 
 CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
@@ -295,10 +479,19 @@ CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
     m_wholeSheet = new QCheckBox(tr("Whole sheet"));
     m_wholeSheet->setObjectName("WholeSheet");
     m_wholeSheet->setToolTip(tr("Show all N segments of the flat sheet"));
+    m_shapeMode = new QComboBox;
+    m_shapeMode->setObjectName("ShapeMode");
+    m_shapeMode->addItems({tr("Fold angle && torsion"), tr("Rulings")});
+    m_shapeMode->setToolTip(
+        tr("What the handles edit: the crease's curvature (the shape by fold angle and torsion "
+           "is edited in the graphs), or the rulings of the current frame on both sides of the "
+           "crease (the fold follows them)"));
     m_status = new QLabel;
+    m_status->setObjectName("CreaseEditorStatus");
     m_status->setWordWrap(true);
 
     auto* form = new QFormLayout;
+    form->addRow(tr("Shape by"), m_shapeMode);
     form->addRow(tr("Segments N"), m_segments);
     form->addRow(tr("Boundary curvature k2D"), m_boundaryCurvature);
     form->addRow(m_wholeSheet);
@@ -322,6 +515,15 @@ CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
     connect(m_boundaryCurvature, &QDoubleSpinBox::valueChanged, this,
             [this, apply](double k) { apply([this, k] { m_document->setBoundaryCurvature(k); }); });
     connect(m_wholeSheet, &QCheckBox::toggled, m_canvas, &CreaseCanvas::setWholeSheet);
+    connect(m_shapeMode, &QComboBox::currentIndexChanged, this, [this](int mode) {
+        m_canvas->setRulingsMode(mode == 1);
+        m_status->clear();
+        QSettings().setValue("creaseEditor/shapeBy", mode == 1 ? "rulings" : "fold");
+    });
+    // The mode the user worked in last time.
+    if (QSettings().value("creaseEditor/shapeBy").toString() == "rulings") {
+        m_shapeMode->setCurrentIndex(1);
+    }
     connect(m_canvas, &CreaseCanvas::statusMessage, m_status, &QLabel::setText);
     for (auto signal : {&model::Document::projectReplaced, &model::Document::patternChanged}) {
         connect(m_document, signal, this, &CreaseEditor::refresh);

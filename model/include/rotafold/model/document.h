@@ -172,6 +172,9 @@ public:
     // The rulings key frame `keyIndex` shows at its ruling control points (its design's count, or
     // the project's), and its design when it has one.
     RulingParameters keyFrameRulings(int keyIndex) const;
+    // The current frame's rulings: its key frame's (as keyFrameRulings), or the interpolated
+    // frame's at the project's ruling control points.
+    RulingParameters currentRulings() const;
     // The number of ruling control points (0: the default, 2M − 1); designs are resampled to it
     // and their folds fitted again, in the same undo step.
     void setRulingControlPoints(int count);

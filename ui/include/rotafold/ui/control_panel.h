@@ -1,6 +1,7 @@
 #pragma once
 // The control panel: the numbers of the current frame — fold angle and torsion per control
-// point, the pose, the metrics — and the motion's settings. Values are editable; an edit at an
+// point, the ruling angles at the ruling control points, the pose, the metrics — and the
+// motion's settings. Values are editable; an edit at an
 // interpolated frame first makes it a key frame (one undo step with the edit).
 
 #include <QWidget>
@@ -30,6 +31,10 @@ public:
                  QWidget* parent = nullptr);
 
     QTableWidget* profileTable() const { return m_table; }
+    // Left and right ruling angles [°] at the ruling control points (columns 1 and 2 editable).
+    QTableWidget* rulingTable() const { return m_rulingTable; }
+    QSpinBox* rulingControlPoints() const { return m_rulingPoints; }
+    QLabel* rulingForm() const { return m_rulingForm; }
     QDoubleSpinBox* poseField(int index) const { return m_pose[index]; }  // a, b, ψ, x, y, z
     QComboBox* interpolation() const { return m_interpolation; }
     QSpinBox* editSamples() const { return m_samples; }
@@ -44,6 +49,7 @@ signals:
 
 private:
     void refresh();
+    void refreshRulings();
     void refreshSettings();
     // Runs one edit of the current frame as a gesture (one undo step with a new key frame).
     void editCurrentFrame(const std::function<void(int keyIndex)>& edit);
@@ -53,6 +59,10 @@ private:
     QLabel* m_frame;
     QLineEdit* m_name;
     QTableWidget* m_table;
+    QTableWidget* m_rulingTable;
+    QSpinBox* m_rulingPoints;
+    QLabel* m_rulingForm;
+    QAction* m_foldForm;
     QDoubleSpinBox* m_pose[6];
     QComboBox* m_interpolation;
     QCheckBox* m_optimiseEveryFrame;

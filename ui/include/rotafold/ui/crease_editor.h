@@ -2,6 +2,9 @@
 // The crease editor: the flat segment (or the whole sheet) with its central crease, boundary
 // creases, the current frame's rulings and the crease's curvature control points. Dragging a
 // control point across the crease changes its 2D curvature; N and k2D have their own controls.
+// In the rulings mode (shape by rulings, MATH.md §1.9) the handles are the rulings at the ruling
+// control points on both sides of the crease: dragging one turns that ruling about its crease
+// point and the key frame's fold follows.
 
 #include <Eigen/Core>
 #include <QTransform>
@@ -11,6 +14,7 @@
 #include "rotafold/model/document.h"
 
 class QCheckBox;
+class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QSpinBox;
@@ -33,6 +37,20 @@ public:
     QPointF controlPointPosition(int point) const;
     int controlPointCount() const;
 
+    // The rulings mode: ruling handles instead of the crease's control points.
+    void setRulingsMode(bool rulings);
+    bool rulingsMode() const { return m_rulingsMode; }
+    // The current frame's rulings at its ruling control points (its design's count for a key
+    // frame designed by its rulings, otherwise the project's).
+    RulingParameters shownRulings() const;
+    int rulingHandleCount() const;
+    // Widget position of a ruling handle: on the ruling, a fixed distance from its crease point
+    // (on the ruling at `angle` when given: where the handle of that angle would be).
+    QPointF rulingHandlePosition(const RulingHandle& handle,
+                                 std::optional<double> angle = std::nullopt) const;
+    // The ruling angle β of `handle` that points at widget position `at` (clamped to 2° … 178°).
+    double rulingAngleTowards(const RulingHandle& handle, QPointF at) const;
+
 signals:
     void statusMessage(const QString& message);
 
@@ -49,10 +67,19 @@ private:
     double controlPointArcLength(int point) const;
     void fitView();
 
+    void paintRulingHandles(QPainter& painter) const;
+    void pressRulingHandle(QPointF at);
+    void dragRulingHandle(QPointF at);
+    std::optional<RulingHandle> rulingHandleAt(QPointF at) const;
+
     model::Document* m_document;
     bool m_wholeSheet = false;
+    bool m_rulingsMode = false;
     QTransform m_toWidget;  // flat pattern [mm] → widget; frozen while dragging
     int m_hover = -1;
+    std::optional<RulingHandle> m_hoverHandle;
+    std::optional<RulingHandle> m_dragHandle;  // the ruling being turned
+    int m_dragKey = -1;                        // its key frame, once the drag has moved
     struct Drag {
         int point = -1;
         double startCurvature = 0.0;
@@ -70,6 +97,8 @@ public:
     CreaseCanvas* canvas() const { return m_canvas; }
     QSpinBox* segmentCount() const { return m_segments; }
     QDoubleSpinBox* boundaryCurvature() const { return m_boundaryCurvature; }
+    // "Shape by": fold & torsion (0) or rulings (1).
+    QComboBox* shapeMode() const { return m_shapeMode; }
 
 private:
     void refresh();
@@ -79,6 +108,7 @@ private:
     QSpinBox* m_segments;
     QDoubleSpinBox* m_boundaryCurvature;
     QCheckBox* m_wholeSheet;
+    QComboBox* m_shapeMode;
     QLabel* m_status;
 };
 
