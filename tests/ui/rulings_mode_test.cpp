@@ -1,10 +1,13 @@
 // The crease editor's rulings mode and the control panel's ruling table (issue 21): a ruling
-// drag changes the 3D mesh, is one undo step, and undo restores the rendered pixels exactly.
+// drag changes the 3D mesh, is one undo step, and undo restores the rendered pixels exactly;
+// File ▸ Import of the prototype's files.
 #include <gtest/gtest.h>
 
 #include <QComboBox>
 #include <QImage>
 #include <QLabel>
+#include <QLineEdit>
+#include <QPlainTextEdit>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QTest>
@@ -12,6 +15,7 @@
 
 #include "rotafold/ui/control_panel.h"
 #include "rotafold/ui/crease_editor.h"
+#include "rotafold/ui/prototype_import.h"
 #include "rotafold/ui/workbench_actions.h"
 #include "ui/workbench_fixture.h"
 
@@ -47,6 +51,13 @@ TEST_F(RulingsMode, ARulingDragTurnsTheRulingAsOneUndoStepThatUndoRestoresExactl
     const QPoint from = canvas->rulingHandlePosition(handle).toPoint();
     const QPoint to = canvas->rulingHandlePosition(handle, angleBefore + 3.0 * kDeg).toPoint();
     drag(canvas, from, to - from, 6);
+    // The user guide's pictures of the rulings mode (docs/images), made when asked for.
+    if (const QByteArray folder = qgetenv("ROTAFOLD_GUIDE_PICTURES"); !folder.isEmpty()) {
+        QTest::qWait(100);
+        window->grab().save(QString(folder) + "/rulings-mode.png");
+        window->creaseEditor()->grab().save(QString(folder) + "/rulings-mode-editor.png");
+        window->controlPanel()->grab().save(QString(folder) + "/rulings-mode-table.png");
+    }
 
     ASSERT_TRUE(document.project().keyFrames[key].rulings) << "the key frame is designed by its "
                                                               "rulings now";
@@ -113,6 +124,52 @@ TEST_F(RulingsMode, ARefusedDragKeepsTheLastValidStateAndSaysWhy) {
     ASSERT_NE(status, nullptr);
     EXPECT_TRUE(status->text().contains("Not applied")) << status->text().toStdString();
     EXPECT_TRUE(status->text().contains("cross")) << status->text().toStdString();
+}
+
+}  // namespace
+}  // namespace rotafold::ui
+
+namespace rotafold::ui {
+namespace {
+
+TEST_F(WorkbenchTest, ThePrototypeImportDialogShowsTheMappingOrWhyNot) {
+    PrototypeImportDialog dialog(window.get());
+    dialog.segments()->setValue(4);
+    dialog.curveFile()->setText(ROTAFOLD_TEST_DATA_DIR "/prototype/P1.txt");
+    // The pose file beside it is found by the prototype's naming.
+    EXPECT_TRUE(dialog.poseFile()->text().endsWith("P1_m2m3.txt"));
+    ASSERT_TRUE(dialog.imported()) << dialog.report()->toPlainText().toStdString();
+    EXPECT_TRUE(dialog.report()->toPlainText().contains("mode B"));
+    EXPECT_EQ(dialog.imported()->project.pattern.segmentCount, 4);
+    // The user guide's picture of the dialog (docs/images), made when asked for.
+    if (const QByteArray folder = qgetenv("ROTAFOLD_GUIDE_PICTURES"); !folder.isEmpty()) {
+        dialog.show();
+        QTest::qWait(100);
+        dialog.grab().save(QString(folder) + "/prototype-import-dialog.png");
+        dialog.hide();
+    }
+    dialog.segments()->setValue(6);
+    EXPECT_FALSE(dialog.imported());
+    EXPECT_TRUE(dialog.report()->toPlainText().contains("Not importable"));
+    dialog.curveFile()->setText(ROTAFOLD_TEST_DATA_DIR "/prototype/rulings000.txt");
+    EXPECT_FALSE(dialog.imported());
+}
+
+TEST_F(WorkbenchTest, APrototypeRulingFileDesignsTheCurrentFrameInOneStep) {
+    document.setCurrentFrame(119);
+    const Project original = document.project();
+    bool ok = true;
+    QString message =
+        importRulingFile(document, ROTAFOLD_TEST_DATA_DIR "/prototype/rulings000.txt", &ok);
+    EXPECT_FALSE(ok);
+    EXPECT_TRUE(message.contains("between 2° and 178°")) << message.toStdString();
+    EXPECT_EQ(document.project(), original);
+    message = importRulingFile(document, ROTAFOLD_TEST_DATA_DIR "/prototype/rulings003.txt", &ok);
+    EXPECT_TRUE(ok) << message.toStdString();
+    EXPECT_TRUE(document.project().keyFrames[document.currentKeyFrame()].rulings);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    window->actions().undo->trigger();
+    EXPECT_EQ(document.project(), original);
 }
 
 }  // namespace

@@ -39,6 +39,7 @@
 #include "rotafold/ui/metrics_chart.h"
 #include "rotafold/ui/parameter_graphs.h"
 #include "rotafold/ui/preferences_dialog.h"
+#include "rotafold/ui/prototype_import.h"
 #include "rotafold/ui/search_options_dialogs.h"
 #include "rotafold/ui/timeline.h"
 #include "rotafold/ui/viewport_3d.h"
@@ -275,6 +276,12 @@ void MainWindow::createActions() {
     on(a.save, [this] { saveProject(false); });
     on(a.saveAs, [this] { saveProject(true); });
     on(a.exportFiles, [this] { exportProject(); });
+    on(a.importPrototype, [this] {
+        if (maybeSave()) {
+            importPrototypeFiles(this, *m_document);
+        }
+    });
+    on(a.importRulingFile, [this] { importRulingFileOfFrame(this, *m_document); });
     on(a.quit, [] { QApplication::closeAllWindows(); });
 
     // Edit

@@ -56,6 +56,15 @@ void WorkbenchActions::createFileEditAndMotionMenus(QMainWindow& window, QUndoSt
     saveAs = makeAction(file, tr("Save &As…"), "SaveAsAction", QKeySequence::SaveAs,
                         tr("Save the project under a new name"));
     file->addSeparator();
+    QMenu* imports = file->addMenu(tr("&Import"));
+    imports->setObjectName("ImportMenu");
+    importPrototype = makeAction(
+        imports, tr("Research &Prototype Files…"), "ImportPrototypeAction", QKeySequence(),
+        tr("A project from the research prototype's curve-parameter file (P*.txt) and its pose "
+           "file (*_m2m3.txt)"));
+    importRulingFile =
+        makeAction(imports, tr("Prototype &Ruling File…"), "ImportRulingFileAction", QKeySequence(),
+                   tr("Design the current frame by a ruling file of the research prototype"));
     exportFiles = makeAction(
         file, tr("&Export…"), "ExportAction", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E),
         tr("Export FOLD, meshes, the printable crease pattern, an animation, tables or the "

@@ -24,6 +24,8 @@ struct WorkbenchActions {
     QAction* save = nullptr;
     QAction* saveAs = nullptr;
     QAction* exportFiles = nullptr;
+    QAction* importPrototype = nullptr;   // File ▸ Import ▸ Research Prototype Files…
+    QAction* importRulingFile = nullptr;  // File ▸ Import ▸ Prototype Ruling File…
     QAction* quit = nullptr;
     // Edit: Undo and Redo carry the command's text ("Undo Change fold angle at point 3 of …").
     QAction* undo = nullptr;
