@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 
 #include "core/test_support.h"
 #include "rotafold/design_corpus.h"
@@ -138,9 +139,10 @@ TEST(RulingDesign, TheRulingsOfAValidKeyFrameGiveItsFoldBack) {
     EXPECT_LT(worstFold, 1e-6);
     EXPECT_LT(worstTorsion, 1e-8);
     EXPECT_LT(worstMesh, 1e-6);
-    RecordProperty("worst_fold_rad", std::to_string(worstFold));
-    RecordProperty("worst_torsion_per_mm", std::to_string(worstTorsion));
-    RecordProperty("worst_mesh_mm", std::to_string(worstMesh));
+    std::ostringstream worst;
+    worst << "fold " << worstFold << " rad, torsion " << worstTorsion << " /mm, mesh "
+          << worstMesh << " mm over " << tested << " key frames";
+    RecordProperty("worst", worst.str());
 }
 
 TEST(RulingDesign, AConsistentStartIsKeptExactly) {

@@ -481,7 +481,7 @@ CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
     m_wholeSheet->setToolTip(tr("Show all N segments of the flat sheet"));
     m_shapeMode = new QComboBox;
     m_shapeMode->setObjectName("ShapeMode");
-    m_shapeMode->addItems({tr("Fold angle && torsion"), tr("Rulings")});
+    m_shapeMode->addItems({tr("Fold angle & torsion"), tr("Rulings")});
     m_shapeMode->setToolTip(
         tr("What the handles edit: the crease's curvature (the shape by fold angle and torsion "
            "is edited in the graphs), or the rulings of the current frame on both sides of the "
