@@ -13,6 +13,7 @@ add_library(rotafold_core STATIC
     src/gap.cpp
     src/export_frames.cpp
     src/export_job.cpp
+    src/bounded_file.cpp
     src/file_extension.cpp
     src/fold_format.cpp
     src/mesh_export.cpp

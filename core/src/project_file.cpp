@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "rotafold/atomic_file.h"
+#include "rotafold/bounded_file.h"
 #include "rotafold/error.h"
 #include "rotafold/ruling_design.h"
 
@@ -513,23 +512,9 @@ std::string serializeProject(const Project& project) {
 }
 
 Project readProjectFile(const std::filesystem::path& path) {
-    const std::string source = path.string();
-    std::error_code error;
-    const auto size = std::filesystem::file_size(path, error);
-    if (error) {
-        throw FileFormatError(source, "", "cannot open the file (" + error.message() + ")");
-    }
-    if (size > kMaxProjectFileBytes) {
-        throw FileFormatError(source, "",
-                              "the file is larger than 64 MiB; it is not a Rotafold project");
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw FileFormatError(source, "", "cannot open the file for reading");
-    }
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parseProject(text.str(), source);
+    return parseProject(
+        readBoundedFile(path, kMaxProjectFileBytes, "64 MiB; it is not a Rotafold project"),
+        path.string());
 }
 
 void writeProjectFile(const std::filesystem::path& path, const Project& project,

@@ -4,10 +4,9 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 
+#include "rotafold/bounded_file.h"
 #include "rotafold/crease_pattern.h"
 #include "rotafold/design_corpus.h"
 #include "rotafold/error.h"
@@ -101,24 +100,8 @@ int integer(const std::string& word, const Line& line, const std::string& source
 }
 
 std::string readSmallFile(const std::filesystem::path& path) {
-    const std::string source = path.string();
-    std::error_code error;
-    const auto size = std::filesystem::file_size(path, error);
-    if (error) {
-        throw FileFormatError(source, "", "cannot open the file (" + error.message() + ")");
-    }
-    if (size > kMaxPrototypeFileBytes) {
-        throw FileFormatError(source, "",
-                              "the file is larger than 1 MiB; it is not a file of "
-                              "the prototype");
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw FileFormatError(source, "", "cannot open the file for reading");
-    }
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
+    return readBoundedFile(path, kMaxPrototypeFileBytes,
+                           "1 MiB; it is not a file of the prototype");
 }
 
 const char* modeName(PrototypeMode mode) {

@@ -9,6 +9,7 @@
 
 #include "cli/arguments.h"
 #include "cli/cli.h"
+#include "cli/cli_run.h"
 #include "core/test_support.h"
 #include "gui_spec.h"
 #include "rotafold/project_file.h"
@@ -18,27 +19,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int code = 0;
-    std::string out, err;
-};
+using Result = test::CliResult;
 
 Result run(std::vector<std::string> arguments) {
-    std::ostringstream out, err;
-    Result result;
-    result.code = cli::run(arguments, out, err);
-    result.out = out.str();
-    result.err = err.str();
-    return result;
+    return test::runCli(arguments);
 }
 
 const std::string kExample = test::handMadeSpherePath();
 
 fs::path scratch(const std::string& name) {
-    const fs::path dir =
-        fs::temp_directory_path() / ("rotafold-cli-test-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return dir / name;
+    return test::cliScratch(name);
 }
 
 nlohmann::json readJsonFile(const fs::path& path) {

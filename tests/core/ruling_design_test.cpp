@@ -140,8 +140,8 @@ TEST(RulingDesign, TheRulingsOfAValidKeyFrameGiveItsFoldBack) {
     EXPECT_LT(worstTorsion, 1e-8);
     EXPECT_LT(worstMesh, 1e-6);
     std::ostringstream worst;
-    worst << "fold " << worstFold << " rad, torsion " << worstTorsion << " /mm, mesh "
-          << worstMesh << " mm over " << tested << " key frames";
+    worst << "fold " << worstFold << " rad, torsion " << worstTorsion << " /mm, mesh " << worstMesh
+          << " mm over " << tested << " key frames";
     RecordProperty("worst", worst.str());
 }
 
