@@ -52,7 +52,11 @@ int info(const Arguments& arguments, std::ostream& out) {
         out << "  " << k << "  " << std::left << std::setw(keyNameWidth(project)) << key.name
             << std::right << " frame " << std::setw(4) << key.frame << "  fold " << low << " .. "
             << high << " deg  (" << key.fold.foldAngle.size() << " fold, "
-            << key.fold.torsion.size() << " torsion control values)\n";
+            << key.fold.torsion.size() << " torsion control values)";
+        if (key.rulings) {
+            out << ", designed by its rulings (" << key.rulings->leftAngle.size() << " a side)";
+        }
+        out << '\n';
     }
     return kOk;
 }

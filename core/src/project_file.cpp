@@ -263,9 +263,24 @@ RulingParameters readRulingDesign(const FieldReader& reader, const json& object,
     return design;
 }
 
+// How far a fold's rulings are from a design: the fit's objective, unweighted.
+double designCost(const CreasePattern& pattern, const RulingParameters& design,
+                  const FoldParameters& fold) {
+    const RulingParameters shown =
+        rulingsOfFold(pattern, fold, static_cast<int>(design.leftAngle.size()));
+    double cost = 0.0;
+    for (std::size_t i = 0; i < design.leftAngle.size(); ++i) {
+        cost += std::pow(shown.leftAngle[i] - design.leftAngle[i], 2) +
+                std::pow(shown.rightAngle[i] - design.rightAngle[i], 2);
+    }
+    return cost;
+}
+
 // The fold of a key frame designed by its rulings is derived from them (MATH.md §1.9). The file
-// also holds the fold the design gave when it was saved: when the rulings still give it (they
-// were not edited by hand), it is kept bit for bit, so that a project reads back exactly.
+// also holds the fold the design gave when it was saved: when it meets the design as well as the
+// fit does (the rulings were not edited by hand), it is kept bit for bit, so that a project reads
+// back exactly — a fit restarted from its own result may still creep by round-off where the
+// design cannot be met exactly.
 void deriveFoldsFromRulings(const FieldReader& reader, Project& project) {
     std::optional<CreasePattern> pattern;
     for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
@@ -283,12 +298,10 @@ void deriveFoldsFromRulings(const FieldReader& reader, Project& project) {
         }
         try {
             const RulingFit fit = fitFoldToRulings(*pattern, *key.rulings, key.fold);
-            bool same = fit.fold.foldAngle.size() == key.fold.foldAngle.size();
-            for (std::size_t j = 0; same && j < key.fold.foldAngle.size(); ++j) {
-                same = std::abs(fit.fold.foldAngle[j] - key.fold.foldAngle[j]) <= 1e-9 &&
-                       std::abs(fit.fold.torsion[j] - key.fold.torsion[j]) <= 1e-11;
-            }
-            if (!same) {
+            const bool anchored = key.fold.foldAngle[0] == key.rulings->foldAngleAtStart;
+            const double stored = designCost(*pattern, *key.rulings, key.fold);
+            const double fitted = designCost(*pattern, *key.rulings, fit.fold);
+            if (!anchored || stored > fitted * (1.0 + 1e-6) + 1e-24) {
                 key.fold = fit.fold;
             }
         } catch (const Error& error) {

@@ -80,6 +80,13 @@ RulingEdit designFrameByRulings(const Project& project, int frame, RulingParamet
         edit.inserted = true;
     }
     edit.key.fold = edit.fit.fold;
+    // A dragged handle turns one ruling and the others follow as the fold must: the design is
+    // then what the frame shows (meeting its fold exactly, so that it reads back bit for bit);
+    // a whole design given at once keeps the angles asked for.
+    if (options.emphasised) {
+        design = edit.fit.achieved;
+        design.foldAngleAtStart = anchor;
+    }
     edit.key.rulings = design;
     // The new shape, and the old one, judged the same way.
     edit.metrics = measureFold(pattern, checkSampling, {edit.key.fold, std::nullopt});

@@ -68,5 +68,12 @@ TEST(FuzzCorpus, EveryFoldInputIsImportedOrRejectedWithAMessage) {
     replay("regressions/fold", checkFoldImporter);
 }
 
+TEST(FuzzCorpus, EveryPrototypeInputIsReadOrRejectedWithAMessage) {
+    const Tally corpus = replay("corpus/prototype", checkPrototypeReaders);
+    EXPECT_GE(corpus.accepted, 3);  // a curve, a pose and a ruling file
+    EXPECT_GE(corpus.rejected, 3);
+    replay("regressions/prototype", checkPrototypeReaders);
+}
+
 }  // namespace
 }  // namespace rotafold::fuzz

@@ -11,6 +11,7 @@
 #include "rotafold/metrics.h"
 #include "rotafold/project.h"
 #include "rotafold/project_file.h"
+#include "rotafold/prototype_files.h"
 #include "rotafold/segment_builder.h"
 
 namespace rotafold::fuzz {
@@ -108,6 +109,53 @@ Outcome checkFoldImporter(std::string_view bytes) {
     }
     checkRoundTrip(project);
     return Outcome::Accepted;
+}
+
+Outcome checkPrototypeReaders(std::string_view bytes) {
+    bool accepted = false;
+    auto finite = [](const std::vector<double>& values) {
+        return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+    };
+    if (acceptOrReject([&] {
+            const PrototypeCurve curve = parsePrototypeCurve(bytes, "fuzz");
+            const std::size_t n = curve.alpha.size();
+            require(n >= 2 && n <= static_cast<std::size_t>(kPrototypeMaxControlPoints),
+                    "a curve file was read with a row count outside 2 … 10");
+            require(curve.torsion.size() == n && curve.curvature2d.size() == n &&
+                        curve.curvature3d.size() == n,
+                    "a curve file's columns differ in length");
+            require(finite(curve.alpha) && finite(curve.torsion) && finite(curve.curvature2d) &&
+                        finite(curve.curvature3d),
+                    "a curve file was read with a value that is not finite");
+            for (double alpha : curve.alpha) {
+                require(std::abs(alpha) <= 0.5 * 3.14159265358979323846 + 1e-6,
+                        "a curve file was read with |α| beyond 90°");
+            }
+        }) == Outcome::Accepted) {
+        accepted = true;
+    }
+    if (acceptOrReject([&] {
+            const PrototypePose pose = parsePrototypePose(bytes, "fuzz");
+            require(pose.frame.allFinite() && pose.pattern.allFinite(),
+                    "a pose file was read with a value that is not finite");
+        }) == Outcome::Accepted) {
+        accepted = true;
+    }
+    if (acceptOrReject([&] {
+            const RulingParameters rulings = parsePrototypeRulings(bytes, "fuzz");
+            require(
+                !rulings.leftAngle.empty() && rulings.leftAngle.size() == rulings.rightAngle.size(),
+                "a ruling file was read with unequal sides");
+            for (const auto* side : {&rulings.leftAngle, &rulings.rightAngle}) {
+                for (double beta : *side) {
+                    require(beta > 0.0 && beta < 3.14159265358979323846,
+                            "a ruling file was read with an angle outside (0, π)");
+                }
+            }
+        }) == Outcome::Accepted) {
+        accepted = true;
+    }
+    return accepted ? Outcome::Accepted : Outcome::Rejected;
 }
 
 }  // namespace rotafold::fuzz

@@ -31,4 +31,9 @@ Outcome checkProjectReader(std::string_view bytes);
 // the project file format unchanged.
 Outcome checkFoldImporter(std::string_view bytes);
 
+// The research prototype's readers: the same bytes as a curve-parameter file, a pose file and a
+// ruling file. Accepted when any of them reads it; what is read is finite, within the formats'
+// ranges (2 … 10 rows, |α| ≤ 90°, ruling angles in (0, π), two equal sides).
+Outcome checkPrototypeReaders(std::string_view bytes);
+
 }  // namespace rotafold::fuzz

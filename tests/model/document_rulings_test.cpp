@@ -58,11 +58,16 @@ TEST_F(DocumentRulings, TurningARulingIsOneUndoStepThatUndoTakesBack) {
     EXPECT_EQ(document.undoStack()->count(), 1);
     const KeyFrame& key = document.project().keyFrames[closed];
     ASSERT_TRUE(key.rulings);
-    EXPECT_NEAR(key.rulings->leftAngle[4], shown.leftAngle[4] + 4.0 * kDeg, 1e-15);
+    // The design is what the frame shows: the dragged ruling where it was turned.
+    EXPECT_NEAR(key.rulings->leftAngle[4], shown.leftAngle[4] + 4.0 * kDeg, 0.01 * kDeg);
+    EXPECT_EQ(*key.rulings, document.keyFrameRulings(closed));
     const RulingParameters now = document.keyFrameRulings(closed);
     EXPECT_NEAR(now.leftAngle[4], shown.leftAngle[4] + 4.0 * kDeg, 0.01 * kDeg);
     EXPECT_NE(key.fold,
               readProjectFile(test::examplePath("origami-sphere-6.rfold")).keyFrames[closed].fold);
+    const QString path = scratch("dragged.rfold");
+    document.saveAs(path);
+    EXPECT_EQ(readProjectFile(path.toStdString()), document.project()) << "reads back exactly";
     document.undoStack()->undo();
     EXPECT_EQ(text(), before);
     document.undoStack()->redo();

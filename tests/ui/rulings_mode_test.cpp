@@ -97,7 +97,8 @@ TEST_F(RulingsMode, TheRulingTableEditsARulingAndShowsTheForm) {
     const double left = table->item(2, 1)->text().toDouble();
     table->item(2, 1)->setText(QString::number(left + 1.5, 'f', 3));
     ASSERT_TRUE(document.project().keyFrames[key].rulings);
-    EXPECT_NEAR(document.project().keyFrames[key].rulings->leftAngle[2], (left + 1.5) * kDeg, 1e-6);
+    EXPECT_NEAR(document.project().keyFrames[key].rulings->leftAngle[2], (left + 1.5) * kDeg,
+                0.01 * kDeg);
     EXPECT_NEAR(table->item(2, 1)->text().toDouble(), left + 1.5, 0.02);
     EXPECT_TRUE(window->controlPanel()->rulingForm()->text().contains("Designed by its rulings"));
     // The number of ruling control points is a setting (one undo step with the resampling).

@@ -447,7 +447,7 @@ void CreaseCanvas::dragRulingHandle(QPointF at) {
         }
         const double beta = rulingAngleTowards(*m_dragHandle, at);
         const RulingFit fit = m_document->setRuling(m_dragKey, *m_dragHandle, beta);
-        emit statusMessage(tr("%1: %2°; the fold meets the design within %3°")
+        emit statusMessage(tr("%1: %2°; the other rulings moved by up to %3°")
                                .arg(QString::fromStdString(describeHandle(*m_dragHandle)))
                                .arg(beta / kDegree, 0, 'f', 2)
                                .arg(fit.worstDeviation / kDegree, 0, 'f', 2));

@@ -36,6 +36,8 @@ struct RulingEdit {
 // GeometryError naming the reason and nothing changed, a flat frame, rulings that need a fold of
 // 180° or more, an emphasised handle the fold cannot reach, and rulings that cross inside the
 // paper (or run tangent to the crease) at `checkSampling` where the frame's present ones do not.
+// With an emphasised handle (a drag) the stored design is the rulings the new fold shows: the
+// handle where it was turned, the others where the fold took them.
 RulingEdit designFrameByRulings(const Project& project, int frame, RulingParameters design,
                                 const Sampling& checkSampling,
                                 const RulingFitOptions& options = {});
