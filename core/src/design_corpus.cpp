@@ -193,11 +193,7 @@ std::vector<CorpusDesign> makeDesignCorpus(const DesignCorpusOptions& options) {
         project.pattern = spec;
         project.motion.frameCount = options.frameCount;
         const auto controls = static_cast<std::size_t>(options.foldControlValues);
-        KeyFrame flat;
-        flat.name = "flat";
-        flat.frame = 0;
-        flat.fold.foldAngle.assign(controls, 0.0);
-        flat.fold.torsion.assign(controls, 0.0);
+        const KeyFrame flat = flatKeyFrame(controls);
         KeyFrame last;
         last.name = "final";
         last.frame = options.frameCount - 1;

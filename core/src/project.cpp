@@ -118,6 +118,15 @@ int Project::keyFrameInsertionIndex(int frame) const {
     return static_cast<int>(it - keyFrames.begin());
 }
 
+KeyFrame flatKeyFrame(std::size_t controlValues) {
+    KeyFrame flat;
+    flat.name = "flat";
+    flat.frame = 0;
+    flat.fold.foldAngle.assign(controlValues, 0.0);
+    flat.fold.torsion.assign(controlValues, 0.0);
+    return flat;
+}
+
 const char* interpolationName(Interpolation interpolation) {
     return interpolation == Interpolation::MonotoneCubic ? "monotone-cubic" : "linear";
 }

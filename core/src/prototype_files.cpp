@@ -407,11 +407,7 @@ PrototypeImport importPrototype(const PrototypeCurve& curve,
     // Key frames: flat, and the file's state at the end of the prototype's 41 frames.
     project.title = "Imported from the research prototype";
     project.motion.frameCount = kPrototypeFrameCount;
-    KeyFrame flat;
-    flat.name = "flat";
-    flat.frame = 0;
-    flat.fold.foldAngle.assign(count, 0.0);
-    flat.fold.torsion.assign(count, 0.0);
+    const KeyFrame flat = flatKeyFrame(count);
     KeyFrame state;
     state.name = "prototype";
     state.frame = kPrototypeFrameCount - 1;

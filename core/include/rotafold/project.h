@@ -84,6 +84,10 @@ struct Project {
     int keyFrameInsertionIndex(int frame) const;
 };
 
+// The flat sheet as a motion's first key frame: "flat" at frame 0, `controlValues` zero fold
+// angles and torsions, the identity pose.
+KeyFrame flatKeyFrame(std::size_t controlValues);
+
 // Name of an interpolation mode in files and on the command line ("linear", "monotone-cubic").
 const char* interpolationName(Interpolation interpolation);
 // Throws InvalidInputError listing the accepted names.
