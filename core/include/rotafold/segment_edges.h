@@ -10,7 +10,13 @@
 
 namespace rotafold {
 
-enum class EdgeKind { CentralCrease, BoundaryCrease, PaperEdge, Ruling };
+enum class EdgeKind {
+    CentralCrease,
+    BoundaryCrease,
+    PaperEdge,
+    Ruling,
+    Join,  // the sheet mesh's triangulation edges inside the paper (FOLD's "J", sheet_mesh.h)
+};
 
 struct SegmentEdge {
     int a = 0, b = 0;  // a→b runs counter-clockwise in its first face
