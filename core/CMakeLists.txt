@@ -3,6 +3,7 @@ add_library(rotafold_core STATIC
     src/atomic_file.cpp
     src/thread_priority.cpp
     src/collision.cpp
+    src/constrained_delaunay.cpp
     src/crease_pattern.cpp
     src/design_corpus.cpp
     src/error.cpp
@@ -16,6 +17,8 @@ add_library(rotafold_core STATIC
     src/bounded_file.cpp
     src/file_extension.cpp
     src/fold_format.cpp
+    src/fold_json.h
+    src/fold_sheet_export.cpp
     src/mesh_export.cpp
     src/crease_pattern_print.cpp
     src/data_export.cpp
@@ -39,6 +42,7 @@ add_library(rotafold_core STATIC
     src/segment_edges.cpp
     src/segment_pose.cpp
     src/seam_closure.cpp
+    src/sheet_mesh.cpp
     src/shape_optimizer.cpp
     src/shape_search_problem.h
 )

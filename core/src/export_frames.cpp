@@ -1,5 +1,6 @@
 #include "rotafold/export_frames.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -67,6 +68,96 @@ std::vector<ExportedFrame> collectExportFrames(const Project& project,
         }
     }
     return exported;
+}
+
+const char* meshLayoutName(MeshLayout layout) {
+    return layout == MeshLayout::Sheet ? "sheet" : "pieces";
+}
+
+MeshLayout meshLayoutFromName(const std::string& name) {
+    if (name == "sheet") {
+        return MeshLayout::Sheet;
+    }
+    if (name == "pieces") {
+        return MeshLayout::Pieces;
+    }
+    throw InvalidInputError("unknown mesh layout '" + name + "' (use sheet or pieces)");
+}
+
+SheetExport sheetExport(const SegmentBuilder& builder, const std::vector<ExportedFrame>& frames,
+                        const SheetMeshOptions& options, SheetReport* report) {
+    std::vector<const SegmentShape*> shapes;
+    for (const ExportedFrame& frame : frames) {
+        shapes.push_back(&frame.shape);
+    }
+    SheetExport result{sheetMeshForFrames(builder, options, shapes), {}};
+    for (const ExportedFrame& frame : frames) {
+        result.placements.push_back(placeSheet(result.sheet, frame.shape, frame.pose));
+    }
+    if (report) {
+        report->vertices = result.sheet.vertexCount();
+        report->triangles = static_cast<int>(result.sheet.triangles.size());
+        report->isometryError = 0.0;
+        report->seamError = 0.0;
+        for (const SheetPlacement& placement : result.placements) {
+            report->isometryError =
+                std::max(report->isometryError, sheetIsometryError(result.sheet, placement, true));
+            report->seamError = std::max(report->seamError, placement.seamError);
+        }
+    }
+    return result;
+}
+
+namespace {
+Eigen::Vector3d triangleNormal(const std::vector<Eigen::Vector3d>& points,
+                               const Eigen::Vector3i& t) {
+    const Eigen::Vector3d cross = (points[t[1]] - points[t[0]]).cross(points[t[2]] - points[t[0]]);
+    const double norm = cross.norm();
+    return norm > 0.0 ? Eigen::Vector3d(cross / norm) : Eigen::Vector3d::UnitZ();
+}
+}  // namespace
+
+SheetMesh sheetMeshOf(const SheetTriangulation& sheet, const SheetPlacement& placement) {
+    SheetMesh mesh;
+    mesh.segmentCount = sheet.segmentCount;
+    mesh.verticesPerSegment = 0;
+    mesh.flat = sheet.flat;
+    mesh.folded = placement.vertices;
+    mesh.vertexSegment = sheet.vertexSegment;
+    mesh.edges = sheet.edges;
+    mesh.edgeKinds = sheet.edgeKinds;
+    mesh.edgeFoldAngles = placement.edgeFoldAngles;
+    for (std::size_t t = 0; t < sheet.triangles.size(); ++t) {
+        const Eigen::Vector3i& tri = sheet.triangles[t];
+        mesh.faces.push_back({tri[0], tri[1], tri[2]});
+        mesh.faceSegment.push_back(sheet.triangleSegment[t]);
+        mesh.faceNormals.push_back(triangleNormal(placement.vertices, tri));
+        mesh.triangles.push_back(tri);
+        mesh.triangleFace.push_back(static_cast<int>(t));
+    }
+    return mesh;
+}
+
+SheetMesh solidMeshOf(const SheetTriangulation& sheet, const SolidMesh& solid) {
+    // The solid's front layer is the sheet's vertices, its back layer the same again.
+    const auto count = static_cast<std::size_t>(sheet.vertexCount());
+    SheetMesh mesh;
+    mesh.segmentCount = sheet.segmentCount;
+    mesh.verticesPerSegment = 0;
+    mesh.folded = solid.vertices;
+    for (std::size_t v = 0; v < solid.vertices.size(); ++v) {
+        mesh.flat.push_back(sheet.flat[v % count]);
+        mesh.vertexSegment.push_back(sheet.vertexSegment[v % count]);
+    }
+    for (std::size_t t = 0; t < solid.triangles.size(); ++t) {
+        const Eigen::Vector3i& tri = solid.triangles[t];
+        mesh.faces.push_back({tri[0], tri[1], tri[2]});
+        mesh.faceSegment.push_back(mesh.vertexSegment[tri[0]]);
+        mesh.faceNormals.push_back(triangleNormal(solid.vertices, tri));
+        mesh.triangles.push_back(tri);
+        mesh.triangleFace.push_back(static_cast<int>(t));
+    }
+    return mesh;
 }
 
 SheetMesh sheetMesh(const SegmentShape& shape, const CreasePattern& pattern,

@@ -1,6 +1,7 @@
 #include "rotafold/export_job.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "rotafold/atomic_file.h"
 #include "rotafold/crease_pattern.h"
@@ -52,6 +53,8 @@ ExportOptions frameOptions(const Project& project, const ExportJob& job,
     options.frames = job.frames;
     options.sampling = job.sampling;
     options.creator = job.creator;
+    options.mesh = job.mesh;
+    options.sheet = job.sheet;
     options.cancel = cancel;
     options.progress = progress;
     if (options.frames.empty() && options.keyFrames.empty()) {
@@ -172,6 +175,26 @@ void validate(const ExportJob& job, const Project& project) {
             throw InvalidInputError("the frame rate must be from 1 to 120 frames per second");
         }
     }
+    if (job.kind == ExportKind::Fold || job.kind == ExportKind::Mesh) {
+        if (job.mesh == MeshLayout::Sheet) {
+            job.sheet.validate();
+        }
+        if (!std::isfinite(job.thicknessMm) || job.thicknessMm < 0.0 || job.thicknessMm > 50.0) {
+            throw InvalidInputError("the paper thickness must be 0 (none) to 50 mm");
+        }
+        if (job.thicknessMm > 0.0 &&
+            (job.kind != ExportKind::Mesh || job.mesh != MeshLayout::Sheet || extension == "gltf" ||
+             extension == "glb")) {
+            throw InvalidInputError(
+                "a thickness makes a closed solid of the sheet: export the sheet layout as "
+                "OBJ, PLY or STL");
+        }
+        if (job.kind == ExportKind::Mesh && job.mesh == MeshLayout::Sheet &&
+            (extension == "gltf" || extension == "glb") &&
+            !(job.animation.framesPerSecond >= 1.0 && job.animation.framesPerSecond <= 120.0)) {
+            throw InvalidInputError("the frame rate must be from 1 to 120 frames per second");
+        }
+    }
     if (job.kind == ExportKind::MetricsChart) {
         if (!(job.chartWidthMm > 0.0 && job.chartHeightMm > 0.0)) {
             throw InvalidInputError("the chart needs a width and a height above 0 mm");
@@ -194,17 +217,24 @@ ExportResult runExport(const Project& project, const ExportJob& job, const PageW
     };
     switch (job.kind) {
         case ExportKind::Fold: {
-            const ExportOptions options = frameOptions(project, job, cancel, progress);
+            ExportOptions options = frameOptions(project, job, cancel, progress);
+            options.sheetReport = &result.sheet;
             result.frameCount = static_cast<int>(options.frames.empty() ? options.keyFrames.size()
                                                                         : options.frames.size());
             writeTheFile(exportFold(project, options));
             break;
         }
         case ExportKind::Mesh: {
-            const ExportOptions options = frameOptions(project, job, cancel, progress);
-            result.files =
-                exportMeshFiles(project, options, meshFormatFromName(extension), job.path);
-            result.frameCount = static_cast<int>(result.files.size());
+            ExportOptions options = frameOptions(project, job, cancel, progress);
+            options.sheetReport = &result.sheet;
+            MeshExportSettings settings;
+            settings.thickness = job.thicknessMm;
+            settings.framesPerSecond = job.animation.framesPerSecond;
+            settings.creaseLines = job.creaseLines;
+            result.files = exportMeshFiles(project, options, meshFormatFromName(extension),
+                                           job.path, settings);
+            result.frameCount = static_cast<int>(options.frames.empty() ? options.keyFrames.size()
+                                                                        : options.frames.size());
             break;
         }
         case ExportKind::CreasePattern: {

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "fold_json.h"
 #include "rotafold/crease_pattern.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
@@ -15,41 +16,9 @@
 
 namespace rotafold {
 
+using namespace fold_json;
+
 namespace {
-
-// ordered_json keeps FOLD's keys in a readable order: file_ first, then frame_, then arrays.
-using json = nlohmann::ordered_json;
-constexpr double kDegrees = 180.0 / std::numbers::pi;
-
-json coordinates2d(const std::vector<Eigen::Vector2d>& points) {
-    json array = json::array();
-    for (const Eigen::Vector2d& p : points) {
-        array.push_back({p.x(), p.y()});
-    }
-    return array;
-}
-
-json coordinates3d(const std::vector<Eigen::Vector3d>& points) {
-    json array = json::array();
-    for (const Eigen::Vector3d& p : points) {
-        array.push_back({p.x(), p.y(), p.z()});
-    }
-    return array;
-}
-
-const char* edgeKindName(EdgeKind kind) {
-    switch (kind) {
-        case EdgeKind::CentralCrease:
-            return "central";
-        case EdgeKind::BoundaryCrease:
-            return "boundary";
-        case EdgeKind::PaperEdge:
-            return "edge";
-        case EdgeKind::Ruling:
-            return "ruling";
-    }
-    return "ruling";
-}
 
 // Assignments and fold angles [deg] with consistent signs: valley +, mountain −.
 void writeEdges(const SheetMesh& mesh, const CreaseAssignment& signs, json& object) {
@@ -63,10 +32,8 @@ void writeEdges(const SheetMesh& mesh, const CreaseAssignment& signs, json& obje
             continue;
         }
         const double degrees = assignedFoldAngle(kind, mesh.edgeFoldAngles[e], signs) * kDegrees;
-        const double expected =
-            kind == EdgeKind::CentralCrease ? signs.centralSign : signs.boundarySign;
-        const double sign = degrees != 0.0 ? (degrees > 0.0 ? 1.0 : -1.0) : expected;
-        assignment.push_back(sign > 0.0 ? "V" : "M");
+        // FOLD: a fold angle's sign matches its assignment; a crease flat in this frame is "F".
+        assignment.push_back(degrees > 0.0 ? "V" : (degrees < 0.0 ? "M" : "F"));
         foldAngle.push_back(degrees);
     }
     object["edges_assignment"] = std::move(assignment);
@@ -74,16 +41,12 @@ void writeEdges(const SheetMesh& mesh, const CreaseAssignment& signs, json& obje
     object["rotafold:edges_kind"] = std::move(kinds);
 }
 
-json samplingJson(const Sampling& sampling) {
-    return json{{"crease_samples", sampling.creaseSamples},
-                {"integrator_substeps", sampling.integratorSubsteps},
-                {"gap_samples", sampling.gapSamples},
-                {"curve_segments", sampling.curveSegments}};
-}
-
 }  // namespace
 
 std::string exportFold(const Project& project, const ExportOptions& options) {
+    if (options.mesh == MeshLayout::Sheet) {
+        return exportFoldSheet(project, options);
+    }
     const std::vector<ExportedFrame> exported = collectExportFrames(project, options);
     const SegmentBuilder builder = makeBuilder(project, options.sampling);
     const CreasePattern& pattern = builder.pattern();
@@ -135,18 +98,7 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
             frame["rotafold:faces_segment"] = mesh.faceSegment;
         }
         writeEdges(mesh, signs, frame);
-        if (key.keyIndex >= 0) {
-            frame["rotafold:key_frame_index"] = key.keyIndex;
-        }
-        frame["rotafold:frame"] = key.frame;
-        frame["rotafold:time"] = project.frameTime(key.frame);
-        const Eigen::Quaterniond& q = key.pose.rotation;
-        frame["rotafold:pose"] =
-            json{{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                 {"translation_mm",
-                  {key.pose.translation.x(), key.pose.translation.y(), key.pose.translation.z()}}};
-        frame["rotafold:fold_angle_rad"] = key.fold.foldAngle;
-        frame["rotafold:torsion_per_mm"] = key.fold.torsion;
+        writeFrameMetadata(project, key, frame);
         frames.push_back(std::move(frame));
     }
     root["file_frames"] = frames;
@@ -487,6 +439,85 @@ Json parseJson(std::string_view text, const std::string& sourceName) {
     }
 }
 
+// A sheet-layout file's crease pattern must be the sheet mesh that its project and its recorded
+// resolution and refinement give (to 1e-6 mm): triangulated again and compared vertex by vertex.
+void checkSheetPattern(const Json& root, const Project& project, const Sampling& sampling,
+                       const std::string& sourceName) {
+    const std::string field = "/rotafold:sheet_mesh";
+    const Json mesh = root.value("rotafold:sheet_mesh", Json());
+    const auto number = [&](const Json& object, const char* key) {
+        if (!object.is_object() || !object.contains(key) || !object[key].is_number()) {
+            throw FileFormatError(sourceName, field + "/" + key,
+                                  "the sheet mesh needs its resolution and refinement as numbers");
+        }
+        return object[key].get<double>();
+    };
+    SheetMeshOptions options;
+    options.edgeLength = number(mesh, "edge_length_mm");
+    options.creaseEdgeLength = number(mesh, "crease_edge_length_mm");
+    options.isometryTolerance = number(mesh, "isometry_tolerance_mm");
+    const double refinement = number(mesh, "max_refinement");
+    if (!(refinement >= 0.0 && refinement <= 6.0) || refinement != std::floor(refinement)) {
+        throw FileFormatError(sourceName, field + "/max_refinement",
+                              "must be a whole number 0 … 6");
+    }
+    options.maxRefinement = static_cast<int>(refinement);
+    const Json sizingJson = mesh.value("sizing", Json());
+    SheetSizing sizing;
+    sizing.cell = number(sizingJson, "cell_mm");
+    const double columns = number(sizingJson, "columns"), rows = number(sizingJson, "rows");
+    const Json origin = sizingJson.value("origin_mm", Json());
+    const Json levels = sizingJson.value("levels", Json());
+    if (!origin.is_array() || origin.size() != 2 || !origin[0].is_number() ||
+        !origin[1].is_number() || !levels.is_array() || !(columns >= 0.0 && rows >= 0.0) ||
+        columns * rows > 4e6 || static_cast<double>(levels.size()) != columns * rows) {
+        throw FileFormatError(sourceName, field + "/sizing",
+                              "needs origin_mm [x, y], columns, rows and columns × rows levels");
+    }
+    sizing.origin = {origin[0].get<double>(), origin[1].get<double>()};
+    sizing.columns = static_cast<int>(columns);
+    sizing.rows = static_cast<int>(rows);
+    for (const Json& level : levels) {
+        if (!level.is_number_integer() || level.get<int>() < 0 ||
+            level.get<int>() > options.maxRefinement) {
+            throw FileFormatError(sourceName, field + "/sizing/levels",
+                                  "every level is a whole number 0 … max_refinement");
+        }
+        sizing.levels.push_back(level.get<int>());
+    }
+    SheetTriangulation sheet;
+    try {
+        sheet = triangulateSheet(makeBuilder(project, sampling), options, &sizing);
+    } catch (const Error& error) {
+        throw FileFormatError(sourceName, field, error.what());
+    }
+    const Json& coords = root.value("vertices_coords", Json::array());
+    if (coords.size() != sheet.flat.size()) {
+        throw FileFormatError(sourceName, "/vertices_coords",
+                              "the crease pattern has " + std::to_string(coords.size()) +
+                                  " vertices where the project's sheet mesh has " +
+                                  std::to_string(sheet.flat.size()) +
+                                  ": the file was changed after Rotafold wrote it");
+    }
+    for (std::size_t v = 0; v < coords.size(); ++v) {
+        const Json& p = coords[v];
+        if (!p.is_array() || p.size() != 2) {
+            throw FileFormatError(sourceName, "/vertices_coords/" + std::to_string(v),
+                                  "the crease pattern's vertices are 2D");
+        }
+        const Eigen::Vector2d inFile(p[0].get<double>(), p[1].get<double>());
+        const double distance = (inFile - sheet.flat[v]).norm();
+        if (!(distance <= 1e-6)) {
+            std::ostringstream message;
+            message << "vertex " << v << " of the crease pattern is " << distance
+                    << " mm from where the project's sheet mesh puts it: the file was changed "
+                       "after Rotafold wrote it, so it cannot be imported as that project";
+            throw FileFormatError(sourceName, "/vertices_coords/" + std::to_string(v),
+                                  message.str());
+        }
+    }
+}
+
 std::string fieldOf(const std::string& violation) {
     return violation.substr(0, violation.find(": "));
 }
@@ -541,6 +572,10 @@ Project importFold(std::string_view text, const std::string& sourceName) {
         exported.validate();
     } catch (const InvalidInputError& error) {
         throw FileFormatError(sourceName, "/rotafold:sampling", error.what());
+    }
+    if (root.contains("rotafold:mesh") && root["rotafold:mesh"] == "sheet") {
+        checkSheetPattern(root, project, exported, sourceName);
+        return project;
     }
     const CreasePattern pattern(project.pattern, exported.curveSegments);
     const FlatCrease crease =

@@ -1,4 +1,4 @@
-// Generate Motion's first stage: the final key frame's shape and pose (MATH.md §9, motion
+// Generate Motion's first stage: the final key frame's shape and pose (MATH.md §10, motion
 // generation). The final state is searched unconstrained by its path first: when it closes within
 // the tolerances, the keys in between can repair the path. When it does not, the design may close
 // elsewhere (findSeamClosures: where its boundary creases meet by 2π/N), and the final state is

@@ -1,5 +1,5 @@
 #pragma once
-// Generate Motion's stages (internal to the core; MATH.md §9, motion generation). generateMotion()
+// Generate Motion's stages (internal to the core; MATH.md §10, motion generation). generateMotion()
 // runs them in order:
 //   1. optimiseFinalState()     the final key's shape and pose: its seam closed, or the fold
 //                               moved to where it closes (motion_generator_final.cpp);

@@ -1,5 +1,5 @@
 #pragma once
-// The shape search's problem (internal to shape_optimizer.cpp; MATH.md §9, shape optimisation):
+// The shape search's problem (internal to shape_optimizer.cpp; MATH.md §10, shape optimisation):
 // a candidate's fold angle and torsion built, posed, measured and penalised — the gap, the
 // regulariser, the exact penalties of invalid rulings, bounds and collisions — with the
 // least-squares and simplex stages' bookkeeping of the best candidates found.

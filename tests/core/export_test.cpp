@@ -35,8 +35,11 @@ const Project& tinyProject() {
     return project;
 }
 
+// The pieces layout (each segment's own mesh per frame): what these tests were written for; the
+// sheet layout has its own tests below and in sheet_mesh_test.cpp.
 ExportOptions allFrames(const Project& project) {
     ExportOptions options;
+    options.mesh = MeshLayout::Pieces;
     options.sampling = project.exportSampling;
     for (int f = 0; f < project.motion.frameCount; ++f) {
         options.frames.push_back(f);
@@ -46,6 +49,7 @@ ExportOptions allFrames(const Project& project) {
 
 ExportOptions keyFrames(const Project& project) {
     ExportOptions options;
+    options.mesh = MeshLayout::Pieces;
     options.sampling = project.exportSampling;
     for (int k = 0; k < static_cast<int>(project.keyFrames.size()); ++k) {
         options.keyFrames.push_back(k);
@@ -141,36 +145,52 @@ TEST(FoldExport, KeyFramesOfTheExampleFollowTheSpecAndImport) {
     EXPECT_EQ(importFold(text), example);
 }
 
-// The assignments as the motion folds them: the sphere's central creases are valleys and its
-// boundary creases mountains, with fold angles of the same sign in every frame.
+// The assignments as the motion folds them, in both layouts: the sphere's central creases are
+// valleys and its boundary creases mountains, each with a fold angle of its sign (FOLD, and
+// rabbit-ear's validator, want the signs to match), "F" in a frame where the crease is flat.
 TEST(FoldExport, AssignmentsAndFoldAnglesAgreeWithTheCreaseKinds) {
     const Project& project = tinyProject();
-    const Json fold = Json::parse(exportFold(project, allFrames(project)));
-    std::map<std::string, std::set<std::string>> assignments;
-    for (std::size_t f = 0; f <= fold["file_frames"].size(); ++f) {
-        const Json& frame = f == 0 ? fold : fold["file_frames"][f - 1];
-        const Json& kinds = frame.contains("rotafold:edges_kind") ? frame["rotafold:edges_kind"]
-                                                                  : fold["rotafold:edges_kind"];
-        const Json& assignment = frame["edges_assignment"];
-        const Json& angle = frame["edges_foldAngle"];
-        ASSERT_EQ(kinds.size(), assignment.size());
-        for (std::size_t e = 0; e < kinds.size(); ++e) {
-            const std::string a = assignment[e];
-            assignments[kinds[e]].insert(a);
-            const double degrees = angle[e];
-            if (a == "V") {
-                EXPECT_GE(degrees, 0.0);
-            } else if (a == "M") {
-                EXPECT_LE(degrees, 0.0);
-            } else {
-                EXPECT_EQ(degrees, 0.0);
+    for (const MeshLayout layout : {MeshLayout::Pieces, MeshLayout::Sheet}) {
+        SCOPED_TRACE(meshLayoutName(layout));
+        ExportOptions options = allFrames(project);
+        options.mesh = layout;
+        const Json fold = Json::parse(exportFold(project, options));
+        std::map<std::string, std::set<std::string>> assignments;
+        for (std::size_t f = 0; f <= fold["file_frames"].size(); ++f) {
+            const Json& frame = f == 0 ? fold : fold["file_frames"][f - 1];
+            if (!frame.contains("edges_foldAngle")) {
+                continue;  // the sheet's crease pattern: assignments only
+            }
+            const Json& kinds = frame.contains("rotafold:edges_kind") ? frame["rotafold:edges_kind"]
+                                                                      : fold["rotafold:edges_kind"];
+            const Json& assignment = frame.contains("edges_assignment") ? frame["edges_assignment"]
+                                                                        : fold["edges_assignment"];
+            const Json& angle = frame["edges_foldAngle"];
+            ASSERT_EQ(kinds.size(), assignment.size());
+            ASSERT_EQ(kinds.size(), angle.size());
+            for (std::size_t e = 0; e < kinds.size(); ++e) {
+                const std::string a = assignment[e];
+                assignments[kinds[e]].insert(a);
+                const double degrees = angle[e];
+                if (a == "V") {
+                    EXPECT_GT(degrees, 0.0);
+                } else if (a == "M") {
+                    EXPECT_LT(degrees, 0.0);
+                } else {
+                    EXPECT_EQ(degrees, 0.0);
+                }
             }
         }
+        EXPECT_EQ(assignments["central"], (std::set<std::string>{"F", "V"}));
+        EXPECT_EQ(assignments["boundary"], (std::set<std::string>{"F", "M"}));
+        EXPECT_EQ(assignments["edge"], std::set<std::string>{"B"});
+        if (layout == MeshLayout::Pieces) {
+            EXPECT_EQ(assignments["ruling"], std::set<std::string>{"F"});
+        } else {
+            EXPECT_EQ(assignments["join"], std::set<std::string>{"J"});
+            EXPECT_EQ(fold["edges_assignment"].size(), fold["edges_vertices"].size());
+        }
     }
-    EXPECT_EQ(assignments["central"], std::set<std::string>{"V"});
-    EXPECT_EQ(assignments["boundary"], std::set<std::string>{"M"});
-    EXPECT_EQ(assignments["ruling"], std::set<std::string>{"F"});
-    EXPECT_EQ(assignments["edge"], std::set<std::string>{"B"});
 }
 
 // Each rule of the checker catches the file that breaks it.

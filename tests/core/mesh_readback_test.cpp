@@ -19,6 +19,7 @@
 #include "core/test_support.h"
 #include "rotafold/atomic_file.h"
 #include "rotafold/evaluation.h"
+#include "rotafold/export_frames.h"
 #include "rotafold/mesh_export.h"
 #include "rotafold/project_file.h"
 
@@ -140,6 +141,56 @@ TEST_F(MeshReadback, GltfByVtk) {
 
 TEST_F(MeshReadback, GlbByVtk) {
     expectGltf(write(MeshFormat::Glb), *mesh, bounds);
+}
+
+// The sheet layout's glTF animation: VTK reads one animation of the whole motion, and at each
+// key frame's time its morphed sheet is that frame's sheet mesh.
+TEST(SheetAnimationReadback, VtkPlaysTheMorphTargetsAsTheFrames) {
+    const Project project = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
+    ExportOptions options;
+    options.sampling = test::samplingWith(81);
+    for (int k = 0; k < static_cast<int>(project.keyFrames.size()); ++k) {
+        options.keyFrames.push_back(k);
+    }
+    const std::vector<ExportedFrame> frames = collectExportFrames(project, options);
+    const SheetExport sheet = sheetExport(makeBuilder(project, options.sampling), frames, {});
+    const fs::path path =
+        fs::temp_directory_path() / ("rotafold-sheet-" + std::to_string(::getpid()) + ".glb");
+    MeshExportSettings settings;
+    settings.framesPerSecond = 24.0;
+    ASSERT_EQ(exportMeshFiles(project, options, MeshFormat::Glb, path, settings).size(), 1u);
+
+    vtkNew<vtkGLTFReader> reader;
+    reader->SetFileName(path.c_str());
+    reader->SetFrameRate(24);
+    reader->UpdateInformation();
+    ASSERT_EQ(reader->GetNumberOfAnimations(), 1);
+    EXPECT_NEAR(reader->GetAnimationDuration(0), frames.back().frame / 24.0, 1e-4);
+    reader->EnableAnimation(0);
+    reader->ApplyDeformationsToGeometryOn();
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+        SCOPED_TRACE("key frame " + std::to_string(k));
+        reader->UpdateTimeStep(frames[k].frame / 24.0);
+        vtkSmartPointer<vtkCompositeDataIterator> it;
+        it.TakeReference(reader->GetOutput()->NewIterator());
+        it->InitTraversal();
+        ASSERT_FALSE(it->IsDoneWithTraversal());
+        auto* poly = vtkPolyData::SafeDownCast(it->GetCurrentDataObject());
+        ASSERT_NE(poly, nullptr);
+        ASSERT_EQ(poly->GetNumberOfPoints(), sheet.sheet.vertexCount());
+        double worst = 0.0;
+        for (vtkIdType v = 0; v < poly->GetNumberOfPoints(); ++v) {
+            double p[3];
+            poly->GetPoint(v, p);
+            const Eigen::Vector3d& q = sheet.placements[k].vertices[v];
+            // (x, y, z) mm → (x, z, −y) m.
+            worst = std::max(worst, (Eigen::Vector3d(p[0], p[1], p[2]) -
+                                     1e-3 * Eigen::Vector3d(q.x(), q.z(), -q.y()))
+                                        .norm());
+        }
+        EXPECT_LT(worst, 1e-7);  // [m]: float precision of 0.2 m coordinates
+    }
+    fs::remove(path);
 }
 
 }  // namespace

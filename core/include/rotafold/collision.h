@@ -1,6 +1,6 @@
 #pragma once
 // Self-collision of the folded model: faces that pass through each other, between the N
-// segments and within one (the paper names it; MATH.md §8: Rotafold's addition).
+// segments and within one (the paper names it; MATH.md §10: Rotafold's addition).
 //
 // Faces that touch in the flat sheet (the same face, faces sharing a vertex or an edge, and the
 // faces of neighbouring segments along their common boundary crease) meet at a fold, not in a

@@ -13,8 +13,23 @@
 #include "rotafold/sampling.h"
 #include "rotafold/segment_builder.h"
 #include "rotafold/segment_edges.h"
+#include "rotafold/sheet_mesh.h"
 
 namespace rotafold {
+
+// How an export meshes the paper: one sheet whose vertices move (sheet_mesh.h), or each
+// segment's ruling-aligned mesh as it is in each frame (its own vertices and faces per frame).
+enum class MeshLayout { Sheet, Pieces };
+const char* meshLayoutName(MeshLayout layout);  // "sheet", "pieces"
+// Throws InvalidInputError listing the accepted names.
+MeshLayout meshLayoutFromName(const std::string& name);
+
+// What a sheet-layout export made (sheet_mesh.h).
+struct SheetReport {
+    int vertices = 0, triangles = 0;  // 0: not the sheet layout
+    double isometryError = 0.0;       // [mm], the largest over the frames, away from the seam
+    double seamError = 0.0;           // [mm], the largest over the frames
+};
 
 struct ExportOptions {
     std::vector<int> keyFrames;  // indices into project.keyFrames, in export order
@@ -23,6 +38,9 @@ struct ExportOptions {
     std::vector<int> frames;
     Sampling sampling = exportSampling();
     std::string creator = "Rotafold";
+    MeshLayout mesh = MeshLayout::Sheet;
+    SheetMeshOptions sheet;              // the sheet layout's resolution
+    SheetReport* sheetReport = nullptr;  // filled by a sheet-layout export when given
     // Long exports (every frame of a motion): a flag that stops them with CancelledError, and
     // the frames evaluated so far (called from worker threads).
     const std::atomic<bool>* cancel = nullptr;
@@ -61,10 +79,24 @@ struct SheetMesh {
     std::vector<Eigen::Vector3i> triangles;
     std::vector<int> triangleFace;
     int segmentCount = 0;
-    int verticesPerSegment = 0;
+    int verticesPerSegment = 0;  // 0: one mesh whose vertices the segments share (the sheet)
 };
 SheetMesh sheetMesh(const SegmentShape& shape, const CreasePattern& pattern,
                     const SegmentPose& pose);
+
+// The sheet layout of exported frames: the sheet mesh refined for all of them
+// (sheetMeshForFrames) and each frame placed on it.
+struct SheetExport {
+    SheetTriangulation sheet;
+    std::vector<SheetPlacement> placements;  // one per frame, in order
+};
+SheetExport sheetExport(const SegmentBuilder& builder, const std::vector<ExportedFrame>& frames,
+                        const SheetMeshOptions& options, SheetReport* report = nullptr);
+
+// The sheet mesh of one frame (or its thickened solid) in the shape the mesh writers take: the
+// vertices shared by all segments (verticesPerSegment 0), triangles for faces.
+SheetMesh sheetMeshOf(const SheetTriangulation& sheet, const SheetPlacement& placement);
+SheetMesh solidMeshOf(const SheetTriangulation& sheet, const SolidMesh& solid);
 
 // Mountain or valley of the two kinds of crease over the whole motion (+1 valley, −1 mountain):
 // the central crease by the final key frame's fold, the boundary creases by the first key frame

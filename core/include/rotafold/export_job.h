@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "rotafold/crease_pattern_print.h"
+#include "rotafold/export_frames.h"
 #include "rotafold/motion.h"
 #include "rotafold/project.h"
 #include "rotafold/sampling.h"
@@ -51,6 +52,13 @@ struct ExportJob {
     std::vector<int> frames;
     Sampling sampling = exportSampling();
     std::string creator = "Rotafold";
+    // FOLD and meshes: one sheet whose vertices move, or each segment's own mesh per frame; the
+    // sheet's resolution; meshes of the sheet thickened by the paper (0: none) [mm]; the glTF
+    // animation's crease lines (its rate is animation.framesPerSecond).
+    MeshLayout mesh = MeshLayout::Sheet;
+    SheetMeshOptions sheet;
+    double thicknessMm = 0.0;
+    bool creaseLines = true;
     // The printed crease pattern (orientation already applied to the page).
     PageSetup page;
     PrintStyle style;
@@ -73,6 +81,7 @@ struct PageWriters {
 struct ExportResult {
     std::vector<std::filesystem::path> files;  // written, in order (none for an animation)
     int frameCount = 0;                        // frames exported (FOLD, meshes, animations)
+    SheetReport sheet;                         // FOLD and meshes in the sheet layout
     // The printed crease pattern's pages.
     int pages = 0;
     double pageWidthMm = 0.0, pageHeightMm = 0.0;
