@@ -40,6 +40,7 @@ PACKAGES=(
   man-db               # man: the packaging test renders the manual pages
   clang                # clang 14: the libFuzzer targets (tests/fuzz, the fuzz preset)
   libclang-rt-14-dev   # libFuzzer and clang's sanitizer runtimes
+  nodejs               # node: the tests run other tools' checkers of our files (tests/js)
 )
 
 if [ "$(id -u)" -ne 0 ]; then
@@ -54,12 +55,26 @@ for pkg in "${PACKAGES[@]}"; do
   [ "$status" = "install ok installed" ] || missing+=("$pkg")
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps.sh: all ${#PACKAGES[@]} packages are already installed"
-  exit 0
+# Debian's npm, unless a node that brings its own (NodeSource's) is installed.
+if ! command -v npm >/dev/null 2>&1; then
+  missing+=(npm)
 fi
 
-echo "install-deps.sh: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps.sh: all ${#PACKAGES[@]} packages are already installed"
+else
+  echo "install-deps.sh: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The checkers other tools ship, from the npm registry at the versions package-lock.json pins:
+# the Khronos glTF validator and rabbit-ear (a FOLD reader and validator). Reinstalled when the
+# lock file is newer than what is installed.
+checks="$(cd "$(dirname "$0")/.." && pwd)/tests/js"
+if [ ! -d "$checks/node_modules" ] || [ "$checks/package-lock.json" -nt "$checks/node_modules" ]; then
+  echo "install-deps.sh: installing the export checkers in tests/js (npm ci)"
+  (cd "$checks" && npm ci --no-audit --no-fund --loglevel=error)
+  touch "$checks/node_modules"
+fi

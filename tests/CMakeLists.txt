@@ -39,6 +39,7 @@ add_executable(rotafold_core_tests
     core/keyframe_validity_test.cpp
     core/motion_test.cpp
     core/export_test.cpp
+    core/sheet_mesh_test.cpp
     core/shape_optimizer_test.cpp
     core/seam_closure_test.cpp
     core/motion_generator_test.cpp
@@ -80,6 +81,13 @@ add_test(NAME cli.binary.usage COMMAND rotafold-cli)
 add_test(NAME cli.binary.bad_input COMMAND rotafold-cli info ${ROTAFOLD_TEST_DATA_DIR}/bad/binary.rfold)
 set_tests_properties(cli.binary.info PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "Key frames   8")
 set_tests_properties(cli.binary.usage cli.binary.bad_input PROPERTIES LABELS cli WILL_FAIL TRUE)
+
+# Other tools judge the exports: rabbit-ear reads every FOLD frame, the Khronos glTF validator
+# checks the animations (node and the npm packages come from packaging/install-deps.sh).
+add_test(NAME cli.exports_pass_other_tools
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/js/exports_test.sh $<TARGET_FILE:rotafold-cli>
+                 ${ROTAFOLD_EXAMPLES_DIR}/origami-sphere-6.rfold)
+set_tests_properties(cli.exports_pass_other_tools PROPERTIES LABELS cli TIMEOUT 600)
 
 find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
 add_executable(rotafold_model_tests model/document_test.cpp model/document_rulings_test.cpp)

@@ -141,7 +141,21 @@ constexpr std::array<app::OptionSpec, static_cast<std::size_t>(Option::Count)> k
     {"--resolution", "", "WxH", ValueKind::Text, on(Command::Export),
      "the animation's size in pixels (default 960x720)"},
     {"--fps", "", "F", ValueKind::Length, on(Command::Export),
-     "the animation's frames per second (default 24)"},
+     "the animation's frames per second (default 24), also a glTF animation's"},
+    {"--mesh", "", "sheet|pieces", ValueKind::Choice, on(Command::Export),
+     "FOLD and meshes: one sheet whose vertices move (default; a glTF holds the frames as one "
+     "animation), or each segment's own mesh in each frame"},
+    {"--edge-length", "", "MM", ValueKind::Length, on(Command::Export),
+     "the sheet mesh's edge length inside the paper (default 4; half of it along the creases, "
+     "finer where the frames bend the paper)"},
+    {"--isometry-tolerance", "", "MM", ValueKind::Length, on(Command::Export),
+     "refine the sheet mesh until no edge away from the seam is shorter or longer than the "
+     "paper it spans by more than this (default 0.001)"},
+    {"--thickness", "", "MM", ValueKind::Length, on(Command::Export),
+     "OBJ, PLY, STL of the sheet: thicken it by this much into a closed solid for printing "
+     "(e.g. the project's paper thickness)"},
+    {"--no-crease-lines", "", "", ValueKind::Flag, on(Command::Export),
+     "a glTF animation without its crease lines"},
     {"--left", "", "A1,...,An", ValueKind::Text, on(Command::SetRulings),
      "the left ruling angles at n evenly spaced ruling control points from the crease start to "
      "its end (radians; degrees with --degrees)"},

@@ -167,6 +167,40 @@ int exportAnimation(const Project& project, const ExportJob& job, std::ostream& 
 
 }  // namespace
 
+namespace {
+
+// The mesh layout and the sheet mesh's resolution, thickness and crease lines.
+void setMesh(const Arguments& arguments, ExportJob& job) {
+    job.mesh = meshLayoutFromName(arguments.text(Option::Mesh).value_or("sheet"));
+    job.sheet.edgeLength = arguments.length(Option::EdgeLength).value_or(job.sheet.edgeLength);
+    job.sheet.isometryTolerance =
+        arguments.length(Option::IsometryTolerance).value_or(job.sheet.isometryTolerance);
+    job.thicknessMm = arguments.length(Option::Thickness).value_or(0.0);
+    job.creaseLines = !arguments.flag(Option::NoCreaseLines);
+    job.animation.framesPerSecond =
+        arguments.length(Option::Fps).value_or(job.animation.framesPerSecond);
+    if (job.mesh == MeshLayout::Pieces &&
+        (arguments.has(Option::EdgeLength) || arguments.has(Option::IsometryTolerance) ||
+         arguments.has(Option::Thickness))) {
+        throw UsageError(
+            "--edge-length, --isometry-tolerance and --thickness shape the sheet "
+            "mesh: drop them or --mesh pieces");
+    }
+}
+
+// What the sheet layout made: its size and how well it holds the frames.
+void reportSheet(const ExportResult& result, std::ostream& out) {
+    if (result.sheet.vertices == 0) {
+        return;
+    }
+    out << "one sheet: " << result.sheet.vertices << " vertices, " << result.sheet.triangles
+        << " triangles; edges away from the seam within " << result.sheet.isometryError
+        << " mm of the paper; seam closed by moving its vertices up to " << result.sheet.seamError
+        << " mm (half the material gap)\n";
+}
+
+}  // namespace
+
 int exportCommand(const Arguments& arguments, std::ostream& out) {
     if (!arguments.has(Option::Output)) {
         throw UsageError("export needs an output file: -o OUT");
@@ -182,10 +216,20 @@ int exportCommand(const Arguments& arguments, std::ostream& out) {
     job.sampling = samplingFor(project, arguments);
     job.creator = "Rotafold " ROTAFOLD_VERSION;
     const bool someFrames = arguments.has(Option::Frames) || arguments.flag(Option::AllFrames);
+    const bool meshOptions = arguments.has(Option::Mesh) || arguments.has(Option::EdgeLength) ||
+                             arguments.has(Option::IsometryTolerance) ||
+                             arguments.has(Option::Thickness) ||
+                             arguments.flag(Option::NoCreaseLines);
+    if (meshOptions && job.kind != ExportKind::Fold && job.kind != ExportKind::Mesh) {
+        throw UsageError(
+            "--mesh, --edge-length, --isometry-tolerance, --thickness and --no-crease-lines "
+            "are for FOLD files and meshes");
+    }
     switch (job.kind) {
         case ExportKind::Fold:
         case ExportKind::Mesh:
             selectExportFrames(project, arguments, job);
+            setMesh(arguments, job);
             break;
         case ExportKind::CreasePattern:
             if (someFrames) {
@@ -228,11 +272,17 @@ int exportCommand(const Arguments& arguments, std::ostream& out) {
         case ExportKind::Fold:
             out << "wrote " << job.path.string() << " (FOLD 1.2, " << result.frameCount
                 << " folded frame(s))\n";
+            reportSheet(result, out);
             break;
         case ExportKind::Mesh:
             for (const auto& path : result.files) {
                 out << "wrote " << path.string() << '\n';
             }
+            if (result.files.size() == 1 && result.frameCount > 1) {
+                out << "(" << result.frameCount << " frames as one glTF animation at "
+                    << job.animation.framesPerSecond << " fps)\n";
+            }
+            reportSheet(result, out);
             break;
         case ExportKind::CreasePattern:
             for (const auto& path : result.files) {

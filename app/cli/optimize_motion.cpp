@@ -1,4 +1,4 @@
-// rotafold-cli optimize-motion FILE: Generate Motion (MATH.md §9, motion generation).
+// rotafold-cli optimize-motion FILE: Generate Motion (MATH.md §10, motion generation).
 #include <algorithm>
 #include <ostream>
 

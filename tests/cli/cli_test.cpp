@@ -135,7 +135,10 @@ void checkFoldArrays(const nlohmann::json& frame, std::size_t vertexCount, int d
     }
     const auto& edges = frame["edges_vertices"];
     const auto& assignment = frame["edges_assignment"];
-    const auto& angle = frame["edges_foldAngle"];
+    // The sheet's crease pattern gives assignments only (every crease is at 0° there).
+    const nlohmann::json angle = frame.contains("edges_foldAngle")
+                                     ? frame["edges_foldAngle"]
+                                     : nlohmann::json(std::vector<double>(edges.size(), 0.0));
     ASSERT_EQ(edges.size(), assignment.size());
     ASSERT_EQ(edges.size(), angle.size());
     std::set<std::pair<int, int>> seen;
@@ -154,7 +157,7 @@ void checkFoldArrays(const nlohmann::json& frame, std::size_t vertexCount, int d
         } else if (kind == "V") {
             EXPECT_GE(fold, 0.0);
         } else {
-            EXPECT_TRUE(kind == "B" || kind == "F") << kind;
+            EXPECT_TRUE(kind == "B" || kind == "F" || kind == "J") << kind;
             EXPECT_EQ(fold, 0.0);
         }
     }
@@ -167,51 +170,65 @@ void checkFoldArrays(const nlohmann::json& frame, std::size_t vertexCount, int d
 }
 
 TEST(Cli, ExportFoldFollowsTheSpec) {
-    const fs::path out = scratch("sphere.fold");
-    const Result r = run({"export", kExample, "--format", "fold", "-o", out.string()});
-    ASSERT_EQ(r.code, 0) << r.err;
-    const auto fold = readJsonFile(out);
-    EXPECT_EQ(fold["file_spec"].get<double>(), 1.2);
-    EXPECT_EQ(fold["frame_unit"], "mm");
-    EXPECT_NE(fold["file_creator"].get<std::string>().find("Rotafold"), std::string::npos);
-    const std::size_t vertices = fold["vertices_coords"].size();
-    checkFoldArrays(fold, vertices, 2);
-    // Faces are counter-clockwise on the flat pattern.
-    for (const auto& face : fold["faces_vertices"]) {
-        double area = 0.0;
-        for (std::size_t k = 0; k < face.size(); ++k) {
-            const auto& p = fold["vertices_coords"][face[k].get<int>()];
-            const auto& q = fold["vertices_coords"][face[(k + 1) % face.size()].get<int>()];
-            area +=
-                p[0].get<double>() * q[1].get<double>() - q[0].get<double>() * p[1].get<double>();
+    for (const std::string layout : {"sheet", "pieces"}) {
+        SCOPED_TRACE(layout);
+        const fs::path out = scratch("sphere-" + layout + ".fold");
+        const Result r =
+            run({"export", kExample, "--format", "fold", "--mesh", layout, "-o", out.string()});
+        ASSERT_EQ(r.code, 0) << r.err;
+        // The sheet says how large it is and how well it holds the frames.
+        EXPECT_EQ(r.out.find("one sheet:") != std::string::npos, layout == "sheet") << r.out;
+        const auto fold = readJsonFile(out);
+        EXPECT_EQ(fold["file_spec"].get<double>(), 1.2);
+        EXPECT_EQ(fold["frame_unit"], "mm");
+        EXPECT_NE(fold["file_creator"].get<std::string>().find("Rotafold"), std::string::npos);
+        const std::size_t vertices = fold["vertices_coords"].size();
+        checkFoldArrays(fold, vertices, 2);
+        // Faces are counter-clockwise on the flat pattern.
+        for (const auto& face : fold["faces_vertices"]) {
+            double area = 0.0;
+            for (std::size_t k = 0; k < face.size(); ++k) {
+                const auto& p = fold["vertices_coords"][face[k].get<int>()];
+                const auto& q = fold["vertices_coords"][face[(k + 1) % face.size()].get<int>()];
+                area += p[0].get<double>() * q[1].get<double>() -
+                        q[0].get<double>() * p[1].get<double>();
+            }
+            EXPECT_GT(area, 0.0);
         }
-        EXPECT_GT(area, 0.0);
+        // Every kind of edge is there: creases both ways, the paper edge, rulings (pieces) or the
+        // triangulation's joins (one sheet).
+        std::set<std::string> kinds(fold["edges_assignment"].begin(),
+                                    fold["edges_assignment"].end());
+        EXPECT_EQ(kinds, (std::set<std::string>{"B", layout == "sheet" ? "J" : "F", "M", "V"}));
+        const auto& frames = fold["file_frames"];
+        ASSERT_EQ(frames.size(), 8u);
+        for (const auto& frame : frames) {
+            EXPECT_TRUE(frame["frame_inherit"].get<bool>());
+            EXPECT_EQ(frame["frame_classes"], nlohmann::json::array({"foldedForm"}));
+            nlohmann::json merged = fold;
+            merged.erase("file_frames");
+            for (const auto& [key, value] : frame.items()) {
+                merged[key] = value;
+            }
+            checkFoldArrays(merged, merged["vertices_coords"].size(), 3);
+            // Custom data stays under the namespace.
+            for (const auto& [key, value] : frame.items()) {
+                EXPECT_TRUE(key.rfind("frame_", 0) == 0 || key.rfind("vertices_", 0) == 0 ||
+                            key.rfind("edges_", 0) == 0 || key.rfind("faces_", 0) == 0 ||
+                            key.rfind("rotafold:", 0) == 0)
+                    << key;
+            }
+        }
+        // The closed frame shares the crease pattern's vertices; so does every frame of the sheet.
+        EXPECT_EQ(frames[7]["vertices_coords"].size(), vertices);
+        EXPECT_EQ(frames[7].count("faces_vertices"), 0u);
+        if (layout == "sheet") {
+            for (const auto& frame : frames) {
+                EXPECT_EQ(frame["vertices_coords"].size(), vertices);
+                EXPECT_EQ(frame.count("faces_vertices") + frame.count("edges_vertices"), 0u);
+            }
+        }
     }
-    // Every kind of edge is there: creases both ways, the paper edge, rulings.
-    std::set<std::string> kinds(fold["edges_assignment"].begin(), fold["edges_assignment"].end());
-    EXPECT_EQ(kinds, (std::set<std::string>{"B", "F", "M", "V"}));
-    const auto& frames = fold["file_frames"];
-    ASSERT_EQ(frames.size(), 8u);
-    for (const auto& frame : frames) {
-        EXPECT_TRUE(frame["frame_inherit"].get<bool>());
-        EXPECT_EQ(frame["frame_classes"], nlohmann::json::array({"foldedForm"}));
-        nlohmann::json merged = fold;
-        merged.erase("file_frames");
-        for (const auto& [key, value] : frame.items()) {
-            merged[key] = value;
-        }
-        checkFoldArrays(merged, merged["vertices_coords"].size(), 3);
-        // Custom data stays under the namespace.
-        for (const auto& [key, value] : frame.items()) {
-            EXPECT_TRUE(key.rfind("frame_", 0) == 0 || key.rfind("vertices_", 0) == 0 ||
-                        key.rfind("edges_", 0) == 0 || key.rfind("faces_", 0) == 0 ||
-                        key.rfind("rotafold:", 0) == 0)
-                << key;
-        }
-    }
-    // The closed frame shares the crease pattern's vertices; mountains on the boundary creases.
-    EXPECT_EQ(frames[7]["vertices_coords"].size(), vertices);
-    EXPECT_EQ(frames[7].count("faces_vertices"), 0u);
 }
 
 TEST(Cli, ExportFoldAllFramesIsAnAnimation) {

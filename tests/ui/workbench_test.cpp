@@ -517,8 +517,23 @@ TEST_F(WorkbenchTest, EveryExportKindWritesItsFiles) {
         return finished.isEmpty() ? 0 : finished.takeLast().at(0).toInt();
     };
     document.setCurrentFrame(119);
-    EXPECT_EQ(run(exportRequest(ExportRequest::Kind::Mesh, folder.filePath("keys.glb"))), 8);
-    EXPECT_TRUE(QFileInfo::exists(folder.filePath("keys-0119.glb")));
+    // One sheet: the key frames as one glTF animation, and the status bar says how it holds them.
+    EXPECT_EQ(run(exportRequest(ExportRequest::Kind::Mesh, folder.filePath("keys.glb"))), 1);
+    EXPECT_TRUE(QFileInfo::exists(folder.filePath("keys.glb")));
+    EXPECT_TRUE(window->statusBar()->currentMessage().contains("one sheet of"))
+        << window->statusBar()->currentMessage().toStdString();
+    // The pieces: a numbered file per frame.
+    ExportRequest pieces = exportRequest(ExportRequest::Kind::Mesh, folder.filePath("keys.obj"));
+    pieces.meshLayout = MeshLayout::Pieces;
+    EXPECT_EQ(run(pieces), 8);
+    EXPECT_TRUE(QFileInfo::exists(folder.filePath("keys-0119.obj")));
+    // A closed solid of the sheet of the current frame for printing.
+    ExportRequest solid = exportRequest(ExportRequest::Kind::Mesh, folder.filePath("solid.stl"),
+                                        ExportRequest::Frames::Current);
+    solid.thicken = true;
+    solid.thicknessMm = 0.2;
+    EXPECT_EQ(run(solid), 1);
+    EXPECT_GT(QFileInfo(folder.filePath("solid.stl")).size(), 84);
     ExportRequest pdf =
         exportRequest(ExportRequest::Kind::CreasePattern, folder.filePath("cp.pdf"));
     pdf.rulings = true;

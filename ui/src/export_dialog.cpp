@@ -26,14 +26,14 @@ using Kind = ExportRequest::Kind;
 struct KindInfo {
     Kind kind;
     const char* title;
-    int page;  // 0 none, 1 crease pattern, 2 animation, 3 chart
+    int page;  // 0 none, 1 crease pattern, 2 animation, 3 chart, 4 mesh
     bool frames;
 };
 
 const KindInfo kKinds[] = {
     {Kind::Fold, QT_TRANSLATE_NOOP("ExportDialog", "FOLD 1.2 (crease pattern and folded frames)"),
-     0, true},
-    {Kind::Mesh, QT_TRANSLATE_NOOP("ExportDialog", "3D mesh of the folded paper"), 0, true},
+     4, true},
+    {Kind::Mesh, QT_TRANSLATE_NOOP("ExportDialog", "3D mesh of the folded paper"), 4, true},
     {Kind::CreasePattern, QT_TRANSLATE_NOOP("ExportDialog", "Crease pattern to print or cut (1:1)"),
      1, false},
     {Kind::Animation, QT_TRANSLATE_NOOP("ExportDialog", "Animation of the motion"), 2, true},
@@ -136,6 +136,16 @@ ExportJob exportJob(const ExportRequest& request, const Project& project, int cu
     job.animation.width = request.width;
     job.animation.height = request.height;
     job.animation.framesPerSecond = request.framesPerSecond;
+    job.mesh = request.meshLayout;
+    job.sheet.edgeLength = request.edgeLengthMm;
+    job.sheet.isometryTolerance = request.isometryToleranceMm;
+    const QString extension = QFileInfo(request.path).suffix().toLower();
+    const bool solidFormat = extension == "obj" || extension == "ply" || extension == "stl";
+    job.thicknessMm = request.kind == Kind::Mesh && request.meshLayout == MeshLayout::Sheet &&
+                              solidFormat && request.thicken
+                          ? request.thicknessMm
+                          : 0.0;
+    job.creaseLines = request.creaseLines;
     return job;
 }
 
@@ -270,6 +280,58 @@ ExportDialog::ExportDialog(const QString& folder, const QString& baseName, QWidg
     chartForm->addRow(tr("&Size:"), chartSize);
     chartForm->addRow(tr("&Resolution:"), m_dpi);
     m_pages->addWidget(chart);
+    // Mesh: FOLD and the 3D meshes.
+    auto* mesh = new QWidget;
+    auto* meshForm = new QFormLayout(mesh);
+    meshForm->setContentsMargins(0, 0, 0, 0);
+    m_meshLayout = new QComboBox;
+    m_meshLayout->setObjectName("ExportMeshLayout");
+    m_meshLayout->addItem(tr("One sheet whose vertices move"), static_cast<int>(MeshLayout::Sheet));
+    m_meshLayout->addItem(tr("Each segment's own mesh in each frame"),
+                          static_cast<int>(MeshLayout::Pieces));
+    m_meshLayout->setToolTip(
+        tr("One sheet: one triangulation of the whole paper, the same in every frame, stitched "
+           "along the boundary creases (a glTF holds all frames as one animation). Pieces: "
+           "each segment's ruling-aligned mesh, which changes from frame to frame."));
+    m_edgeLength = makeLength(4.0, 100.0, "ExportEdgeLength");
+    m_edgeLength->setMinimum(0.2);
+    m_edgeLength->setToolTip(
+        tr("Inside the paper; half of it along the creases, and finer where "
+           "the frames bend the paper"));
+    m_isometryTolerance = new QDoubleSpinBox;
+    m_isometryTolerance->setObjectName("ExportIsometryTolerance");
+    m_isometryTolerance->setDecimals(4);
+    m_isometryTolerance->setRange(0.0001, 1.0);
+    m_isometryTolerance->setSingleStep(0.0005);
+    m_isometryTolerance->setSuffix(tr(" mm"));
+    m_isometryTolerance->setValue(0.001);
+    m_isometryTolerance->setToolTip(
+        tr("The sheet is refined until no edge away from the seam is longer or shorter than the "
+           "paper it spans by more than this"));
+    m_thicken = new QCheckBox(tr("&Thicken into a closed solid for 3D printing"));
+    m_thicken->setObjectName("ExportThicken");
+    m_thickness = makeLength(0.1, 50.0, "ExportThickness");
+    m_thickness->setMinimum(0.01);
+    m_thickness->setDecimals(2);
+    m_creaseLines = new QCheckBox(tr("C&rease lines in the glTF animation"));
+    m_creaseLines->setObjectName("ExportCreaseLines");
+    m_creaseLines->setChecked(true);
+    m_meshFps = new QDoubleSpinBox;
+    m_meshFps->setObjectName("ExportMeshFps");
+    m_meshFps->setRange(1.0, 120.0);
+    m_meshFps->setDecimals(1);
+    m_meshFps->setSuffix(tr(" frames/s"));
+    m_meshFps->setValue(24.0);
+    auto* thickness = new QHBoxLayout;
+    thickness->addWidget(m_thicken);
+    thickness->addWidget(m_thickness);
+    meshForm->addRow(tr("&Mesh:"), m_meshLayout);
+    meshForm->addRow(tr("&Edge length:"), m_edgeLength);
+    meshForm->addRow(tr("&Isometry:"), m_isometryTolerance);
+    meshForm->addRow(QString(), thickness);
+    meshForm->addRow(QString(), m_creaseLines);
+    meshForm->addRow(tr("glTF frame rate:"), m_meshFps);
+    m_pages->addWidget(mesh);
     layout->addWidget(m_pages);
 
     auto* fileRow = new QHBoxLayout;
@@ -289,6 +351,8 @@ ExportDialog::ExportDialog(const QString& folder, const QString& baseName, QWidg
 
     connect(m_kind, &QComboBox::currentIndexChanged, this, [this] { kindChanged(); });
     connect(m_format, &QComboBox::currentIndexChanged, this, [this] { formatChanged(); });
+    connect(m_meshLayout, &QComboBox::currentIndexChanged, this, [this] { meshOptionsChanged(); });
+    connect(m_thicken, &QCheckBox::toggled, this, [this] { meshOptionsChanged(); });
     connect(m_pageSize, &QComboBox::currentIndexChanged, this, [this] {
         const QString name = m_pageSize->currentData().toString();
         const bool customSize = name == "custom";
@@ -341,6 +405,23 @@ void ExportDialog::formatChanged() {
     if (!extension.isEmpty()) {
         m_path->setText(withExtension(m_path->text(), extension));
     }
+    meshOptionsChanged();
+}
+
+// Only what the chosen layout and format use is enabled: the sheet's resolution, a solid for
+// OBJ, PLY and STL, crease lines and a frame rate for the glTF animation.
+void ExportDialog::meshOptionsChanged() {
+    const QString extension = m_format->currentData().toString();
+    const bool sheet =
+        static_cast<MeshLayout>(m_meshLayout->currentData().toInt()) == MeshLayout::Sheet;
+    const bool gltf = extension == "gltf" || extension == "glb";
+    const bool solid = sheet && (extension == "obj" || extension == "ply" || extension == "stl");
+    m_edgeLength->setEnabled(sheet);
+    m_isometryTolerance->setEnabled(sheet);
+    m_thicken->setEnabled(solid);
+    m_thickness->setEnabled(solid && m_thicken->isChecked());
+    m_creaseLines->setEnabled(sheet && gltf);
+    m_meshFps->setEnabled(sheet && gltf);
 }
 
 void ExportDialog::browse() {
@@ -379,6 +460,15 @@ ExportRequest ExportDialog::request() const {
     request.chartWidthMm = m_chartWidth->value();
     request.chartHeightMm = m_chartHeight->value();
     request.dotsPerInch = m_dpi->value();
+    request.meshLayout = static_cast<MeshLayout>(m_meshLayout->currentData().toInt());
+    request.edgeLengthMm = m_edgeLength->value();
+    request.isometryToleranceMm = m_isometryTolerance->value();
+    request.thicken = m_thicken->isChecked();
+    request.thicknessMm = m_thickness->value();
+    request.creaseLines = m_creaseLines->isChecked();
+    if (request.kind == Kind::Mesh) {
+        request.framesPerSecond = m_meshFps->value();
+    }
     return request;
 }
 
@@ -427,6 +517,14 @@ void ExportDialog::setRequest(const ExportRequest& request) {
     m_chartWidth->setValue(request.chartWidthMm);
     m_chartHeight->setValue(request.chartHeightMm);
     m_dpi->setValue(request.dotsPerInch);
+    m_meshLayout->setCurrentIndex(m_meshLayout->findData(static_cast<int>(request.meshLayout)));
+    m_edgeLength->setValue(request.edgeLengthMm);
+    m_isometryTolerance->setValue(request.isometryToleranceMm);
+    m_thicken->setChecked(request.thicken);
+    m_thickness->setValue(request.thicknessMm);
+    m_creaseLines->setChecked(request.creaseLines);
+    m_meshFps->setValue(request.framesPerSecond);
+    meshOptionsChanged();
 }
 
 ExportRequest ExportDialog::remembered(const QString& folder, const QString& baseName) {
@@ -459,6 +557,13 @@ ExportRequest ExportDialog::remembered(const QString& folder, const QString& bas
     request.chartWidthMm = settings.value("chart/width", 160.0).toDouble();
     request.chartHeightMm = settings.value("chart/height", 90.0).toDouble();
     request.dotsPerInch = settings.value("chart/dpi", 150.0).toDouble();
+    request.meshLayout =
+        settings.value("mesh/pieces", false).toBool() ? MeshLayout::Pieces : MeshLayout::Sheet;
+    request.edgeLengthMm = settings.value("mesh/edgeLength", 4.0).toDouble();
+    request.isometryToleranceMm = settings.value("mesh/isometryTolerance", 1e-3).toDouble();
+    request.thicken = settings.value("mesh/thicken", false).toBool();
+    request.thicknessMm = settings.value("mesh/thickness", 0.1).toDouble();
+    request.creaseLines = settings.value("mesh/creaseLines", true).toBool();
     return request;
 }
 
@@ -482,6 +587,12 @@ void ExportDialog::remember(const ExportRequest& request) {
     settings.setValue("chart/width", request.chartWidthMm);
     settings.setValue("chart/height", request.chartHeightMm);
     settings.setValue("chart/dpi", request.dotsPerInch);
+    settings.setValue("mesh/pieces", request.meshLayout == MeshLayout::Pieces);
+    settings.setValue("mesh/edgeLength", request.edgeLengthMm);
+    settings.setValue("mesh/isometryTolerance", request.isometryToleranceMm);
+    settings.setValue("mesh/thicken", request.thicken);
+    settings.setValue("mesh/thickness", request.thicknessMm);
+    settings.setValue("mesh/creaseLines", request.creaseLines);
 }
 
 }  // namespace rotafold::ui

@@ -324,10 +324,18 @@ bool WorkbenchTasks::startExport(const ExportRequest& request, QString* why) {
             }
             const QString shown = QString::fromStdString(result->files.front().string());
             const int count = static_cast<int>(result->files.size());
-            m_window.statusBar()->showMessage(
-                count == 1 ? tr("Exported %1").arg(shown)
-                           : tr("Exported %n files: %1 …", nullptr, count).arg(shown),
-                10000);
+            QString message = count == 1 ? tr("Exported %1").arg(shown)
+                                         : tr("Exported %n files: %1 …", nullptr, count).arg(shown);
+            if (result->sheet.vertices > 0) {
+                // The sheet layout: how large the mesh is and how well it holds the frames.
+                message += tr(" — one sheet of %1 vertices, %n frame(s); edges within %2 mm of "
+                              "the paper, seam closed by moving it up to %3 mm",
+                              nullptr, result->frameCount)
+                               .arg(result->sheet.vertices)
+                               .arg(result->sheet.isometryError, 0, 'g', 2)
+                               .arg(result->sheet.seamError, 0, 'g', 2);
+            }
+            m_window.statusBar()->showMessage(message, 20000);
             emit exportFinished(count);
         });
 }

@@ -36,6 +36,14 @@ struct ExportRequest {
     bool fromCurrentView = true;  // the 3D view's camera; otherwise the default view
     // The chart.
     double chartWidthMm = 160.0, chartHeightMm = 90.0, dotsPerInch = 150.0;
+    // FOLD and meshes: one sheet or the pieces; the sheet's resolution; a closed solid of the
+    // paper's thickness (OBJ, PLY, STL); crease lines in the glTF animation (at framesPerSecond).
+    MeshLayout meshLayout = MeshLayout::Sheet;
+    double edgeLengthMm = 4.0;
+    double isometryToleranceMm = 1e-3;
+    bool thicken = false;
+    double thicknessMm = 0.1;
+    bool creaseLines = true;
 };
 
 // The extensions a kind writes, the first the default ("fold"; "obj", "ply", …): the core's.
@@ -66,6 +74,7 @@ public:
 private:
     void kindChanged();
     void formatChanged();
+    void meshOptionsChanged();
     void browse();
 
     QComboBox* m_kind = nullptr;
@@ -87,6 +96,14 @@ private:
     QSpinBox* m_height = nullptr;
     QDoubleSpinBox* m_fps = nullptr;
     QCheckBox* m_currentView = nullptr;
+    // Mesh (FOLD and meshes).
+    QComboBox* m_meshLayout = nullptr;
+    QDoubleSpinBox* m_edgeLength = nullptr;
+    QDoubleSpinBox* m_isometryTolerance = nullptr;
+    QCheckBox* m_thicken = nullptr;
+    QDoubleSpinBox* m_thickness = nullptr;
+    QCheckBox* m_creaseLines = nullptr;
+    QDoubleSpinBox* m_meshFps = nullptr;
     // Chart.
     QDoubleSpinBox* m_chartWidth = nullptr;
     QDoubleSpinBox* m_chartHeight = nullptr;
