@@ -787,7 +787,7 @@ SheetTriangulation sheetMeshForFrames(const SegmentBuilder& builder,
             const Eigen::Vector2d a = sheet.flat[sheet.edges[e][0]];
             const Eigen::Vector2d b = sheet.flat[sheet.edges[e][1]];
             const int level =
-                std::min(options.maxRefinement, sizing.levelAt(0.5 * (a + b)) + extra);
+                std::min(maxLevel, sizing.levelAt(0.5 * (a + b)) + extra);
             for (const Eigen::Vector2d& p : {a, b, (0.5 * (a + b)).eval()}) {
                 const Eigen::Vector2d q = (p - sizing.origin) / sizing.cell;
                 const int x = static_cast<int>(std::floor(q.x())),
