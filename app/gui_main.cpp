@@ -154,6 +154,14 @@ int saveScreenshots(rotafold::ui::MainWindow& window, rotafold::model::Document&
     dialog.show();
     processEventsFor(200);
     ok = dialog.grab().save(folder + "/export-dialog.png") && ok;
+    // … and for the whole motion as one sheet's glTF animation.
+    rotafold::ui::ExportRequest sheet;
+    sheet.kind = rotafold::ui::ExportRequest::Kind::Mesh;
+    sheet.frames = rotafold::ui::ExportRequest::Frames::All;
+    sheet.path = QDir(QDir::homePath()).filePath("origami-sphere-6.glb");
+    dialog.setRequest(sheet);
+    processEventsFor(200);
+    ok = dialog.grab().save(folder + "/export-dialog-sheet.png") && ok;
     dialog.hide();
     // Motion ▸ Generate Motion…'s dialog as it opens (modal: grabbed from a timer, then
     // cancelled, so nothing is generated).

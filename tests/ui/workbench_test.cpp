@@ -732,6 +732,54 @@ TEST_F(WorkbenchTest, TheExportDialogDescribesTheExport) {
     EXPECT_TRUE(shown.rulings);
 }
 
+// The mesh options: only those the layout and format use are enabled, and they reach the job.
+TEST_F(WorkbenchTest, TheExportDialogsMeshOptionsFollowTheLayoutAndFormat) {
+    ExportDialog dialog("/tmp/out", "sphere");
+    dialog.kindBox()->setCurrentIndex(
+        dialog.kindBox()->findData(static_cast<int>(ExportRequest::Kind::Mesh)));
+    auto* layout = dialog.findChild<QComboBox*>("ExportMeshLayout");
+    auto* edge = dialog.findChild<QDoubleSpinBox*>("ExportEdgeLength");
+    auto* thicken = dialog.findChild<QCheckBox*>("ExportThicken");
+    auto* thickness = dialog.findChild<QDoubleSpinBox*>("ExportThickness");
+    auto* lines = dialog.findChild<QCheckBox*>("ExportCreaseLines");
+    auto* fps = dialog.findChild<QDoubleSpinBox*>("ExportMeshFps");
+    ASSERT_TRUE(layout && edge && thicken && thickness && lines && fps);
+    dialog.formatBox()->setCurrentIndex(dialog.formatBox()->findData("stl"));
+    EXPECT_TRUE(thicken->isEnabled());
+    EXPECT_FALSE(thickness->isEnabled());
+    EXPECT_FALSE(lines->isEnabled());
+    thicken->setChecked(true);
+    EXPECT_TRUE(thickness->isEnabled());
+    thickness->setValue(0.25);
+    edge->setValue(6.0);
+    ExportRequest request = dialog.request();
+    EXPECT_EQ(request.meshLayout, MeshLayout::Sheet);
+    ExportJob job = exportJob(request, document.project(), 0);
+    EXPECT_DOUBLE_EQ(job.thicknessMm, 0.25);
+    EXPECT_DOUBLE_EQ(job.sheet.edgeLength, 6.0);
+    // glTF: crease lines and a frame rate, no thickness.
+    dialog.formatBox()->setCurrentIndex(dialog.formatBox()->findData("glb"));
+    EXPECT_FALSE(thicken->isEnabled());
+    EXPECT_TRUE(lines->isEnabled() && fps->isEnabled());
+    lines->setChecked(false);
+    fps->setValue(30.0);
+    job = exportJob(dialog.request(), document.project(), 0);
+    EXPECT_DOUBLE_EQ(job.thicknessMm, 0.0);
+    EXPECT_FALSE(job.creaseLines);
+    EXPECT_DOUBLE_EQ(job.animation.framesPerSecond, 30.0);
+    // The pieces: none of the sheet's options.
+    layout->setCurrentIndex(layout->findData(static_cast<int>(MeshLayout::Pieces)));
+    EXPECT_FALSE(edge->isEnabled() || lines->isEnabled() || fps->isEnabled());
+    EXPECT_EQ(exportJob(dialog.request(), document.project(), 0).mesh, MeshLayout::Pieces);
+    // Remembered between sessions.
+    request = dialog.request();
+    ExportDialog::remember(request);
+    const ExportRequest remembered = ExportDialog::remembered("/tmp/out", "sphere");
+    EXPECT_EQ(remembered.meshLayout, MeshLayout::Pieces);
+    EXPECT_DOUBLE_EQ(remembered.edgeLengthMm, 6.0);
+    EXPECT_FALSE(remembered.creaseLines);
+}
+
 TEST_F(WorkbenchTest, APoseDragAtAnInterpolatedFrameAddsTheKeyFrameInTheSameStep) {
     document.setCurrentFrame(90);
     QTest::qWait(20);

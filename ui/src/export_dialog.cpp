@@ -313,7 +313,7 @@ ExportDialog::ExportDialog(const QString& folder, const QString& baseName, QWidg
     m_thickness = makeLength(0.1, 50.0, "ExportThickness");
     m_thickness->setMinimum(0.01);
     m_thickness->setDecimals(2);
-    m_creaseLines = new QCheckBox(tr("C&rease lines in the glTF animation"));
+    m_creaseLines = new QCheckBox(tr("Crease &lines in the glTF animation"));
     m_creaseLines->setObjectName("ExportCreaseLines");
     m_creaseLines->setChecked(true);
     m_meshFps = new QDoubleSpinBox;
@@ -326,8 +326,8 @@ ExportDialog::ExportDialog(const QString& folder, const QString& baseName, QWidg
     thickness->addWidget(m_thicken);
     thickness->addWidget(m_thickness);
     meshForm->addRow(tr("&Mesh:"), m_meshLayout);
-    meshForm->addRow(tr("&Edge length:"), m_edgeLength);
-    meshForm->addRow(tr("&Isometry:"), m_isometryTolerance);
+    meshForm->addRow(tr("Ed&ge length:"), m_edgeLength);
+    meshForm->addRow(tr("Is&ometry:"), m_isometryTolerance);
     meshForm->addRow(QString(), thickness);
     meshForm->addRow(QString(), m_creaseLines);
     meshForm->addRow(tr("glTF frame rate:"), m_meshFps);
