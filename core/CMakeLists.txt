@@ -35,6 +35,7 @@ add_library(rotafold_core STATIC
     src/motion_generator_final.cpp
     src/parallel.cpp
     src/pchip.cpp
+    src/plane_geometry.h
     src/pose_optimizer.cpp
     src/sampling.cpp
     src/segment_builder.cpp

@@ -1,5 +1,7 @@
 #include "rotafold/collision.h"
 
+#include "plane_geometry.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -22,15 +24,6 @@ using Triangle2 = std::array<Eigen::Vector2d, 3>;
 
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() * b.y() - a.y() * b.x();
-}
-
-double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                            const Eigen::Vector2d& b) {
-    const Eigen::Vector2d e = b - a;
-    const double lengthSquared = e.squaredNorm();
-    const double t =
-        lengthSquared > 0.0 ? std::clamp((p - a).dot(e) / lengthSquared, 0.0, 1.0) : 0.0;
-    return (a + t * e - p).norm();
 }
 
 double segmentSegmentDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,

@@ -29,6 +29,15 @@ int previous(int i) {
     return i == 0 ? 2 : i - 1;
 }
 
+// Where triangle `other` keeps `triangle` among its neighbours.
+int neighbourIndex(const Triangle& other, int triangle) {
+    int j = 0;
+    while (other.neighbour[j] != triangle) {
+        ++j;
+    }
+    return j;
+}
+
 std::uint64_t edgeKey(int a, int b) {
     const auto lo = static_cast<std::uint64_t>(std::min(a, b));
     const auto hi = static_cast<std::uint64_t>(std::max(a, b));
@@ -203,10 +212,7 @@ private:
         const int u = tri.neighbour[i];
         const int nA = tri.neighbour[next(i)], nB = tri.neighbour[previous(i)];
         const Triangle other = m_triangles[u];
-        int j = 0;
-        while (other.neighbour[j] != t) {
-            ++j;
-        }
+        const int j = neighbourIndex(other, t);
         const int d = other.vertex[j];
         const int uB = other.neighbour[next(j)], uA = other.neighbour[previous(j)];
         const int a1 = t, b1 = u;
@@ -237,10 +243,7 @@ private:
         const int u = tri.neighbour[e];
         const int tA = tri.neighbour[next(e)], tB = tri.neighbour[previous(e)];
         const Triangle other = m_triangles[u];
-        int j = 0;
-        while (other.neighbour[j] != t) {
-            ++j;
-        }
+        const int j = neighbourIndex(other, t);
         const int d = other.vertex[j];
         const int uB = other.neighbour[next(j)], uA = other.neighbour[previous(j)];
         m_triangles[t] = {{p, a, d}, {uB, u, tB}};
@@ -270,10 +273,7 @@ private:
                 continue;
             }
             const Triangle& other = m_triangles[u];
-            int j = 0;
-            while (other.neighbour[j] != tri) {
-                ++j;
-            }
+            const int j = neighbourIndex(other, tri);
             if (inCircle(current.vertex[0], current.vertex[1], current.vertex[2],
                          other.vertex[j]) <= 0.0) {
                 continue;
@@ -411,10 +411,7 @@ private:
             const int p = current.vertex[e];
             const int u = current.neighbour[e];
             const Triangle& other = m_triangles[u];
-            int j = 0;
-            while (other.neighbour[j] != tri) {
-                ++j;
-            }
+            const int j = neighbourIndex(other, tri);
             const int d = other.vertex[j];
             // The quadrilateral must be strictly convex for its diagonal to turn.
             const bool convex = orient(p, d, edge[0]) * orient(p, d, edge[1]) < 0.0;
@@ -453,10 +450,7 @@ private:
                     continue;
                 }
                 const Triangle& other = m_triangles[u];
-                int j = 0;
-                while (other.neighbour[j] != tri) {
-                    ++j;
-                }
+                const int j = neighbourIndex(other, tri);
                 const int p = current.vertex[e], d = other.vertex[j];
                 if (inCircle(current.vertex[0], current.vertex[1], current.vertex[2], d) > 0.0 &&
                     orient(p, d, edge[0]) * orient(p, d, edge[1]) < 0.0) {

@@ -59,14 +59,7 @@ std::string exportFold(const Project& project, const ExportOptions& options) {
     // The crease pattern is meshed as the last exported frame (the folded target).
     const SheetMesh& top = meshes.back();
     json root;
-    root["file_spec"] = 1.2;
-    root["file_creator"] = options.creator;
-    root["file_title"] = project.title;
-    root["file_classes"] = json::array({exported.size() > 1 ? "animation" : "singleModel"});
-    root["frame_title"] = "crease pattern";
-    root["frame_classes"] = json::array({"creasePattern"});
-    root["frame_attributes"] = json::array({"2D"});
-    root["frame_unit"] = "mm";
+    writeFileHeader(options.creator, project.title, exported.size(), json::array({"2D"}), root);
     root["vertices_coords"] = coordinates2d(top.flat);
     root["faces_vertices"] = top.faces;
     root["edges_vertices"] = top.edges;

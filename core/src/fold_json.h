@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "rotafold/export_frames.h"
@@ -52,6 +53,19 @@ inline json samplingJson(const Sampling& sampling) {
                 {"integrator_substeps", sampling.integratorSubsteps},
                 {"gap_samples", sampling.gapSamples},
                 {"curve_segments", sampling.curveSegments}};
+}
+
+// The file's own keys and the crease pattern's frame keys, in FOLD's order.
+inline void writeFileHeader(const std::string& creator, const std::string& title,
+                            std::size_t frameCount, json attributes, json& root) {
+    root["file_spec"] = 1.2;
+    root["file_creator"] = creator;
+    root["file_title"] = title;
+    root["file_classes"] = json::array({frameCount > 1 ? "animation" : "singleModel"});
+    root["frame_title"] = "crease pattern";
+    root["frame_classes"] = json::array({"creasePattern"});
+    root["frame_attributes"] = std::move(attributes);
+    root["frame_unit"] = "mm";
 }
 
 // The frame's key frame, position, time, pose and fold under rotafold: keys.

@@ -55,14 +55,8 @@ std::string exportFoldSheet(const Project& project, const ExportOptions& options
     const SheetTriangulation& sheet = sheetExported.sheet;
 
     json root;
-    root["file_spec"] = 1.2;
-    root["file_creator"] = options.creator;
-    root["file_title"] = project.title;
-    root["file_classes"] = json::array({exported.size() > 1 ? "animation" : "singleModel"});
-    root["frame_title"] = "crease pattern";
-    root["frame_classes"] = json::array({"creasePattern"});
-    root["frame_attributes"] = json::array({"2D", "manifold", "orientable", "joins"});
-    root["frame_unit"] = "mm";
+    writeFileHeader(options.creator, project.title, exported.size(),
+                    json::array({"2D", "manifold", "orientable", "joins"}), root);
     root["vertices_coords"] = coordinates2d(sheet.flat);
     json faces = json::array();
     for (const Eigen::Vector3i& t : sheet.triangles) {

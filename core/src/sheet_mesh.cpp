@@ -9,6 +9,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "plane_geometry.h"
 #include "rotafold/constrained_delaunay.h"
 #include "rotafold/error.h"
 
@@ -36,15 +37,6 @@ Eigen::Vector2d loopPointAt(const BoundaryLoop& loop, double sigma) {
     const Eigen::Vector2d& b = loop.points[(k + 1) % count];
     const double t = end > start ? (sigma - start) / (end - start) : 0.0;
     return a + t * (b - a);
-}
-
-double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                       const Eigen::Vector2d& b) {
-    const Eigen::Vector2d ab = b - a;
-    const double lengthSquared = ab.squaredNorm();
-    const double t =
-        lengthSquared > 0.0 ? std::clamp((p - a).dot(ab) / lengthSquared, 0.0, 1.0) : 0.0;
-    return (p - (a + t * ab)).norm();
 }
 
 }  // namespace
@@ -151,7 +143,7 @@ public:
                     continue;
                 }
                 for (int piece : m_buckets[static_cast<std::size_t>(cy) * m_columns + cx]) {
-                    if (segmentDistance(p, m_pieces[piece].first, m_pieces[piece].second) <
+                    if (pointSegmentDistance(p, m_pieces[piece].first, m_pieces[piece].second) <
                         clearance) {
                         return true;
                     }
@@ -559,8 +551,8 @@ public:
                     for (int c = 0; c < 3; ++c) {
                         distance = std::min(
                             distance,
-                            segmentDistance(p, m_shape.vertices2d[m_triangles[t][c]],
-                                            m_shape.vertices2d[m_triangles[t][(c + 1) % 3]]));
+                            pointSegmentDistance(p, m_shape.vertices2d[m_triangles[t][c]],
+                                                 m_shape.vertices2d[m_triangles[t][(c + 1) % 3]]));
                     }
                 }
                 if (distance < nearest) {
@@ -786,8 +778,7 @@ SheetTriangulation sheetMeshForFrames(const SegmentBuilder& builder,
                 1, static_cast<int>(std::ceil(std::log2(std::cbrt(error[e] / tolerance)) - 1e-9)));
             const Eigen::Vector2d a = sheet.flat[sheet.edges[e][0]];
             const Eigen::Vector2d b = sheet.flat[sheet.edges[e][1]];
-            const int level =
-                std::min(maxLevel, sizing.levelAt(0.5 * (a + b)) + extra);
+            const int level = std::min(maxLevel, sizing.levelAt(0.5 * (a + b)) + extra);
             for (const Eigen::Vector2d& p : {a, b, (0.5 * (a + b)).eval()}) {
                 const Eigen::Vector2d q = (p - sizing.origin) / sizing.cell;
                 const int x = static_cast<int>(std::floor(q.x())),
