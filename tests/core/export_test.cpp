@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -23,6 +24,7 @@
 #include "rotafold/mesh_export.h"
 #include "rotafold/metrics_chart_page.h"
 #include "rotafold/project_file.h"
+#include "rotafold/sheet_mesh.h"
 
 namespace rotafold {
 namespace {
@@ -472,6 +474,77 @@ TEST(MeshExport, SeriesAreNumberedByFrameAndAllWritten) {
     fs::remove_all(folder);
     EXPECT_THROW(meshFormatFromName("3ds"), InvalidInputError);
     EXPECT_EQ(meshFormatFromName(".GLB"), MeshFormat::Glb);
+}
+
+// The triangles of a binary STL with their corners welded where they are the same float point.
+std::vector<Eigen::Vector3i> weldedStl(const std::string& bytes, std::size_t& points) {
+    std::uint32_t count = 0;
+    std::memcpy(&count, bytes.data() + 80, 4);
+    EXPECT_EQ(bytes.size(), 84u + 50u * count);
+    std::map<std::array<float, 3>, int> index;
+    std::vector<Eigen::Vector3i> triangles;
+    for (std::uint32_t t = 0; t < count; ++t) {
+        Eigen::Vector3i triangle;
+        for (int c = 0; c < 3; ++c) {
+            std::array<float, 3> p{};
+            std::memcpy(p.data(), bytes.data() + 84 + 50 * t + 12 + 12 * c, 12);
+            triangle[c] = index.emplace(p, static_cast<int>(index.size())).first->second;
+        }
+        triangles.push_back(triangle);
+    }
+    points = index.size();
+    return triangles;
+}
+
+// One sheet as meshes: an OBJ is one shell whose vertices the segments share (its only border
+// the paper's edge), and the thickened STL a closed, edge-manifold solid, read back from the file.
+TEST(MeshExport, TheSheetIsOneShellAndItsThickenedSolidIsClosed) {
+    const Project sphere = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
+    ExportOptions options;
+    options.sampling = test::samplingWith(81);
+    options.frames = {60, 119};
+    const fs::path folder =
+        fs::temp_directory_path() / ("rotafold-sheet-" + std::to_string(::getpid()));
+    fs::create_directories(folder);
+    MeshExportSettings solid;
+    solid.thickness = 0.2;
+    const auto stl = exportMeshFiles(sphere, options, MeshFormat::Stl, folder / "s.stl", solid);
+    ASSERT_EQ(stl.size(), 2u);
+    for (const fs::path& path : stl) {
+        std::size_t points = 0;
+        const std::vector<Eigen::Vector3i> triangles = weldedStl(readFile(path), points);
+        const MeshTopologyReport topology = meshTopology(triangles);
+        EXPECT_TRUE(topology.closedManifold())
+            << path << ": " << topology.boundaryEdges << " border, " << topology.nonManifoldEdges
+            << " non-manifold, " << topology.misorientedEdges << " misoriented edges";
+        // Euler: a closed surface of genus 0 (the sheet, a disc, thickened: a ball).
+        EXPECT_EQ(static_cast<long>(points) - topology.edges + static_cast<long>(triangles.size()),
+                  2);
+    }
+    const auto obj = exportMeshFiles(sphere, options, MeshFormat::Obj, folder / "s.obj");
+    ASSERT_EQ(obj.size(), 2u);
+    std::istringstream text(readFile(obj.back()));
+    std::vector<Eigen::Vector3i> triangles;
+    long vertices = 0;
+    for (std::string line; std::getline(text, line);) {
+        if (line.rfind("v ", 0) == 0) {
+            ++vertices;
+        } else if (line.rfind("f ", 0) == 0) {
+            std::istringstream face(line.substr(2));
+            Eigen::Vector3i t;
+            for (int c = 0; c < 3; ++c) {
+                std::string corner;
+                face >> corner;
+                t[c] = std::stoi(corner) - 1;
+            }
+            triangles.push_back(t);
+        }
+    }
+    const MeshTopologyReport topology = meshTopology(triangles);
+    EXPECT_EQ(topology.nonManifoldEdges + topology.misorientedEdges, 0);
+    EXPECT_GT(topology.boundaryEdges, 0);                                           // the rim
+    EXPECT_EQ(vertices - topology.edges + static_cast<long>(triangles.size()), 1);  // one disc
+    fs::remove_all(folder);
 }
 
 // A cancel that comes with the last frame's progress report, when every mesh is built but none is
