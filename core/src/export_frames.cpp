@@ -85,13 +85,17 @@ MeshLayout meshLayoutFromName(const std::string& name) {
 }
 
 SheetExport sheetExport(const SegmentBuilder& builder, const std::vector<ExportedFrame>& frames,
-                        const SheetMeshOptions& options, SheetReport* report) {
+                        const SheetMeshOptions& options, SheetReport* report,
+                        const std::atomic<bool>* cancel) {
     std::vector<const SegmentShape*> shapes;
     for (const ExportedFrame& frame : frames) {
         shapes.push_back(&frame.shape);
     }
-    SheetExport result{sheetMeshForFrames(builder, options, shapes), {}};
+    SheetExport result{sheetMeshForFrames(builder, options, shapes, cancel), {}};
     for (const ExportedFrame& frame : frames) {
+        if (cancel && cancel->load()) {
+            throw CancelledError();
+        }
         result.placements.push_back(placeSheet(result.sheet, frame.shape, frame.pose));
     }
     if (report) {

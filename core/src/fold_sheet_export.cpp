@@ -51,7 +51,7 @@ std::string exportFoldSheet(const Project& project, const ExportOptions& options
     const SegmentBuilder builder = makeBuilder(project, options.sampling);
     const CreaseAssignment signs = creaseAssignment(project, builder);
     const SheetExport sheetExported =
-        sheetExport(builder, exported, options.sheet, options.sheetReport);
+        sheetExport(builder, exported, options.sheet, options.sheetReport, options.cancel);
     const SheetTriangulation& sheet = sheetExported.sheet;
 
     json root;

@@ -598,7 +598,8 @@ std::vector<std::filesystem::path> exportSheetMeshFiles(const Project& project,
     }
     const std::vector<ExportedFrame> frames = collectExportFrames(project, options);
     const SegmentBuilder builder = makeBuilder(project, options.sampling);
-    const SheetExport exported = sheetExport(builder, frames, options.sheet, options.sheetReport);
+    const SheetExport exported =
+        sheetExport(builder, frames, options.sheet, options.sheetReport, options.cancel);
     std::vector<std::filesystem::path> paths;
     std::vector<std::string> files;
     if (format == MeshFormat::Gltf || format == MeshFormat::Glb) {

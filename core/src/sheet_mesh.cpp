@@ -711,7 +711,8 @@ double sheetIsometryError(const SheetTriangulation& sheet, const SheetPlacement&
 
 SheetTriangulation sheetMeshForFrames(const SegmentBuilder& builder,
                                       const SheetMeshOptions& options,
-                                      const std::vector<const SegmentShape*>& frames) {
+                                      const std::vector<const SegmentShape*>& frames,
+                                      const std::atomic<bool>* cancel) {
     options.validate();
     const BoundaryLoop& loop = builder.pattern().loop();
     const double h = options.edgeLength;
@@ -738,6 +739,9 @@ SheetTriangulation sheetMeshForFrames(const SegmentBuilder& builder,
         // Every segment is a rigid copy of segment 0, so its edges' errors are segment 0's.
         std::vector<double> error(sheet.edges.size(), 0.0);
         for (const SegmentShape* shape : frames) {
+            if (cancel && cancel->load()) {
+                throw CancelledError();
+            }
             const SheetPlacement placement = placeSheet(sheet, *shape, identity);
             for (std::size_t e = 0; e < sheet.edges.size(); ++e) {
                 const auto [a, b] = sheet.edges[e];

@@ -90,8 +90,10 @@ struct SheetExport {
     SheetTriangulation sheet;
     std::vector<SheetPlacement> placements;  // one per frame, in order
 };
+// Throws like sheetMeshForFrames (CancelledError when `cancel` is set).
 SheetExport sheetExport(const SegmentBuilder& builder, const std::vector<ExportedFrame>& frames,
-                        const SheetMeshOptions& options, SheetReport* report = nullptr);
+                        const SheetMeshOptions& options, SheetReport* report = nullptr,
+                        const std::atomic<bool>* cancel = nullptr);
 
 // The sheet mesh of one frame (or its thickened solid) in the shape the mesh writers take: the
 // vertices shared by all segments (verticesPerSegment 0), triangles for faces.

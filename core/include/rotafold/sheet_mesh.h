@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <atomic>
 #include <vector>
 
 #include "rotafold/segment_builder.h"
@@ -104,10 +105,12 @@ SheetTriangulation triangulateSheet(const SegmentBuilder& builder, const SheetMe
 // The sheet mesh for a set of frames (the shapes the builder made): triangulated, placed on every
 // frame, and refined where an edge away from the seam misses options.isometryTolerance, until
 // none does, options.maxRefinement is reached or the next refinement would exceed
-// options.maxVertices (MATH.md §8.2). Throws like triangulateSheet.
+// options.maxVertices (MATH.md §8.2). Throws like triangulateSheet, and CancelledError when
+// `cancel` is set (checked between frames).
 SheetTriangulation sheetMeshForFrames(const SegmentBuilder& builder,
                                       const SheetMeshOptions& options,
-                                      const std::vector<const SegmentShape*>& frames);
+                                      const std::vector<const SegmentShape*>& frames,
+                                      const std::atomic<bool>* cancel = nullptr);
 
 // One frame of the sheet mesh.
 struct SheetPlacement {
