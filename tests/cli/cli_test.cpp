@@ -233,8 +233,10 @@ TEST(Cli, ExportFoldFollowsTheSpec) {
 
 TEST(Cli, ExportFoldAllFramesIsAnAnimation) {
     const fs::path out = scratch("motion.fold");
-    const Result r = run({"export", kExample, "--format", "fold", "--all-frames", "--samples", "21",
-                          "-o", out.string()});
+    // A coarse sheet (its layout is tested elsewhere): the test is about the frames.
+    const Result r =
+        run({"export", kExample, "--format", "fold", "--all-frames", "--samples", "21",
+             "--edge-length", "20", "--isometry-tolerance", "0.5", "-o", out.string()});
     ASSERT_EQ(r.code, 0) << r.err;
     const auto fold = readJsonFile(out);
     EXPECT_EQ(fold["file_classes"], nlohmann::json::array({"animation"}));

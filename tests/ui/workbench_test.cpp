@@ -470,8 +470,12 @@ TEST_F(WorkbenchTest, ExportingTheAnimationRunsInTheBackgroundAndWritesEveryFram
     std::vector<std::pair<int, int>> progress;
     QObject::connect(window->backgroundTask(), &BackgroundTask::progressChanged, window.get(),
                      [&](int done, int total) { progress.emplace_back(done, total); });
-    ASSERT_TRUE(window->startExport(
-        exportRequest(ExportRequest::Kind::Fold, path, ExportRequest::Frames::All)));
+    // A coarse sheet (its layout is tested elsewhere): the test is about the frames.
+    ExportRequest request =
+        exportRequest(ExportRequest::Kind::Fold, path, ExportRequest::Frames::All);
+    request.edgeLengthMm = 20.0;
+    request.isometryToleranceMm = 0.5;
+    ASSERT_TRUE(window->startExport(request));
     EXPECT_TRUE(window->backgroundTask()->running());
     ASSERT_TRUE(window->backgroundTask()->wait(120000));
     // The progress bar was told, last of all that every frame is done.
