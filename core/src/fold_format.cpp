@@ -432,6 +432,27 @@ Json parseJson(std::string_view text, const std::string& sourceName) {
     }
 }
 
+// Vertex v of the file's crease pattern where `source` (what the project gives) puts it, to
+// 1e-6 mm (the file holds coordinates to 1e-15 relative).
+void requireVertexAt(const Json& coords, std::size_t v, const Eigen::Vector2d& expected,
+                     const char* source, const std::string& sourceName) {
+    const Json& p = coords[v];
+    if (!p.is_array() || p.size() != 2) {
+        throw FileFormatError(sourceName, "/vertices_coords/" + std::to_string(v),
+                              "the crease pattern's vertices are 2D");
+    }
+    const Eigen::Vector2d inFile(p[0].get<double>(), p[1].get<double>());
+    const double distance = (inFile - expected).norm();
+    if (!(distance <= 1e-6)) {
+        std::ostringstream message;
+        message << "vertex " << v << " of the crease pattern is " << distance << " mm from where "
+                << source
+                << " puts it: the file was changed after Rotafold wrote it, so it cannot be "
+                   "imported as that project";
+        throw FileFormatError(sourceName, "/vertices_coords/" + std::to_string(v), message.str());
+    }
+}
+
 // A sheet-layout file's crease pattern must be the sheet mesh that its project and its recorded
 // resolution and refinement give (to 1e-6 mm): triangulated again and compared vertex by vertex.
 void checkSheetPattern(const Json& root, const Project& project, const Sampling& sampling,
@@ -493,21 +514,7 @@ void checkSheetPattern(const Json& root, const Project& project, const Sampling&
                                   ": the file was changed after Rotafold wrote it");
     }
     for (std::size_t v = 0; v < coords.size(); ++v) {
-        const Json& p = coords[v];
-        if (!p.is_array() || p.size() != 2) {
-            throw FileFormatError(sourceName, "/vertices_coords/" + std::to_string(v),
-                                  "the crease pattern's vertices are 2D");
-        }
-        const Eigen::Vector2d inFile(p[0].get<double>(), p[1].get<double>());
-        const double distance = (inFile - sheet.flat[v]).norm();
-        if (!(distance <= 1e-6)) {
-            std::ostringstream message;
-            message << "vertex " << v << " of the crease pattern is " << distance
-                    << " mm from where the project's sheet mesh puts it: the file was changed "
-                       "after Rotafold wrote it, so it cannot be imported as that project";
-            throw FileFormatError(sourceName, "/vertices_coords/" + std::to_string(v),
-                                  message.str());
-        }
+        requireVertexAt(coords, v, sheet.flat[v], "the project's sheet mesh", sourceName);
     }
 }
 
@@ -586,23 +593,12 @@ Project importFold(std::string_view text, const std::string& sourceName) {
         throw FileFormatError(sourceName, "/vertices_coords",
                               "is not the flat (2D) crease pattern of the project it carries");
     }
-    constexpr double kTolerance = 1e-6;  // [mm]; the file holds coordinates to 1e-15 relative
     for (int k = 0; k < segments; ++k) {
         const Eigen::Matrix2d spin =
             Eigen::Rotation2Dd(pattern.segmentAngle() * k).toRotationMatrix();
         for (std::size_t i = 0; i < crease.position.size(); ++i) {
-            const std::size_t v = k * perSegment + i;
-            const Json& p = coords[v];
-            const Eigen::Vector2d inFile(p[0].get<double>(), p[1].get<double>());
-            const double distance = (inFile - spin * crease.position[i]).norm();
-            if (!(distance <= kTolerance)) {
-                std::ostringstream message;
-                message << "vertex " << v << " of the crease pattern is " << distance
-                        << " mm from where the project's crease puts it: the file was changed "
-                           "after Rotafold wrote it, so it cannot be imported as that project";
-                throw FileFormatError(sourceName, "/vertices_coords/" + std::to_string(v),
-                                      message.str());
-            }
+            requireVertexAt(coords, k * perSegment + i, spin * crease.position[i],
+                            "the project's crease", sourceName);
         }
     }
     return project;
