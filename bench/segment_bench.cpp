@@ -198,6 +198,8 @@ BENCHMARK(motionFullEvaluation)
     ->Args({41, 0, 0})
     ->Args({41, 1, 1})
     ->Args({161, 1, 0})
+    ->Args({161, 0, 0})
+    ->Args({161, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

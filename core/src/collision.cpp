@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <tuple>
 
 #include "rotafold/error.h"
@@ -126,84 +127,194 @@ void crossingInterval(const Triangle3& t, const double (&distance)[3], double ep
     }
 }
 
-using Box = Eigen::AlignedBox3d;
+// A bounding volume: the interval of the points along the three axes and along the six
+// diagonals x ± y, y ± z, z ± x (an 18-sided discrete oriented polytope). The triangles of a
+// ruling face are slivers as long as the ruling and as wide as a crease interval; their
+// axis-aligned boxes are mostly empty space (at n = 161 the box of a triangle of the dome met
+// those of a quarter of the others, of which one in ten came near it). The diagonals cut the
+// boxes of slanted slivers down to about their width.
+struct Box {
+    static constexpr int kAxes = 9;
+    double lower[kAxes], upper[kAxes];
 
-// A bounding-volume hierarchy (axis-aligned boxes, median split) over triangles.
+    Box() {
+        std::fill(std::begin(lower), std::end(lower), std::numeric_limits<double>::infinity());
+        std::fill(std::begin(upper), std::end(upper), -std::numeric_limits<double>::infinity());
+    }
+    void extend(const Eigen::Vector3d& p) {
+        const double along[kAxes] = {p.x(),         p.y(),         p.z(),
+                                     p.x() + p.y(), p.x() - p.y(), p.y() + p.z(),
+                                     p.y() - p.z(), p.z() + p.x(), p.z() - p.x()};
+        for (int axis = 0; axis < kAxes; ++axis) {
+            lower[axis] = std::min(lower[axis], along[axis]);
+            upper[axis] = std::max(upper[axis], along[axis]);
+        }
+    }
+    void extend(const Box& other) {
+        for (int axis = 0; axis < kAxes; ++axis) {
+            lower[axis] = std::min(lower[axis], other.lower[axis]);
+            upper[axis] = std::max(upper[axis], other.upper[axis]);
+        }
+    }
+    // Widened by `margin` in every coordinate (a diagonal by twice that).
+    void widen(double margin) {
+        for (int axis = 0; axis < kAxes; ++axis) {
+            const double by = axis < 3 ? margin : 2.0 * margin;
+            lower[axis] -= by;
+            upper[axis] += by;
+        }
+    }
+    // Only the diagonals widened: their sums are rounded, the coordinates are not.
+    void padDiagonals(double margin) {
+        for (int axis = 3; axis < kAxes; ++axis) {
+            lower[axis] -= margin;
+            upper[axis] += margin;
+        }
+    }
+    double centre(int axis) const { return 0.5 * (lower[axis] + upper[axis]); }
+    bool overlaps(const Box& other) const {
+        bool overlap = true;
+        for (int axis = 0; axis < kAxes; ++axis) {
+            overlap =
+                overlap && lower[axis] <= other.upper[axis] && other.lower[axis] <= upper[axis];
+        }
+        return overlap;
+    }
+};
+
+// A bounding-volume hierarchy (axis-aligned boxes, median split) over boxes. Its topology
+// is built once; the boxes of a turned copy of the triangles are refitted into the same
+// topology (the copy's triangles are the same ones, moved), and the two hierarchies are
+// traversed together. One query per triangle against the tree instead was two thirds of a
+// motion evaluation at n = 161: every query descended from the root on its own.
 class BoxTree {
 public:
-    explicit BoxTree(const std::vector<Box>& boxes) : m_boxes(boxes) {
+    // The node boxes and the leaves' boxes, in the tree's order, of one set of boxes.
+    struct Boxes {
+        std::vector<Box> nodes;
+        std::vector<Box> leaves;  // leaves[k] is the box m_order[k]
+    };
+
+    explicit BoxTree(const std::vector<Box>& boxes) {
         m_order.resize(boxes.size());
         for (std::size_t k = 0; k < boxes.size(); ++k) {
             m_order[k] = static_cast<int>(k);
         }
         if (!boxes.empty()) {
-            build(0, static_cast<int>(boxes.size()));
+            build(boxes, 0, static_cast<int>(boxes.size()));
         }
     }
 
-    template <typename Visit>
-    void query(const Box& box, Visit&& visit) const {
+    // `boxes` (as many as the tree was built on, moved) fitted into this tree's topology.
+    void fit(const std::vector<Box>& boxes, Boxes& fitted) const {
+        fitted.leaves.resize(m_order.size());
+        for (std::size_t k = 0; k < m_order.size(); ++k) {
+            fitted.leaves[k] = boxes[m_order[k]];
+        }
+        fitted.nodes.assign(m_nodes.size(), Box{});
+        // Children come after their parent (pre-order): fit from the back.
+        for (int index = static_cast<int>(m_nodes.size()) - 1; index >= 0; --index) {
+            const Node& node = m_nodes[index];
+            Box& box = fitted.nodes[index];
+            if (node.left < 0) {
+                for (int k = node.first; k < node.last; ++k) {
+                    box.extend(fitted.leaves[k]);
+                }
+            } else {
+                box = fitted.nodes[node.left];
+                box.extend(fitted.nodes[node.right]);
+            }
+        }
+    }
+
+    // Calls visit(s, t) for every triangle s of `first` and t of `second` whose boxes overlap,
+    // once. With `self` (`second` is `first`, perhaps widened) only for s ≠ t, each unordered
+    // pair once, in either order. `stop()` true ends the traversal.
+    template <typename Visit, typename Stop>
+    void forEachOverlap(const Boxes& first, const Boxes& second, bool self, Visit&& visit,
+                        Stop&& stop) const {
         if (m_nodes.empty()) {
             return;
         }
-        int stack[64];
-        int top = 0;
-        stack[top++] = 0;
-        while (top > 0) {
-            const Node& node = m_nodes[stack[--top]];
-            if (!node.box.intersects(box)) {
+        thread_local std::vector<std::pair<int, int>> stack;
+        stack.clear();
+        stack.emplace_back(0, 0);
+        while (!stack.empty() && !stop()) {
+            const auto [a, b] = stack.back();
+            stack.pop_back();
+            const bool same = self && a == b;
+            if (!same && !first.nodes[a].overlaps(second.nodes[b])) {
                 continue;
             }
-            if (node.left < 0) {
-                for (int k = node.first; k < node.last; ++k) {
-                    if (m_boxes[m_order[k]].intersects(box)) {
-                        visit(m_order[k]);
+            const Node& nodeA = m_nodes[a];
+            const Node& nodeB = m_nodes[b];
+            if (nodeA.left < 0 && nodeB.left < 0) {
+                for (int i = nodeA.first; i < nodeA.last; ++i) {
+                    const Box& box = first.leaves[i];
+                    for (int j = same ? i + 1 : nodeB.first; j < nodeB.last; ++j) {
+                        if (box.overlaps(second.leaves[j])) {
+                            visit(m_order[i], m_order[j]);
+                        }
                     }
                 }
+            } else if (same) {
+                stack.emplace_back(nodeA.left, nodeA.left);
+                stack.emplace_back(nodeA.left, nodeA.right);
+                stack.emplace_back(nodeA.right, nodeA.right);
+            } else if (nodeB.left < 0) {
+                stack.emplace_back(nodeA.left, b);
+                stack.emplace_back(nodeA.right, b);
+            } else if (nodeA.left < 0) {
+                stack.emplace_back(a, nodeB.left);
+                stack.emplace_back(a, nodeB.right);
             } else {
-                stack[top++] = node.left;
-                stack[top++] = node.right;
+                stack.emplace_back(nodeA.left, nodeB.left);
+                stack.emplace_back(nodeA.left, nodeB.right);
+                stack.emplace_back(nodeA.right, nodeB.left);
+                stack.emplace_back(nodeA.right, nodeB.right);
             }
         }
     }
 
 private:
     struct Node {
-        Box box;
         int left = -1, right = -1;  // children, or -1 for a leaf
         int first = 0, last = 0;    // the leaf's range of m_order
     };
-    static constexpr int kLeafSize = 4;
+    static constexpr int kLeafSize = 8;
 
-    int build(int first, int last) {
+    int build(const std::vector<Box>& boxes, int first, int last) {
         const int index = static_cast<int>(m_nodes.size());
         m_nodes.emplace_back();
-        Box box, centres;
-        for (int k = first; k < last; ++k) {
-            box.extend(m_boxes[m_order[k]]);
-            centres.extend(m_boxes[m_order[k]].center());
-        }
-        m_nodes[index].box = box;
-        // The depth stays below 64 (the query stack) for any count: the split is the median.
         if (last - first <= kLeafSize) {
             m_nodes[index].first = first;
             m_nodes[index].last = last;
             return index;
         }
+        Box centres;
+        for (int k = first; k < last; ++k) {
+            const Box& box = boxes[m_order[k]];
+            centres.extend(Eigen::Vector3d(box.centre(0), box.centre(1), box.centre(2)));
+        }
         int axis = 0;
-        centres.sizes().maxCoeff(&axis);
+        for (int other = 1; other < 3; ++other) {
+            if (centres.upper[other] - centres.lower[other] >
+                centres.upper[axis] - centres.lower[axis]) {
+                axis = other;
+            }
+        }
+        // The depth stays logarithmic for any count: the split is the median.
         const int middle = (first + last) / 2;
         std::nth_element(
             m_order.begin() + first, m_order.begin() + middle, m_order.begin() + last,
-            [&](int a, int b) { return m_boxes[a].center()[axis] < m_boxes[b].center()[axis]; });
-        const int left = build(first, middle);
-        const int right = build(middle, last);
+            [&](int a, int b) { return boxes[a].centre(axis) < boxes[b].centre(axis); });
+        const int left = build(boxes, first, middle);
+        const int right = build(boxes, middle, last);
         m_nodes[index].left = left;
         m_nodes[index].right = right;
         return index;
     }
 
-    const std::vector<Box>& m_boxes;
     std::vector<int> m_order;
     std::vector<Node> m_nodes;
 };
@@ -368,6 +479,59 @@ bool trianglesIntersect(const Eigen::Vector3d (&first)[3], const Eigen::Vector3d
 
 namespace {
 
+// The boxes of the triangles of `points`, widened by `margin` in every coordinate and their
+// diagonals by `diagonalPadding` as well. Each point's nine projections once, not once per
+// triangle it is a corner of.
+void triangleBoxes(const std::vector<Eigen::Vector3d>& points,
+                   const std::vector<Eigen::Vector3i>& triangles, double margin,
+                   double diagonalPadding, std::vector<Box>& boxes) {
+    thread_local std::vector<std::array<double, Box::kAxes>> along;
+    along.resize(points.size());
+    for (std::size_t v = 0; v < points.size(); ++v) {
+        const Eigen::Vector3d& p = points[v];
+        along[v] = {p.x(),         p.y(),         p.z(),         p.x() + p.y(), p.x() - p.y(),
+                    p.y() + p.z(), p.y() - p.z(), p.z() + p.x(), p.z() - p.x()};
+    }
+    boxes.resize(triangles.size());
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const auto& a = along[triangles[t][0]];
+        const auto& b = along[triangles[t][1]];
+        const auto& c = along[triangles[t][2]];
+        Box& box = boxes[t];
+        for (int axis = 0; axis < Box::kAxes; ++axis) {
+            const double by = axis < 3 ? margin : 2.0 * margin + diagonalPadding;
+            box.lower[axis] = std::min({a[axis], b[axis], c[axis]}) - by;
+            box.upper[axis] = std::max({a[axis], b[axis], c[axis]}) + by;
+        }
+    }
+}
+
+// The tree over the triangles of `shape`, kept for the next shape with the same triangles (the
+// frames of a motion, the steps of a drag). It is built on the flat sheet, which folding does
+// not change: a group of triangles close in the sheet stays as small in space (the folding is
+// an isometry), and the tree does not depend on which shape came before. Any tree finds the
+// same pairs; built for each shape it was a seventh of the check.
+const BoxTree& treeFor(const SegmentShape& shape, const std::vector<Eigen::Vector3i>& triangles) {
+    struct Cached {
+        std::vector<Eigen::Vector3i> triangles;
+        std::vector<Eigen::Vector2d> flatVertices;
+        std::optional<BoxTree> tree;
+    };
+    thread_local Cached cached;
+    if (!cached.tree || cached.triangles != triangles || cached.flatVertices != shape.vertices2d) {
+        std::vector<Eigen::Vector3d> flat(shape.vertices2d.size());
+        for (std::size_t v = 0; v < flat.size(); ++v) {
+            flat[v] << shape.vertices2d[v], 0.0;
+        }
+        std::vector<Box> boxes;
+        triangleBoxes(flat, triangles, 0.0, 0.0, boxes);
+        cached.tree.emplace(boxes);
+        cached.triangles = triangles;
+        cached.flatVertices = shape.vertices2d;
+    }
+    return *cached.tree;
+}
+
 // findCollisions(); with `stopAtFirst` it stops at the first colliding pair (collides()).
 CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& pose,
                                  int segmentCount, const CollisionOptions& options, int threads,
@@ -387,13 +551,19 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
     for (std::size_t k = 0; k < world.size(); ++k) {
         world[k] = pose.apply(shape.vertices3d[k]);
     }
-    std::vector<Box> boxes(triangleCount);
-    for (int t = 0; t < triangleCount; ++t) {
-        for (int k = 0; k < 3; ++k) {
-            boxes[t].extend(world[triangles[t][k]]);
-        }
+    // The diagonals' padding: their round-off, and the pairs the exact test could still call
+    // touching (within its tolerance of 1e-12 of the size), many times over. Along the axes the
+    // boxes are what they were before the diagonals, so that no pair is tested that was not.
+    double extent = 1.0;
+    for (const Eigen::Vector3d& point : world) {
+        extent = std::max(extent, point.cwiseAbs().maxCoeff());
     }
-    const BoxTree tree(boxes);
+    const double diagonalPadding = 1e-6 * extent;
+    std::vector<Box> boxes;
+    triangleBoxes(world, triangles, 0.0, diagonalPadding, boxes);
+    const BoxTree& tree = treeFor(shape, triangles);
+    BoxTree::Boxes fixedBoxes;
+    tree.fit(boxes, fixedBoxes);
     std::vector<PreparedTriangle> fixedTriangles(triangleCount);
     for (int t = 0; t < triangleCount; ++t) {
         prepare(world[triangles[t][0]], world[triangles[t][1]], world[triangles[t][2]],
@@ -402,7 +572,11 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
 
     // (faceA, copy, faceB) → the deepest collision of that face pair. The copies are
     // independent: each fills a map of its own (on `threads` threads), merged after.
-    using FacePairs = std::map<std::tuple<int, int, int>, FaceCollision>;
+    struct Deepest {
+        FaceCollision collision;
+        int movedTriangle = 0, fixedTriangle = 0;  // the tie-break between equally deep pairs
+    };
+    using FacePairs = std::map<std::tuple<int, int, int>, Deepest>;
     const int lastCopy = segmentCount / 2;
     std::vector<FacePairs> perCopy(static_cast<std::size_t>(lastCopy) + 1);
     std::vector<int> testsPerCopy(static_cast<std::size_t>(lastCopy) + 1, 0);
@@ -414,25 +588,54 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
         const Eigen::Matrix3d spin = rotationAboutZ(angle);
         const Eigen::Matrix2d spin2 = spin.topLeftCorner<2, 2>();
         const bool halfTurn = copy > 0 && 2 * copy == segmentCount;
-        for (int t = 0; t < triangleCount && !(stopAtFirst && found.load()); ++t) {
-            Eigen::Vector3d moved[3];
-            Box box;
-            for (int k = 0; k < 3; ++k) {
-                moved[k] = spin * world[triangles[t][k]];
-                box.extend(moved[k]);
+        // The copy's vertices, the triangles' boxes widened by the contact tolerance (as the
+        // triangle test is), refitted into the tree. Copy 0 is the segment itself.
+        std::vector<Eigen::Vector3d> moved;
+        if (copy > 0) {
+            moved.resize(world.size());
+            for (std::size_t k = 0; k < world.size(); ++k) {
+                moved[k] = spin * world[k];
             }
-            PreparedTriangle movedTriangle;
-            bool movedPrepared = false;  // only for a triangle that meets some box
-            // Widened by the contact tolerance, as the triangle test is.
-            box.min().array() -= options.contactTolerance;
-            box.max().array() += options.contactTolerance;
-            tree.query(box, [&](int s) {
-                if (stopAtFirst && found.load(std::memory_order_relaxed)) {
+        }
+        const std::vector<Eigen::Vector3d>& movedWorld = copy > 0 ? moved : world;
+        std::vector<Box> movedBoxes;
+        triangleBoxes(movedWorld, triangles, options.contactTolerance, diagonalPadding, movedBoxes);
+        BoxTree::Boxes movedFitted;
+        if (copy > 0) {
+            tree.fit(movedBoxes, movedFitted);
+        } else {
+            // Within the segment the traversal meets a pair in either order, the test takes it
+            // as (fixed lower, moved higher): the traversal's boxes a little wider, so that it
+            // misses no pair that the test's rounded boxes would let through.
+            std::vector<Box> wider;
+            triangleBoxes(world, triangles, options.contactTolerance + 1e-9 * extent,
+                          diagonalPadding, wider);
+            tree.fit(wider, movedFitted);
+        }
+        // Prepared only for a triangle that meets some box; copy 0's are the fixed ones.
+        std::vector<PreparedTriangle> movedTriangles;
+        std::vector<char> movedPrepared;
+        if (copy > 0) {
+            movedTriangles.resize(triangleCount);
+            movedPrepared.assign(triangleCount, 0);
+        }
+        auto stop = [&] { return stopAtFirst && found.load(std::memory_order_relaxed); };
+        tree.forEachOverlap(
+            fixedBoxes, movedFitted, copy == 0,
+            [&](int s, int t) {
+                if (stop()) {
                     return;
                 }
-                // Each unordered pair once: within the segment, and at the half turn, where
-                // (s, t) and (t, s) are rotations of each other.
-                if ((copy == 0 && s >= t) || (halfTurn && s > t)) {
+                if (copy == 0) {
+                    if (s > t) {
+                        std::swap(s, t);  // each unordered pair once, as (lower, higher)
+                    }
+                    if (!boxes[s].overlaps(movedBoxes[t])) {
+                        return;
+                    }
+                }
+                // At the half turn (s, t) and (t, s) are rotations of each other.
+                if (halfTurn && s > t) {
                     return;
                 }
                 // Within the segment, triangles sharing a vertex touch in the flat sheet: a fold,
@@ -442,17 +645,23 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
                 }
                 ++triangleTests;
                 // The test's usual verdict first, without preparing the moved triangle: all its
-                // vertices beyond one side of s's plane. The tolerance here is at least the
-                // test's own (the moved triangle's edges are t's, turned), so every pair refused
-                // here the test refuses too.
-                if (onOneSideOfPlane(fixedTriangles[s], moved,
+                // vertices beyond one side of s's plane. The tolerance here is at least the test's
+                // own (the moved triangle's edges are t's, turned), so every pair refused here the
+                // test refuses too.
+                const Eigen::Vector3d movedVertices[3] = {movedWorld[triangles[t][0]],
+                                                          movedWorld[triangles[t][1]],
+                                                          movedWorld[triangles[t][2]]};
+                if (onOneSideOfPlane(fixedTriangles[s], movedVertices,
                                      toleranceBound(fixedTriangles[s], fixedTriangles[t]))) {
                     return;
                 }
-                if (!movedPrepared) {
-                    prepare(moved[0], moved[1], moved[2], movedTriangle);
-                    movedPrepared = true;
+                if (copy > 0 && !movedPrepared[t]) {
+                    prepare(movedVertices[0], movedVertices[1], movedVertices[2],
+                            movedTriangles[t]);
+                    movedPrepared[t] = 1;
                 }
+                const PreparedTriangle& movedTriangle =
+                    copy > 0 ? movedTriangles[t] : fixedTriangles[t];
                 double depth = 0.0;
                 Eigen::Vector3d point;
                 bool coplanar = false;
@@ -461,8 +670,8 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
                     (!coplanar && depth < options.contactTolerance)) {
                     return;
                 }
-                // Only now (it is the rarer case and the dearer test): neighbours in the sheet
-                // meet at a fold, which is no collision.
+                // Only now (it is the rarer case and the dearer test): neighbours in the sheet meet
+                // at a fold, which is no collision.
                 Triangle2 flatA, flatB;
                 for (int k = 0; k < 3; ++k) {
                     flatA[k] = shape.vertices2d[triangles[s][k]];
@@ -475,21 +684,28 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
                 const int faceB = triangulation.faceOfTriangle[t];
                 const auto key = std::make_tuple(faceA, copy, faceB);
                 auto [it, inserted] = byFacePair.try_emplace(key);
-                if (inserted || depth > it->second.depth) {
-                    it->second = FaceCollision{faceA, copy, faceB, depth, point};
+                // The deepest pair; between equally deep ones (coplanar layers) the first in the
+                // order of (moved triangle, fixed triangle), whatever order the traversal takes.
+                const Deepest& kept = it->second;
+                const bool earlier =
+                    t < kept.movedTriangle || (t == kept.movedTriangle && s < kept.fixedTriangle);
+                if (inserted || depth > kept.collision.depth ||
+                    (depth == kept.collision.depth && earlier)) {
+                    it->second = Deepest{FaceCollision{faceA, copy, faceB, depth, point}, t, s};
                 }
                 if (stopAtFirst) {
                     found = true;
                 }
-            });
-        }
+            },
+            stop);
     });
     FacePairs byFacePair;
     for (int copy = 0; copy <= lastCopy; ++copy) {
         byFacePair.merge(perCopy[static_cast<std::size_t>(copy)]);  // disjoint: the copy is a key
         report.triangleTests += testsPerCopy[static_cast<std::size_t>(copy)];
     }
-    for (const auto& [key, collision] : byFacePair) {
+    for (const auto& [key, deepest] : byFacePair) {
+        const FaceCollision& collision = deepest.collision;
         report.collisions.push_back(collision);
         report.maxDepth = std::max(report.maxDepth, collision.depth);
         report.collidingFaces.push_back(collision.faceA);

@@ -8,8 +8,10 @@
 
 #include "core/test_support.h"
 #include "rotafold/collision.h"
+#include "rotafold/design_corpus.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
+#include "rotafold/pose_optimizer.h"
 #include "rotafold/project_file.h"
 
 namespace rotafold {
@@ -290,6 +292,47 @@ TEST(Collisions, ConstructedOverlapIsFoundAndMatchesBruteForce) {
         EXPECT_EQ(r.modelPairCount, static_cast<int>(bruteForcePairs(shape, tilted, n).size()))
             << "N = " << n;
     }
+}
+
+// The broad phase (bounding volumes along the axes and the diagonals over a tree of the flat
+// sheet) drops no pair the exact test reports: over seeded designs nobody tuned it on, folded
+// to their final state and beyond, at their own pose and at the identity (the segments
+// overlapping), the report equals a test of every pair of triangles of all copies.
+TEST(Collisions, BroadPhaseMissesNoPairOverADesignCorpus) {
+    DesignCorpusOptions corpusOptions;
+    corpusOptions.seed = 23;
+    corpusOptions.count = 6;
+    corpusOptions.maxSegments = 9;
+    int colliding = 0, free = 0;
+    for (const CorpusDesign& design : makeDesignCorpus(corpusOptions)) {
+        Sampling sampling = design.project.editSampling;
+        sampling.creaseSamples = 25;
+        const SegmentBuilder builder = makeBuilder(design.project, sampling);
+        const int n = design.project.pattern.segmentCount;
+        for (const double scale : {0.6, 1.0, 1.25}) {
+            FoldParameters fold = design.project.keyFrames.back().fold;
+            for (double& angle : fold.foldAngle) {
+                angle = std::clamp(angle * scale, -3.1, 3.1);
+            }
+            SegmentShape shape;
+            try {
+                shape = builder.build(fold);
+            } catch (const Error&) {
+                continue;  // not buildable this far
+            }
+            PoseOptimizer optimizer;
+            const SegmentPose optimised = optimizer.optimize(shape, builder.pattern(), {}).pose;
+            for (const SegmentPose& pose : {SegmentPose{}, optimised}) {
+                const CollisionReport report = findCollisions(shape, pose, n);
+                const auto brute = bruteForcePairs(shape, pose, n);
+                EXPECT_EQ(report.modelPairCount, static_cast<int>(brute.size()))
+                    << design.name << ", fold × " << scale;
+                (report.empty() ? free : colliding) += 1;
+            }
+        }
+    }
+    EXPECT_GT(colliding, 3);
+    EXPECT_GT(free, 3);
 }
 
 TEST(Collisions, DegenerateInputs) {
