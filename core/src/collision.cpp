@@ -3,6 +3,9 @@
 #include "plane_geometry.h"
 
 #include <Eigen/Geometry>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -137,9 +140,15 @@ struct Box {
     static constexpr int kAxes = 9;
     double lower[kAxes], upper[kAxes];
 
-    Box() {
-        std::fill(std::begin(lower), std::end(lower), std::numeric_limits<double>::infinity());
-        std::fill(std::begin(upper), std::end(upper), -std::numeric_limits<double>::infinity());
+    // Uninitialised: the arrays of boxes are written whole (filling them first was a fiftieth of
+    // a motion evaluation); empty() is the box that extend() starts from.
+    static Box empty() {
+        Box box;
+        std::fill(std::begin(box.lower), std::end(box.lower),
+                  std::numeric_limits<double>::infinity());
+        std::fill(std::begin(box.upper), std::end(box.upper),
+                  -std::numeric_limits<double>::infinity());
+        return box;
     }
     void extend(const Eigen::Vector3d& p) {
         const double along[kAxes] = {p.x(),         p.y(),         p.z(),
@@ -173,12 +182,27 @@ struct Box {
     }
     double centre(int axis) const { return 0.5 * (lower[axis] + upper[axis]); }
     bool overlaps(const Box& other) const {
+#ifdef __SSE2__
+        // Two axes per comparison and no branch per axis: most tested pairs are apart along one
+        // axis or another, and which one is unpredictable (as branches, the tests were 40 % of
+        // the check's instructions). "Not ≤" so that a NaN is apart, as it was.
+        __m128d apart = _mm_setzero_pd();
+        for (int axis = 0; axis + 1 < kAxes; axis += 2) {
+            apart = _mm_or_pd(
+                apart, _mm_cmpnle_pd(_mm_loadu_pd(lower + axis), _mm_loadu_pd(other.upper + axis)));
+            apart = _mm_or_pd(
+                apart, _mm_cmpnle_pd(_mm_loadu_pd(other.lower + axis), _mm_loadu_pd(upper + axis)));
+        }
+        return _mm_movemask_pd(apart) == 0 && lower[kAxes - 1] <= other.upper[kAxes - 1] &&
+               other.lower[kAxes - 1] <= upper[kAxes - 1];
+#else
         bool overlap = true;
         for (int axis = 0; axis < kAxes; ++axis) {
             overlap =
                 overlap && lower[axis] <= other.upper[axis] && other.lower[axis] <= upper[axis];
         }
         return overlap;
+#endif
     }
 };
 
@@ -211,13 +235,14 @@ public:
         for (std::size_t k = 0; k < m_order.size(); ++k) {
             fitted.leaves[k] = boxes[m_order[k]];
         }
-        fitted.nodes.assign(m_nodes.size(), Box{});
+        fitted.nodes.resize(m_nodes.size());
         // Children come after their parent (pre-order): fit from the back.
         for (int index = static_cast<int>(m_nodes.size()) - 1; index >= 0; --index) {
             const Node& node = m_nodes[index];
             Box& box = fitted.nodes[index];
             if (node.left < 0) {
-                for (int k = node.first; k < node.last; ++k) {
+                box = fitted.leaves[node.first];
+                for (int k = node.first + 1; k < node.last; ++k) {
                     box.extend(fitted.leaves[k]);
                 }
             } else {
@@ -291,7 +316,7 @@ private:
             m_nodes[index].last = last;
             return index;
         }
-        Box centres;
+        Box centres = Box::empty();
         for (int k = first; k < last; ++k) {
             const Box& box = boxes[m_order[k]];
             centres.extend(Eigen::Vector3d(box.centre(0), box.centre(1), box.centre(2)));
@@ -511,22 +536,25 @@ void triangleBoxes(const std::vector<Eigen::Vector3d>& points,
 // not change: a group of triangles close in the sheet stays as small in space (the folding is
 // an isometry), and the tree does not depend on which shape came before. Any tree finds the
 // same pairs; built for each shape it was a seventh of the check.
-const BoxTree& treeFor(const SegmentShape& shape, const std::vector<Eigen::Vector3i>& triangles) {
+const BoxTree& treeFor(const SegmentShape& shape, const Triangulation& triangulation) {
+    // Keyed by the faces of the triangles, not by the triangles: a quad whose shorter diagonal
+    // changes between frames has its two triangles in the same place of the sheet.
     struct Cached {
-        std::vector<Eigen::Vector3i> triangles;
+        std::vector<int> faceOfTriangle;
         std::vector<Eigen::Vector2d> flatVertices;
         std::optional<BoxTree> tree;
     };
     thread_local Cached cached;
-    if (!cached.tree || cached.triangles != triangles || cached.flatVertices != shape.vertices2d) {
+    if (!cached.tree || cached.faceOfTriangle != triangulation.faceOfTriangle ||
+        cached.flatVertices != shape.vertices2d) {
         std::vector<Eigen::Vector3d> flat(shape.vertices2d.size());
         for (std::size_t v = 0; v < flat.size(); ++v) {
             flat[v] << shape.vertices2d[v], 0.0;
         }
         std::vector<Box> boxes;
-        triangleBoxes(flat, triangles, 0.0, 0.0, boxes);
+        triangleBoxes(flat, triangulation.triangles, 0.0, 0.0, boxes);
         cached.tree.emplace(boxes);
-        cached.triangles = triangles;
+        cached.faceOfTriangle = triangulation.faceOfTriangle;
         cached.flatVertices = shape.vertices2d;
     }
     return *cached.tree;
@@ -561,7 +589,7 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
     const double diagonalPadding = 1e-6 * extent;
     std::vector<Box> boxes;
     triangleBoxes(world, triangles, 0.0, diagonalPadding, boxes);
-    const BoxTree& tree = treeFor(shape, triangles);
+    const BoxTree& tree = treeFor(shape, triangulation);
     BoxTree::Boxes fixedBoxes;
     tree.fit(boxes, fixedBoxes);
     std::vector<PreparedTriangle> fixedTriangles(triangleCount);
