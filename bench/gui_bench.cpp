@@ -1,7 +1,9 @@
 // Latency of the workbench (Google Benchmark, under a display: xvfb-run): from a simulated
-// mouse event to the repainted 3D frame. Target ≤ 16 ms at the editing sampling (one 60 Hz
-// frame). Each iteration sends one drag event, which pushes the edit, re-evaluates the current
-// frame, rebuilds the VTK scene, and then repaints the 3D view and waits for OpenGL to finish.
+// mouse event to the repainted frame. Target: the GUI thread's own work per mouse event of a drag
+// ≤ 8 ms at n = 161 (half a 60 Hz frame), measured apart from the software rasteriser. Each
+// iteration of a drag benchmark sends one mouse move, which pushes the edit, re-evaluates the
+// current frame and rebuilds the VTK scene; then the 3D view is repainted and OpenGL waited
+// for, and the other views' queued repaints are run.
 #include <benchmark/benchmark.h>
 
 #include <QApplication>
@@ -18,12 +20,14 @@
 #include <QTest>
 #include <QTimer>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 
 #include "rotafold/model/document.h"
 #include "rotafold/ui/background_task.h"
+#include "rotafold/ui/crease_editor.h"
 #include "rotafold/ui/main_window.h"
 #include "rotafold/ui/parameter_graphs.h"
 #include "rotafold/ui/viewport_3d.h"
@@ -64,53 +68,94 @@ struct Workbench {
     }
 };
 
-void sendMove(QWidget* widget, QPointF position, Qt::MouseButton button) {
-    QMouseEvent move(QEvent::MouseMove, position, widget->mapToGlobal(position), Qt::NoButton,
-                     button, Qt::ControlModifier);
-    QCoreApplication::sendEvent(widget, &move);
+void sendMouse(QWidget* widget, QEvent::Type type, QPointF position, Qt::MouseButton button,
+               Qt::MouseButtons buttons, Qt::KeyboardModifiers modifiers) {
+    QMouseEvent event(type, position, widget->mapToGlobal(position), button, buttons, modifiers);
+    QCoreApplication::sendEvent(widget, &event);
 }
 
-// Ctrl + left drag in the 3D view at the dome key frame: the segment rotates, all six follow.
-void poseDragToRepaint(benchmark::State& state) {
-    Workbench bench(60, static_cast<int>(state.range(0)));
-    Viewport3D* view = bench.window.viewport();
-    const QPointF centre = view->rect().center();
-    QMouseEvent press(QEvent::MouseButtonPress, centre, view->mapToGlobal(centre), Qt::LeftButton,
-                      Qt::LeftButton, Qt::ControlModifier);
+// One drag on `target`: a press at `from`, then per iteration a move to `from` plus one or two
+// times `step`, and a release after the last. Each mouse event is timed in three parts (mean
+// per event, counters in ms):
+//   event_ms   the GUI thread's own work for the move: the edit, the current frame's
+//              evaluation, the 3D scene's geometry (everything up to the paint);
+//   others_ms  the other views' repaints the move queued (graphs, crease pattern, panels);
+//   paint_ms   the 3D view's paint and glFinish(): VTK's drawing and Mesa's software
+//              rasteriser (llvmpipe), most of which a GPU would take off the processor.
+// The benchmark's time is the sum. `commands` counts the undo steps the whole drag made (1).
+void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPointF from,
+               QPointF step, Qt::KeyboardModifiers modifiers) {
     const int commandsBefore = bench.document.undoStack()->count();
-    QCoreApplication::sendEvent(view, &press);
-    int step = 0;
+    sendMouse(target, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton, modifiers);
+    QCoreApplication::processEvents();
+    QElapsedTimer clock;
+    double eventNs = 0.0, othersNs = 0.0, paintNs = 0.0;
+    int step2 = 0;
     for (auto _ : state) {
-        sendMove(view, centre + QPointF(1 + step++ % 2, 0), Qt::LeftButton);
+        const QPointF to = from + (1 + step2++ % 2) * step;
+        clock.start();
+        sendMouse(target, QEvent::MouseMove, to, Qt::NoButton, Qt::LeftButton, modifiers);
+        eventNs += static_cast<double>(clock.nsecsElapsed());
+        clock.start();
         bench.repaintAndFinish();
+        paintNs += static_cast<double>(clock.nsecsElapsed());
+        clock.start();
+        QCoreApplication::processEvents();
+        othersNs += static_cast<double>(clock.nsecsElapsed());
     }
-    QMouseEvent release(QEvent::MouseButtonRelease, centre, view->mapToGlobal(centre),
-                        Qt::LeftButton, Qt::NoButton, Qt::ControlModifier);
-    QCoreApplication::sendEvent(view, &release);
-    // 1: the whole drag is one undo step.
+    sendMouse(target, QEvent::MouseButtonRelease, from, Qt::LeftButton, Qt::NoButton, modifiers);
+    const double events = std::max<double>(1.0, static_cast<double>(state.iterations()));
+    state.counters["event_ms"] = eventNs * 1e-6 / events;
+    state.counters["others_ms"] = othersNs * 1e-6 / events;
+    state.counters["paint_ms"] = paintNs * 1e-6 / events;
     state.counters["commands"] = bench.document.undoStack()->count() - commandsBefore;
 }
-BENCHMARK(poseDragToRepaint)->Arg(41)->Arg(81)->Unit(benchmark::kMillisecond);
+
+// Ctrl + left drag in the 3D view at the dome key frame: the segment rotates, all N follow.
+void poseDrag(benchmark::State& state) {
+    Workbench bench(60, static_cast<int>(state.range(0)));
+    Viewport3D* view = bench.window.viewport();
+    timedDrag(state, bench, view, view->rect().center(), QPointF(1, 0), Qt::ControlModifier);
+}
+BENCHMARK(poseDrag)->ArgName("n")->Arg(41)->Arg(161)->Unit(benchmark::kMillisecond);
 
 // Dragging a fold-angle point in the parameter graphs at a key frame.
-void graphDragToRepaint(benchmark::State& state) {
+void graphPointDrag(benchmark::State& state) {
     Workbench bench(81, static_cast<int>(state.range(0)));
     ParameterGraphs* graphs = bench.window.parameterGraphs();
     QWidget* chart = graphs->chartView(ParameterGraphs::Profile::FoldAngle)->viewport();
-    const QPointF point = graphs->controlPointPosition(ParameterGraphs::Profile::FoldAngle, 2);
-    QMouseEvent press(QEvent::MouseButtonPress, point, chart->mapToGlobal(point), Qt::LeftButton,
-                      Qt::LeftButton, Qt::NoModifier);
-    QCoreApplication::sendEvent(chart, &press);
-    int step = 0;
-    for (auto _ : state) {
-        sendMove(chart, point + QPointF(0, -1 - step++ % 2), Qt::LeftButton);
-        bench.repaintAndFinish();
-    }
-    QMouseEvent release(QEvent::MouseButtonRelease, point, chart->mapToGlobal(point),
-                        Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
-    QCoreApplication::sendEvent(chart, &release);
+    timedDrag(state, bench, chart,
+              graphs->controlPointPosition(ParameterGraphs::Profile::FoldAngle, 2), QPointF(0, -1),
+              Qt::NoModifier);
 }
-BENCHMARK(graphDragToRepaint)->Arg(41)->Unit(benchmark::kMillisecond);
+BENCHMARK(graphPointDrag)->ArgName("n")->Arg(41)->Arg(161)->Unit(benchmark::kMillisecond);
+
+// Dragging a curvature control point of the crease in the crease pattern: the pattern changes,
+// so every frame's shape does.
+void creasePointDrag(benchmark::State& state) {
+    Workbench bench(81, static_cast<int>(state.range(0)));
+    rotafold::ui::CreaseCanvas* canvas = bench.window.creaseEditor()->canvas();
+    timedDrag(state, bench, canvas, canvas->controlPointPosition(1), QPointF(0, -1),
+              Qt::NoModifier);
+}
+BENCHMARK(creasePointDrag)->ArgName("n")->Arg(41)->Arg(161)->Unit(benchmark::kMillisecond);
+
+// Turning a ruling in the rulings mode of the crease pattern at a key frame: the fold angle and
+// torsion are fitted to the rulings at every move.
+void rulingDrag(benchmark::State& state) {
+    Workbench bench(81, static_cast<int>(state.range(0)));
+    rotafold::ui::CreaseCanvas* canvas = bench.window.creaseEditor()->canvas();
+    canvas->setRulingsMode(true);
+    const rotafold::RulingHandle handle{1, rotafold::Side::Left};
+    const QPointF at = canvas->rulingHandlePosition(handle);
+    // Where the handle is when the ruling has turned by half a degree: the drag turns it by one
+    // and two half degrees in turn.
+    const double angle = canvas->shownRulings().leftAngle[handle.index];
+    const QPointF step =
+        canvas->rulingHandlePosition(handle, angle + 0.5 * 3.14159265358979 / 180) - at;
+    timedDrag(state, bench, canvas, at, step, Qt::NoModifier);
+}
+BENCHMARK(rulingDrag)->ArgName("n")->Arg(41)->Arg(161)->Unit(benchmark::kMillisecond);
 
 // Scrubbing: one frame further along the motion (an interpolated frame, pose re-optimised).
 void scrubToRepaint(benchmark::State& state) {

@@ -1,7 +1,8 @@
-// Speed targets of the geometry core (reported in the issue notes, not asserted in tests):
-// segment rebuild <= 50 us at 1000 crease samples; pose optimisation <= 2 ms; collision check
-// <= 5 ms at the default (editing) sampling; the bundled 120-frame motion re-evaluated with pose
-// re-optimisation <= 100 ms on 2 cores.
+// Speed targets of the geometry core (bench/speed-budget.sh prints them against the measurements;
+// they are not asserted in tests). At the export sampling n = 161, which is also the editing
+// default: the bundled 120-frame motion re-evaluated with pose re-optimisation and collision
+// checks <= 100 ms on 2 cores, the frames one key-frame edit affects <= 50 ms, a segment rebuild
+// <= 25 us, a frame's metrics <= 100 us; pose optimisation <= 2 ms.
 #include <benchmark/benchmark.h>
 
 #include "rotafold/collision.h"
@@ -52,6 +53,8 @@ void segmentRebuild(benchmark::State& state) {
 // one sub-step is 0.17 mm and already accurate to 1e-12 mm).
 BENCHMARK(segmentRebuild)
     ->ArgNames({"n", "substeps"})
+    ->Args({41, 4})
+    ->Args({161, 4})
     ->Args({250, 4})
     ->Args({1000, 4})
     ->Args({4000, 4})
@@ -203,10 +206,12 @@ BENCHMARK(motionFullEvaluation)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// After an edit of one key frame: only the frames up to its neighbouring keys are recomputed.
+// After an edit of one key frame: only the frames up to its neighbouring keys are recomputed
+// (with pose re-optimisation and collisions), at crease samples n.
 void motionIncremental(benchmark::State& state) {
     MotionEvaluationOptions options;
     options.sampling = motion().editSampling;
+    options.sampling.creaseSamples = static_cast<int>(state.range(0));
     MotionEvaluator evaluator;
     evaluator.evaluate(motion(), options);
     Project edited = motion();
@@ -218,7 +223,12 @@ void motionIncremental(benchmark::State& state) {
     }
     state.counters["frames"] = recomputed;
 }
-BENCHMARK(motionIncremental)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(motionIncremental)
+    ->ArgName("n")
+    ->Arg(41)
+    ->Arg(161)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Saving the motion project (serialise, write, fsync, rename).
 void projectSave(benchmark::State& state) {

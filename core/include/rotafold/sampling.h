@@ -7,7 +7,7 @@ struct Sampling {
     // Crease vertices n: rulings and mesh columns. 41 while editing, 161 for export/evaluation.
     int creaseSamples = 41;
     // Magnus-4 sub-steps per crease interval; decouples crease accuracy from mesh density.
-    // Dense samplings use fewer (integrationSubsteps below), never shorter steps than L/640.
+    // Dense samplings use fewer (integrationSubsteps below), never shorter steps than L/320.
     int integratorSubsteps = 4;
     // Samples K on a boundary crease for the gap metric.
     int gapSamples = 100;
@@ -20,18 +20,21 @@ struct Sampling {
     void validate() const;
 };
 
-// Magnus-4 steps over the whole crease beyond which more sub-steps no longer improve it: 640 is
-// the export sampling's n = 161 with 4 sub-steps, whose crease is within 2e-11 mm of the exact
-// curve (MATH.md §3.2). At n = 1000 one sub-step is finer than that (1e-12 mm).
-inline constexpr int kFinestCreaseSteps = 640;
+// Magnus-4 steps over the whole crease beyond which more sub-steps no longer pay: 320, the
+// export sampling's n = 161 with 2 sub-steps, whose crease end is within 2.8e-10 mm of an
+// integration in 200 000 steps (MATH.md §3.2; more accurate than one step per interval at
+// n = 1000, 1.3e-9 mm, and far below the mesh's own errors, 1e-5 mm). 640 steps (4 sub-steps at
+// n = 161) were 2e-11 mm and half of a rebuild at the editing sampling n = 161 took twice as
+// long.
+inline constexpr int kFinestCreaseSteps = 320;
 
 // The sub-steps per crease interval the integrator takes: the requested ones, but no more than
 // keep the whole crease at kFinestCreaseSteps steps or fewer, and at least one. Identical to the
-// requested count up to n = 161 at 4 sub-steps; it keeps dense samplings from paying for
-// accuracy far below round-off of the mesh (a 1000-sample rebuild took 4 times as long).
+// requested count up to n = 81 at 4 sub-steps; it keeps dense samplings from paying for
+// accuracy far below round-off of the mesh.
 inline int integrationSubsteps(const Sampling& sampling) {
     const int intervals = sampling.creaseSamples - 1;
-    const int enough = (kFinestCreaseSteps + intervals - 1) / intervals;  // ⌈640 / (n − 1)⌉
+    const int enough = (kFinestCreaseSteps + intervals - 1) / intervals;  // ⌈320 / (n − 1)⌉
     const int substeps =
         sampling.integratorSubsteps < enough ? sampling.integratorSubsteps : enough;
     return substeps > 1 ? substeps : 1;
