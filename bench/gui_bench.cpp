@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 
 #include "rotafold/model/document.h"
@@ -74,40 +75,49 @@ void sendMouse(QWidget* widget, QEvent::Type type, QPointF position, Qt::MouseBu
     QCoreApplication::sendEvent(widget, &event);
 }
 
+// The CPU time of the calling thread [ns]: the GUI thread's own work, without the X server's
+// and the software rasteriser's threads (llvmpipe draws on threads of its own).
+double threadCpuNs() {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return static_cast<double>(now.tv_sec) * 1e9 + static_cast<double>(now.tv_nsec);
+}
+
 // One drag on `target`: a press at `from`, then per iteration a move to `from` plus one or two
-// times `step`, and a release after the last. Each mouse event is timed in three parts (mean
-// per event, counters in ms):
-//   event_ms   the GUI thread's own work for the move: the edit, the current frame's
-//              evaluation, the 3D scene's geometry (everything up to the paint);
-//   others_ms  the other views' repaints the move queued (graphs, crease pattern, panels);
-//   paint_ms   the 3D view's paint and glFinish(): VTK's drawing and Mesa's software
-//              rasteriser (llvmpipe), most of which a GPU would take off the processor.
-// The benchmark's time is the sum. `commands` counts the undo steps the whole drag made (1).
+// times `step`, and a release after the last. Each mouse event is followed by the repaints it
+// queued (the 3D view, the graphs, the panels) and a glFinish(). Counters, per mouse event, of
+// the GUI thread's processor time in ms:
+//   gui_ms     its own work: the edit, the current frame's evaluation, the 3D scene's geometry,
+//              the other views' repaints (the target: ≤ 8 ms at n = 161);
+//   event_ms   of which the mouse event itself (up to the repaints);
+//   render_ms  the 3D view's drawing on the GUI thread: VTK and the OpenGL driver, with the share
+//              of Mesa's software rasteriser (llvmpipe) that runs there, which a GPU takes over;
+// and the drag's undo steps (`commands`, 1). The benchmark's time is the wall time per event,
+// with llvmpipe's own threads and the X server.
 void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPointF from,
                QPointF step, Qt::KeyboardModifiers modifiers) {
+    Viewport3D* view = bench.window.viewport();
     const int commandsBefore = bench.document.undoStack()->count();
     sendMouse(target, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton, modifiers);
     QCoreApplication::processEvents();
-    QElapsedTimer clock;
-    double eventNs = 0.0, othersNs = 0.0, paintNs = 0.0;
-    int step2 = 0;
+    double totalNs = 0.0, eventNs = 0.0, renderNs = 0.0;
+    int moves = 0;
     for (auto _ : state) {
-        const QPointF to = from + (1 + step2++ % 2) * step;
-        clock.start();
+        const QPointF to = from + (1 + moves++ % 2) * step;
+        const double started = threadCpuNs();
+        const double renderBefore = view->renderThreadNanoseconds();
         sendMouse(target, QEvent::MouseMove, to, Qt::NoButton, Qt::LeftButton, modifiers);
-        eventNs += static_cast<double>(clock.nsecsElapsed());
-        clock.start();
+        eventNs += threadCpuNs() - started;
         bench.repaintAndFinish();
-        paintNs += static_cast<double>(clock.nsecsElapsed());
-        clock.start();
         QCoreApplication::processEvents();
-        othersNs += static_cast<double>(clock.nsecsElapsed());
+        totalNs += threadCpuNs() - started;
+        renderNs += view->renderThreadNanoseconds() - renderBefore;
     }
     sendMouse(target, QEvent::MouseButtonRelease, from, Qt::LeftButton, Qt::NoButton, modifiers);
     const double events = std::max<double>(1.0, static_cast<double>(state.iterations()));
+    state.counters["gui_ms"] = (totalNs - renderNs) * 1e-6 / events;
     state.counters["event_ms"] = eventNs * 1e-6 / events;
-    state.counters["others_ms"] = othersNs * 1e-6 / events;
-    state.counters["paint_ms"] = paintNs * 1e-6 / events;
+    state.counters["render_ms"] = renderNs * 1e-6 / events;
     state.counters["commands"] = bench.document.undoStack()->count() - commandsBefore;
 }
 

@@ -82,6 +82,23 @@ void CreaseCanvas::creaseAt(double s, Eigen::Vector2d& point, Eigen::Vector2d& n
     normal = Eigen::Vector2d(-tangent.y(), tangent.x());
 }
 
+void CreaseCanvas::updateIfShownChanged() {
+    if (m_document->keyFrameCount() == 0) {
+        update();
+        return;
+    }
+    const FrameState& state = m_document->currentFrameResult().state;
+    Shown shown{m_document->currentFrame(), state.fold, state.flatLimitDirection, std::nullopt};
+    if (state.keyIndex >= 0) {
+        shown.rulings = m_document->project().keyFrames[state.keyIndex].rulings;
+    }
+    if (m_shown && *m_shown == shown) {
+        return;
+    }
+    m_shown = std::move(shown);
+    update();
+}
+
 QPointF CreaseCanvas::controlPointPosition(int point) const {
     Eigen::Vector2d p, normal;
     creaseAt(controlPointArcLength(point), p, normal);
@@ -530,7 +547,7 @@ CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
     }
     for (auto signal : {&model::Document::currentFrameChanged, &model::Document::keyFrameChanged,
                         &model::Document::keyFrameAdded, &model::Document::keyFrameRemoved}) {
-        connect(m_document, signal, m_canvas, qOverload<>(&QWidget::update));
+        connect(m_document, signal, m_canvas, &CreaseCanvas::updateIfShownChanged);
     }
     connect(m_document, &model::Document::motionSettingsChanged, m_canvas,
             qOverload<>(&QWidget::update));

@@ -71,6 +71,11 @@ MainWindow::MainWindow(model::Document* document, QWidget* parent)
     resize(1400, 900);
 
     m_metrics = new QLabel;
+    // The text changes at every mouse event of a drag: its width must not reach the layout, or
+    // every change re-lays out the window and repaints all its widgets (tool bars, docks, panels:
+    // two thirds of the GUI thread's work per event). The whole text is in the tool tip.
+    m_metrics->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    m_metrics->setMinimumWidth(1);
     statusBar()->addPermanentWidget(m_metrics, 1);
     m_task = new BackgroundTask(statusBar(), this);
     m_tasks = new WorkbenchTasks(*this, *m_document, *m_task);
@@ -570,18 +575,28 @@ bool MainWindow::newFromExample(const QString& name) {
 }
 
 void MainWindow::refreshKeyFrames() {
-    const QSignalBlocker block(m_keyFrameSelector);
-    m_keyFrameSelector->clear();
+    QStringList items;
     const Project& project = m_document->project();
     for (std::size_t k = 0; k < project.keyFrames.size(); ++k) {
         const KeyFrame& key = project.keyFrames[k];
         const QString name = QString::fromStdString(key.name);
         const QString frame = tr("frame %1").arg(key.frame);
         // Key frames made from a frame are named after it: no need to say it twice.
-        m_keyFrameSelector->addItem(
-            name == frame || name.isEmpty() ? frame : tr("%1  (%2)").arg(name, frame));
+        items.append(name == frame || name.isEmpty() ? frame : tr("%1  (%2)").arg(name, frame));
     }
-    m_keyFrameSelector->setCurrentIndex(m_document->currentKeyFrame());
+    const QSignalBlocker block(m_keyFrameSelector);
+    // Rebuilt only when a name or a frame changed: not at every step of a drag.
+    bool same = m_keyFrameSelector->count() == items.size();
+    for (int k = 0; same && k < items.size(); ++k) {
+        same = m_keyFrameSelector->itemText(k) == items[k];
+    }
+    if (!same) {
+        m_keyFrameSelector->clear();
+        m_keyFrameSelector->addItems(items);
+    }
+    if (m_keyFrameSelector->currentIndex() != m_document->currentKeyFrame()) {
+        m_keyFrameSelector->setCurrentIndex(m_document->currentKeyFrame());
+    }
 }
 
 void MainWindow::updateActions() {

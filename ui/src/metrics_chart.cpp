@@ -113,8 +113,14 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
             &MetricsChart::markCurrentFrame);
     // Edits make the curves stale until the background evaluation is ready again.
     auto stale = [this] {
-        m_chart->setTitle(tr("Per frame — re-evaluating…"));
-        setHighSamplingGaps({}, 0);
+        // Once: a drag makes an edit at every mouse event.
+        const QString title = tr("Per frame — re-evaluating…");
+        if (m_chart->title() != title) {
+            m_chart->setTitle(title);
+        }
+        if (m_highSampling->count() > 0) {
+            setHighSamplingGaps({}, 0);
+        }
     };
     for (auto signal : {&model::Document::keyFrameChanged, &model::Document::keyFrameAdded,
                         &model::Document::keyFrameRemoved}) {

@@ -53,7 +53,7 @@ ParameterGraphs::ParameterGraphs(model::Document* document, QWidget* parent)
 
     for (auto signal : {&model::Document::currentFrameChanged, &model::Document::keyFrameChanged,
                         &model::Document::keyFrameAdded, &model::Document::keyFrameRemoved}) {
-        connect(m_document, signal, this, &ParameterGraphs::refresh);
+        connect(m_document, signal, this, &ParameterGraphs::refreshIfShownChanged);
     }
     for (auto signal : {&model::Document::projectReplaced, &model::Document::patternChanged,
                         &model::Document::motionSettingsChanged}) {
@@ -159,9 +159,30 @@ double ParameterGraphs::controlX(int point, int count) const {
 }
 
 void ParameterGraphs::refresh() {
+    m_shown.reset();
+    refreshIfShownChanged();
+}
+
+void ParameterGraphs::refreshIfShownChanged() {
     if (m_document->keyFrameCount() == 0) {
         return;
     }
+    // What fill() draws: the frame's fold and those of the key frames around it.
+    const FrameState& state = m_document->currentFrameResult().state;
+    const Project& project = m_document->project();
+    std::vector<FoldParameters> folds{state.fold};
+    const int keys = static_cast<int>(project.keyFrames.size());
+    for (const int key :
+         {state.previousKey, state.nextKey, state.keyIndex - 1, state.keyIndex + 1}) {
+        if (key >= 0 && key < keys) {
+            folds.push_back(project.keyFrames[key].fold);
+        }
+    }
+    auto shown = std::make_pair(m_document->currentFrame(), std::move(folds));
+    if (m_shown && *m_shown == shown) {
+        return;
+    }
+    m_shown = std::move(shown);
     for (Chart& c : m_charts) {
         fill(c);
     }

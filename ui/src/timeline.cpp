@@ -58,8 +58,19 @@ int TimelineTrack::frameAt(double x) const {
 }
 
 void TimelineTrack::refreshKeyFrames() {
-    m_poseOnly = m_document->keyFrameCount() > 0 ? poseOnlyKeyFrames(m_document->project())
-                                                 : std::vector<bool>{};
+    std::vector<bool> poseOnly = m_document->keyFrameCount() > 0
+                                     ? poseOnlyKeyFrames(m_document->project())
+                                     : std::vector<bool>{};
+    std::vector<int> frames;
+    for (const KeyFrame& key : m_document->project().keyFrames) {
+        frames.push_back(key.frame);
+    }
+    // Repainted when a mark moves or changes its kind: not at every step of a drag.
+    if (poseOnly == m_poseOnly && frames == m_keyFramePositions) {
+        return;
+    }
+    m_poseOnly = std::move(poseOnly);
+    m_keyFramePositions = std::move(frames);
     update();
 }
 
@@ -233,7 +244,7 @@ Timeline::Timeline(model::Document* document, QWidget* parent)
                         &model::Document::keyFrameChanged}) {
         connect(m_document, signal, this, [this] {
             m_track->refreshKeyFrames();
-            refresh();
+            refreshControls();
         });
     }
     connect(m_document, &model::Document::motionSettingsChanged, this, [this] {
@@ -324,6 +335,11 @@ void Timeline::advance() {
 }
 
 void Timeline::refresh() {
+    refreshControls();
+    m_track->update();
+}
+
+void Timeline::refreshControls() {
     const QSignalBlocker block(m_frame);
     m_frame->setRange(0, std::max(0, m_document->frameCount() - 1));
     m_frame->setValue(m_document->currentFrame());
@@ -333,7 +349,6 @@ void Timeline::refresh() {
                        .arg(m_document->frameCount() - 1)
                        .arg(QString::fromStdString(m_document->project().keyFrames[key].name))
                  : tr("/ %1 · interpolated").arg(m_document->frameCount() - 1));
-    m_track->update();
 }
 
 }  // namespace rotafold::ui

@@ -19,6 +19,7 @@
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <numbers>
 #include <set>
@@ -35,6 +36,7 @@ struct Viewport3D::Impl {
     // What is shown: the pose drag starts from its pose, tests read the copies' vertices.
     std::unique_ptr<render::SegmentScene> scene;
     bool painting = false;
+    double renderNanoseconds = 0.0;   // renderThreadNanoseconds()
     Eigen::AlignedBox3d sceneBounds;  // empty: frame the actors
     bool poseMode = false;
     enum class Drag { None, Rotate, Spin, Translate, Lift } drag = Drag::None;
@@ -312,7 +314,20 @@ void Viewport3D::resizeGL(int width, int height) {
     d->renderer->ResetCameraClippingRange();
 }
 
+namespace {
+double threadCpuNanoseconds() {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return static_cast<double>(now.tv_sec) * 1e9 + static_cast<double>(now.tv_nsec);
+}
+}  // namespace
+
+double Viewport3D::renderThreadNanoseconds() const {
+    return d->renderNanoseconds;
+}
+
 void Viewport3D::paintGL() {
+    const double started = threadCpuNanoseconds();
     vtkOpenGLState* state = d->renderWindow->GetState();
     state->Reset();
     state->Push();
@@ -344,6 +359,7 @@ void Viewport3D::paintGL() {
     state->PopFramebufferBindings();
     d->renderWindow->SetReadyForRendering(false);
     state->Pop();
+    d->renderNanoseconds += threadCpuNanoseconds() - started;
 }
 
 void Viewport3D::setPoseDragMode(bool enabled) {

@@ -44,6 +44,10 @@ public:
     // frame designed by its rulings, otherwise the project's).
     RulingParameters shownRulings() const;
     int rulingHandleCount() const;
+    // Repaints when what the canvas shows of the current frame changed: an edit of the pose (a
+    // drag in the 3D view) changes nothing here.
+    void updateIfShownChanged();
+
     // Widget position of a ruling handle: on the ruling, a fixed distance from its crease point
     // (on the ruling at `angle` when given: where the handle of that angle would be).
     QPointF rulingHandlePosition(const RulingHandle& handle,
@@ -87,6 +91,16 @@ private:
         double scale = 0.0;  // curvature change per mm of normal displacement [1/mm²]
     } m_drag;
     std::optional<model::Document::Gesture> m_gesture;  // while a control point is dragged
+    // What the last repaint for a frame change showed: the frame, its fold and flat-limit
+    // direction and its key frame's ruling design.
+    struct Shown {
+        int frame = -1;
+        FoldParameters fold;
+        std::optional<FoldParameters> flatLimitDirection;
+        std::optional<RulingParameters> rulings;
+        bool operator==(const Shown&) const = default;
+    };
+    std::optional<Shown> m_shown;
 };
 
 class CreaseEditor : public QWidget {

@@ -64,6 +64,8 @@ private:
     };
     Chart makeChart(Profile profile, const QString& title);
     void refresh();
+    // refresh() when the curves would change: an edit of the pose changes none of them.
+    void refreshIfShownChanged();
     void fill(Chart& chart);
     // Control values of a profile in display units (degrees, 1/mm).
     std::vector<double> displayValues(Profile profile, const FoldParameters& fold) const;
@@ -71,6 +73,8 @@ private:
 
     model::Document* m_document;
     Chart m_charts[2];
+    // The folds the last refresh drew (the frame's and its neighbours') and the frame.
+    std::optional<std::pair<int, std::vector<FoldParameters>>> m_shown;
     QComboBox* m_xAxis;
     std::function<bool(int)> m_confirm;
     struct Drag {

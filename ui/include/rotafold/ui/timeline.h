@@ -41,6 +41,7 @@ protected:
 private:
     model::Document* m_document;
     std::vector<bool> m_poseOnly;
+    std::vector<int> m_keyFramePositions;  // the frames of the marks last painted
 };
 
 class Timeline : public QWidget {
@@ -67,6 +68,8 @@ signals:
 private:
     void advance();
     void refresh();
+    // The frame number and the text beside it, without repainting the track.
+    void refreshControls();
 
     model::Document* m_document;
     TimelineTrack* m_track;

@@ -57,6 +57,10 @@ public:
     bool poseDragMode() const;
     // The upper end of the gap legend after the last showSegments() [mm]; 0 without a legend.
     double gapLegendMaximum() const;
+    // The GUI thread's processor time spent drawing the view so far [ns]: VTK and the OpenGL
+    // driver (with Mesa's software rasteriser, its share on this thread). The benchmarks tell
+    // the GUI thread's own work from the drawing by it.
+    double renderThreadNanoseconds() const;
     // The region the camera frames: the whole motion, so that switching frames keeps the view.
     // Without it the camera frames the segments shown.
     void setSceneBounds(const Eigen::AlignedBox3d& bounds);
