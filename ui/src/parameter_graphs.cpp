@@ -159,7 +159,9 @@ double ParameterGraphs::controlX(int point, int count) const {
 }
 
 void ParameterGraphs::refresh() {
-    m_shown.reset();
+    for (Chart& c : m_charts) {
+        c.shown.reset();
+    }
     refreshIfShownChanged();
 }
 
@@ -167,23 +169,25 @@ void ParameterGraphs::refreshIfShownChanged() {
     if (m_document->keyFrameCount() == 0) {
         return;
     }
-    // What fill() draws: the frame's fold and those of the key frames around it.
+    // What fill() draws: the frame's fold and those of the key frames around it, each chart its
+    // own profile of them (a fold-angle drag leaves the torsion chart as it is).
     const FrameState& state = m_document->currentFrameResult().state;
     const Project& project = m_document->project();
-    std::vector<FoldParameters> folds{state.fold};
+    std::vector<const FoldParameters*> folds{&state.fold};
     const int keys = static_cast<int>(project.keyFrames.size());
     for (const int key :
          {state.previousKey, state.nextKey, state.keyIndex - 1, state.keyIndex + 1}) {
-        if (key >= 0 && key < keys) {
-            folds.push_back(project.keyFrames[key].fold);
-        }
+        folds.push_back(key >= 0 && key < keys ? &project.keyFrames[key].fold : nullptr);
     }
-    auto shown = std::make_pair(m_document->currentFrame(), std::move(folds));
-    if (m_shown && *m_shown == shown) {
-        return;
-    }
-    m_shown = std::move(shown);
     for (Chart& c : m_charts) {
+        Chart::Shown shown{m_document->currentFrame(), {}};
+        for (const FoldParameters* fold : folds) {
+            shown.values.push_back(fold ? displayValues(c.profile, *fold) : std::vector<double>{});
+        }
+        if (c.shown && *c.shown == shown) {
+            continue;
+        }
+        c.shown = std::move(shown);
         fill(c);
     }
 }

@@ -61,6 +61,13 @@ private:
         QLineSeries* next = nullptr;
         QValueAxis* x = nullptr;
         QValueAxis* y = nullptr;
+        // What the last fill() drew: the frame and the profile's values of the folds drawn.
+        struct Shown {
+            int frame = -1;
+            std::vector<std::vector<double>> values;
+            bool operator==(const Shown&) const = default;
+        };
+        std::optional<Shown> shown;
     };
     Chart makeChart(Profile profile, const QString& title);
     void refresh();
@@ -73,8 +80,6 @@ private:
 
     model::Document* m_document;
     Chart m_charts[2];
-    // The folds the last refresh drew (the frame's and its neighbours') and the frame.
-    std::optional<std::pair<int, std::vector<FoldParameters>>> m_shown;
     QComboBox* m_xAxis;
     std::function<bool(int)> m_confirm;
     struct Drag {
