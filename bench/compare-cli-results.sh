@@ -5,6 +5,7 @@
 # size above 1 (a count or an index that differs at all is reported).
 #   bench/compare-cli-results.sh BEFORE_CLI AFTER_CLI [TOLERANCE]   (default 1e-9)
 # KEEP_OUTPUTS=1 keeps both sides' outputs for a closer look.
+# EXAMPLES=DIR takes the examples from DIR (e.g. the old build's, when the examples changed too).
 # Prints one line per output with the largest difference; exit code 1 when any exceeds the
 # tolerance or the text differs.
 set -euo pipefail
@@ -32,7 +33,7 @@ run() {
 
 commands() {
   local side=$1 cli=$2
-  for example in resources/examples/*.rfold; do
+  for example in "${EXAMPLES:-resources/examples}"/*.rfold; do
     local base
     base=$(basename "$example" .rfold)
     run "$side" "$cli" "$base-info" "$example" info "$base-info.rfold"
@@ -53,7 +54,7 @@ commands() {
       --output "$base.svg"
   done
   # Generate Motion on one design: the slowest command, and the one most sensitive to a change.
-  run "$side" "$cli" "sphere-optimize-motion" resources/examples/origami-sphere-6.rfold \
+  run "$side" "$cli" "sphere-optimize-motion" "${EXAMPLES:-resources/examples}/origami-sphere-6.rfold" \
     optimize-motion sphere-optimize-motion.rfold
 }
 

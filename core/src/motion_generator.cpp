@@ -95,7 +95,7 @@ MotionGenerator::MotionGenerator(const Project& project, const MotionGenerationO
           result.project.motion.optimisePoseEveryFrame = true;
           return result;
       }()),
-      m_search(makeBuilder(m_result.project, m_result.project.editSampling)),
+      m_search(makeBuilder(m_result.project, searchSampling(m_result.project.editSampling))),
       m_verification(makeBuilder(m_result.project, m_result.project.exportSampling)),
       m_verify(m_options.verifyAtExportSampling ? &m_verification : nullptr),
       m_total(kPart * std::max(1, m_options.maxKeyFrames - 1)),

@@ -344,7 +344,7 @@ Project readProject(const FieldReader& reader, const json& root, int version) {
 
     if (const json* sampling = reader.optionalMember(root, "sampling")) {
         if (const json* edit = reader.optionalMember(*sampling, "edit")) {
-            project.editSampling = readSampling(reader, *edit, "/sampling/edit", Sampling{});
+            project.editSampling = readSampling(reader, *edit, "/sampling/edit", editingSampling());
         }
         if (const json* out = reader.optionalMember(*sampling, "export")) {
             project.exportSampling =

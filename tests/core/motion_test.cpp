@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include "core/test_support.h"
 #include "rotafold/error.h"
@@ -402,6 +404,41 @@ TEST(ExportFold, AnAnimationExportReportsProgressAndStopsWhenCancelled) {
     const std::atomic<bool> cancel{true};
     options.cancel = &cancel;
     EXPECT_THROW(exportFold(project, options), CancelledError);
+}
+
+// The workbench edits at export fidelity (issue 23): every frame of every bundled design, as the
+// workbench evaluates it (the project's editing sampling) and as the exports measure it (the
+// export sampling), has the same quad flatness to 1e-4 mm, and the editing sampling's flatness
+// is itself export-grade (≤ 1e-4 mm). At the old editing default of n = 41 the sphere's frames
+// were 0.0008–0.0055 mm flat; new projects get the same default.
+TEST(EditingFidelity, EditingAndExportSamplingsAgreeOnTheBundledDesigns) {
+    EXPECT_EQ(Project{}.editSampling, editingSampling());
+    EXPECT_EQ(editingSampling().creaseSamples, exportSampling().creaseSamples);
+    for (const char* name : {"origami-sphere-6.rfold", "lamp-shade-5.rfold", "bowl-8.rfold"}) {
+        const Project project = readProjectFile(test::examplePath(name));
+        auto flatness = [&](const Sampling& sampling) {
+            MotionEvaluationOptions options;
+            options.sampling = sampling;
+            options.measureCollisions = false;
+            MotionEvaluator evaluator;
+            evaluator.evaluate(project, options);
+            std::vector<double> perFrame;
+            for (const FrameResult& frame : evaluator.frames()) {
+                perFrame.push_back(frame.evaluation.metrics.flatnessMax);
+            }
+            return perFrame;
+        };
+        const std::vector<double> editing = flatness(project.editSampling);
+        const std::vector<double> exported = flatness(project.exportSampling);
+        ASSERT_EQ(editing.size(), exported.size()) << name;
+        double worstDifference = 0.0, worstEditing = 0.0;
+        for (std::size_t f = 0; f < editing.size(); ++f) {
+            worstDifference = std::max(worstDifference, std::abs(editing[f] - exported[f]));
+            worstEditing = std::max(worstEditing, editing[f]);
+        }
+        EXPECT_LE(worstDifference, 1e-4) << name;
+        EXPECT_LE(worstEditing, 1e-4) << name;
+    }
 }
 
 }  // namespace

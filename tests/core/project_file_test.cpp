@@ -262,14 +262,15 @@ TEST(ProjectFile, ASaveInterruptedAtAnyStepLeavesTheOldFileIntact) {
 }
 
 TEST(ProjectFile, OlderVersionFieldsAreOptional) {
-    // Sampling may be omitted: the defaults apply.
+    // Sampling may be omitted: the defaults apply (editing at the export sampling).
     std::string text =
         serializeProject(readProjectFile(test::examplePath("origami-sphere-6.rfold")));
     auto json = nlohmann::json::parse(text);
     json.erase("sampling");
     json.erase("title");
     const Project project = parseProject(json.dump());
-    EXPECT_EQ(project.editSampling, Sampling{});
+    EXPECT_EQ(project.editSampling, editingSampling());
+    EXPECT_EQ(project.editSampling.creaseSamples, 161);
     EXPECT_EQ(project.exportSampling, exportSampling());
 }
 

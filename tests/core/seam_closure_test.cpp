@@ -46,7 +46,7 @@ SeamClosureOptions quickOptions() {
 
 TEST(SeamClosure, TheSpheresSeamClosesNearTheFoldItWasDesignedFor) {
     const Project sphere = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
-    const SegmentBuilder search = makeBuilder(sphere, sphere.editSampling);
+    const SegmentBuilder search = makeBuilder(sphere, searchSampling(sphere.editSampling));
     const SegmentBuilder verification = makeBuilder(sphere, test::samplingWith(81));
     ShapeOptimizerOptions shape;
     shape.foldAngleMax = 127.0 * kDeg;  // levels 100°, 105° … 125°
@@ -124,7 +124,7 @@ TEST(SeamClosure, ADesignWhoseClosedSeamIsNoFoldedStateSaysSo) {
 
 TEST(SeamClosure, GivesTheSameLevelsOnOneAndTwoThreadsAndReportsEachLevel) {
     const Project sphere = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
-    const SegmentBuilder search = makeBuilder(sphere, sphere.editSampling);
+    const SegmentBuilder search = makeBuilder(sphere, searchSampling(sphere.editSampling));
     ShapeOptimizerOptions shape;
     shape.foldAngleMax = 126.0 * kDeg;
     SeamClosureOptions options = quickOptions();

@@ -16,6 +16,7 @@
 #include <QFileInfo>
 #include <QImage>
 #include <QImageReader>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMessageBox>
 #include <QPushButton>
@@ -112,6 +113,21 @@ TEST_F(WorkbenchTest, EveryPaneIsADockWithAViewMenuToggle) {
     EXPECT_EQ(window->actions().undo->shortcut(), QKeySequence(QKeySequence::Undo));
     EXPECT_EQ(window->actions().save->shortcut(), QKeySequence(QKeySequence::Save));
     EXPECT_EQ(window->actions().playPause->shortcut(), QKeySequence(Qt::Key_Space));
+}
+
+// The status line says at which sampling its numbers are: the export's, or a coarser one
+// chosen for speed (the hand-made sphere edits at n = 41), and follows a change and its undo.
+TEST_F(WorkbenchTest, TheStatusLineNamesTheSamplingOfItsNumbers) {
+    auto* status = window->findChild<QLabel*>("StatusMetrics");
+    ASSERT_NE(status, nullptr);
+    EXPECT_TRUE(status->text().contains("n = 41 (exports at n = 161)"))
+        << status->text().toStdString();
+    document.setEditCreaseSamples(161);
+    EXPECT_TRUE(status->text().contains("n = 161, as exported")) << status->text().toStdString();
+    EXPECT_TRUE(status->text().contains("flatness"));
+    document.undoStack()->undo();
+    EXPECT_TRUE(status->text().contains("n = 41 (exports at n = 161)"));
+    EXPECT_EQ(status->toolTip(), status->text());
 }
 
 TEST_F(WorkbenchTest, ScrubbingTheTimelineShowsThatFrame) {

@@ -71,6 +71,7 @@ MainWindow::MainWindow(model::Document* document, QWidget* parent)
     resize(1400, 900);
 
     m_metrics = new QLabel;
+    m_metrics->setObjectName("StatusMetrics");
     // The text changes at every mouse event of a drag: its width must not reach the layout, or
     // every change re-lays out the window and repaints all its widgets (tool bars, docks, panels:
     // two thirds of the GUI thread's work per event). The whole text is in the tool tip.
@@ -625,9 +626,17 @@ void MainWindow::showCurrentFrame() {
                                    : tr("%n colliding face pair(s), up to %1 mm deep", nullptr,
                                         frame.collisions.modelPairCount)
                                          .arg(frame.collisions.maxDepth, 0, 'f', 3);
-    m_metrics->setText(
+    // Which sampling these numbers are at: the export's (the default), or a coarser one the
+    // user chose for speed, whose numbers the exports will not show.
+    const Project& project = m_document->project();
+    const int editing = project.editSampling.creaseSamples;
+    const int exported = project.exportSampling.creaseSamples;
+    const QString sampling = editing == exported
+                                 ? tr("n = %1, as exported").arg(editing)
+                                 : tr("n = %1 (exports at n = %2)").arg(editing).arg(exported);
+    const QString text =
         tr("%1 — flatness %2 mm · angle sum %3° · isometry %4 mm · gap mean %5 mm, max %6 mm · "
-           "%7 · %8")
+           "%7 · %8 · %9")
             .arg(frameName)
             .arg(m.flatnessMax, 0, 'g', 2)
             .arg(m.angleSumErrorMax, 0, 'g', 2)
@@ -636,7 +645,10 @@ void MainWindow::showCurrentFrame() {
             .arg(frame.gap.max, 0, 'f', 3)
             .arg(m.valid() ? tr("valid")
                            : tr("INVALID: %n ruling crossing(s)", nullptr, m.rulingCrossingCount()))
-            .arg(collisions));
+            .arg(collisions)
+            .arg(sampling);
+    m_metrics->setText(text);
+    m_metrics->setToolTip(text);  // the line may be wider than the window
 }
 
 void MainWindow::frameWholeMotion() {

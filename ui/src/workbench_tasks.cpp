@@ -205,7 +205,8 @@ bool WorkbenchTasks::optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& op
             run.progress = progress;
             run.pose.gapSamples = snapshot->editSampling.gapSamples;  // as the frame is measured
             run.collisions.contactTolerance = snapshot->motion.paperThickness;  // as it is shown
-            const SegmentBuilder search = makeBuilder(*snapshot, snapshot->editSampling);
+            const SegmentBuilder search =
+                makeBuilder(*snapshot, searchSampling(snapshot->editSampling));
             const SegmentBuilder verification = makeBuilder(*snapshot, snapshot->exportSampling);
             *result =
                 optimiseShape(search, start.state.fold, start.pose, run, &cancel, &verification);

@@ -54,7 +54,7 @@ struct KeyFrame {
 struct Project {
     std::string title;
     CreasePatternSpec pattern;
-    Sampling editSampling;                                 // while editing (interactive)
+    Sampling editSampling = rotafold::editingSampling();   // while editing (interactive)
     Sampling exportSampling = rotafold::exportSampling();  // evaluation and export
     MotionSettings motion;
     // Ruling control points of the designs by rulings; 0 means the default, 2M − 1 for M fold
