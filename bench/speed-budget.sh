@@ -29,7 +29,7 @@ core_families=('motionFullEvaluation/n:161/collisions:1/threads:0' 'motionFullEv
 gui_families=('Drag/n:161' 'Drag/n:41' 'coldStartToFirstFrame')
 
 # measure BUILD OUT: every family, one run each (the CSV reporter needs the same counters in
-# every row of a run), as "name<TAB>ms<TAB>event_ms<TAB>others_ms<TAB>paint_ms" lines.
+# every row of a run), as "name<TAB>ms<TAB>gui_ms<TAB>render_ms" lines (the drags' counters).
 measure() {
   local dir=$1 out=$2 csv
   csv=$(mktemp)
@@ -48,16 +48,14 @@ measure() {
   # repetitions the median row counts.
   awk -F, '
     function ms(t, unit) { return unit == "ns" ? t / 1e6 : unit == "us" ? t / 1e3 : unit == "s" ? t * 1e3 : t }
-    $1 == "name" { for (k = 1; k <= NF; ++k) column[$k] = k; next }
+    $1 == "name" { for (k = 1; k <= NF; ++k) { field = $k; gsub(/"/, "", field); column[field] = k }; next }
     $1 ~ /^"/ {
       name = $1; gsub(/"/, "", name)
       if (name ~ /_(mean|stddev|cv)$/) next
       sub(/_median$/, "", name)
-      e = ("event_ms" in column) ? $column["event_ms"] : ""
-      o = ("others_ms" in column) ? $column["others_ms"] : ""
-      p = ("paint_ms" in column) ? $column["paint_ms"] : ""
-      printf "%s\t%s\t%s\t%s\t%s\n", name, ms($3, $5), e, o, p
-      delete column
+      g = ("gui_ms" in column) ? $column["gui_ms"] : ""
+      r = ("render_ms" in column) ? $column["render_ms"] : ""
+      printf "%s\t%s\t%s\t%s\n", name, ms($3, $5), g, r
     }' "$csv" >"$out"
   rm -f "$csv"
 }
@@ -76,13 +74,16 @@ awk -F'\t' -v withBaseline="${baseline:+1}" '
     if (value == "") return "-"
     return value < 1 ? sprintf("%.1f us", value * 1e3) : sprintf("%.2f ms", value)
   }
-  FNR == NR && FILENAME == ARGV[1] { now[$1] = $2; event[$1] = $3; others[$1] = $4; paint[$1] = $5; next }
-  { was[$1] = $2; wasEvent[$1] = $3; wasOthers[$1] = $4 }
-  # report(what, benchmark, target [ms], 0 = time, 1 = the GUI thread work of a drag)
+  FNR == NR && FILENAME == ARGV[1] { now[$1] = $2; gui_[$1] = $3; render[$1] = $4; next }
+  { was[$1] = $2; wasGui[$1] = $3; wasRender[$1] = $4 }
+  # report(what, benchmark, target [ms], 0: time, 1: the GUI thread work of a drag, 2: its 3D drawing)
   function report(what, name, target, gui,    value, old, verdict) {
-    if (gui) {
-      value = (name in now && event[name] != "") ? event[name] + others[name] : ""
-      old = (name in was && wasEvent[name] != "") ? wasEvent[name] + wasOthers[name] : ""
+    if (gui == 1) {
+      value = (name in now) ? gui_[name] : ""
+      old = (name in was) ? wasGui[name] : ""
+    } else if (gui == 2) {
+      value = (name in now) ? render[name] : ""
+      old = (name in was) ? wasRender[name] : ""
     } else {
       value = (name in now) ? now[name] : ""
       old = (name in was) ? was[name] : ""
@@ -105,8 +106,7 @@ awk -F'\t' -v withBaseline="${baseline:+1}" '
       report(drags[k] ", n = 161: GUI thread per event", drags[k] "/n:161", 8, 1)
     }
     for (k = 1; k <= 4; ++k) {
-      name = drags[k] "/n:161"
-      printf "  %-50s %s\n", drags[k] ", n = 161: 3D paint (VTK + llvmpipe)", shown(paint[name])
+      report("  " drags[k] ", n = 161: its 3D drawing (VTK, llvmpipe)", drags[k] "/n:161", 0, 2)
     }
     report("pose optimisation, dome, n = 161 (warm)", "poseOptimisationWarm/frame:1/n:161", 2, 0)
     report("pose optimisation, closed, n = 161 (warm)", "poseOptimisationWarm/frame:2/n:161", 2, 0)
