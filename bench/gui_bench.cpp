@@ -20,11 +20,22 @@
 #include <QTest>
 #include <QTimer>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <fstream>
 #include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/syscall.h>
+#include <ucontext.h>
+#include <unistd.h>
 
 #include "rotafold/model/document.h"
 #include "rotafold/ui/background_task.h"
@@ -32,6 +43,8 @@
 #include "rotafold/ui/main_window.h"
 #include "rotafold/ui/parameter_graphs.h"
 #include "rotafold/ui/viewport_3d.h"
+
+
 
 namespace {
 
@@ -83,15 +96,126 @@ double threadCpuNs() {
     return static_cast<double>(now.tv_sec) * 1e9 + static_cast<double>(now.tv_nsec);
 }
 
+// ---- Where the GUI thread's time goes: its own work or Mesa's software rasteriser --------------
+//
+// Under Xvfb every repaint of the window goes through llvmpipe: the 3D view's drawing, and Qt's
+// composition of the whole window (with a QOpenGLWidget in it, the widgets' backing store is a
+// texture drawn by OpenGL at every flush). Part of that runs on the GUI thread, as Mesa's library
+// and as the shader code llvmpipe compiles into anonymous executable memory; a GPU takes all of
+// it over. This sampler interrupts the GUI thread every 100 µs of its processor time and records
+// where it was; afterwards each address is attributed, from /proc/self/maps, to Mesa (its
+// libraries, or executable memory no file backs: the compiled shaders) or to the rest (Qt, VTK,
+// Rotafold, the C library — also where Mesa calls memcpy, so the split errs on our side).
+class GuiThreadSampler {
+public:
+    GuiThreadSampler() {
+        struct sigaction action {};
+        action.sa_sigaction = &GuiThreadSampler::record;
+        action.sa_flags = SA_SIGINFO | SA_RESTART;
+        sigemptyset(&action.sa_mask);
+        sigaction(SIGPROF, &action, &m_previous);
+        sigevent event{};
+        event.sigev_notify = SIGEV_THREAD_ID;
+        event.sigev_signo = SIGPROF;
+        event._sigev_un._tid = static_cast<pid_t>(syscall(SYS_gettid));
+        m_armed = timer_create(CLOCK_THREAD_CPUTIME_ID, &event, &m_timer) == 0;
+        s_count.store(0);
+        if (m_armed) {
+            itimerspec every{};
+            every.it_interval.tv_nsec = 100000;
+            every.it_value.tv_nsec = 100000;
+            timer_settime(m_timer, 0, &every, nullptr);
+        }
+    }
+    ~GuiThreadSampler() {
+        stop();
+        sigaction(SIGPROF, &m_previous, nullptr);
+    }
+    void stop() {
+        if (m_armed) {
+            timer_delete(m_timer);
+            m_armed = false;
+        }
+    }
+    // The fraction of the samples in Mesa (0 when nothing was sampled).
+    double mesaShare() {
+        stop();
+        const auto mappings = executableMappings();
+        const std::size_t count = samples();
+        std::size_t mesa = 0;
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::uintptr_t pc = s_samples[k];
+            bool inMesa = true;  // unmapped since: the shaders of a pipeline llvmpipe dropped
+            for (const Mapping& m : mappings) {
+                if (pc >= m.begin && pc < m.end) {
+                    inMesa = m.mesa;
+                    break;
+                }
+            }
+            mesa += inMesa ? 1 : 0;
+        }
+        return count == 0 ? 0.0 : static_cast<double>(mesa) / static_cast<double>(count);
+    }
+    std::size_t samples() const { return std::min<std::size_t>(s_count.load(), kCapacity); }
+
+private:
+    struct Mapping {
+        std::uintptr_t begin, end;
+        bool mesa;
+    };
+    static std::vector<Mapping> executableMappings() {
+        std::vector<Mapping> mappings;
+        std::ifstream maps("/proc/self/maps");
+        std::string line;
+        while (std::getline(maps, line)) {
+            std::istringstream fields(line);
+            std::string range, permissions, offset, device, inode, path;
+            fields >> range >> permissions >> offset >> device >> inode;
+            std::getline(fields >> std::ws, path);
+            if (permissions.size() < 3 || permissions[2] != 'x') {
+                continue;
+            }
+            const std::size_t dash = range.find('-');
+            Mapping m{std::stoull(range.substr(0, dash), nullptr, 16),
+                      std::stoull(range.substr(dash + 1), nullptr, 16), false};
+            const bool anonymous = path.empty() || path[0] == '[';
+            m.mesa = (anonymous && path != "[vdso]" && path != "[vsyscall]") ||
+                     path.find("swrast_dri") != std::string::npos ||
+                     path.find("libgallium") != std::string::npos ||
+                     path.find("libLLVM") != std::string::npos ||
+                     path.find("libglapi") != std::string::npos ||
+                     path.find("libGLX_mesa") != std::string::npos;
+            mappings.push_back(m);
+        }
+        return mappings;
+    }
+    static void record(int, siginfo_t*, void* context) {
+        const std::size_t k = s_count.fetch_add(1, std::memory_order_relaxed);
+        if (k < kCapacity) {
+            s_samples[k] = static_cast<std::uintptr_t>(
+                static_cast<ucontext_t*>(context)->uc_mcontext.gregs[REG_RIP]);
+        }
+    }
+    static constexpr std::size_t kCapacity = 1 << 20;
+    static inline std::uintptr_t s_samples[kCapacity];
+    static inline std::atomic<std::size_t> s_count{0};
+    struct sigaction m_previous {};
+    timer_t m_timer{};
+    bool m_armed = false;
+};
+
 // One drag on `target`: a press at `from`, then per iteration a move to `from` plus one or two
 // times `step`, and a release after the last. Each mouse event is followed by the repaints it
 // queued (the 3D view, the graphs, the panels) and a glFinish(). Counters, per mouse event, of
 // the GUI thread's processor time in ms:
 //   gui_ms     its own work: the edit, the current frame's evaluation, the 3D scene's geometry,
-//              the other views' repaints (the target: ≤ 8 ms at n = 161);
+//              the other views' painting, VTK's and Qt's work for OpenGL — everything but Mesa's
+//              software rasteriser (GuiThreadSampler; the target: ≤ 8 ms at n = 161);
+//   mesa_ms    Mesa's software rasteriser on the GUI thread (the 3D view's drawing and Qt's
+//              composition of the window), which a GPU takes over;
+//   cpu_ms     both: all of the GUI thread's processor time;
 //   event_ms   of which the mouse event itself (up to the repaints);
-//   render_ms  the 3D view's drawing on the GUI thread: VTK and the OpenGL driver, with the share
-//              of Mesa's software rasteriser (llvmpipe) that runs there, which a GPU takes over;
+//   render_ms  of which the 3D view's paintGL(): VTK and the OpenGL driver;
 // and the drag's undo steps (`commands`, 1). The benchmark's time is the wall time per event,
 // with llvmpipe's own threads and the X server.
 void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPointF from,
@@ -102,6 +226,7 @@ void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPoin
     QCoreApplication::processEvents();
     double totalNs = 0.0, eventNs = 0.0, renderNs = 0.0;
     int moves = 0;
+    GuiThreadSampler sampler;
     for (auto _ : state) {
         const QPointF to = from + (1 + moves++ % 2) * step;
         const double started = threadCpuNs();
@@ -113,9 +238,12 @@ void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPoin
         totalNs += threadCpuNs() - started;
         renderNs += view->renderThreadNanoseconds() - renderBefore;
     }
+    const double mesaShare = sampler.mesaShare();
     sendMouse(target, QEvent::MouseButtonRelease, from, Qt::LeftButton, Qt::NoButton, modifiers);
     const double events = std::max<double>(1.0, static_cast<double>(state.iterations()));
-    state.counters["gui_ms"] = (totalNs - renderNs) * 1e-6 / events;
+    state.counters["gui_ms"] = totalNs * (1.0 - mesaShare) * 1e-6 / events;
+    state.counters["mesa_ms"] = totalNs * mesaShare * 1e-6 / events;
+    state.counters["cpu_ms"] = totalNs * 1e-6 / events;
     state.counters["event_ms"] = eventNs * 1e-6 / events;
     state.counters["render_ms"] = renderNs * 1e-6 / events;
     state.counters["commands"] = bench.document.undoStack()->count() - commandsBefore;

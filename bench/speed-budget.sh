@@ -29,7 +29,8 @@ core_families=('motionFullEvaluation/n:161/collisions:1/threads:0' 'motionFullEv
 gui_families=('Drag/n:161' 'Drag/n:41' 'coldStartToFirstFrame')
 
 # measure BUILD OUT: every family, one run each (the CSV reporter needs the same counters in
-# every row of a run), as "name<TAB>ms<TAB>gui_ms<TAB>render_ms" lines (the drags' counters).
+# every row of a run), as "name<TAB>ms<TAB>gui_ms<TAB>mesa_ms" lines (the drags' counters: the
+# GUI thread's own work, and Mesa's software rasteriser on the GUI thread).
 measure() {
   local dir=$1 out=$2 csv
   csv=$(mktemp)
@@ -54,7 +55,7 @@ measure() {
       if (name ~ /_(mean|stddev|cv)$/) next
       sub(/_median$/, "", name)
       g = ("gui_ms" in column) ? $column["gui_ms"] : ""
-      r = ("render_ms" in column) ? $column["render_ms"] : ""
+      r = ("mesa_ms" in column) ? $column["mesa_ms"] : ""
       printf "%s\t%s\t%s\t%s\n", name, ms($3, $5), g, r
     }' "$csv" >"$out"
   rm -f "$csv"
@@ -76,7 +77,8 @@ awk -F'\t' -v withBaseline="${baseline:+1}" '
   }
   FNR == NR && FILENAME == ARGV[1] { now[$1] = $2; gui_[$1] = $3; render[$1] = $4; next }
   { was[$1] = $2; wasGui[$1] = $3; wasRender[$1] = $4 }
-  # report(what, benchmark, target [ms], 0: time, 1: the GUI thread work of a drag, 2: its 3D drawing)
+  # report(what, benchmark, target [ms], 0: time, 1: the own work of the GUI thread per drag
+  #        event, 2: the software rasteriser (Mesa) on the GUI thread per drag event)
   function report(what, name, target, gui,    value, old, verdict) {
     if (gui == 1) {
       value = (name in now) ? gui_[name] : ""
@@ -106,7 +108,7 @@ awk -F'\t' -v withBaseline="${baseline:+1}" '
       report(drags[k] ", n = 161: GUI thread per event", drags[k] "/n:161", 8, 1)
     }
     for (k = 1; k <= 4; ++k) {
-      report("  " drags[k] ", n = 161: its 3D drawing (VTK, llvmpipe)", drags[k] "/n:161", 0, 2)
+      report("  " drags[k] ", n = 161: + llvmpipe on the GUI thread", drags[k] "/n:161", 0, 2)
     }
     report("pose optimisation, dome, n = 161 (warm)", "poseOptimisationWarm/frame:1/n:161", 2, 0)
     report("pose optimisation, closed, n = 161 (warm)", "poseOptimisationWarm/frame:2/n:161", 2, 0)
