@@ -5,10 +5,12 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellPicker.h>
+#include <vtkCullerCollection.h>
 #include <vtkDoubleArray.h>
 #include <vtkLightKit.h>
 #include <vtkLookupTable.h>
 #include <vtkMapper.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -25,8 +27,10 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <tuple>
 
 #include "rotafold/segment_edges.h"
+#include "vtk_sequential.h"
 
 namespace rotafold::render {
 
@@ -89,20 +93,43 @@ struct LineSet {
         lines->InsertNextCell(2, ids);
         colours->InsertNextTypedTuple(colour.data());
     }
-    vtkSmartPointer<vtkActor> actor(double width) {
+    bool empty() const { return lines->GetNumberOfCells() == 0; }
+    vtkSmartPointer<vtkPolyDataMapper> mapper() {
         vtkNew<vtkPolyData> data;
         data->SetPoints(points);
         data->SetLines(lines);
         data->GetCellData()->SetScalars(colours);
-        vtkNew<vtkPolyDataMapper> mapper;
-        mapper->SetInputData(data);
-        auto result = vtkSmartPointer<vtkActor>::New();
-        result->SetMapper(mapper);
-        result->GetProperty()->SetLineWidth(static_cast<float>(width));
-        result->GetProperty()->LightingOff();
+        auto result = vtkSmartPointer<vtkPolyDataMapper>::New();
+        result->SetInputData(data);
         return result;
     }
 };
+
+vtkSmartPointer<vtkProperty> lineProperty(double width) {
+    auto property = vtkSmartPointer<vtkProperty>::New();
+    property->SetLineWidth(static_cast<float>(width));
+    property->LightingOff();
+    return property;
+}
+
+// Makes `actor` one copy of a shared geometry, placed by its user matrix. The copies of a
+// geometry share its mapper, so VTK uploads it to OpenGL once for all N (not N times); they
+// share their property too, because a mapper rebuilds its buffers whenever the property of the
+// actor it draws is another one (vtkOpenGLPolyDataMapper's rebuild check).
+void placeCopy(vtkActor* actor, vtkMapper* mapper, vtkProperty* property,
+               const Eigen::Isometry3d& transform) {
+    actor->SetMapper(mapper);
+    actor->SetProperty(property);
+    actor->SetBackfaceProperty(nullptr);
+    vtkNew<vtkMatrix4x4> matrix;
+    for (int row = 0; row < 4; ++row) {
+        for (int column = 0; column < 4; ++column) {
+            matrix->SetElement(row, column, transform.matrix()(row, column));
+        }
+    }
+    actor->SetUserMatrix(matrix);
+    actor->VisibilityOn();
+}
 
 // The legend's upper end: the largest gap rounded up to 1, 2 or 5 times a power of ten.
 double niceCeiling(double value) {
@@ -143,18 +170,47 @@ struct SegmentScene::Impl {
     vtkRenderer* renderer = nullptr;
     vtkNew<vtkLightKit> lights;  // key, fill and back lights: paper reads well from any side
     vtkNew<vtkCellPicker> picker;
-    std::vector<vtkSmartPointer<vtkActor>> paperActors;  // one per segment, may be null
-    std::vector<vtkSmartPointer<vtkActor>> lineActors;
-    std::vector<vtkSmartPointer<vtkActor>> collisionActors;  // per segment, may be null
+    // The actors in the renderer, reused by every show(): adding or removing one modifies the
+    // renderer, and the gap legend typesets its labels again (FreeType) whenever the renderer
+    // was modified. Those beyond `actorsInUse` are hidden.
+    std::vector<vtkSmartPointer<vtkActor>> actors;
+    std::size_t actorsInUse = 0;
+    std::vector<vtkActor*> paperActors;      // one per segment, may be null
+    std::vector<vtkActor*> collisionActors;  // per segment, may be null
+
+    vtkActor* nextActor() {
+        if (actorsInUse == actors.size()) {
+            actors.push_back(vtkSmartPointer<vtkActor>::New());
+            renderer->AddActor(actors.back());
+        }
+        return actors[actorsInUse++];
+    }
     vtkNew<vtkScalarBarActor> gapLegend;
-    vtkNew<vtkLookupTable> gapTable;
+    vtkNew<vtkLookupTable> gapTable;        // the gap colours of the boundary creases
+    vtkNew<vtkLookupTable> gapLegendTable;  // the same for the legend, which rebuilds whenever
+                                            // its table is modified, as mapping colours does
     double gapMaximum = 0.0;
+    // The legend's labels are typeset (FreeType) whenever its table changes: a drag that
+    // moves the gap within the same rounded range keeps them.
+    double gapTableMaximum = -1.0;
+    bool gapLegendShown = false;
     SegmentPose shownPose;
-    std::vector<vtkSmartPointer<vtkPoints>> shownPoints;  // per copy
+    std::vector<Eigen::Vector3d> shownVertices;     // the segment's, in its own frame
+    std::vector<Eigen::Isometry3d> copyTransforms;  // where each copy is shown
+    Eigen::AlignedBox3d shownBounds;                // of every copy's vertices
 };
 
 SegmentScene::SegmentScene(vtkRenderer* renderer) : d(std::make_unique<Impl>()) {
+    // VTK's threaded loops over a few thousand points cost more than they save: Debian's TBB
+    // backend asks for the number of processors at every loop (std::thread::hardware_concurrency
+    // opens and reads /sys/devices/system/cpu/online), and every actor's bounds are such a loop,
+    // computed several times per drawn frame.
+    static const bool sequential = useSequentialVtkLoops();
+    (void)sequential;
     d->renderer = renderer;
+    // The frustum culler asks every actor for its bounds at every render (the same loops): the
+    // scene is a few dozen actors, all of them in view.
+    renderer->GetCullers()->RemoveAllItems();
     renderer->GradientBackgroundOn();
     renderer->SetBackground(0.20, 0.22, 0.26);
     renderer->SetBackground2(0.42, 0.45, 0.50);
@@ -167,7 +223,8 @@ SegmentScene::SegmentScene(vtkRenderer* renderer) : d(std::make_unique<Impl>()) 
         const Colour c = palette::gap(k / 63.0);
         d->gapTable->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
     }
-    d->gapLegend->SetLookupTable(d->gapTable);
+    d->gapLegendTable->DeepCopy(d->gapTable);
+    d->gapLegend->SetLookupTable(d->gapLegendTable);
     d->gapLegend->SetTitle("gap [mm]");
     d->gapLegend->SetNumberOfLabels(5);
     d->gapLegend->SetLabelFormat("%.3g");
@@ -194,15 +251,21 @@ SegmentScene::~SegmentScene() {
 }
 
 void SegmentScene::clear() {
-    for (auto* list : {&d->paperActors, &d->lineActors, &d->collisionActors}) {
-        for (auto& actor : *list) {
-            if (actor) {
-                d->renderer->RemoveActor(actor);
-            }
-        }
-        list->clear();
+    for (const auto& actor : d->actors) {
+        d->renderer->RemoveActor(actor);
     }
-    d->renderer->RemoveViewProp(d->gapLegend);
+    d->actors.clear();
+    d->actorsInUse = 0;
+    d->paperActors.clear();
+    d->collisionActors.clear();
+    removeGapLegend();
+}
+
+void SegmentScene::removeGapLegend() {
+    if (d->gapLegendShown) {
+        d->renderer->RemoveViewProp(d->gapLegend);
+        d->gapLegendShown = false;
+    }
     d->gapMaximum = 0.0;
 }
 
@@ -215,17 +278,25 @@ const SegmentPose& SegmentScene::shownPose() const {
 }
 
 Eigen::Vector3d SegmentScene::shownVertex(int copy, int vertex) const {
-    if (copy < 0 || copy >= static_cast<int>(d->shownPoints.size()) || vertex < 0 ||
-        vertex >= d->shownPoints[copy]->GetNumberOfPoints()) {
+    if (copy < 0 || copy >= static_cast<int>(d->copyTransforms.size()) || vertex < 0 ||
+        vertex >= static_cast<int>(d->shownVertices.size())) {
         return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
     }
-    Eigen::Vector3d p;
-    d->shownPoints[copy]->GetPoint(vertex, p.data());
-    return p;
+    return d->copyTransforms[copy] * d->shownVertices[vertex];
 }
 
 int SegmentScene::shownCopyCount() const {
-    return static_cast<int>(d->shownPoints.size());
+    return static_cast<int>(d->copyTransforms.size());
+}
+
+void SegmentScene::resetClippingRange() {
+    if (d->shownBounds.isEmpty()) {
+        d->renderer->ResetCameraClippingRange();
+        return;
+    }
+    const Eigen::Vector3d& lo = d->shownBounds.min();
+    const Eigen::Vector3d& hi = d->shownBounds.max();
+    d->renderer->ResetCameraClippingRange(lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
 }
 
 int SegmentScene::pickSegment(double x, double y) const {
@@ -247,9 +318,15 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
                         const DisplayOptions& display) {
     const int segmentCount = pattern.segmentCount();
     const int highlighted = std::clamp(display.highlighted, 0, segmentCount - 1);
-    clear();
+    // The actors and the legend stay in the renderer (Impl::actors).
+    d->actorsInUse = 0;
+    d->paperActors.clear();
+    d->collisionActors.clear();
+    d->gapMaximum = 0.0;
     d->shownPose = pose;
-    d->shownPoints.clear();
+    d->shownVertices = shape.vertices3d;
+    d->copyTransforms.clear();
+    d->shownBounds.setEmpty();
     d->picker->InitializePickList();
     const Triangulation triangles = triangulate(shape);
     const std::set<int> colliding(diagnostics.collidingFaces.begin(),
@@ -274,151 +351,182 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
         d->gapMaximum = niceCeiling(largest);
         d->gapTable->SetTableRange(0.0, d->gapMaximum);
         d->gapTable->Build();
+        if (d->gapMaximum != d->gapTableMaximum) {
+            d->gapLegendTable->SetTableRange(0.0, d->gapMaximum);
+            d->gapLegendTable->Build();
+            d->gapTableMaximum = d->gapMaximum;
+        }
+    } else {
+        removeGapLegend();
     }
-    // B+ of each copy, coloured by the gap at each of its vertices.
-    vtkNew<vtkPoints> gapPoints;
-    vtkNew<vtkCellArray> gapLines;
-    vtkNew<vtkDoubleArray> gapValues;
+
+    // The segment's geometry once, in its own frame; each copy places it by its matrix.
+    vtkNew<vtkPoints> points;
+    points->SetDataType(VTK_DOUBLE);
+    points->SetNumberOfPoints(static_cast<vtkIdType>(shape.vertices3d.size()));
+    for (std::size_t v = 0; v < shape.vertices3d.size(); ++v) {
+        points->SetPoint(static_cast<vtkIdType>(v), shape.vertices3d[v].data());
+    }
+    vtkNew<vtkCellArray> cells, collidingCells;
+    for (std::size_t t = 0; t < triangles.triangles.size(); ++t) {
+        const Eigen::Vector3i& tri = triangles.triangles[t];
+        const vtkIdType ids[3] = {tri[0], tri[1], tri[2]};
+        (colliding.count(triangles.faceOfTriangle[t]) ? collidingCells : cells)
+            ->InsertNextCell(3, ids);
+    }
+    auto surfaceMapper = [&points](vtkCellArray* polygons) {
+        vtkNew<vtkPolyData> data;
+        data->SetPoints(points);
+        data->SetPolys(polygons);
+        auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+        mapper->SetInputData(data);
+        return mapper;
+    };
+    using Others = DisplayOptions::OtherSegments;
+    auto paperProperty = [](const Colour& colour) {
+        auto property = vtkSmartPointer<vtkProperty>::New();
+        setColour(property, colour);
+        property->SetAmbient(0.25);
+        property->SetDiffuse(0.75);
+        return property;
+    };
+    // The highlighted segment is a shade warmer, so that its rulings read as its own; its mapper
+    // is its own (its property is another).
+    const vtkSmartPointer<vtkProperty> plainPaper = paperProperty(palette::frontPaper());
+    if (display.others == Others::Wireframe) {
+        plainPaper->SetRepresentationToWireframe();
+        plainPaper->LightingOff();
+    }
+    const vtkSmartPointer<vtkProperty> highlightedPaper = paperProperty(palette::highlightPaper());
+    const vtkSmartPointer<vtkProperty> backPaper = paperProperty(palette::backPaper());
+    const vtkSmartPointer<vtkPolyDataMapper> plainMapper = surfaceMapper(cells);
+    const vtkSmartPointer<vtkPolyDataMapper> highlightedMapper = surfaceMapper(cells);
+    vtkSmartPointer<vtkPolyDataMapper> collisionMapper;
+    vtkSmartPointer<vtkProperty> collisionProperty;
+    if (collidingCells->GetNumberOfCells() > 0) {
+        collisionMapper = surfaceMapper(collidingCells);
+        collisionProperty = vtkSmartPointer<vtkProperty>::New();
+        setColour(collisionProperty, palette::collision());
+        collisionProperty->SetAmbient(0.4);
+        collisionProperty->SetDiffuse(0.6);
+    }
+
+    // Creases coloured mountain/valley by their fold, the paper edge thin and dark, computed
+    // once for all copies. Each boundary crease is drawn as B+ of one segment (it is B− of the
+    // next); with gap colours both sides of it carry its gap instead: B+ of this copy and B− of
+    // the next are the same crease of the sheet, and where they part one may hide under the
+    // paper.
     LineSet creases, rulings, outline, warnings;
-    const int n = shape.creaseSampleCount;
-    // Creases and paper edge with their fold angles, computed once for all copies. Each
-    // boundary crease is drawn as B+ of one segment (it is B− of the next).
-    std::vector<SegmentEdge> lines;
     for (const SegmentEdge& edge : segmentEdges(shape, pattern, pose)) {
         const bool leftBoundary =
             edge.kind == EdgeKind::BoundaryCrease && edge.outlinePart == LoopLabel::LeftBoundary;
-        if (edge.kind == EdgeKind::CentralCrease || edge.kind == EdgeKind::PaperEdge ||
-            (leftBoundary && !gapColours)) {
-            lines.push_back(edge);
+        const Eigen::Vector3d& a = shape.vertices3d[edge.a];
+        const Eigen::Vector3d& b = shape.vertices3d[edge.b];
+        if (edge.kind == EdgeKind::PaperEdge) {
+            outline.add(a, b, Colour{40, 40, 40});
+        } else if (edge.kind == EdgeKind::CentralCrease || (leftBoundary && !gapColours)) {
+            creases.add(a, b, creaseColour(edge.foldAngle));
         }
     }
-    using Others = DisplayOptions::OtherSegments;
-    for (int k = 0; k < segmentCount; ++k) {
-        const Eigen::Isometry3d transform = segmentCopyTransform(pose, k, segmentCount);
-        vtkNew<vtkPoints> points;
-        points->SetDataType(VTK_DOUBLE);
-        for (const Eigen::Vector3d& v : shape.vertices3d) {
-            points->InsertNextPoint((transform * v).eval().data());
-        }
-        d->shownPoints.emplace_back(points.GetPointer());
-        const bool plain = k != highlighted;
-        if (plain && display.others == Others::Hidden) {
-            d->paperActors.push_back(nullptr);
-            d->collisionActors.push_back(nullptr);
-            continue;
-        }
-        vtkNew<vtkCellArray> cells, collidingCells;
-        for (std::size_t t = 0; t < triangles.triangles.size(); ++t) {
-            const Eigen::Vector3i& tri = triangles.triangles[t];
-            const vtkIdType ids[3] = {tri[0], tri[1], tri[2]};
-            (colliding.count(triangles.faceOfTriangle[t]) ? collidingCells : cells)
-                ->InsertNextCell(3, ids);
-        }
-        vtkNew<vtkPolyData> paper;
-        paper->SetPoints(points);
-        paper->SetPolys(cells);
-        vtkNew<vtkPolyDataMapper> mapper;
-        mapper->SetInputData(paper);
-        auto actor = vtkSmartPointer<vtkActor>::New();
-        actor->SetMapper(mapper);
-        // The highlighted segment is a shade warmer, so that its rulings read as its own.
-        setColour(actor->GetProperty(), plain ? palette::frontPaper() : palette::highlightPaper());
-        if (plain && display.others == Others::Wireframe) {
-            actor->GetProperty()->SetRepresentationToWireframe();
-            actor->GetProperty()->LightingOff();
-        }
-        actor->GetProperty()->SetAmbient(0.25);
-        actor->GetProperty()->SetDiffuse(0.75);
-        vtkNew<vtkProperty> back;
-        setColour(back, palette::backPaper());
-        back->SetAmbient(0.25);
-        back->SetDiffuse(0.75);
-        actor->SetBackfaceProperty(back);
-        d->renderer->AddActor(actor);
-        d->picker->AddPickList(actor);
-        d->paperActors.push_back(actor);
-        vtkSmartPointer<vtkActor> collisionActor;
-        if (collidingCells->GetNumberOfCells() > 0) {
-            vtkNew<vtkPolyData> faces;
-            faces->SetPoints(points);
-            faces->SetPolys(collidingCells);
-            vtkNew<vtkPolyDataMapper> facesMapper;
-            facesMapper->SetInputData(faces);
-            collisionActor = vtkSmartPointer<vtkActor>::New();
-            collisionActor->SetMapper(facesMapper);
-            setColour(collisionActor->GetProperty(), palette::collision());
-            collisionActor->GetProperty()->SetAmbient(0.4);
-            collisionActor->GetProperty()->SetDiffuse(0.6);
-            d->renderer->AddActor(collisionActor);
-            d->picker->AddPickList(collisionActor);
-        }
-        d->collisionActors.push_back(collisionActor);
-
-        // Both sides of each boundary crease carry its gap: B+ of this copy and B− of the next
-        // are the same crease of the sheet, and where they part one may hide under the paper.
-        for (const BoundaryCrease* boundary : {&shape.leftBoundary, &shape.rightBoundary}) {
-            if (!gapColours) {
-                break;
-            }
-            vtkIdType previous = -1;
-            for (std::size_t v = 0; v < boundary->points.size(); ++v) {
-                const vtkIdType id =
-                    gapPoints->InsertNextPoint((transform * boundary->points[v]).eval().data());
-                gapValues->InsertNextValue(gapAt(diagnostics, boundary->arcLength[v]));
-                if (previous >= 0) {
-                    const vtkIdType ids[2] = {previous, id};
-                    gapLines->InsertNextCell(2, ids);
-                }
-                previous = id;
-            }
-        }
-
-        // Creases coloured mountain/valley by their fold; the paper edge thin and dark.
-        for (const SegmentEdge& edge : lines) {
-            const Eigen::Vector3d a = transform * shape.vertices3d[edge.a];
-            const Eigen::Vector3d b = transform * shape.vertices3d[edge.b];
-            if (edge.kind == EdgeKind::PaperEdge) {
-                outline.add(a, b, Colour{40, 40, 40});
-            } else {
-                creases.add(a, b, creaseColour(edge.foldAngle));
-            }
-        }
-        // The highlighted segment's rulings; crossing rulings on every copy, as a warning.
-        for (Side side : {Side::Left, Side::Right}) {
-            for (int i = 0; i < n; ++i) {
-                const Ruling& ruling = shape.rulings(side)[i];
+    // The rulings (of the highlighted segment, or of all); crossing rulings on every copy, as a
+    // warning.
+    const int n = shape.creaseSampleCount;
+    for (Side side : {Side::Left, Side::Right}) {
+        for (int i = 0; i < n; ++i) {
+            const Ruling& ruling = shape.rulings(side)[i];
+            if (ruling.length > 0.0) {
                 const bool crossing = crossingRulings.count({side, i}) > 0;
-                if (ruling.length > 0.0 && (!plain || display.rulingsOnAll || crossing)) {
-                    (crossing ? warnings : rulings)
-                        .add(transform * shape.vertices3d[i],
-                             transform * shape.vertices3d[ruling.endVertex],
-                             crossing ? palette::crossing() : Colour{70, 70, 70});
-                }
+                (crossing ? warnings : rulings)
+                    .add(shape.vertices3d[i], shape.vertices3d[ruling.endVertex],
+                         crossing ? palette::crossing() : Colour{70, 70, 70});
             }
         }
     }
-    for (auto actor :
-         {creases.actor(3.0), rulings.actor(1.0), outline.actor(1.5), warnings.actor(2.5)}) {
-        d->renderer->AddActor(actor);
-        d->lineActors.push_back(actor);
+    vtkNew<vtkPoints> gapPoints;
+    vtkNew<vtkCellArray> gapLines;
+    vtkNew<vtkDoubleArray> gapValues;
+    for (const BoundaryCrease* boundary : {&shape.leftBoundary, &shape.rightBoundary}) {
+        if (!gapColours) {
+            break;
+        }
+        vtkIdType previous = -1;
+        for (std::size_t v = 0; v < boundary->points.size(); ++v) {
+            const vtkIdType id = gapPoints->InsertNextPoint(boundary->points[v].data());
+            gapValues->InsertNextValue(gapAt(diagnostics, boundary->arcLength[v]));
+            if (previous >= 0) {
+                const vtkIdType ids[2] = {previous, id};
+                gapLines->InsertNextCell(2, ids);
+            }
+            previous = id;
+        }
+    }
+    struct LineLayer {
+        vtkSmartPointer<vtkPolyDataMapper> mapper;
+        vtkSmartPointer<vtkProperty> property;
+        bool onPlainCopies = true;
+    };
+    std::vector<LineLayer> layers;
+    for (auto [set, width, onPlain] :
+         {std::tuple{&creases, 3.0, true}, std::tuple{&rulings, 1.0, display.rulingsOnAll},
+          std::tuple{&outline, 1.5, true}, std::tuple{&warnings, 2.5, true}}) {
+        if (!set->empty()) {
+            layers.push_back({set->mapper(), lineProperty(width), onPlain});
+        }
     }
     if (gapColours) {
         vtkNew<vtkPolyData> gapData;
         gapData->SetPoints(gapPoints);
         gapData->SetLines(gapLines);
         gapData->GetPointData()->SetScalars(gapValues);
-        vtkNew<vtkPolyDataMapper> gapMapper;
+        auto gapMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
         gapMapper->SetInputData(gapData);
         gapMapper->SetLookupTable(d->gapTable);
         gapMapper->UseLookupTableScalarRangeOn();
         gapMapper->SetScalarModeToUsePointData();
-        auto gapActor = vtkSmartPointer<vtkActor>::New();
-        gapActor->SetMapper(gapMapper);
-        gapActor->GetProperty()->SetLineWidth(5.0f);
-        gapActor->GetProperty()->LightingOff();
-        d->renderer->AddActor(gapActor);
-        d->lineActors.push_back(gapActor);
+        layers.push_back({gapMapper, lineProperty(5.0), true});
+    }
+
+    for (int k = 0; k < segmentCount; ++k) {
+        const Eigen::Isometry3d transform = segmentCopyTransform(pose, k, segmentCount);
+        d->copyTransforms.push_back(transform);
+        for (const Eigen::Vector3d& v : shape.vertices3d) {
+            d->shownBounds.extend(transform * v);
+        }
+        const bool plain = k != highlighted;
+        if (plain && display.others == Others::Hidden) {
+            d->paperActors.push_back(nullptr);
+            d->collisionActors.push_back(nullptr);
+            continue;
+        }
+        vtkActor* paper = d->nextActor();
+        if (plain) {
+            placeCopy(paper, plainMapper, plainPaper, transform);
+        } else {
+            placeCopy(paper, highlightedMapper, highlightedPaper, transform);
+        }
+        paper->SetBackfaceProperty(backPaper);
+        d->picker->AddPickList(paper);
+        d->paperActors.push_back(paper);
+        vtkActor* collisionActor = nullptr;
+        if (collisionMapper) {
+            collisionActor = d->nextActor();
+            placeCopy(collisionActor, collisionMapper, collisionProperty, transform);
+            d->picker->AddPickList(collisionActor);
+        }
+        d->collisionActors.push_back(collisionActor);
+        for (const LineLayer& layer : layers) {
+            if (!plain || layer.onPlainCopies) {
+                placeCopy(d->nextActor(), layer.mapper, layer.property, transform);
+            }
+        }
+    }
+    for (std::size_t k = d->actorsInUse; k < d->actors.size(); ++k) {
+        d->actors[k]->VisibilityOff();
+        d->actors[k]->SetMapper(nullptr);  // the old geometry's memory goes
+    }
+    if (gapColours && !d->gapLegendShown) {
         d->renderer->AddViewProp(d->gapLegend);
+        d->gapLegendShown = true;
     }
 }
 

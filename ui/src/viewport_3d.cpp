@@ -334,7 +334,7 @@ void Viewport3D::paintGL() {
     state->vtkglDepthFunc(GL_LEQUAL);  // Qt leaves GL_LESS; VTK expects GL_LEQUAL
     d->renderWindow->SetReadyForRendering(true);
     d->painting = true;
-    d->renderer->ResetCameraClippingRange();
+    d->scene->resetClippingRange();
     d->renderWindow->Render();
     d->painting = false;
 

@@ -88,10 +88,15 @@ public:
     Eigen::Vector3d shownVertex(int copy, int vertex) const;
     int shownCopyCount() const;
     const SegmentPose& shownPose() const;
+    // Fits the camera's near and far planes to what is shown (without asking every actor for
+    // its bounds, as vtkRenderer::ResetCameraClippingRange() does).
+    void resetClippingRange();
     // The copy under display position (x, y) (pixels, origin bottom-left), or −1.
     int pickSegment(double x, double y) const;
 
 private:
+    void removeGapLegend();
+
     struct Impl;
     std::unique_ptr<Impl> d;
 };
