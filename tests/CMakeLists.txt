@@ -142,9 +142,11 @@ if(ROTAFOLD_BUILD_GUI)
                        PASS_REGULAR_EXPRESSION "needs a display.*xvfb-run")
 
   add_executable(rotafold_ui_tests ui/ui_test_main.cpp ui/viewport_test.cpp ui/workbench_test.cpp
-                                   ui/rulings_mode_test.cpp)
+                                   ui/rulings_mode_test.cpp ui/wrapped_text_test.cpp)
   target_link_libraries(rotafold_ui_tests PRIVATE rotafold_test_support rotafold::ui Qt6::Test
                         GTest::gtest rotafold_warnings)
+  # The widgets private to the UI library (ui/src) are tested directly.
+  target_include_directories(rotafold_ui_tests PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
   # PRE_TEST: discovery at build time would start a QApplication where there is no display.
   gtest_discover_tests(rotafold_ui_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS ui ${ROTAFOLD_DISPLAY_TEST_PROPERTIES})

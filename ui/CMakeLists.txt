@@ -30,6 +30,8 @@ add_library(rotafold_ui STATIC
     src/parameter_graphs.cpp
     src/timeline.cpp
     src/viewport_3d.cpp
+    src/wrapped_text.cpp
+    src/wrapped_text.h
     ${PROJECT_SOURCE_DIR}/resources/rotafold.qrc
 )
 add_library(rotafold::ui ALIAS rotafold_ui)

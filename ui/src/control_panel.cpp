@@ -22,6 +22,7 @@
 
 #include "rotafold/error.h"
 #include "rotafold/model/document.h"
+#include "wrapped_text.h"
 
 namespace rotafold::ui {
 
@@ -274,10 +275,9 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
     // Metrics.
     auto* metricsBox = new QGroupBox(tr("Metrics of this frame"));
     auto* metricsLayout = new QVBoxLayout(metricsBox);
-    m_metrics = new QLabel;
+    // Rewritten at every edit of a drag: a WrappedText, which does not relayout the panel.
+    m_metrics = new WrappedText;
     m_metrics->setObjectName("FrameMetrics");
-    m_metrics->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    m_metrics->setWordWrap(true);  // long lines would widen the whole panel
     metricsLayout->addWidget(m_metrics);
     layout->addWidget(metricsBox);
     layout->addStretch(1);

@@ -22,6 +22,8 @@ class Document;
 
 namespace rotafold::ui {
 
+class WrappedText;
+
 class ControlPanel : public QWidget {
     Q_OBJECT
 
@@ -39,7 +41,7 @@ public:
     QComboBox* interpolation() const { return m_interpolation; }
     QSpinBox* editSamples() const { return m_samples; }
     QDoubleSpinBox* paperThickness() const { return m_paperThickness; }
-    QLabel* metrics() const { return m_metrics; }
+    const WrappedText* metrics() const { return m_metrics; }
     void setConfirmNewKeyFrame(std::function<bool(int frame)> confirm) {
         m_confirm = std::move(confirm);
     }
@@ -69,7 +71,7 @@ private:
     QSpinBox* m_frameCount;
     QSpinBox* m_samples;
     QDoubleSpinBox* m_paperThickness;
-    QLabel* m_metrics;
+    WrappedText* m_metrics;
     bool m_refreshing = false;
     std::function<bool(int)> m_confirm;
 };
