@@ -262,7 +262,12 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
     context->pose.gapSamples = options.sampling.gapSamples;
     if (!m_context || !m_context->sameInputs(*context)) {
         // Built before anything is dropped: an unusable pattern keeps the previous results.
-        context->builder = std::make_unique<SegmentBuilder>(makeBuilder(project, options.sampling));
+        const bool reusable = options.builder &&
+                              options.builder->pattern().spec() == project.pattern &&
+                              options.builder->sampling() == options.sampling;
+        context->builder =
+            reusable ? std::make_unique<SegmentBuilder>(*options.builder)
+                     : std::make_unique<SegmentBuilder>(makeBuilder(project, options.sampling));
         clear();
         m_context = std::move(context);
     }

@@ -212,6 +212,7 @@ void Document::evaluateCurrent() {
     MotionEvaluationOptions options = editOptions();
     options.onlyFrames = {m_currentFrame};
     options.threads = 1;
+    options.builder = &editBuilder();
     m_currentEvaluator.evaluate(m_project, options);
     m_current = std::make_unique<FrameResult>(m_currentEvaluator.frames()[m_currentFrame]);
 }
@@ -276,7 +277,14 @@ void Document::changed(Change change, int keyIndex) {
     m_scheduler.changed();  // a new revision first: the old results no longer count
     m_current.reset();
     if (change == Change::Pattern) {
-        m_builder.reset();  // rebuilt when next needed: undoing a burst of edits builds once
+        // The builder the edit was checked with, when it is the new pattern's; otherwise rebuilt
+        // when next needed (undoing a burst of edits builds once).
+        m_builder.reset();
+        if (m_checkedBuilder && m_checkedBuilder->pattern().spec() == m_project.pattern &&
+            m_checkedBuilder->sampling() == m_project.editSampling) {
+            m_builder = std::move(m_checkedBuilder);
+        }
+        m_checkedBuilder.reset();
     }
     if (m_currentFrame >= frameCount()) {
         m_currentFrame = frameCount() - 1;
@@ -326,7 +334,7 @@ void Document::pushPatternEdit(std::unique_ptr<Command> command) {
         return;
     }
     slot = command->newValue();
-    checkedBuilder(candidate);
+    m_checkedBuilder = checkedBuilder(candidate);
     const std::vector<std::pair<int, KeyFrame>> designs = refittedDesigns(candidate);
     if (designs.empty()) {
         push(std::move(command));

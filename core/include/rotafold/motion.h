@@ -88,6 +88,10 @@ struct MotionEvaluationOptions {
     int threads = 0;  // 0: one per core
     // Evaluate only these frames (the others keep their previous results); all when empty.
     std::vector<int> onlyFrames;
+    // A builder the caller has already made for this project's pattern at `sampling`: copied
+    // instead of building the pattern's flat crease again (a fifth of a one-frame evaluation at
+    // n = 161). Ignored when it was built for another pattern or sampling.
+    const SegmentBuilder* builder = nullptr;
 
     void validate() const;  // throws InvalidInputError naming the bad option
 };

@@ -244,6 +244,8 @@ private:
     // Open while a gesture that made a key frame lasts: its commands form one undo step.
     std::unique_ptr<UndoMacro> m_gestureMacro;
     mutable std::unique_ptr<SegmentBuilder> m_builder;  // built on demand after a pattern edit
+    // The builder a pattern edit was checked with, taken as m_builder when the edit lands.
+    std::unique_ptr<SegmentBuilder> m_checkedBuilder;
     MotionEvaluator m_currentEvaluator;                 // the current frame, on the GUI thread
     std::unique_ptr<FrameResult> m_current;
 
