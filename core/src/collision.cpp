@@ -560,6 +560,23 @@ const BoxTree& treeFor(const SegmentShape& shape, const Triangulation& triangula
     return *cached.tree;
 }
 
+// The working memory of a check, per thread and reused by the next check: at n = 161 the boxes
+// alone are a few hundred kB, which the allocator returned to the system after each check and
+// mapped afresh for the next (the page faults were half of a check's time).
+struct CheckScratch {
+    std::vector<Eigen::Vector3d> world;
+    std::vector<Box> boxes;
+    BoxTree::Boxes fixedBoxes;
+    std::vector<PreparedTriangle> fixedTriangles;
+};
+struct CopyScratch {
+    std::vector<Eigen::Vector3d> moved;
+    std::vector<Box> movedBoxes, wider;
+    BoxTree::Boxes movedFitted;
+    std::vector<PreparedTriangle> movedTriangles;
+    std::vector<char> movedPrepared;
+};
+
 // findCollisions(); with `stopAtFirst` it stops at the first colliding pair (collides()).
 CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& pose,
                                  int segmentCount, const CollisionOptions& options, int threads,
@@ -575,7 +592,9 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
     if (triangleCount == 0) {
         return report;
     }
-    std::vector<Eigen::Vector3d> world(shape.vertices3d.size());
+    thread_local CheckScratch scratch;
+    std::vector<Eigen::Vector3d>& world = scratch.world;
+    world.resize(shape.vertices3d.size());
     for (std::size_t k = 0; k < world.size(); ++k) {
         world[k] = pose.apply(shape.vertices3d[k]);
     }
@@ -587,12 +606,13 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
         extent = std::max(extent, point.cwiseAbs().maxCoeff());
     }
     const double diagonalPadding = 1e-6 * extent;
-    std::vector<Box> boxes;
+    std::vector<Box>& boxes = scratch.boxes;
     triangleBoxes(world, triangles, 0.0, diagonalPadding, boxes);
     const BoxTree& tree = treeFor(shape, triangulation);
-    BoxTree::Boxes fixedBoxes;
+    BoxTree::Boxes& fixedBoxes = scratch.fixedBoxes;
     tree.fit(boxes, fixedBoxes);
-    std::vector<PreparedTriangle> fixedTriangles(triangleCount);
+    std::vector<PreparedTriangle>& fixedTriangles = scratch.fixedTriangles;
+    fixedTriangles.resize(triangleCount);
     for (int t = 0; t < triangleCount; ++t) {
         prepare(world[triangles[t][0]], world[triangles[t][1]], world[triangles[t][2]],
                 fixedTriangles[t]);
@@ -618,7 +638,8 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
         const bool halfTurn = copy > 0 && 2 * copy == segmentCount;
         // The copy's vertices, the triangles' boxes widened by the contact tolerance (as the
         // triangle test is), refitted into the tree. Copy 0 is the segment itself.
-        std::vector<Eigen::Vector3d> moved;
+        thread_local CopyScratch copyScratch;
+        std::vector<Eigen::Vector3d>& moved = copyScratch.moved;
         if (copy > 0) {
             moved.resize(world.size());
             for (std::size_t k = 0; k < world.size(); ++k) {
@@ -626,23 +647,23 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
             }
         }
         const std::vector<Eigen::Vector3d>& movedWorld = copy > 0 ? moved : world;
-        std::vector<Box> movedBoxes;
+        std::vector<Box>& movedBoxes = copyScratch.movedBoxes;
         triangleBoxes(movedWorld, triangles, options.contactTolerance, diagonalPadding, movedBoxes);
-        BoxTree::Boxes movedFitted;
+        BoxTree::Boxes& movedFitted = copyScratch.movedFitted;
         if (copy > 0) {
             tree.fit(movedBoxes, movedFitted);
         } else {
             // Within the segment the traversal meets a pair in either order, the test takes it
             // as (fixed lower, moved higher): the traversal's boxes a little wider, so that it
             // misses no pair that the test's rounded boxes would let through.
-            std::vector<Box> wider;
+            std::vector<Box>& wider = copyScratch.wider;
             triangleBoxes(world, triangles, options.contactTolerance + 1e-9 * extent,
                           diagonalPadding, wider);
             tree.fit(wider, movedFitted);
         }
         // Prepared only for a triangle that meets some box; copy 0's are the fixed ones.
-        std::vector<PreparedTriangle> movedTriangles;
-        std::vector<char> movedPrepared;
+        std::vector<PreparedTriangle>& movedTriangles = copyScratch.movedTriangles;
+        std::vector<char>& movedPrepared = copyScratch.movedPrepared;
         if (copy > 0) {
             movedTriangles.resize(triangleCount);
             movedPrepared.assign(triangleCount, 0);
