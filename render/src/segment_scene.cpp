@@ -186,13 +186,9 @@ struct SegmentScene::Impl {
         return actors[actorsInUse++];
     }
     vtkNew<vtkScalarBarActor> gapLegend;
-    vtkNew<vtkLookupTable> gapTable;        // the gap colours of the boundary creases
-    vtkNew<vtkLookupTable> gapLegendTable;  // the same for the legend, which rebuilds whenever
-                                            // its table is modified, as mapping colours does
+    vtkNew<vtkLookupTable> gapTable;
     double gapMaximum = 0.0;
-    // The legend's labels are typeset (FreeType) whenever its table changes: a drag that
-    // moves the gap within the same rounded range keeps them.
-    double gapTableMaximum = -1.0;
+    double gapTableMaximum = -1.0;  // the range gapTable was last built for
     bool gapLegendShown = false;
     SegmentPose shownPose;
     std::vector<Eigen::Vector3d> shownVertices;     // the segment's, in its own frame
@@ -223,8 +219,7 @@ SegmentScene::SegmentScene(vtkRenderer* renderer) : d(std::make_unique<Impl>()) 
         const Colour c = palette::gap(k / 63.0);
         d->gapTable->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
     }
-    d->gapLegendTable->DeepCopy(d->gapTable);
-    d->gapLegend->SetLookupTable(d->gapLegendTable);
+    d->gapLegend->SetLookupTable(d->gapTable);
     d->gapLegend->SetTitle("gap [mm]");
     d->gapLegend->SetNumberOfLabels(5);
     d->gapLegend->SetLabelFormat("%.3g");
@@ -349,11 +344,9 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
         const double largest =
             *std::max_element(diagnostics.gapDistance.begin(), diagnostics.gapDistance.end());
         d->gapMaximum = niceCeiling(largest);
-        d->gapTable->SetTableRange(0.0, d->gapMaximum);
-        d->gapTable->Build();
         if (d->gapMaximum != d->gapTableMaximum) {
-            d->gapLegendTable->SetTableRange(0.0, d->gapMaximum);
-            d->gapLegendTable->Build();
+            d->gapTable->SetTableRange(0.0, d->gapMaximum);
+            d->gapTable->Build();
             d->gapTableMaximum = d->gapMaximum;
         }
     } else {
