@@ -170,9 +170,8 @@ struct SegmentScene::Impl {
     vtkRenderer* renderer = nullptr;
     vtkNew<vtkLightKit> lights;  // key, fill and back lights: paper reads well from any side
     vtkNew<vtkCellPicker> picker;
-    // The actors in the renderer, reused by every show(): adding or removing one modifies the
-    // renderer, and the gap legend typesets its labels again (FreeType) whenever the renderer
-    // was modified. Those beyond `actorsInUse` are hidden.
+    // The actors in the renderer, reused by every show() instead of being removed and made
+    // again (a few dozen per frame); those beyond `actorsInUse` are hidden.
     std::vector<vtkSmartPointer<vtkActor>> actors;
     std::size_t actorsInUse = 0;
     std::vector<vtkActor*> paperActors;      // one per segment, may be null
