@@ -11,11 +11,7 @@ add_library(rotafold_render STATIC
     src/animation_export.cpp
     src/offscreen_renderer.cpp
     src/segment_scene.cpp
-    src/vtk_sequential.cpp
-    src/vtk_sequential.h
 )
-# vtkSMPTools.h is not valid C++20 (GCC 12 rejects it): its one user is compiled as C++17.
-set_source_files_properties(src/vtk_sequential.cpp PROPERTIES COMPILE_OPTIONS -std=c++17)
 add_library(rotafold::render ALIAS rotafold_render)
 set_target_properties(rotafold_render PROPERTIES AUTOMOC OFF AUTORCC OFF)
 target_include_directories(rotafold_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -30,7 +30,6 @@
 #include <tuple>
 
 #include "rotafold/segment_edges.h"
-#include "vtk_sequential.h"
 
 namespace rotafold::render {
 
@@ -196,15 +195,10 @@ struct SegmentScene::Impl {
 };
 
 SegmentScene::SegmentScene(vtkRenderer* renderer) : d(std::make_unique<Impl>()) {
-    // VTK's threaded loops over a few thousand points cost more than they save: Debian's TBB
-    // backend asks for the number of processors at every loop (std::thread::hardware_concurrency
-    // opens and reads /sys/devices/system/cpu/online), and every actor's bounds are such a loop,
-    // computed several times per drawn frame.
-    static const bool sequential = useSequentialVtkLoops();
-    (void)sequential;
     d->renderer = renderer;
-    // The frustum culler asks every actor for its bounds at every render (the same loops): the
-    // scene is a few dozen actors, all of them in view.
+    // The frustum culler asks every actor for its bounds at every render: the scene is a few
+    // dozen actors, all of them in view, and Debian's VTK computes each actor's bounds with a
+    // threaded loop whose set-up reads /sys/devices/system/cpu/online (a system call) every time.
     renderer->GetCullers()->RemoveAllItems();
     renderer->GradientBackgroundOn();
     renderer->SetBackground(0.20, 0.22, 0.26);
