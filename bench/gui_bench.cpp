@@ -44,8 +44,6 @@
 #include "rotafold/ui/parameter_graphs.h"
 #include "rotafold/ui/viewport_3d.h"
 
-
-
 namespace {
 
 using rotafold::model::Document;

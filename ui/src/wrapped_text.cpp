@@ -44,8 +44,8 @@ int WrappedText::heightForWidth(int width) const {
     if (m_text.isEmpty()) {
         return 0;
     }
-    const QRect bounds =
-        fontMetrics().boundingRect(QRect(0, 0, std::max(width, 1), INT_MAX / 2), kTextFlags, m_text);
+    const QRect bounds = fontMetrics().boundingRect(QRect(0, 0, std::max(width, 1), INT_MAX / 2),
+                                                    kTextFlags, m_text);
     return bounds.height();
 }
 

@@ -246,7 +246,7 @@ private:
     mutable std::unique_ptr<SegmentBuilder> m_builder;  // built on demand after a pattern edit
     // The builder a pattern edit was checked with, taken as m_builder when the edit lands.
     std::unique_ptr<SegmentBuilder> m_checkedBuilder;
-    MotionEvaluator m_currentEvaluator;                 // the current frame, on the GUI thread
+    MotionEvaluator m_currentEvaluator;  // the current frame, on the GUI thread
     std::unique_ptr<FrameResult> m_current;
 
     // Every frame evaluated in the background; it also counts the project's revisions.
