@@ -100,10 +100,11 @@ double threadCpuNs() {
 // composition of the whole window (with a QOpenGLWidget in it, the widgets' backing store is a
 // texture drawn by OpenGL at every flush). Part of that runs on the GUI thread, as Mesa's library
 // and as the shader code llvmpipe compiles into anonymous executable memory; a GPU takes all of
-// it over. This sampler interrupts the GUI thread every 100 µs of its processor time and records
-// where it was; afterwards each address is attributed, from /proc/self/maps, to Mesa (its
-// libraries, or executable memory no file backs: the compiled shaders) or to the rest (Qt, VTK,
-// Rotafold, the C library — also where Mesa calls memcpy, so the split errs on our side).
+// it over. This sampler asks to interrupt the GUI thread every 100 µs of its processor time (the
+// kernel delivers one per scheduler tick at most, a few hundred samples per drag: the `samples`
+// counter) and records where it was; afterwards each address is attributed, from /proc/self/maps,
+// to Mesa (its libraries, or executable memory no file backs: the compiled shaders) or to the rest
+// (Qt, VTK, Rotafold, the C library — also where Mesa calls memcpy, so the split errs on our side).
 class GuiThreadSampler {
 public:
     GuiThreadSampler() {
@@ -214,6 +215,7 @@ private:
 //   cpu_ms     both: all of the GUI thread's processor time;
 //   event_ms   of which the mouse event itself (up to the repaints);
 //   render_ms  of which the 3D view's paintGL(): VTK and the OpenGL driver;
+//   samples    how many of the sampler's samples the split of gui_ms and mesa_ms rests on;
 // and the drag's undo steps (`commands`, 1). The benchmark's time is the wall time per event,
 // with llvmpipe's own threads and the X server.
 void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPointF from,
@@ -237,11 +239,13 @@ void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPoin
         renderNs += view->renderThreadNanoseconds() - renderBefore;
     }
     const double mesaShare = sampler.mesaShare();
+    const auto samples = static_cast<double>(sampler.samples());
     sendMouse(target, QEvent::MouseButtonRelease, from, Qt::LeftButton, Qt::NoButton, modifiers);
     const double events = std::max<double>(1.0, static_cast<double>(state.iterations()));
     state.counters["gui_ms"] = totalNs * (1.0 - mesaShare) * 1e-6 / events;
     state.counters["mesa_ms"] = totalNs * mesaShare * 1e-6 / events;
     state.counters["cpu_ms"] = totalNs * 1e-6 / events;
+    state.counters["samples"] = samples;
     state.counters["event_ms"] = eventNs * 1e-6 / events;
     state.counters["render_ms"] = renderNs * 1e-6 / events;
     state.counters["commands"] = bench.document.undoStack()->count() - commandsBefore;

@@ -262,9 +262,8 @@ MotionEvaluationReport MotionEvaluator::evaluate(const Project& project,
     context->pose.gapSamples = options.sampling.gapSamples;
     if (!m_context || !m_context->sameInputs(*context)) {
         // Built before anything is dropped: an unusable pattern keeps the previous results.
-        const bool reusable = options.builder &&
-                              options.builder->pattern().spec() == project.pattern &&
-                              options.builder->sampling() == options.sampling;
+        const bool reusable =
+            options.builder && options.builder->builtFor(project.pattern, options.sampling);
         context->builder =
             reusable ? std::make_unique<SegmentBuilder>(*options.builder)
                      : std::make_unique<SegmentBuilder>(makeBuilder(project, options.sampling));

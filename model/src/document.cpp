@@ -280,8 +280,8 @@ void Document::changed(Change change, int keyIndex) {
         // The builder the edit was checked with, when it is the new pattern's; otherwise rebuilt
         // when next needed (undoing a burst of edits builds once).
         m_builder.reset();
-        if (m_checkedBuilder && m_checkedBuilder->pattern().spec() == m_project.pattern &&
-            m_checkedBuilder->sampling() == m_project.editSampling) {
+        if (m_checkedBuilder &&
+            m_checkedBuilder->builtFor(m_project.pattern, m_project.editSampling)) {
             m_builder = std::move(m_checkedBuilder);
         }
         m_checkedBuilder.reset();

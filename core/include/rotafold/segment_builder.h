@@ -64,6 +64,11 @@ public:
     const CreasePattern& pattern() const { return m_pattern; }
     const Sampling& sampling() const { return m_sampling; }
     const FlatCrease& flatCrease() const { return m_flat; }
+    // Whether this is the builder of `spec` at `sampling` (what makeBuilder() would make), so
+    // that a copy of it can stand in for building one.
+    bool builtFor(const CreasePatternSpec& spec, const Sampling& sampling) const {
+        return m_pattern.spec() == spec && m_sampling == sampling;
+    }
 
     // Forward mode. Throws InvalidInputError for invalid fold parameters.
     SegmentShape build(const FoldParameters& fold, const BuildOptions& options = {}) const;
