@@ -531,22 +531,36 @@ void triangleBoxes(const std::vector<Eigen::Vector3d>& points,
     }
 }
 
-// The tree over the triangles of `shape`, kept for the next shape with the same triangles (the
-// frames of a motion, the steps of a drag). It is built on the flat sheet, which folding does
-// not change: a group of triangles close in the sheet stays as small in space (the folding is
-// an isometry), and the tree does not depend on which shape came before. Any tree finds the
-// same pairs; built for each shape it was a seventh of the check.
+// The tree over the triangles of `shape`, kept for the next shapes with the same triangles (the
+// frames of a motion, the steps of a drag). It is built on the flat sheet: a group of triangles
+// close in the sheet stays as small in space (the folding is an isometry). Any tree finds the
+// same pairs, so the tree only decides the speed; the frames of a motion move the sheet's
+// vertices (their rulings turn) by a few millimetres, which leaves the tree as good as new, and
+// the tree is built again only when a vertex has moved by more than a twentieth of the sheet's
+// size (another design with the same faces, or a ruling that now ends on another crease).
+// Built for each shape, the tree was a twenty-fifth of a motion evaluation at n = 161.
 const BoxTree& treeFor(const SegmentShape& shape, const Triangulation& triangulation) {
     // Keyed by the faces of the triangles, not by the triangles: a quad whose shorter diagonal
     // changes between frames has its two triangles in the same place of the sheet.
     struct Cached {
         std::vector<int> faceOfTriangle;
-        std::vector<Eigen::Vector2d> flatVertices;
+        std::vector<Eigen::Vector2d> flatVertices;  // the sheet the tree was built on
         std::optional<BoxTree> tree;
     };
     thread_local Cached cached;
-    if (!cached.tree || cached.faceOfTriangle != triangulation.faceOfTriangle ||
-        cached.flatVertices != shape.vertices2d) {
+    auto movedFar = [&] {
+        if (cached.flatVertices.size() != shape.vertices2d.size()) {
+            return true;
+        }
+        double extent = 0.0, moved = 0.0;
+        for (std::size_t v = 0; v < shape.vertices2d.size(); ++v) {
+            extent = std::max(extent, shape.vertices2d[v].cwiseAbs().maxCoeff());
+            moved = std::max(moved,
+                             (shape.vertices2d[v] - cached.flatVertices[v]).cwiseAbs().maxCoeff());
+        }
+        return moved > 0.05 * extent;
+    };
+    if (!cached.tree || cached.faceOfTriangle != triangulation.faceOfTriangle || movedFar()) {
         std::vector<Eigen::Vector3d> flat(shape.vertices2d.size());
         for (std::size_t v = 0; v < flat.size(); ++v) {
             flat[v] << shape.vertices2d[v], 0.0;
@@ -571,7 +585,7 @@ struct CheckScratch {
 };
 struct CopyScratch {
     std::vector<Eigen::Vector3d> moved;
-    std::vector<Box> movedBoxes, wider;
+    std::vector<Box> movedBoxes;
     BoxTree::Boxes movedFitted;
     std::vector<PreparedTriangle> movedTriangles;
     std::vector<char> movedPrepared;
@@ -606,8 +620,13 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
         extent = std::max(extent, point.cwiseAbs().maxCoeff());
     }
     const double diagonalPadding = 1e-6 * extent;
+    // The boxes' margin along the axes, half on either triangle. A reported pair intersects (the
+    // exact test's tolerance is 1e-12 of the size): its boxes meet within rounding, and the
+    // contact tolerance only sorts the intersecting pairs afterwards. (Widened by the whole
+    // tolerance, 0.1 mm of paper, the boxes met 5 % more pairs for nothing.)
+    const double boxMargin = 0.5 * std::min(options.contactTolerance, 1e-6 * extent);
     std::vector<Box>& boxes = scratch.boxes;
-    triangleBoxes(world, triangles, 0.0, diagonalPadding, boxes);
+    triangleBoxes(world, triangles, boxMargin, diagonalPadding, boxes);
     const BoxTree& tree = treeFor(shape, triangulation);
     BoxTree::Boxes& fixedBoxes = scratch.fixedBoxes;
     tree.fit(boxes, fixedBoxes);
@@ -636,31 +655,21 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
         const Eigen::Matrix3d spin = rotationAboutZ(angle);
         const Eigen::Matrix2d spin2 = spin.topLeftCorner<2, 2>();
         const bool halfTurn = copy > 0 && 2 * copy == segmentCount;
-        // The copy's vertices, the triangles' boxes widened by the contact tolerance (as the
-        // triangle test is), refitted into the tree. Copy 0 is the segment itself.
+        // The copy's vertices and the triangles' boxes, refitted into the tree. Copy 0 is the
+        // segment itself, traversed against itself: the pairs whose boxes meet, each once.
         thread_local CopyScratch copyScratch;
         std::vector<Eigen::Vector3d>& moved = copyScratch.moved;
+        BoxTree::Boxes& movedFitted = copyScratch.movedFitted;
         if (copy > 0) {
             moved.resize(world.size());
             for (std::size_t k = 0; k < world.size(); ++k) {
                 moved[k] = spin * world[k];
             }
+            std::vector<Box>& movedBoxes = copyScratch.movedBoxes;
+            triangleBoxes(moved, triangles, boxMargin, diagonalPadding, movedBoxes);
+            tree.fit(movedBoxes, movedFitted);
         }
         const std::vector<Eigen::Vector3d>& movedWorld = copy > 0 ? moved : world;
-        std::vector<Box>& movedBoxes = copyScratch.movedBoxes;
-        triangleBoxes(movedWorld, triangles, options.contactTolerance, diagonalPadding, movedBoxes);
-        BoxTree::Boxes& movedFitted = copyScratch.movedFitted;
-        if (copy > 0) {
-            tree.fit(movedBoxes, movedFitted);
-        } else {
-            // Within the segment the traversal meets a pair in either order, the test takes it
-            // as (fixed lower, moved higher): the traversal's boxes a little wider, so that it
-            // misses no pair that the test's rounded boxes would let through.
-            std::vector<Box>& wider = copyScratch.wider;
-            triangleBoxes(world, triangles, options.contactTolerance + 1e-9 * extent,
-                          diagonalPadding, wider);
-            tree.fit(wider, movedFitted);
-        }
         // Prepared only for a triangle that meets some box; copy 0's are the fixed ones.
         std::vector<PreparedTriangle>& movedTriangles = copyScratch.movedTriangles;
         std::vector<char>& movedPrepared = copyScratch.movedPrepared;
@@ -670,18 +679,13 @@ CollisionReport detectCollisions(const SegmentShape& shape, const SegmentPose& p
         }
         auto stop = [&] { return stopAtFirst && found.load(std::memory_order_relaxed); };
         tree.forEachOverlap(
-            fixedBoxes, movedFitted, copy == 0,
+            fixedBoxes, copy > 0 ? movedFitted : fixedBoxes, copy == 0,
             [&](int s, int t) {
                 if (stop()) {
                     return;
                 }
-                if (copy == 0) {
-                    if (s > t) {
-                        std::swap(s, t);  // each unordered pair once, as (lower, higher)
-                    }
-                    if (!boxes[s].overlaps(movedBoxes[t])) {
-                        return;
-                    }
+                if (copy == 0 && s > t) {
+                    std::swap(s, t);  // each unordered pair once, as (lower, higher)
                 }
                 // At the half turn (s, t) and (t, s) are rotations of each other.
                 if (halfTurn && s > t) {
