@@ -111,7 +111,8 @@ TEST(FlatTouch, SharedEdgeVertexAndGap) {
 
 // All face pairs of all N copies, tested directly: what the symmetry reduction must reproduce.
 std::set<std::tuple<int, int, int, int>> bruteForcePairs(const SegmentShape& shape,
-                                                         const SegmentPose& pose, int n) {
+                                                         const SegmentPose& pose, int n,
+                                                         double contactTolerance = 1e-6) {
     const Triangulation triangulation = triangulate(shape);
     std::set<std::tuple<int, int, int, int>> pairs;  // (copy i, face, copy j, face), i<j or i==j
     const auto& tris = triangulation.triangles;
@@ -136,7 +137,8 @@ std::set<std::tuple<int, int, int, int>> bruteForcePairs(const SegmentShape& sha
                     double depth = 0;
                     bool coplanar = false;
                     if (trianglesIntersect(a, b, &depth, nullptr, &coplanar) &&
-                        (coplanar || depth >= 1e-6) && !flatTrianglesTouch(fa, fb, 1e-6)) {
+                        (coplanar || depth >= contactTolerance) &&
+                        !flatTrianglesTouch(fa, fb, 1e-6)) {
                         int fs = triangulation.faceOfTriangle[s],
                             ft = triangulation.faceOfTriangle[t];
                         if (i == j && fs > ft) {
@@ -297,7 +299,8 @@ TEST(Collisions, ConstructedOverlapIsFoundAndMatchesBruteForce) {
 // The broad phase (bounding volumes along the axes and the diagonals over a tree of the flat
 // sheet) drops no pair the exact test reports: over seeded designs nobody tuned it on, folded
 // to their final state and beyond, at their own pose and at the identity (the segments
-// overlapping), the report equals a test of every pair of triangles of all copies.
+// overlapping), the report equals a test of every pair of triangles of all copies; at the
+// default contact tolerance and at a paper's thickness (the boxes are not widened by it).
 TEST(Collisions, BroadPhaseMissesNoPairOverADesignCorpus) {
     DesignCorpusOptions corpusOptions;
     corpusOptions.seed = 23;
@@ -323,11 +326,15 @@ TEST(Collisions, BroadPhaseMissesNoPairOverADesignCorpus) {
             PoseOptimizer optimizer;
             const SegmentPose optimised = optimizer.optimize(shape, builder.pattern(), {}).pose;
             for (const SegmentPose& pose : {SegmentPose{}, optimised}) {
-                const CollisionReport report = findCollisions(shape, pose, n);
-                const auto brute = bruteForcePairs(shape, pose, n);
-                EXPECT_EQ(report.modelPairCount, static_cast<int>(brute.size()))
-                    << design.name << ", fold × " << scale;
-                (report.empty() ? free : colliding) += 1;
+                for (const double contact : {1e-6, 0.1}) {
+                    CollisionOptions options;
+                    options.contactTolerance = contact;
+                    const CollisionReport report = findCollisions(shape, pose, n, options);
+                    const auto brute = bruteForcePairs(shape, pose, n, contact);
+                    EXPECT_EQ(report.modelPairCount, static_cast<int>(brute.size()))
+                        << design.name << ", fold × " << scale << ", contact " << contact;
+                    (report.empty() ? free : colliding) += 1;
+                }
             }
         }
     }
