@@ -12,6 +12,7 @@
 #include <vtkMapper.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
+#include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -22,6 +23,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
+#include <vtkViewport.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +34,56 @@
 #include "rotafold/segment_edges.h"
 
 namespace rotafold::render {
+
+namespace {
+
+// The gap legend. VTK's scalar bar lays itself out again (FreeType measuring every label,
+// ~0.9 ms) whenever its lookup table's modification time is newer than its layout, and that time
+// moves at every render (the gap mapper that shares the table, and the bar's own rendering,
+// touch it). The layout depends on the viewport's size, the bar's own settings and text
+// properties, and the table's range, which SegmentScene reports by tableChanged().
+class GapLegendActor : public vtkScalarBarActor {
+public:
+    static GapLegendActor* New();
+    vtkTypeMacro(GapLegendActor, vtkScalarBarActor)
+
+        void tableChanged() {
+        m_tableChanged = true;
+    }
+
+protected:
+    int RebuildLayoutIfNeeded(vtkViewport* viewport) override {
+        const int* size = viewport->GetSize();
+        const vtkMTimeType built = BuildTime.GetMTime();
+        const bool stale = built == 0 || size[0] != m_laidOutSize[0] ||
+                           size[1] != m_laidOutSize[1] || GetMTime() > built || m_tableChanged ||
+                           !LookupTable || !TitleTextProperty ||
+                           TitleTextProperty->GetMTime() > built || !LabelTextProperty ||
+                           LabelTextProperty->GetMTime() > built || !AnnotationTextProperty ||
+                           AnnotationTextProperty->GetMTime() > built;
+        if (!stale) {
+            return 1;
+        }
+        m_laidOutSize[0] = size[0];
+        m_laidOutSize[1] = size[1];
+        m_tableChanged = false;
+        // VTK's own checks first (they warn of a missing table or text property).
+        if (vtkScalarBarActor::RebuildLayoutIfNeeded(viewport) == 0) {
+            return 0;
+        }
+        if (BuildTime.GetMTime() <= built) {
+            RebuildLayout(viewport);
+        }
+        return 1;
+    }
+
+private:
+    int m_laidOutSize[2] = {0, 0};
+    bool m_tableChanged = true;
+};
+vtkStandardNewMacro(GapLegendActor)
+
+}  // namespace
 
 namespace palette {
 Colour frontPaper() {
@@ -183,7 +235,7 @@ struct SegmentScene::Impl {
         }
         return actors[actorsInUse++];
     }
-    vtkNew<vtkScalarBarActor> gapLegend;
+    vtkNew<GapLegendActor> gapLegend;
     vtkNew<vtkLookupTable> gapTable;
     double gapMaximum = 0.0;
     double gapTableMaximum = -1.0;  // the range gapTable was last built for
@@ -340,6 +392,7 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
         if (d->gapMaximum != d->gapTableMaximum) {
             d->gapTable->SetTableRange(0.0, d->gapMaximum);
             d->gapTable->Build();
+            d->gapLegend->tableChanged();
             d->gapTableMaximum = d->gapMaximum;
         }
     } else {
