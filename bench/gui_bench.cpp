@@ -233,6 +233,9 @@ void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPoin
         const double renderBefore = view->renderThreadNanoseconds();
         sendMouse(target, QEvent::MouseMove, to, Qt::NoButton, Qt::LeftButton, modifiers);
         eventNs += threadCpuNs() - started;
+        // The frame of this event from the worker, and the views' refresh it triggers (in the
+        // app the event loop delivers it): every event's frame is shown, none is skipped.
+        bench.document.waitForCurrentFrame();
         bench.repaintAndFinish();
         QCoreApplication::processEvents();
         totalNs += threadCpuNs() - started;

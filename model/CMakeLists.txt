@@ -4,6 +4,8 @@ add_library(rotafold_model STATIC
     include/rotafold/model/document.h
     src/document.cpp
     src/document_rulings.cpp
+    include/rotafold/model/frame_worker.h
+    src/frame_worker.cpp
     include/rotafold/model/motion_scheduler.h
     src/motion_scheduler.cpp
     include/rotafold/model/recovery_store.h

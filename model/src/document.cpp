@@ -51,9 +51,12 @@ Document::Document(QObject* parent)
     connect(&m_undoStack, &QUndoStack::cleanChanged, this,
             [this](bool clean) { emit modifiedChanged(!clean); });
     connect(&m_autosaveTimer, &QTimer::timeout, this, &Document::autosaveNow);
+    m_frameWorker = std::make_unique<FrameWorker>(
+        [this](FrameWorker::Outcome outcome) { frameEvaluated(std::move(outcome)); });
 }
 
 Document::~Document() {
+    m_frameWorker.reset();  // before the members its deliveries use
     m_scheduler.cancel();
     // A clean exit leaves no recovery file behind (unsaved changes were the user's choice).
     removeRecoveryFile();
@@ -95,6 +98,7 @@ void Document::setProject(Project project, const QString& filePath) {
     // The final state first: it is what the user recognises.
     m_currentFrame = m_project.keyFrames.back().frame;
     m_current.reset();
+    m_latest.reset();
     m_currentEvaluator.clear();
     m_scheduler.replaced();
     m_autosavedRevision = m_scheduler.revision();
@@ -178,6 +182,7 @@ void Document::setCurrentFrame(int frame) {
     }
     m_currentFrame = frame;
     m_current.reset();
+    m_latest.reset();  // another frame's: never shown for this one
     emit currentFrameChanged(frame);
 }
 
@@ -195,18 +200,93 @@ MotionEvaluationOptions Document::editOptions() const {
 
 const FrameResult& Document::currentFrameResult() const {
     ROTAFOLD_ASSERT(!m_project.keyFrames.empty(), "no project is open");
+    auto& self = const_cast<Document&>(*this);
+    if (!m_current && m_frameWorker->busyWith(m_scheduler.revision(), m_currentFrame)) {
+        // The worker has this frame: wait for it rather than evaluate it twice.
+        self.m_waitingForWorker = true;
+        m_frameWorker->waitUntilIdle();
+        self.m_waitingForWorker = false;
+    }
     if (!m_current) {
         // Evaluated when asked for: a burst of edits (a drag, a script) costs one evaluation.
-        auto& self = const_cast<Document&>(*this);
         self.evaluateCurrent();
     }
     return *m_current;
 }
 
+const FrameResult& Document::shownFrameResult() const {
+    if (m_current || !inGesture() || !m_latest) {
+        return currentFrameResult();
+    }
+    requestCurrentFrame();
+    m_viewsBehind = true;
+    return *m_latest;
+}
+
+bool Document::shownFrameResultCurrent() const {
+    return m_current || !inGesture() || !m_latest;
+}
+
+void Document::requestCurrentFrame() const {
+    const quint64 revision = m_scheduler.revision();
+    if (m_frameWorker->busyWith(revision, m_currentFrame)) {
+        return;
+    }
+    FrameWorker::Request request;
+    request.project = m_project;
+    request.options = editOptions();
+    request.builder = std::make_unique<SegmentBuilder>(editBuilder());
+    request.frame = m_currentFrame;
+    request.revision = revision;
+    m_frameWorker->request(std::move(request));
+}
+
+void Document::frameEvaluated(FrameWorker::Outcome outcome) {
+    if (outcome.revision != m_scheduler.revision() || outcome.frame != m_currentFrame ||
+        m_project.keyFrames.empty()) {
+        return;  // an edit or another frame came after it
+    }
+    if (outcome.result) {
+        m_current = std::move(outcome.result);
+        m_latest = m_current;
+    } else {
+        // The views ask again, and the frame is evaluated here: its error reaches them as it
+        // would have without the worker.
+        m_latest.reset();
+    }
+    if (!m_viewsBehind) {
+        return;
+    }
+    if (m_waitingForWorker) {
+        // Delivered inside a view's currentFrameResult(): the others refresh after it.
+        QMetaObject::invokeMethod(
+            this, [this] { emitCurrentFrameEvaluated(); }, Qt::QueuedConnection);
+    } else {
+        emitCurrentFrameEvaluated();
+    }
+}
+
+void Document::emitCurrentFrameEvaluated() {
+    if (!m_viewsBehind || m_project.keyFrames.empty()) {
+        return;
+    }
+    m_viewsBehind = false;
+    emit currentFrameEvaluated();
+}
+
+void Document::waitForCurrentFrame() {
+    m_frameWorker->waitUntilIdle();
+    if (m_viewsBehind && !shownFrameResultCurrent()) {
+        currentFrameResult();  // the worker's result was superseded or failed: here, then
+    }
+    emitCurrentFrameEvaluated();
+}
+
 void Document::evaluateCurrent() {
     // The background results serve when they are current; otherwise this frame alone.
     if (motionEvaluationCurrent() && m_currentFrame < static_cast<int>(motionFrames().size())) {
-        m_current = std::make_unique<FrameResult>(motionFrames()[m_currentFrame]);
+        m_current = std::make_shared<const FrameResult>(motionFrames()[m_currentFrame]);
+        m_latest = m_current;
         return;
     }
     MotionEvaluationOptions options = editOptions();
@@ -214,7 +294,8 @@ void Document::evaluateCurrent() {
     options.threads = 1;
     options.builder = &editBuilder();
     m_currentEvaluator.evaluate(m_project, options);
-    m_current = std::make_unique<FrameResult>(m_currentEvaluator.frames()[m_currentFrame]);
+    m_current = std::make_shared<const FrameResult>(m_currentEvaluator.frames()[m_currentFrame]);
+    m_latest = m_current;
 }
 
 const SegmentBuilder& Document::editBuilder() const {
@@ -250,6 +331,10 @@ void Document::endGesture() {
     m_gesture = 0;
     m_gestureMacro.reset();  // the key frame the gesture made and its edits: one undo step
     m_scheduler.setHeld(false);
+    if (m_viewsBehind && !m_project.keyFrames.empty()) {
+        currentFrameResult();  // the drag's last frame, up to date, before the views are told
+        emitCurrentFrameEvaluated();
+    }
 }
 
 int Document::editableKeyFrame() {
@@ -288,7 +373,12 @@ void Document::changed(Change change, int keyIndex) {
     }
     if (m_currentFrame >= frameCount()) {
         m_currentFrame = frameCount() - 1;
+        m_latest.reset();
         emit currentFrameChanged(m_currentFrame);
+    }
+    if (inGesture() && m_latest) {
+        // A drag's frame: on the worker from now, while the GUI thread handles the signals.
+        requestCurrentFrame();
     }
     switch (change) {
         case Change::Pattern:

@@ -37,36 +37,30 @@ namespace rotafold::render {
 
 namespace {
 
-// The gap legend. VTK's scalar bar lays itself out again (FreeType measuring every label,
-// ~0.9 ms) whenever its lookup table's modification time is newer than its layout, and that time
-// moves at every render (the gap mapper that shares the table, and the bar's own rendering,
-// touch it). The layout depends on the viewport's size, the bar's own settings and text
-// properties, and the table's range, which SegmentScene reports by tableChanged().
+// A gap legend for one range. VTK's scalar bar lays itself out again (FreeType measuring every
+// label, ~0.9 ms) whenever its lookup table's modification time is newer than its layout, and
+// that time moves at every render (the bar's own rendering touches it). The layout depends on
+// the viewport's size, the bar's own settings and text properties, and the table's range, which
+// is this legend's for good (SegmentScene keeps one legend per recent range).
 class GapLegendActor : public vtkScalarBarActor {
 public:
     static GapLegendActor* New();
     vtkTypeMacro(GapLegendActor, vtkScalarBarActor)
-
-        void tableChanged() {
-        m_tableChanged = true;
-    }
 
 protected:
     int RebuildLayoutIfNeeded(vtkViewport* viewport) override {
         const int* size = viewport->GetSize();
         const vtkMTimeType built = BuildTime.GetMTime();
         const bool stale = built == 0 || size[0] != m_laidOutSize[0] ||
-                           size[1] != m_laidOutSize[1] || GetMTime() > built || m_tableChanged ||
-                           !LookupTable || !TitleTextProperty ||
-                           TitleTextProperty->GetMTime() > built || !LabelTextProperty ||
-                           LabelTextProperty->GetMTime() > built || !AnnotationTextProperty ||
-                           AnnotationTextProperty->GetMTime() > built;
+                           size[1] != m_laidOutSize[1] || GetMTime() > built || !LookupTable ||
+                           !TitleTextProperty || TitleTextProperty->GetMTime() > built ||
+                           !LabelTextProperty || LabelTextProperty->GetMTime() > built ||
+                           !AnnotationTextProperty || AnnotationTextProperty->GetMTime() > built;
         if (!stale) {
             return 1;
         }
         m_laidOutSize[0] = size[0];
         m_laidOutSize[1] = size[1];
-        m_tableChanged = false;
         // VTK's own checks first (they warn of a missing table or text property).
         if (vtkScalarBarActor::RebuildLayoutIfNeeded(viewport) == 0) {
             return 0;
@@ -79,7 +73,6 @@ protected:
 
 private:
     int m_laidOutSize[2] = {0, 0};
-    bool m_tableChanged = true;
 };
 vtkStandardNewMacro(GapLegendActor)
 
@@ -235,16 +228,58 @@ struct SegmentScene::Impl {
         }
         return actors[actorsInUse++];
     }
-    vtkNew<GapLegendActor> gapLegend;
+    // The legends of the last few ranges, the latest first: a drag that goes back and forth
+    // across a step of the range switches between two laid-out legends.
+    std::vector<std::pair<double, vtkSmartPointer<GapLegendActor>>> gapLegends;
+    GapLegendActor* shownLegend = nullptr;
     vtkNew<vtkLookupTable> gapTable;
     double gapMaximum = 0.0;
     double gapTableMaximum = -1.0;  // the range gapTable was last built for
-    bool gapLegendShown = false;
+    GapLegendActor* legendFor(double maximum);
     SegmentPose shownPose;
     std::vector<Eigen::Vector3d> shownVertices;     // the segment's, in its own frame
     std::vector<Eigen::Isometry3d> copyTransforms;  // where each copy is shown
     Eigen::AlignedBox3d shownBounds;                // of every copy's vertices
 };
+
+GapLegendActor* SegmentScene::Impl::legendFor(double maximum) {
+    for (std::size_t k = 0; k < gapLegends.size(); ++k) {
+        if (gapLegends[k].first == maximum) {
+            const auto at = gapLegends.begin() + static_cast<std::ptrdiff_t>(k);
+            std::rotate(gapLegends.begin(), at, at + 1);
+            return gapLegends.front().second;
+        }
+    }
+    constexpr std::size_t kKept = 4;
+    if (gapLegends.size() == kKept) {
+        if (shownLegend == gapLegends.back().second) {
+            renderer->RemoveViewProp(shownLegend);
+            shownLegend = nullptr;
+        }
+        gapLegends.pop_back();
+    }
+    vtkNew<vtkLookupTable> table;
+    table->DeepCopy(gapTable);
+    table->SetTableRange(0.0, maximum);
+    auto legend = vtkSmartPointer<GapLegendActor>::New();
+    legend->SetLookupTable(table);
+    legend->SetTitle("gap [mm]");
+    legend->SetNumberOfLabels(5);
+    legend->SetLabelFormat("%.3g");
+    legend->SetPosition(0.88, 0.08);
+    legend->SetWidth(0.1);
+    legend->SetHeight(0.45);
+    legend->UnconstrainedFontSizeOn();
+    legend->GetTitleTextProperty()->SetFontSize(14);
+    legend->GetLabelTextProperty()->SetFontSize(12);
+    for (vtkTextProperty* text : {legend->GetTitleTextProperty(), legend->GetLabelTextProperty()}) {
+        text->SetColor(0.95, 0.95, 0.95);
+        text->ShadowOff();
+        text->ItalicOff();
+    }
+    gapLegends.insert(gapLegends.begin(), {maximum, legend});
+    return legend;
+}
 
 SegmentScene::SegmentScene(vtkRenderer* renderer) : d(std::make_unique<Impl>()) {
     d->renderer = renderer;
@@ -263,22 +298,6 @@ SegmentScene::SegmentScene(vtkRenderer* renderer) : d(std::make_unique<Impl>()) 
     for (int k = 0; k < 64; ++k) {
         const Colour c = palette::gap(k / 63.0);
         d->gapTable->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
-    }
-    d->gapLegend->SetLookupTable(d->gapTable);
-    d->gapLegend->SetTitle("gap [mm]");
-    d->gapLegend->SetNumberOfLabels(5);
-    d->gapLegend->SetLabelFormat("%.3g");
-    d->gapLegend->SetPosition(0.88, 0.08);
-    d->gapLegend->SetWidth(0.1);
-    d->gapLegend->SetHeight(0.45);
-    d->gapLegend->UnconstrainedFontSizeOn();
-    d->gapLegend->GetTitleTextProperty()->SetFontSize(14);
-    d->gapLegend->GetLabelTextProperty()->SetFontSize(12);
-    for (vtkTextProperty* text :
-         {d->gapLegend->GetTitleTextProperty(), d->gapLegend->GetLabelTextProperty()}) {
-        text->SetColor(0.95, 0.95, 0.95);
-        text->ShadowOff();
-        text->ItalicOff();
     }
     d->picker->SetTolerance(0.0);
     d->picker->PickFromListOn();
@@ -302,9 +321,9 @@ void SegmentScene::clear() {
 }
 
 void SegmentScene::removeGapLegend() {
-    if (d->gapLegendShown) {
-        d->renderer->RemoveViewProp(d->gapLegend);
-        d->gapLegendShown = false;
+    if (d->shownLegend) {
+        d->renderer->RemoveViewProp(d->shownLegend);
+        d->shownLegend = nullptr;
     }
     d->gapMaximum = 0.0;
 }
@@ -392,7 +411,6 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
         if (d->gapMaximum != d->gapTableMaximum) {
             d->gapTable->SetTableRange(0.0, d->gapMaximum);
             d->gapTable->Build();
-            d->gapLegend->tableChanged();
             d->gapTableMaximum = d->gapMaximum;
         }
     } else {
@@ -563,9 +581,15 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
         d->actors[k]->VisibilityOff();
         d->actors[k]->SetMapper(nullptr);  // the old geometry's memory goes
     }
-    if (gapColours && !d->gapLegendShown) {
-        d->renderer->AddViewProp(d->gapLegend);
-        d->gapLegendShown = true;
+    if (gapColours) {
+        GapLegendActor* legend = d->legendFor(d->gapMaximum);
+        if (legend != d->shownLegend) {
+            if (d->shownLegend) {
+                d->renderer->RemoveViewProp(d->shownLegend);
+            }
+            d->renderer->AddViewProp(legend);
+            d->shownLegend = legend;
+        }
     }
 }
 

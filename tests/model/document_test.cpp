@@ -2,6 +2,7 @@
 // background evaluation of the motion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <optional>
 
 #include <QCoreApplication>
@@ -188,6 +189,119 @@ TEST_F(DocumentTest, ADragIsOneCommandAndADragBackIsNone) {
     // Setting the same value again is not an edit.
     document.setFoldAngle(1, 0, start + 0.1);
     EXPECT_EQ(document.undoStack()->count(), 3);
+}
+
+// What a view checks against: the frame's result evaluated here, with no worker involved.
+FrameResult evaluatedWithoutWorker(const Project& project, int frame) {
+    Document fresh;
+    fresh.setBackgroundEvaluation(false);
+    fresh.setProject(project, {});
+    fresh.setCurrentFrame(frame);
+    return fresh.currentFrameResult();
+}
+
+void expectSameFrame(const FrameResult& a, const FrameResult& b) {
+    EXPECT_EQ(a.state.fold, b.state.fold);
+    EXPECT_EQ(a.pose, b.pose);
+    EXPECT_EQ(a.evaluation.shape.vertices3d, b.evaluation.shape.vertices3d);
+    EXPECT_EQ(a.evaluation.gap.mean, b.evaluation.gap.mean);
+    EXPECT_EQ(a.evaluation.collisions.modelPairCount, b.evaluation.collisions.modelPairCount);
+}
+
+// Inside a drag the views get the last completed frame at once and the edit's frame from the
+// worker later (currentFrameEvaluated): never an older one, and the latest edit's in the end,
+// equal to the frame evaluated on the GUI thread.
+TEST_F(DocumentTest, ADragsFramesComeFromTheWorkerAndTheLatestEditWins) {
+    document.setBackgroundEvaluation(false);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
+    document.setCurrentKeyFrame(1);
+    // A view as the widgets are one: it shows the frame when it is current, and otherwise waits
+    // for currentFrameEvaluated() (keeping what it shows).
+    std::vector<double> shownAngles;
+    auto view = [&] {
+        const FrameResult& shown = document.shownFrameResult();
+        if (document.shownFrameResultCurrent()) {
+            shownAngles.push_back(shown.state.fold.foldAngle[0]);
+        }
+    };
+    QObject::connect(&document, &Document::keyFrameChanged, &document, view);
+    QObject::connect(&document, &Document::currentFrameEvaluated, &document, view);
+    const FrameResult before = document.shownFrameResult();
+    const double start = before.state.fold.foldAngle[0];
+    QSignalSpy evaluated(&document, &Document::currentFrameEvaluated);
+    auto gesture = std::make_optional<Document::Gesture>(document);
+    SegmentPose pose = document.project().keyFrames[1].pose;
+    pose.translation.x() += 1.0;
+    document.setPose(1, pose);
+    // Until the worker's frame is in, the views keep the last completed one.
+    EXPECT_FALSE(document.shownFrameResultCurrent());
+    EXPECT_EQ(document.shownFrameResult().pose, before.pose);
+    document.waitForCurrentFrame();
+    EXPECT_EQ(evaluated.count(), 1);
+    EXPECT_TRUE(document.shownFrameResultCurrent());
+    expectSameFrame(document.shownFrameResult(), evaluatedWithoutWorker(document.project(), 60));
+
+    // A burst of edits: whatever the worker finishes in between, the frame shown at the end is
+    // the last edit's, and no frame older than one shown before is ever shown.
+    shownAngles.clear();
+    double angle = start;
+    for (int step = 1; step <= 12; ++step) {
+        angle += 0.01;
+        document.setFoldAngle(1, 0, angle);
+        QCoreApplication::processEvents();
+    }
+    document.waitForCurrentFrame();
+    ASSERT_FALSE(shownAngles.empty());
+    EXPECT_DOUBLE_EQ(shownAngles.back(), angle);
+    EXPECT_TRUE(std::is_sorted(shownAngles.begin(), shownAngles.end()))
+        << "an older frame came after a newer one";
+    expectSameFrame(document.shownFrameResult(), evaluatedWithoutWorker(document.project(), 60));
+
+    // currentFrameResult() inside the drag waits for the worker: always the latest edit's.
+    angle += 0.01;
+    document.setFoldAngle(1, 0, angle);
+    EXPECT_DOUBLE_EQ(document.currentFrameResult().state.fold.foldAngle[0], angle);
+    expectSameFrame(document.currentFrameResult(), evaluatedWithoutWorker(document.project(), 60));
+    document.waitForCurrentFrame();
+
+    // The drag's end leaves the frame up to date and tells the views that skipped a stale one.
+    angle += 0.01;
+    document.setFoldAngle(1, 0, angle);
+    ASSERT_FALSE(document.shownFrameResultCurrent());
+    const auto signalsBefore = evaluated.count();
+    gesture.reset();
+    EXPECT_TRUE(document.shownFrameResultCurrent());
+    EXPECT_DOUBLE_EQ(document.shownFrameResult().state.fold.foldAngle[0], angle);
+    EXPECT_EQ(evaluated.count(), signalsBefore + 1);
+    EXPECT_DOUBLE_EQ(shownAngles.back(), angle);
+    // The worker's result of that last edit, still queued, changes nothing after the drag.
+    QCoreApplication::processEvents();
+    EXPECT_EQ(evaluated.count(), signalsBefore + 1);
+    // Outside a drag nothing waits: the frame is evaluated when asked for.
+    angle += 0.01;
+    document.setFoldAngle(1, 0, angle);
+    EXPECT_TRUE(document.shownFrameResultCurrent());
+    EXPECT_DOUBLE_EQ(shownAngles.back(), angle);
+}
+
+// A crease drag: the pattern changes under the worker; every frame it delivers is the latest
+// pattern's, and undoing the drag gives the frame before it back exactly.
+TEST_F(DocumentTest, APatternDragsFramesFromTheWorkerMatchTheGuiThreadsAndUndo) {
+    document.setBackgroundEvaluation(false);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
+    const FrameResult opened = document.shownFrameResult();
+    const double start = document.project().pattern.creaseCurvature[0];
+    {
+        const Document::Gesture gesture(document);
+        for (int step = 1; step <= 4; ++step) {
+            document.setCreaseCurvature(0, start * (1.0 + 0.02 * step));
+            document.waitForCurrentFrame();
+            expectSameFrame(document.shownFrameResult(),
+                            evaluatedWithoutWorker(document.project(), document.currentFrame()));
+        }
+    }
+    document.undoStack()->undo();
+    expectSameFrame(document.shownFrameResult(), opened);
 }
 
 TEST_F(DocumentTest, RefusedEditsChangeNothing) {

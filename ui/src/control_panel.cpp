@@ -295,7 +295,10 @@ ControlPanel::ControlPanel(model::Document* document, const QList<QAction*>& act
                         &model::Document::keyFrameAdded, &model::Document::keyFrameRemoved}) {
         connect(m_document, signal, this, &ControlPanel::refresh);
     }
-    connect(m_document, &model::Document::patternChanged, this, &ControlPanel::refresh);
+    for (auto signal :
+         {&model::Document::patternChanged, &model::Document::currentFrameEvaluated}) {
+        connect(m_document, signal, this, &ControlPanel::refresh);
+    }
     for (auto signal :
          {&model::Document::projectReplaced, &model::Document::motionSettingsChanged}) {
         connect(m_document, signal, this, [this] {
@@ -410,9 +413,13 @@ void ControlPanel::refresh() {
     if (m_document->keyFrameCount() == 0) {
         return;
     }
+    // During a drag: the frame of the latest edit when the worker has it (currentFrameEvaluated).
+    const FrameResult& result = m_document->shownFrameResult();
+    if (!m_document->shownFrameResultCurrent()) {
+        return;
+    }
     m_refreshing = true;
     const Project& project = m_document->project();
-    const FrameResult& result = m_document->currentFrameResult();
     const int key = m_document->currentKeyFrame();
     const int frame = m_document->currentFrame();
     if (key >= 0) {

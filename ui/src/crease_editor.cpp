@@ -70,7 +70,7 @@ double CreaseCanvas::controlPointArcLength(int point) const {
 }
 
 void CreaseCanvas::creaseAt(double s, Eigen::Vector2d& point, Eigen::Vector2d& normal) const {
-    const SegmentShape& shape = m_document->currentEvaluation().shape;
+    const SegmentShape& shape = m_document->shownFrameResult().evaluation.shape;
     const int n = shape.creaseSampleCount;
     const auto& arc = shape.arcLength;
     const int i = std::clamp(
@@ -87,7 +87,11 @@ void CreaseCanvas::updateIfShownChanged() {
         update();
         return;
     }
-    const FrameState& state = m_document->currentFrameResult().state;
+    // During a drag: when the worker has the latest edit's frame (currentFrameEvaluated).
+    const FrameState& state = m_document->shownFrameResult().state;
+    if (!m_document->shownFrameResultCurrent()) {
+        return;
+    }
     Shown shown{m_document->currentFrame(), state.fold, state.flatLimitDirection, std::nullopt};
     if (state.keyIndex >= 0) {
         shown.rulings = m_document->project().keyFrames[state.keyIndex].rulings;
@@ -149,7 +153,8 @@ void CreaseCanvas::paintEvent(QPaintEvent*) {
         fitView();
     }
     const CreasePattern& pattern = m_document->editBuilder().pattern();
-    const FrameResult& result = m_document->currentFrameResult();
+    // The last completed evaluation (during a drag the latest edit's may still be on the worker).
+    const FrameResult& result = m_document->shownFrameResult();
     const SegmentShape& shape = result.evaluation.shape;
     const int n = shape.creaseSampleCount;
     std::set<std::pair<Side, int>> crossing;
@@ -549,6 +554,8 @@ CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
                         &model::Document::keyFrameAdded, &model::Document::keyFrameRemoved}) {
         connect(m_document, signal, m_canvas, &CreaseCanvas::updateIfShownChanged);
     }
+    connect(m_document, &model::Document::currentFrameEvaluated, m_canvas,
+            &CreaseCanvas::updateIfShownChanged);
     connect(m_document, &model::Document::motionSettingsChanged, m_canvas,
             qOverload<>(&QWidget::update));
     if (m_document->keyFrameCount() > 0) {

@@ -115,8 +115,8 @@ MainWindow::MainWindow(model::Document* document, QWidget* parent)
             updateActions();
         });
     }
-    for (auto signal :
-         {&model::Document::patternChanged, &model::Document::motionSettingsChanged}) {
+    for (auto signal : {&model::Document::patternChanged, &model::Document::motionSettingsChanged,
+                        &model::Document::currentFrameEvaluated}) {
         connect(m_document, signal, this, &MainWindow::showCurrentFrame);
     }
     connect(m_document, &model::Document::modifiedChanged, this, &MainWindow::updateTitle);
@@ -610,7 +610,12 @@ void MainWindow::showCurrentFrame() {
     if (m_document->keyFrameCount() == 0) {
         return;
     }
-    const FrameResult& result = m_document->currentFrameResult();
+    // During a drag the frame of the latest edit comes from a worker (currentFrameEvaluated):
+    // until then the view keeps the last completed one it shows.
+    const FrameResult& result = m_document->shownFrameResult();
+    if (!m_document->shownFrameResultCurrent()) {
+        return;
+    }
     const FrameEvaluation& frame = result.evaluation;
     const int keyIndex = m_document->currentKeyFrame();
     const QString frameName =

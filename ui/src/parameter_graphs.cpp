@@ -55,6 +55,8 @@ ParameterGraphs::ParameterGraphs(model::Document* document, QWidget* parent)
                         &model::Document::keyFrameAdded, &model::Document::keyFrameRemoved}) {
         connect(m_document, signal, this, &ParameterGraphs::refreshIfShownChanged);
     }
+    connect(m_document, &model::Document::currentFrameEvaluated, this,
+            &ParameterGraphs::refreshIfShownChanged);
     for (auto signal : {&model::Document::projectReplaced, &model::Document::patternChanged,
                         &model::Document::motionSettingsChanged}) {
         connect(m_document, signal, this, &ParameterGraphs::refresh);
@@ -171,7 +173,11 @@ void ParameterGraphs::refreshIfShownChanged() {
     }
     // What fill() draws: the frame's fold and those of the key frames around it, each chart its
     // own profile of them (a fold-angle drag leaves the torsion chart as it is).
-    const FrameState& state = m_document->currentFrameResult().state;
+    // During a drag: when the worker has the latest edit's frame (currentFrameEvaluated).
+    const FrameState& state = m_document->shownFrameResult().state;
+    if (!m_document->shownFrameResultCurrent()) {
+        return;
+    }
     const Project& project = m_document->project();
     std::vector<const FoldParameters*> folds{&state.fold};
     const int keys = static_cast<int>(project.keyFrames.size());

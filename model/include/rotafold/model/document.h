@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "rotafold/model/frame_worker.h"
 #include "rotafold/model/motion_scheduler.h"
 #include "rotafold/model/recovery_store.h"
 #include "rotafold/motion.h"
@@ -84,9 +85,19 @@ public:
     int currentKeyFrame() const { return m_project.keyFrameAt(m_currentFrame); }
     void setCurrentKeyFrame(int index);  // jumps to that key frame's frame
 
-    // The current frame built and measured at the editing sampling (always up to date).
+    // The current frame built and measured at the editing sampling (always up to date: inside a
+    // gesture it waits for the worker's evaluation of the latest edit).
     const FrameResult& currentFrameResult() const;
     const FrameEvaluation& currentEvaluation() const { return currentFrameResult().evaluation; }
+    // For the views: the current frame as last evaluated. Inside a gesture (a drag) an edit's
+    // frame is evaluated on a worker thread, not on the GUI thread: meanwhile this is the last
+    // completed evaluation (shownFrameResultCurrent() false), and currentFrameEvaluated() tells
+    // when the new one is in. Otherwise it is currentFrameResult(). A view shows nothing older.
+    const FrameResult& shownFrameResult() const;
+    bool shownFrameResultCurrent() const;
+    // Blocks until the worker's evaluation of the latest edit is in and currentFrameEvaluated()
+    // has been emitted for it (benchmarks and tests: what the event loop does in the app).
+    void waitForCurrentFrame();
     const SegmentBuilder& editBuilder() const;
 
     // Every frame at the editing sampling, from the last finished background evaluation; check
@@ -196,7 +207,8 @@ signals:
     void keyFrameRemoved(int keyIndex);
     void keyFrameChanged(int keyIndex);
     void currentFrameChanged(int frame);
-    // The current frame's result changed (after an edit or a frame change).
+    // Inside a gesture: the worker's evaluation of the latest edit is in (shownFrameResult()), and
+    // at the gesture's end the frame is up to date (views that skipped a stale frame refresh).
     void currentFrameEvaluated();
     void motionEvaluationProgress(int done, int total);
     // motionFrames() now reflects the latest edit.
@@ -222,6 +234,11 @@ private:
     // Throws when `candidate` is not a usable project; returns its editing builder.
     std::unique_ptr<SegmentBuilder> checkedBuilder(const Project& candidate) const;
     void evaluateCurrent();
+    // Inside a gesture: the current frame of the latest revision to the worker, unless it has it.
+    void requestCurrentFrame() const;
+    void frameEvaluated(FrameWorker::Outcome outcome);
+    // currentFrameEvaluated() once the views that skipped a stale frame can have a current one.
+    void emitCurrentFrameEvaluated();
     void removeRecoveryFile();
     MotionEvaluationOptions editOptions() const;
     // A fold edit of a key frame designed by its rulings: the fold and the design that follows
@@ -246,8 +263,14 @@ private:
     mutable std::unique_ptr<SegmentBuilder> m_builder;  // built on demand after a pattern edit
     // The builder a pattern edit was checked with, taken as m_builder when the edit lands.
     std::unique_ptr<SegmentBuilder> m_checkedBuilder;
-    MotionEvaluator m_currentEvaluator;  // the current frame, on the GUI thread
-    std::unique_ptr<FrameResult> m_current;
+    MotionEvaluator m_currentEvaluator;            // the current frame, on the GUI thread
+    std::shared_ptr<const FrameResult> m_current;  // up to date, or none
+    std::shared_ptr<const FrameResult> m_latest;   // the current frame's last completed result
+    // A view was given a stale frame (shownFrameResult) and waits for currentFrameEvaluated().
+    mutable bool m_viewsBehind = false;
+    bool m_waitingForWorker = false;  // inside currentFrameResult()'s wait: no signal from there
+    // Declared after what its deliveries touch; it ends (joins its thread) before they go.
+    mutable std::unique_ptr<FrameWorker> m_frameWorker;
 
     // Every frame evaluated in the background; it also counts the project's revisions.
     MotionScheduler m_scheduler;
