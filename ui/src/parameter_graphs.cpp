@@ -198,6 +198,18 @@ void ParameterGraphs::refreshIfShownChanged() {
     }
 }
 
+namespace {
+
+// QtCharts redraws (and relays out its chart) for every replace(), equal points or not: in a
+// drag the faint neighbouring curves and most marks stay as they are.
+void replaceIfChanged(QXYSeries* series, const QList<QPointF>& points) {
+    if (series->points() != points) {
+        series->replace(points);
+    }
+}
+
+}  // namespace
+
 void ParameterGraphs::fill(Chart& c) {
     const FrameResult& result = m_document->currentFrameResult();
     const FrameState& state = result.state;
@@ -218,13 +230,13 @@ void ParameterGraphs::fill(Chart& c) {
                 line.append(QPointF(x, pchip.value(u)));
             }
         }
-        series->replace(line);
+        replaceIfChanged(series, line);
         if (points) {
             QList<QPointF> marks;
             for (int j = 0; j < count; ++j) {
                 marks.append(QPointF(controlX(j, count), values[j]));
             }
-            points->replace(marks);
+            replaceIfChanged(points, marks);
         }
     };
     curve(state.fold, c.curve, c.points);
@@ -235,18 +247,23 @@ void ParameterGraphs::fill(Chart& c) {
     } else {
         // At a key frame the faint curves are its neighbours.
         const int key = state.keyIndex;
-        c.previous->clear();
-        c.next->clear();
         if (key > 0) {
             curve(project.keyFrames[key - 1].fold, c.previous, nullptr);
+        } else {
+            replaceIfChanged(c.previous, {});
         }
         if (key >= 0 && key + 1 < static_cast<int>(project.keyFrames.size())) {
             curve(project.keyFrames[key + 1].fold, c.next, nullptr);
+        } else {
+            replaceIfChanged(c.next, {});
         }
     }
-    c.curve->setName(state.keyIndex >= 0
-                         ? tr("key frame %1").arg(project.keyFrames[state.keyIndex].frame)
-                         : tr("frame %1 (interpolated)").arg(m_document->currentFrame()));
+    const QString name = state.keyIndex >= 0
+                             ? tr("key frame %1").arg(project.keyFrames[state.keyIndex].frame)
+                             : tr("frame %1 (interpolated)").arg(m_document->currentFrame());
+    if (c.curve->name() != name) {
+        c.curve->setName(name);
+    }
     if (m_drag.point >= 0) {
         return;  // the axes hold still under a dragged point
     }
