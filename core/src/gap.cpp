@@ -379,12 +379,17 @@ double GapEvaluator::evaluate(const SegmentPose& pose) {
 
 double GapEvaluator::evaluate(const ReducedPose& pose, Jacobian* jacobian) {
     const Tilt tilt = tiltOf(pose.a, pose.b);
+    const double mean = evaluateWorld(tilt.rotation, Eigen::Vector3d(pose.tx, pose.ty, 0.0));
+    if (jacobian) {
+        jacobianOfLast(pose, jacobian);
+    }
+    return mean;
+}
+
+void GapEvaluator::jacobianOfLast(const ReducedPose& pose, Jacobian* jacobian) const {
+    const Tilt tilt = tiltOf(pose.a, pose.b);
     const Eigen::Matrix3d& rotation = tilt.rotation;
     const Eigen::Vector3d translation(pose.tx, pose.ty, 0.0);
-    const double mean = evaluateWorld(rotation, translation);
-    if (!jacobian) {
-        return mean;
-    }
     // d_k = |e_k|, e_k = A x_k + t − S(A q_k + t), A = Rx(a)·Ry(b), S = Rz(2π/N), q_k held at the
     // nearest point (its movement along the polyline is second order: the envelope theorem).
     // ∂A/∂a = [e_x]×·A and ∂A/∂b = Rx·[e_y]×·Ry = [u]×·A with u = Rx e_y = A e_y, so with
@@ -430,7 +435,6 @@ double GapEvaluator::evaluate(const ReducedPose& pose, Jacobian* jacobian) {
         (*jacobian)(k, 2) = gx * shift00 + gy * shift10;
         (*jacobian)(k, 3) = gx * shift01 + gy * shift11;
     }
-    return mean;
 }
 
 GapMetrics GapEvaluator::metrics() const {

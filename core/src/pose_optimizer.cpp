@@ -188,22 +188,34 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
     Eigen::VectorXd& residual = m_buffers.residual;
     jacobian.resize(samples, dims);
     residual.resize(samples);
-    auto evaluate = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd& j) {
+    // The Jacobian at x, of the evaluator's last evaluation (which must have been of x).
+    auto jacobianAt = [&](const Eigen::VectorXd& x, Eigen::MatrixXd& j) {
         const Eigen::Vector4d full = fullParameters(x, apexOnAxis, m_apex);
-        const ReducedPose pose{full[0], full[1], full[2], full[3]};
-        const double mean = m_evaluator.evaluate(pose, &m_jacobian);
-        ++m_evaluations;
-        r = Eigen::Map<const Eigen::VectorXd>(m_evaluator.distances().data(), samples);
+        m_evaluator.jacobianOfLast(ReducedPose{full[0], full[1], full[2], full[3]}, &m_jacobian);
         if (!apexOnAxis) {
             j = m_jacobian;
-            return mean;
+            return;
         }
         // Chain rule through t_xy = −(A(a, b) X_0)_xy.
         const Tilt tilt = tiltOf(x[0], x[1]);
         const Eigen::Vector3d dtA = -(tilt.byA * m_apex), dtB = -(tilt.byB * m_apex);
         j.col(0) = m_jacobian.col(0) + m_jacobian.col(2) * dtA.x() + m_jacobian.col(3) * dtA.y();
         j.col(1) = m_jacobian.col(1) + m_jacobian.col(2) * dtB.x() + m_jacobian.col(3) * dtB.y();
+    };
+    // The residuals at x, and their Jacobian unless `j` is null.
+    auto evaluateResiduals = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd* j) {
+        const Eigen::Vector4d full = fullParameters(x, apexOnAxis, m_apex);
+        const double mean =
+            m_evaluator.evaluate(ReducedPose{full[0], full[1], full[2], full[3]}, nullptr);
+        ++m_evaluations;
+        r = Eigen::Map<const Eigen::VectorXd>(m_evaluator.distances().data(), samples);
+        if (j) {
+            jacobianAt(x, *j);
+        }
         return mean;
+    };
+    auto evaluate = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd& j) {
+        return evaluateResiduals(x, r, &j);
     };
 
     Run run;
@@ -224,9 +236,7 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
     // following to the end when the polish minimises the mean anyway.
     const double leastSquaresTolerance =
         m_options.polishMean ? std::max(m_options.gapTolerance, 1e-3) : m_options.gapTolerance;
-    Eigen::MatrixXd& trialJacobian = m_buffers.trialJacobian;
     Eigen::VectorXd& trialResidual = m_buffers.trialResidual;
-    trialJacobian.resize(samples, dims);
     trialResidual.resize(samples);
     // A start whose least-squares iterate reaches the basin of an earlier start would end at
     // the same optimum: it stops there and is not polished. The starts of an interpolated frame
@@ -265,13 +275,15 @@ PoseOptimizer::Run PoseOptimizer::runFrom(const ReducedPose& start, double deadl
                 break;
             }
             const Eigen::VectorXd trial = x + step;
-            const double trialMean = evaluate(trial, trialResidual, trialJacobian);
+            // The Jacobian only for an accepted trial (over the bundled motion half of them are
+            // refused), from the evaluation just made: the values computed with every trial.
+            const double trialMean = evaluateResiduals(trial, trialResidual, nullptr);
             const double trialCost = trialResidual.squaredNorm();
             if (trialCost < cost) {
                 const double decrease = (cost - trialCost) / std::max(cost, 1e-300);
                 x = trial;
                 residual = trialResidual;
-                jacobian = trialJacobian;
+                jacobianAt(x, jacobian);
                 cost = trialCost;
                 if (trialMean < bestMean) {
                     bestMean = trialMean;

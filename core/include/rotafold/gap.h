@@ -69,6 +69,9 @@ public:
     // The same for the reduced pose (ψ = tz = 0, the gap does not depend on them), and, when
     // `jacobian` is given, ∂distance_k/∂(a, b, tx, ty) (exact for the current nearest points).
     double evaluate(const ReducedPose& pose, Jacobian* jacobian);
+    // The Jacobian of the last evaluation, which was of `pose` (what evaluate(pose, jacobian)
+    // gives, to the bit): for an optimiser that needs it only for the trials it accepts.
+    void jacobianOfLast(const ReducedPose& pose, Jacobian* jacobian) const;
 
     const std::vector<double>& distances() const { return m_distance; }
     const std::vector<double>& arcLengths() const { return m_arcLength; }

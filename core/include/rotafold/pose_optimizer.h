@@ -92,7 +92,7 @@ private:
     GapEvaluator m_evaluator;
     GapEvaluator::Jacobian m_jacobian;  // ∂d/∂(a, b, tx, ty) from the evaluator
     struct Buffers {                    // the solver's, in the free parameters
-        Eigen::MatrixXd jacobian, trialJacobian;
+        Eigen::MatrixXd jacobian;
         Eigen::VectorXd residual, trialResidual;
     } m_buffers;
     Eigen::Vector3d m_apex = Eigen::Vector3d::Zero();
