@@ -1,9 +1,10 @@
 // Latency of the workbench (Google Benchmark, under a display: xvfb-run): from a simulated
 // mouse event to the repainted frame. Target: the GUI thread's own work per mouse event of a drag
 // ≤ 8 ms at n = 161 (half a 60 Hz frame), measured apart from the software rasteriser. Each
-// iteration of a drag benchmark sends one mouse move, which pushes the edit, re-evaluates the
-// current frame and rebuilds the VTK scene; then the 3D view is repainted and OpenGL waited
-// for, and the other views' queued repaints are run.
+// iteration of a drag benchmark sends one mouse move, which pushes the edit and has the current
+// frame evaluated; then the views' refresh and the window's paint run as the event loop would
+// run them (the 3D view, the graphs, the panels; `renders` counts the 3D view's), and OpenGL is
+// waited for.
 #include <benchmark/benchmark.h>
 
 #include <QApplication>
@@ -70,10 +71,14 @@ struct Workbench {
     }
     ~Workbench() { document.undoStack()->setClean(); }
 
-    // Paints the 3D view now and waits until OpenGL has drawn it.
-    void repaintAndFinish() {
+    // What the event loop does after an event, then waits until OpenGL has drawn it: the queued
+    // calls (the frame's delivery, the charts' scenes) and then the window's paint — the update
+    // request, which Qt posts at low priority and, when it was posted by a call this pass ran,
+    // delivers on the loop's next pass. Every view the event changed is painted, once.
+    void paintQueuedAndFinish() {
+        QCoreApplication::processEvents();
+        QCoreApplication::sendPostedEvents(nullptr, QEvent::UpdateRequest);
         Viewport3D* view = window.viewport();
-        view->repaint();
         view->makeCurrent();
         QOpenGLContext::currentContext()->functions()->glFinish();
         view->doneCurrent();
@@ -215,6 +220,7 @@ private:
 //   cpu_ms     both: all of the GUI thread's processor time;
 //   event_ms   of which the mouse event itself (up to the repaints);
 //   render_ms  of which the 3D view's paintGL(): VTK and the OpenGL driver;
+//   renders    how often the 3D view was drawn (1: every event's frame was shown);
 //   samples    how many of the sampler's samples the split of gui_ms and mesa_ms rests on;
 // and the drag's undo steps (`commands`, 1). The benchmark's time is the wall time per event,
 // with llvmpipe's own threads and the X server.
@@ -227,6 +233,7 @@ void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPoin
     double totalNs = 0.0, eventNs = 0.0, renderNs = 0.0;
     int moves = 0;
     GuiThreadSampler sampler;
+    const int rendersBefore = view->renderCount();
     for (auto _ : state) {
         const QPointF to = from + (1 + moves++ % 2) * step;
         const double started = threadCpuNs();
@@ -236,8 +243,7 @@ void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPoin
         // The frame of this event from the worker, and the views' refresh it triggers (in the
         // app the event loop delivers it): every event's frame is shown, none is skipped.
         bench.document.waitForCurrentFrame();
-        bench.repaintAndFinish();
-        QCoreApplication::processEvents();
+        bench.paintQueuedAndFinish();
         totalNs += threadCpuNs() - started;
         renderNs += view->renderThreadNanoseconds() - renderBefore;
     }
@@ -251,6 +257,7 @@ void timedDrag(benchmark::State& state, Workbench& bench, QWidget* target, QPoin
     state.counters["samples"] = samples;
     state.counters["event_ms"] = eventNs * 1e-6 / events;
     state.counters["render_ms"] = renderNs * 1e-6 / events;
+    state.counters["renders"] = (view->renderCount() - rendersBefore) / events;
     state.counters["commands"] = bench.document.undoStack()->count() - commandsBefore;
 }
 
@@ -307,7 +314,7 @@ void scrubToRepaint(benchmark::State& state) {
     for (auto _ : state) {
         frame = frame == 58 ? 40 : frame + 1;
         bench.document.setCurrentFrame(frame);
-        bench.repaintAndFinish();
+        bench.paintQueuedAndFinish();
     }
 }
 BENCHMARK(scrubToRepaint)->Unit(benchmark::kMillisecond);

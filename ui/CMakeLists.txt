@@ -29,6 +29,8 @@ add_library(rotafold_ui STATIC
     src/metrics_chart.cpp
     src/parameter_graphs.cpp
     src/timeline.cpp
+    src/scene_flush_deferral.cpp
+    src/scene_flush_deferral.h
     src/viewport_3d.cpp
     src/wrapped_text.cpp
     src/wrapped_text.h

@@ -159,6 +159,48 @@ TEST_F(WorkbenchTest, ScrubbingTheTimelineShowsThatFrame) {
     EXPECT_EQ(document.currentFrame(), 0);
 }
 
+// Counts the paint events of some widgets.
+class PaintCounter : public QObject {
+public:
+    explicit PaintCounter(std::vector<QWidget*> widgets) : m_widgets(std::move(widgets)) {
+        m_counts.assign(m_widgets.size(), 0);
+        for (QWidget* widget : m_widgets) {
+            widget->installEventFilter(this);
+        }
+    }
+    int count(std::size_t widget) const { return m_counts[widget]; }
+
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override {
+        if (event->type() == QEvent::Paint) {
+            for (std::size_t k = 0; k < m_widgets.size(); ++k) {
+                m_counts[k] += watched == m_widgets[k] ? 1 : 0;
+            }
+        }
+        return false;
+    }
+
+private:
+    std::vector<QWidget*> m_widgets;
+    std::vector<int> m_counts;
+};
+
+TEST_F(WorkbenchTest, ShowingAnotherFramePaintsEachPaneOnce) {
+    // Each chart's scene would otherwise paint the window at once when it has processed its
+    // changes (Qt's graphics view does): two charts, two or three paints of everything.
+    ParameterGraphs* graphs = window->parameterGraphs();
+    PaintCounter paints({window->viewport(), graphs->chartView(Profile::FoldAngle)->viewport(),
+                         graphs->chartView(Profile::Torsion)->viewport()});
+    for (const int frame : {64, 65, 66}) {
+        const std::vector<int> before{paints.count(0), paints.count(1), paints.count(2)};
+        document.setCurrentFrame(frame);
+        QTest::qWait(100);
+        EXPECT_EQ(paints.count(0) - before[0], 1) << "3D view, frame " << frame;
+        EXPECT_EQ(paints.count(1) - before[1], 1) << "fold-angle chart, frame " << frame;
+        EXPECT_EQ(paints.count(2) - before[2], 1) << "torsion chart, frame " << frame;
+    }
+}
+
 TEST_F(WorkbenchTest, DraggingAGraphPointEditsTheKeyFrameAndUndoRestoresItExactly) {
     document.setCurrentFrame(81);
     QTest::qWait(20);

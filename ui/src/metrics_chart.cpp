@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "rotafold/model/document.h"
+#include "scene_flush_deferral.h"
 
 namespace rotafold::ui {
 
@@ -80,6 +81,7 @@ MetricsChart::MetricsChart(model::Document* document, QWidget* parent)
     m_view = new QChartView(m_chart);
     m_view->setObjectName("MetricsChartView");
     m_view->setRenderHint(QPainter::Antialiasing);
+    deferSceneFlushes(m_view);
     m_view->setMinimumHeight(140);
     m_view->viewport()->installEventFilter(this);
     m_view->setToolTip(tr("Click a frame to show it"));

@@ -18,6 +18,7 @@
 #include "rotafold/error.h"
 #include "rotafold/model/document.h"
 #include "rotafold/pchip.h"
+#include "scene_flush_deferral.h"
 
 namespace rotafold::ui {
 
@@ -118,6 +119,7 @@ ParameterGraphs::Chart ParameterGraphs::makeChart(Profile profile, const QString
     c.view = new QChartView(c.chart);
     c.view->setObjectName(profile == Profile::FoldAngle ? "FoldAngleChart" : "TorsionChart");
     c.view->setRenderHint(QPainter::Antialiasing);
+    deferSceneFlushes(c.view);
     c.view->setMinimumHeight(100);
     c.view->viewport()->installEventFilter(this);
     c.view->viewport()->setMouseTracking(true);

@@ -37,6 +37,7 @@ struct Viewport3D::Impl {
     std::unique_ptr<render::SegmentScene> scene;
     bool painting = false;
     double renderNanoseconds = 0.0;   // renderThreadNanoseconds()
+    int renderCount = 0;              // renderCount()
     Eigen::AlignedBox3d sceneBounds;  // empty: frame the actors
     bool poseMode = false;
     enum class Drag { None, Rotate, Spin, Translate, Lift } drag = Drag::None;
@@ -326,6 +327,10 @@ double Viewport3D::renderThreadNanoseconds() const {
     return d->renderNanoseconds;
 }
 
+int Viewport3D::renderCount() const {
+    return d->renderCount;
+}
+
 void Viewport3D::paintGL() {
     const double started = threadCpuNanoseconds();
     vtkOpenGLState* state = d->renderWindow->GetState();
@@ -360,6 +365,7 @@ void Viewport3D::paintGL() {
     d->renderWindow->SetReadyForRendering(false);
     state->Pop();
     d->renderNanoseconds += threadCpuNanoseconds() - started;
+    ++d->renderCount;
 }
 
 void Viewport3D::setPoseDragMode(bool enabled) {

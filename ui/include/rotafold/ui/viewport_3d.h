@@ -61,6 +61,8 @@ public:
     // driver (with Mesa's software rasteriser, its share on this thread). The benchmarks tell
     // the GUI thread's own work from the drawing by it.
     double renderThreadNanoseconds() const;
+    // How often the view was drawn so far (the benchmarks check that every event's frame was).
+    int renderCount() const;
     // The region the camera frames: the whole motion, so that switching frames keeps the view.
     // Without it the camera frames the segments shown.
     void setSceneBounds(const Eigen::AlignedBox3d& bounds);
