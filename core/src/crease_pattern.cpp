@@ -435,14 +435,26 @@ LoopLabel CreasePattern::nearestOutlinePart(const Eigen::Vector2d& point) const 
     double best = std::numeric_limits<double>::infinity();
     LoopLabel label = LoopLabel::Edge;
     const auto count = m_loop.points.size();
-    for (std::size_t k = 0; k < count; ++k) {
-        const Eigen::Vector2d& a = m_loop.points[k];
-        const Eigen::Vector2d e = m_loop.points[(k + 1) % count] - a;
-        const double t = std::clamp((point - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-        const double distance = (a + t * e - point).squaredNorm();
-        if (distance < best) {
-            best = distance;
-            label = m_loop.edgeLabels[k];
+    // The first nearest edge, as a scan of every edge finds it; a run of edges whose box is no
+    // nearer than the nearest edge so far cannot hold a nearer one (its box holds its edges,
+    // widened by more than their rounding), so it is skipped (segmentEdges asks for every edge
+    // of the outline: ~200 loop edges each on a curved outline).
+    for (const EdgeRun& run : m_edgeRuns) {
+        const Eigen::Vector2d outside =
+            (run.lower - point).cwiseMax(point - run.upper).cwiseMax(0.0);
+        if (outside.squaredNorm() >= best) {
+            continue;
+        }
+        for (auto k = static_cast<std::size_t>(run.first); k < static_cast<std::size_t>(run.end);
+             ++k) {
+            const Eigen::Vector2d& a = m_loop.points[k];
+            const Eigen::Vector2d e = m_loop.points[(k + 1) % count] - a;
+            const double t = std::clamp((point - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+            const double distance = (a + t * e - point).squaredNorm();
+            if (distance < best) {
+                best = distance;
+                label = m_loop.edgeLabels[k];
+            }
         }
     }
     return label;

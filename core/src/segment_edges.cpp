@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <tuple>
 
 #include "rotafold/boundary_fold.h"
 
@@ -11,24 +11,43 @@ namespace rotafold {
 
 std::vector<SegmentEdge> segmentEdges(const SegmentShape& shape, const CreasePattern& pattern,
                                       const SegmentPose& pose) {
-    std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> faceOfEdge;  // face, forward
+    // Every face's sides as (lower vertex, upper vertex, face, runs lower → upper), sorted by
+    // vertex pair and then by face: each edge's sides side by side, the edges in the order of
+    // their vertex pairs. (A map of vectors did the same with an allocation per edge, most of
+    // the function's time: 0.1 ms per frame at n = 161, and the views ask at every drag event.)
+    struct FaceSide {
+        int lower, upper, face;
+        bool forward;
+    };
+    std::vector<FaceSide> sides;
     for (std::size_t f = 0; f < shape.faces.size(); ++f) {
         const auto v = shape.vertices(shape.faces[f]);
         for (std::size_t j = 0; j < v.size(); ++j) {
             const int a = v[j], b = v[(j + 1) % v.size()];
-            faceOfEdge[{std::min(a, b), std::max(a, b)}].emplace_back(static_cast<int>(f), a < b);
+            sides.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f), a < b});
         }
     }
+    std::sort(sides.begin(), sides.end(), [](const FaceSide& p, const FaceSide& q) {
+        return std::tie(p.lower, p.upper, p.face) < std::tie(q.lower, q.upper, q.face);
+    });
     const int n = shape.creaseSampleCount;
     const BoundaryFoldAngles boundaryFold(shape, pose, pattern.segmentCount());
     std::vector<SegmentEdge> edges;
-    edges.reserve(faceOfEdge.size());
-    for (const auto& [key, faces] : faceOfEdge) {
+    edges.reserve(sides.size() / 2 + 1);
+    for (std::size_t first = 0; first < sides.size();) {
+        std::size_t last = first + 1;
+        while (last < sides.size() && sides[last].lower == sides[first].lower &&
+               sides[last].upper == sides[first].upper) {
+            ++last;
+        }
+        const FaceSide* faces = &sides[first];
+        const std::size_t faceCount = last - first;
+        first = last;
         SegmentEdge edge;
-        const bool forward = faces.front().second;
-        edge.a = forward ? key.first : key.second;
-        edge.b = forward ? key.second : key.first;
-        if (faces.size() == 1) {
+        const bool forward = faces[0].forward;
+        edge.a = forward ? faces[0].lower : faces[0].upper;
+        edge.b = forward ? faces[0].upper : faces[0].lower;
+        if (faceCount == 1) {
             const Eigen::Vector2d middle =
                 0.5 * (shape.vertices2d[edge.a] + shape.vertices2d[edge.b]);
             const LoopLabel label = pattern.nearestOutlinePart(middle);
@@ -42,13 +61,13 @@ std::vector<SegmentEdge> segmentEdges(const SegmentShape& shape, const CreasePat
                                         pattern.boundaryArcLength(shape.vertexSigma[edge.b], left));
                 edge.foldAngle = boundaryFold.at(std::max(u, 0.0));
             }
-        } else if (key.first < n && key.second == key.first + 1) {
+        } else if (faces[0].lower < n && faces[0].upper == faces[0].lower + 1) {
             edge.kind = EdgeKind::CentralCrease;
             // The face that runs a→b is on the left of the edge (MATH.md §1.6 sign).
             const Face* leftFace = nullptr;
             const Face* rightFace = nullptr;
-            for (const auto& [f, isForward] : faces) {
-                (isForward == forward ? leftFace : rightFace) = &shape.faces[f];
+            for (std::size_t k = 0; k < faceCount; ++k) {
+                (faces[k].forward == forward ? leftFace : rightFace) = &shape.faces[faces[k].face];
             }
             if (leftFace && rightFace) {
                 const Eigen::Vector3d nL = faceNormal(shape, *leftFace);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -128,6 +129,60 @@ TEST(CreasePattern, RayCastingFindsTheSameHitAsTestingEveryEdge) {
         }
     }
     EXPECT_GT(hits, 10000);
+}
+
+// nearestOutlinePart skips runs of outline edges by their bounding boxes too; it must name the
+// part of the first nearest edge, as testing every edge in order does: for points inside and
+// outside, on the outline (edge midpoints, as segmentEdges asks) and at its corners.
+TEST(CreasePattern, TheNearestOutlinePartIsTheOneTestingEveryEdgeFinds) {
+    for (const double boundaryCurvature : {0.0, 0.003, -0.002}) {
+        CreasePatternSpec spec = test::creaseA();
+        spec.segmentCount = 5;
+        spec.boundaryCurvature = boundaryCurvature;
+        spec.rim = RimShape::Arc;
+        spec.creaseCurvature = {0.002};
+        const CreasePattern pattern(spec, 64);
+        const BoundaryLoop& loop = pattern.loop();
+        const auto count = loop.points.size();
+        auto everyEdge = [&](const Eigen::Vector2d& point) {
+            double best = std::numeric_limits<double>::infinity();
+            LoopLabel label = LoopLabel::Edge;
+            for (std::size_t k = 0; k < count; ++k) {
+                const Eigen::Vector2d& a = loop.points[k];
+                const Eigen::Vector2d e = loop.points[(k + 1) % count] - a;
+                const double t = std::clamp((point - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+                const double distance = (a + t * e - point).squaredNorm();
+                if (distance < best) {
+                    best = distance;
+                    label = loop.edgeLabels[k];
+                }
+            }
+            return label;
+        };
+        std::uint64_t state = 4242;
+        auto uniform = [&state] {
+            state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+            return static_cast<double>(state >> 11) / 9007199254740992.0;
+        };
+        const double radius = loop.points[loop.cornerMinus].norm();
+        for (int trial = 0; trial < 20000; ++trial) {
+            Eigen::Vector2d point;
+            const std::size_t k = static_cast<std::size_t>(trial) % count;
+            switch (trial % 3) {
+                case 0:
+                    point = 0.5 * (loop.points[k] + loop.points[(k + 1) % count]);
+                    break;
+                case 1:
+                    point = loop.points[k];
+                    break;
+                default:
+                    point = Eigen::Vector2d(uniform() * 1.3 * radius - 0.1 * radius,
+                                            (uniform() - 0.5) * 1.2 * radius);
+            }
+            ASSERT_EQ(pattern.nearestOutlinePart(point), everyEdge(point))
+                << "k2D " << boundaryCurvature << ", trial " << trial;
+        }
+    }
 }
 
 TEST(CreasePattern, RejectsInvalidInputWithClearMessages) {

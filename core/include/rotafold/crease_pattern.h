@@ -92,7 +92,8 @@ public:
 
 private:
     // A run of consecutive outline edges and their bounding box: castRay skips the runs a ray
-    // cannot reach before its nearest hit so far (a curved outline has ~200 edges).
+    // cannot reach before its nearest hit so far, nearestOutlinePart those no nearer than its
+    // nearest edge so far (a curved outline has ~200 edges).
     struct EdgeRun {
         Eigen::Vector2d lower, upper;
         int first = 0, end = 0;  // edges [first, end)
