@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "rotafold/error.h"
 #include "rotafold/model/document.h"
@@ -210,6 +211,45 @@ void replaceIfChanged(QXYSeries* series, const QList<QPointF>& points) {
     }
 }
 
+// The y axis for values in [lo, hi]: at least `minimumSpan` wide, with a small margin, rounded
+// out to 2 to 4 steps of 1, 2 or 5 × 10^k (the tightest such range), so that the ticks fall on
+// round numbers and the axis holds still while a drag moves the values inside it (a new range
+// relays out every curve of the chart and its labels).
+struct AxisRange {
+    double bottom = 0.0, top = 1.0;
+    int intervals = 1;
+};
+AxisRange niceAxisRange(double lo, double hi, double minimumSpan) {
+    if (hi - lo < minimumSpan) {
+        const double middle = 0.5 * (lo + hi);
+        lo = middle - 0.5 * minimumSpan;
+        hi = middle + 0.5 * minimumSpan;
+    }
+    const double margin = 0.05 * (hi - lo);
+    lo -= margin;
+    hi += margin;
+    AxisRange best{lo, hi, 0};
+    for (int intervals = 2; intervals <= 4; ++intervals) {
+        const double rough = (hi - lo) / intervals;
+        const double power = std::pow(10.0, std::floor(std::log10(rough)));
+        for (const double multiple : {1.0, 2.0, 5.0, 10.0, 20.0}) {
+            const double step = multiple * power;
+            const double bottom = std::floor(lo / step) * step;
+            const double top = bottom + intervals * step;
+            if (step >= rough * (1.0 - 1e-12) && top >= hi) {
+                if (best.intervals == 0 || top - bottom < (best.top - best.bottom) * (1.0 - 1e-9)) {
+                    best = {bottom, top, intervals};
+                }
+                break;
+            }
+        }
+    }
+    if (best.intervals == 0) {  // not reached for finite values
+        best.intervals = 3;
+    }
+    return best;
+}
+
 }  // namespace
 
 void ParameterGraphs::fill(Chart& c) {
@@ -279,8 +319,11 @@ void ParameterGraphs::fill(Chart& c) {
         }
     }
     const double minimumSpan = c.profile == Profile::FoldAngle ? 10.0 : 0.002;
-    const double span = std::max(hi - lo, minimumSpan);
-    c.y->setRange(lo - 0.15 * span, hi + 0.15 * span);
+    const AxisRange range = niceAxisRange(lo, hi, minimumSpan);
+    if (c.y->tickCount() != range.intervals + 1) {
+        c.y->setTickCount(range.intervals + 1);
+    }
+    c.y->setRange(range.bottom, range.top);  // QtCharts does nothing when the range is the same
     const int count = static_cast<int>(c.points->count());
     c.x->setRange(controlX(0, std::max(count, 2)),
                   controlX(std::max(count, 2) - 1, std::max(count, 2)));
