@@ -227,6 +227,11 @@ bool Document::shownFrameResultCurrent() const {
     return m_current || !inGesture() || !m_latest;
 }
 
+const FrameResult* Document::currentFrameResultIfReady() const {
+    const FrameResult& shown = shownFrameResult();  // asks the worker when it is behind
+    return shownFrameResultCurrent() ? &shown : nullptr;
+}
+
 void Document::requestCurrentFrame() const {
     const quint64 revision = m_scheduler.revision();
     if (m_frameWorker->busyWith(revision, m_currentFrame)) {

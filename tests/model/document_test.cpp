@@ -235,10 +235,12 @@ TEST_F(DocumentTest, ADragsFramesComeFromTheWorkerAndTheLatestEditWins) {
     document.setPose(1, pose);
     // Until the worker's frame is in, the views keep the last completed one.
     EXPECT_FALSE(document.shownFrameResultCurrent());
+    EXPECT_EQ(document.currentFrameResultIfReady(), nullptr);
     EXPECT_EQ(document.shownFrameResult().pose, before.pose);
     document.waitForCurrentFrame();
     EXPECT_EQ(evaluated.count(), 1);
     EXPECT_TRUE(document.shownFrameResultCurrent());
+    EXPECT_EQ(document.currentFrameResultIfReady(), &document.shownFrameResult());
     expectSameFrame(document.shownFrameResult(), evaluatedWithoutWorker(document.project(), 60));
 
     // A burst of edits: whatever the worker finishes in between, the frame shown at the end is

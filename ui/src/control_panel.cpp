@@ -414,10 +414,11 @@ void ControlPanel::refresh() {
         return;
     }
     // During a drag: the frame of the latest edit when the worker has it (currentFrameEvaluated).
-    const FrameResult& result = m_document->shownFrameResult();
-    if (!m_document->shownFrameResultCurrent()) {
+    const FrameResult* ready = m_document->currentFrameResultIfReady();
+    if (!ready) {
         return;
     }
+    const FrameResult& result = *ready;
     m_refreshing = true;
     const Project& project = m_document->project();
     const int key = m_document->currentKeyFrame();

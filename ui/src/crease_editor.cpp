@@ -88,10 +88,11 @@ void CreaseCanvas::updateIfShownChanged() {
         return;
     }
     // During a drag: when the worker has the latest edit's frame (currentFrameEvaluated).
-    const FrameState& state = m_document->shownFrameResult().state;
-    if (!m_document->shownFrameResultCurrent()) {
+    const FrameResult* ready = m_document->currentFrameResultIfReady();
+    if (!ready) {
         return;
     }
+    const FrameState& state = ready->state;
     Shown shown{m_document->currentFrame(), state.fold, state.flatLimitDirection, std::nullopt};
     if (state.keyIndex >= 0) {
         shown.rulings = m_document->project().keyFrames[state.keyIndex].rulings;

@@ -612,10 +612,11 @@ void MainWindow::showCurrentFrame() {
     }
     // During a drag the frame of the latest edit comes from a worker (currentFrameEvaluated):
     // until then the view keeps the last completed one it shows.
-    const FrameResult& result = m_document->shownFrameResult();
-    if (!m_document->shownFrameResultCurrent()) {
+    const FrameResult* ready = m_document->currentFrameResultIfReady();
+    if (!ready) {
         return;
     }
+    const FrameResult& result = *ready;
     const FrameEvaluation& frame = result.evaluation;
     const int keyIndex = m_document->currentKeyFrame();
     const QString frameName =

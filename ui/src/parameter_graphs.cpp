@@ -177,10 +177,11 @@ void ParameterGraphs::refreshIfShownChanged() {
     // What fill() draws: the frame's fold and those of the key frames around it, each chart its
     // own profile of them (a fold-angle drag leaves the torsion chart as it is).
     // During a drag: when the worker has the latest edit's frame (currentFrameEvaluated).
-    const FrameState& state = m_document->shownFrameResult().state;
-    if (!m_document->shownFrameResultCurrent()) {
+    const FrameResult* ready = m_document->currentFrameResultIfReady();
+    if (!ready) {
         return;
     }
+    const FrameState& state = ready->state;
     const Project& project = m_document->project();
     std::vector<const FoldParameters*> folds{&state.fold};
     const int keys = static_cast<int>(project.keyFrames.size());

@@ -95,6 +95,10 @@ public:
     // when the new one is in. Otherwise it is currentFrameResult(). A view shows nothing older.
     const FrameResult& shownFrameResult() const;
     bool shownFrameResultCurrent() const;
+    // What a view refreshes with: the current frame's result when it is up to date, else null
+    // (inside a gesture while the worker evaluates the latest edit): then the view keeps what it
+    // shows, and currentFrameEvaluated() follows.
+    const FrameResult* currentFrameResultIfReady() const;
     // Blocks until the worker's evaluation of the latest edit is in and currentFrameEvaluated()
     // has been emitted for it (benchmarks and tests: what the event loop does in the app).
     void waitForCurrentFrame();
