@@ -125,29 +125,50 @@ Colour creaseColour(double foldAngle) {
     return foldAngle < -kUnfolded ? palette::mountain() : Colour{60, 60, 60};
 }
 
-// A line-set polydata with one RGB colour per line.
+// A line set with one RGB colour per line, as plain arrays until it is drawn.
 struct LineSet {
-    vtkNew<vtkPoints> points;
+    std::vector<double> points;  // x, y, z of both ends of each line
+    std::vector<unsigned char> colours;
+    void add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Colour& colour) {
+        points.insert(points.end(), {a.x(), a.y(), a.z(), b.x(), b.y(), b.z()});
+        colours.insert(colours.end(), colour.begin(), colour.end());
+    }
+    bool empty() const { return colours.empty(); }
+    bool operator==(const LineSet&) const = default;
+};
+
+// Points of a polydata from x, y, z triples, stored as `type`: the paper as double, the lines
+// as float (what vtkPoints holds by default, and what the lines were always drawn from).
+vtkSmartPointer<vtkPoints> pointsOf(const std::vector<double>& xyz, int type) {
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    points->SetDataType(type);
+    const auto count = static_cast<vtkIdType>(xyz.size() / 3);
+    points->SetNumberOfPoints(count);
+    for (vtkIdType k = 0; k < count; ++k) {
+        points->SetPoint(k, &xyz[static_cast<std::size_t>(3 * k)]);
+    }
+    return points;
+}
+
+vtkSmartPointer<vtkPolyDataMapper> lineMapper(const LineSet& set) {
     vtkNew<vtkCellArray> lines;
     vtkNew<vtkUnsignedCharArray> colours;
-    LineSet() { colours->SetNumberOfComponents(3); }
-    void add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Colour& colour) {
-        const vtkIdType ids[2] = {points->InsertNextPoint(a.data()),
-                                  points->InsertNextPoint(b.data())};
+    colours->SetNumberOfComponents(3);
+    const auto count = static_cast<vtkIdType>(set.colours.size() / 3);
+    colours->SetNumberOfTuples(count);
+    for (vtkIdType k = 0; k < count; ++k) {
+        const vtkIdType ids[2] = {2 * k, 2 * k + 1};
         lines->InsertNextCell(2, ids);
-        colours->InsertNextTypedTuple(colour.data());
+        colours->SetTypedTuple(k, &set.colours[static_cast<std::size_t>(3 * k)]);
     }
-    bool empty() const { return lines->GetNumberOfCells() == 0; }
-    vtkSmartPointer<vtkPolyDataMapper> mapper() {
-        vtkNew<vtkPolyData> data;
-        data->SetPoints(points);
-        data->SetLines(lines);
-        data->GetCellData()->SetScalars(colours);
-        auto result = vtkSmartPointer<vtkPolyDataMapper>::New();
-        result->SetInputData(data);
-        return result;
-    }
-};
+    vtkNew<vtkPolyData> data;
+    data->SetPoints(pointsOf(set.points, VTK_FLOAT));
+    data->SetLines(lines);
+    data->GetCellData()->SetScalars(colours);
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputData(data);
+    return mapper;
+}
 
 vtkSmartPointer<vtkProperty> lineProperty(double width) {
     auto property = vtkSmartPointer<vtkProperty>::New();
@@ -210,8 +231,65 @@ double gapAt(const FrameDiagnostics& diagnostics, double u) {
 
 }  // namespace
 
+namespace {
+
+// What one layer of the scene drew last, with its mapper: a show() that draws the same again (a
+// pose drag moves the copies, not the segment's paper, rulings or outline) keeps the mapper, and
+// with it the geometry VTK has uploaded to OpenGL, instead of building it anew. The layers'
+// properties are kept too, for VTK rebuilds a mapper's buffers when the property of the actor
+// it draws changes its modification time (vtkOpenGLPolyDataMapper's rebuild state).
+template <typename Content>
+struct Layer {
+    Content content;
+    vtkSmartPointer<vtkPolyDataMapper> mapper;
+    // The mapper for `next`: the kept one when it draws the same, else one `make` builds.
+    template <typename Make>
+    vtkPolyDataMapper* update(Content&& next, Make make) {
+        if (!mapper || !(next == content)) {
+            content = std::move(next);
+            mapper = make(content);
+        }
+        return mapper;
+    }
+};
+
+// A surface: the vertices (x, y, z triples) and triangles (vertex triples) of a polydata.
+struct Surface {
+    std::vector<double> points;
+    std::vector<vtkIdType> triangles;
+    bool operator==(const Surface&) const = default;
+};
+
+// The gap along the boundary creases: polylines through points with a gap value at each.
+struct GapLines {
+    std::vector<double> points;
+    std::vector<double> values;
+    std::vector<vtkIdType> lines;  // vertex pairs
+    bool operator==(const GapLines&) const = default;
+};
+
+vtkSmartPointer<vtkPolyDataMapper> surfaceMapper(const Surface& surface) {
+    vtkNew<vtkCellArray> cells;
+    for (std::size_t t = 0; t + 2 < surface.triangles.size(); t += 3) {
+        cells->InsertNextCell(3, &surface.triangles[t]);
+    }
+    vtkNew<vtkPolyData> data;
+    data->SetPoints(pointsOf(surface.points, VTK_DOUBLE));
+    data->SetPolys(cells);
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputData(data);
+    return mapper;
+}
+
+}  // namespace
+
 struct SegmentScene::Impl {
     vtkRenderer* renderer = nullptr;
+    Layer<Surface> plainPaperLayer, highlightedPaperLayer, collisionLayer;
+    Layer<LineSet> creaseLayer, rulingLayer, outlineLayer, warningLayer;
+    Layer<GapLines> gapLayer;
+    vtkSmartPointer<vtkProperty> plainPaper, highlightedPaper, backPaper, collisionPaper;
+    vtkSmartPointer<vtkProperty> creaseLines, rulingLines, outlineLines, warningLines, gapLines;
     vtkNew<vtkLightKit> lights;  // key, fill and back lights: paper reads well from any side
     vtkNew<vtkCellPicker> picker;
     // The actors in the renderer, reused by every show() instead of being removed and made
@@ -299,6 +377,23 @@ SegmentScene::SegmentScene(vtkRenderer* renderer) : d(std::make_unique<Impl>()) 
         const Colour c = palette::gap(k / 63.0);
         d->gapTable->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
     }
+    auto paperProperty = [](const Colour& colour, double ambient) {
+        auto property = vtkSmartPointer<vtkProperty>::New();
+        setColour(property, colour);
+        property->SetAmbient(ambient);
+        property->SetDiffuse(1.0 - ambient);
+        return property;
+    };
+    // The highlighted segment is a shade warmer, so that its rulings read as its own.
+    d->plainPaper = paperProperty(palette::frontPaper(), 0.25);
+    d->highlightedPaper = paperProperty(palette::highlightPaper(), 0.25);
+    d->backPaper = paperProperty(palette::backPaper(), 0.25);
+    d->collisionPaper = paperProperty(palette::collision(), 0.4);
+    d->creaseLines = lineProperty(3.0);
+    d->rulingLines = lineProperty(1.0);
+    d->outlineLines = lineProperty(1.5);
+    d->warningLines = lineProperty(2.5);
+    d->gapLines = lineProperty(5.0);
     d->picker->SetTolerance(0.0);
     d->picker->PickFromListOn();
     // Lines drawn on the paper must win the depth test against it.
@@ -418,54 +513,34 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
     }
 
     // The segment's geometry once, in its own frame; each copy places it by its matrix.
-    vtkNew<vtkPoints> points;
-    points->SetDataType(VTK_DOUBLE);
-    points->SetNumberOfPoints(static_cast<vtkIdType>(shape.vertices3d.size()));
-    for (std::size_t v = 0; v < shape.vertices3d.size(); ++v) {
-        points->SetPoint(static_cast<vtkIdType>(v), shape.vertices3d[v].data());
+    Surface paper, collidingPaper;
+    paper.points.reserve(3 * shape.vertices3d.size());
+    for (const Eigen::Vector3d& v : shape.vertices3d) {
+        paper.points.insert(paper.points.end(), {v.x(), v.y(), v.z()});
     }
-    vtkNew<vtkCellArray> cells, collidingCells;
+    collidingPaper.points = paper.points;
     for (std::size_t t = 0; t < triangles.triangles.size(); ++t) {
         const Eigen::Vector3i& tri = triangles.triangles[t];
-        const vtkIdType ids[3] = {tri[0], tri[1], tri[2]};
-        (colliding.count(triangles.faceOfTriangle[t]) ? collidingCells : cells)
-            ->InsertNextCell(3, ids);
+        std::vector<vtkIdType>& into =
+            (colliding.count(triangles.faceOfTriangle[t]) ? collidingPaper : paper).triangles;
+        into.insert(into.end(), {tri[0], tri[1], tri[2]});
     }
-    auto surfaceMapper = [&points](vtkCellArray* polygons) {
-        vtkNew<vtkPolyData> data;
-        data->SetPoints(points);
-        data->SetPolys(polygons);
-        auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-        mapper->SetInputData(data);
-        return mapper;
-    };
     using Others = DisplayOptions::OtherSegments;
-    auto paperProperty = [](const Colour& colour) {
-        auto property = vtkSmartPointer<vtkProperty>::New();
-        setColour(property, colour);
-        property->SetAmbient(0.25);
-        property->SetDiffuse(0.75);
-        return property;
-    };
-    // The highlighted segment is a shade warmer, so that its rulings read as its own; its mapper
-    // is its own (its property is another).
-    const vtkSmartPointer<vtkProperty> plainPaper = paperProperty(palette::frontPaper());
     if (display.others == Others::Wireframe) {
-        plainPaper->SetRepresentationToWireframe();
-        plainPaper->LightingOff();
+        d->plainPaper->SetRepresentationToWireframe();  // VTK's setters leave an equal value be
+        d->plainPaper->LightingOff();
+    } else {
+        d->plainPaper->SetRepresentationToSurface();
+        d->plainPaper->LightingOn();
     }
-    const vtkSmartPointer<vtkProperty> highlightedPaper = paperProperty(palette::highlightPaper());
-    const vtkSmartPointer<vtkProperty> backPaper = paperProperty(palette::backPaper());
-    const vtkSmartPointer<vtkPolyDataMapper> plainMapper = surfaceMapper(cells);
-    const vtkSmartPointer<vtkPolyDataMapper> highlightedMapper = surfaceMapper(cells);
-    vtkSmartPointer<vtkPolyDataMapper> collisionMapper;
-    vtkSmartPointer<vtkProperty> collisionProperty;
-    if (collidingCells->GetNumberOfCells() > 0) {
-        collisionMapper = surfaceMapper(collidingCells);
-        collisionProperty = vtkSmartPointer<vtkProperty>::New();
-        setColour(collisionProperty, palette::collision());
-        collisionProperty->SetAmbient(0.4);
-        collisionProperty->SetDiffuse(0.6);
+    // The highlighted segment's mapper is its own (its property is another).
+    Surface highlightedPaper = paper;
+    vtkPolyDataMapper* const plainMapper = d->plainPaperLayer.update(std::move(paper), surfaceMapper);
+    vtkPolyDataMapper* const highlightedMapper =
+        d->highlightedPaperLayer.update(std::move(highlightedPaper), surfaceMapper);
+    vtkPolyDataMapper* collisionMapper = nullptr;
+    if (!collidingPaper.triangles.empty()) {
+        collisionMapper = d->collisionLayer.update(std::move(collidingPaper), surfaceMapper);
     }
 
     // Creases coloured mountain/valley by their fold, the paper edge thin and dark, computed
@@ -499,48 +574,57 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
             }
         }
     }
-    vtkNew<vtkPoints> gapPoints;
-    vtkNew<vtkCellArray> gapLines;
-    vtkNew<vtkDoubleArray> gapValues;
-    for (const BoundaryCrease* boundary : {&shape.leftBoundary, &shape.rightBoundary}) {
-        if (!gapColours) {
-            break;
-        }
-        vtkIdType previous = -1;
-        for (std::size_t v = 0; v < boundary->points.size(); ++v) {
-            const vtkIdType id = gapPoints->InsertNextPoint(boundary->points[v].data());
-            gapValues->InsertNextValue(gapAt(diagnostics, boundary->arcLength[v]));
-            if (previous >= 0) {
-                const vtkIdType ids[2] = {previous, id};
-                gapLines->InsertNextCell(2, ids);
-            }
-            previous = id;
-        }
-    }
     struct LineLayer {
-        vtkSmartPointer<vtkPolyDataMapper> mapper;
-        vtkSmartPointer<vtkProperty> property;
+        vtkPolyDataMapper* mapper;
+        vtkProperty* property;
         bool onPlainCopies = true;
     };
     std::vector<LineLayer> layers;
-    for (auto [set, width, onPlain] :
-         {std::tuple{&creases, 3.0, true}, std::tuple{&rulings, 1.0, display.rulingsOnAll},
-          std::tuple{&outline, 1.5, true}, std::tuple{&warnings, 2.5, true}}) {
+    for (auto [set, layer, property, onPlain] :
+         {std::tuple{&creases, &d->creaseLayer, d->creaseLines.Get(), true},
+          std::tuple{&rulings, &d->rulingLayer, d->rulingLines.Get(), display.rulingsOnAll},
+          std::tuple{&outline, &d->outlineLayer, d->outlineLines.Get(), true},
+          std::tuple{&warnings, &d->warningLayer, d->warningLines.Get(), true}}) {
         if (!set->empty()) {
-            layers.push_back({set->mapper(), lineProperty(width), onPlain});
+            layers.push_back({layer->update(std::move(*set), lineMapper), property, onPlain});
         }
     }
     if (gapColours) {
-        vtkNew<vtkPolyData> gapData;
-        gapData->SetPoints(gapPoints);
-        gapData->SetLines(gapLines);
-        gapData->GetPointData()->SetScalars(gapValues);
-        auto gapMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-        gapMapper->SetInputData(gapData);
-        gapMapper->SetLookupTable(d->gapTable);
-        gapMapper->UseLookupTableScalarRangeOn();
-        gapMapper->SetScalarModeToUsePointData();
-        layers.push_back({gapMapper, lineProperty(5.0), true});
+        GapLines gap;
+        for (const BoundaryCrease* boundary : {&shape.leftBoundary, &shape.rightBoundary}) {
+            for (std::size_t v = 0; v < boundary->points.size(); ++v) {
+                const auto id = static_cast<vtkIdType>(gap.values.size());
+                const Eigen::Vector3d& p = boundary->points[v];
+                gap.points.insert(gap.points.end(), {p.x(), p.y(), p.z()});
+                gap.values.push_back(gapAt(diagnostics, boundary->arcLength[v]));
+                if (v > 0) {
+                    gap.lines.insert(gap.lines.end(), {id - 1, id});
+                }
+            }
+        }
+        vtkLookupTable* table = d->gapTable;
+        auto gapMapper = [table](const GapLines& lines) {
+            vtkNew<vtkCellArray> cells;
+            for (std::size_t k = 0; k + 1 < lines.lines.size(); k += 2) {
+                cells->InsertNextCell(2, &lines.lines[k]);
+            }
+            vtkNew<vtkDoubleArray> values;
+            values->SetNumberOfValues(static_cast<vtkIdType>(lines.values.size()));
+            for (std::size_t k = 0; k < lines.values.size(); ++k) {
+                values->SetValue(static_cast<vtkIdType>(k), lines.values[k]);
+            }
+            vtkNew<vtkPolyData> data;
+            data->SetPoints(pointsOf(lines.points, VTK_FLOAT));
+            data->SetLines(cells);
+            data->GetPointData()->SetScalars(values);
+            auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+            mapper->SetInputData(data);
+            mapper->SetLookupTable(table);
+            mapper->UseLookupTableScalarRangeOn();
+            mapper->SetScalarModeToUsePointData();
+            return mapper;
+        };
+        layers.push_back({d->gapLayer.update(std::move(gap), gapMapper), d->gapLines, true});
     }
 
     for (int k = 0; k < segmentCount; ++k) {
@@ -555,19 +639,19 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
             d->collisionActors.push_back(nullptr);
             continue;
         }
-        vtkActor* paper = d->nextActor();
+        vtkActor* paperActor = d->nextActor();
         if (plain) {
-            placeCopy(paper, plainMapper, plainPaper, transform);
+            placeCopy(paperActor, plainMapper, d->plainPaper, transform);
         } else {
-            placeCopy(paper, highlightedMapper, highlightedPaper, transform);
+            placeCopy(paperActor, highlightedMapper, d->highlightedPaper, transform);
         }
-        paper->SetBackfaceProperty(backPaper);
-        d->picker->AddPickList(paper);
-        d->paperActors.push_back(paper);
+        paperActor->SetBackfaceProperty(d->backPaper);
+        d->picker->AddPickList(paperActor);
+        d->paperActors.push_back(paperActor);
         vtkActor* collisionActor = nullptr;
         if (collisionMapper) {
             collisionActor = d->nextActor();
-            placeCopy(collisionActor, collisionMapper, collisionProperty, transform);
+            placeCopy(collisionActor, collisionMapper, d->collisionPaper, transform);
             d->picker->AddPickList(collisionActor);
         }
         d->collisionActors.push_back(collisionActor);
