@@ -13,6 +13,8 @@
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkOpenGLPolyDataMapper.h>
+#include <vtkOpenGLVertexBufferObject.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -137,6 +139,19 @@ struct LineSet {
     bool operator==(const LineSet&) const = default;
 };
 
+// A polydata mapper that uploads the points as they are. VTK's default (AUTO_SHIFT_SCALE) first
+// computes the range of every point array it uploads, to shift and scale coordinates far from
+// the origin for float precision; that range is a threaded loop whose set-up reads
+// /sys/devices/system/cpu/online (Debian's build), a tenth of the 3D view's render in a crease
+// drag at n = 161. A segment lies within a metre of the origin, in mm: floats hold it to 1e-5 mm.
+vtkSmartPointer<vtkPolyDataMapper> newMapper() {
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    if (auto* openGL = vtkOpenGLPolyDataMapper::SafeDownCast(mapper)) {
+        openGL->SetVBOShiftScaleMethod(vtkOpenGLVertexBufferObject::DISABLE_SHIFT_SCALE);
+    }
+    return mapper;
+}
+
 // Points of a polydata from x, y, z triples, stored as `type`: the paper as double, the lines
 // as float (what vtkPoints holds by default, and what the lines were always drawn from).
 vtkSmartPointer<vtkPoints> pointsOf(const std::vector<double>& xyz, int type) {
@@ -165,7 +180,7 @@ vtkSmartPointer<vtkPolyDataMapper> lineMapper(const LineSet& set) {
     data->SetPoints(pointsOf(set.points, VTK_FLOAT));
     data->SetLines(lines);
     data->GetCellData()->SetScalars(colours);
-    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    auto mapper = newMapper();
     mapper->SetInputData(data);
     return mapper;
 }
@@ -276,7 +291,7 @@ vtkSmartPointer<vtkPolyDataMapper> surfaceMapper(const Surface& surface) {
     vtkNew<vtkPolyData> data;
     data->SetPoints(pointsOf(surface.points, VTK_DOUBLE));
     data->SetPolys(cells);
-    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    auto mapper = newMapper();
     mapper->SetInputData(data);
     return mapper;
 }
@@ -617,7 +632,7 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
             data->SetPoints(pointsOf(lines.points, VTK_FLOAT));
             data->SetLines(cells);
             data->GetPointData()->SetScalars(values);
-            auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+            auto mapper = newMapper();
             mapper->SetInputData(data);
             mapper->SetLookupTable(table);
             mapper->UseLookupTableScalarRangeOn();
