@@ -165,7 +165,7 @@ vtkSmartPointer<vtkPoints> pointsOf(const std::vector<double>& xyz, int type) {
     return points;
 }
 
-vtkSmartPointer<vtkPolyDataMapper> lineMapper(const LineSet& set) {
+void fillLines(const LineSet& set, vtkPolyData* data) {
     vtkNew<vtkCellArray> lines;
     vtkNew<vtkUnsignedCharArray> colours;
     colours->SetNumberOfComponents(3);
@@ -176,13 +176,9 @@ vtkSmartPointer<vtkPolyDataMapper> lineMapper(const LineSet& set) {
         lines->InsertNextCell(2, ids);
         colours->SetTypedTuple(k, &set.colours[static_cast<std::size_t>(3 * k)]);
     }
-    vtkNew<vtkPolyData> data;
     data->SetPoints(pointsOf(set.points, VTK_FLOAT));
     data->SetLines(lines);
     data->GetCellData()->SetScalars(colours);
-    auto mapper = newMapper();
-    mapper->SetInputData(data);
-    return mapper;
 }
 
 vtkSmartPointer<vtkProperty> lineProperty(double width) {
@@ -256,14 +252,22 @@ namespace {
 template <typename Content>
 struct Layer {
     Content content;
+    vtkSmartPointer<vtkPolyData> data;
     vtkSmartPointer<vtkPolyDataMapper> mapper;
-    // The mapper for `next`: the kept one when it draws the same, else one `make` builds.
-    template <typename Make>
-    vtkPolyDataMapper* update(Content&& next, Make make) {
-        if (!mapper || !(next == content)) {
-            content = std::move(next);
-            mapper = make(content);
+    // The layer's mapper drawing `next`: its data are filled again (by `fill`) only when they
+    // change. The mapper and its polydata stay the same objects, so the actors keep theirs (a
+    // mapper an actor lets go of makes VTK look for reference loops: its garbage collector).
+    template <typename Fill>
+    vtkPolyDataMapper* update(Content&& next, Fill fill) {
+        if (!mapper) {
+            data = vtkSmartPointer<vtkPolyData>::New();
+            mapper = newMapper();
+            mapper->SetInputData(data);
+        } else if (next == content) {
+            return mapper;
         }
+        content = std::move(next);
+        fill(content, data.Get());
         return mapper;
     }
 };
@@ -283,17 +287,13 @@ struct GapLines {
     bool operator==(const GapLines&) const = default;
 };
 
-vtkSmartPointer<vtkPolyDataMapper> surfaceMapper(const Surface& surface) {
+void fillSurface(const Surface& surface, vtkPolyData* data) {
     vtkNew<vtkCellArray> cells;
     for (std::size_t t = 0; t + 2 < surface.triangles.size(); t += 3) {
         cells->InsertNextCell(3, &surface.triangles[t]);
     }
-    vtkNew<vtkPolyData> data;
     data->SetPoints(pointsOf(surface.points, VTK_DOUBLE));
     data->SetPolys(cells);
-    auto mapper = newMapper();
-    mapper->SetInputData(data);
-    return mapper;
 }
 
 }  // namespace
@@ -550,12 +550,12 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
     }
     // The highlighted segment's mapper is its own (its property is another).
     Surface highlightedPaper = paper;
-    vtkPolyDataMapper* const plainMapper = d->plainPaperLayer.update(std::move(paper), surfaceMapper);
+    vtkPolyDataMapper* const plainMapper = d->plainPaperLayer.update(std::move(paper), fillSurface);
     vtkPolyDataMapper* const highlightedMapper =
-        d->highlightedPaperLayer.update(std::move(highlightedPaper), surfaceMapper);
+        d->highlightedPaperLayer.update(std::move(highlightedPaper), fillSurface);
     vtkPolyDataMapper* collisionMapper = nullptr;
     if (!collidingPaper.triangles.empty()) {
-        collisionMapper = d->collisionLayer.update(std::move(collidingPaper), surfaceMapper);
+        collisionMapper = d->collisionLayer.update(std::move(collidingPaper), fillSurface);
     }
 
     // Creases coloured mountain/valley by their fold, the paper edge thin and dark, computed
@@ -601,7 +601,7 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
           std::tuple{&outline, &d->outlineLayer, d->outlineLines.Get(), true},
           std::tuple{&warnings, &d->warningLayer, d->warningLines.Get(), true}}) {
         if (!set->empty()) {
-            layers.push_back({layer->update(std::move(*set), lineMapper), property, onPlain});
+            layers.push_back({layer->update(std::move(*set), fillLines), property, onPlain});
         }
     }
     if (gapColours) {
@@ -617,8 +617,7 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
                 }
             }
         }
-        vtkLookupTable* table = d->gapTable;
-        auto gapMapper = [table](const GapLines& lines) {
+        auto fillGap = [](const GapLines& lines, vtkPolyData* data) {
             vtkNew<vtkCellArray> cells;
             for (std::size_t k = 0; k + 1 < lines.lines.size(); k += 2) {
                 cells->InsertNextCell(2, &lines.lines[k]);
@@ -628,18 +627,15 @@ void SegmentScene::show(const CreasePattern& pattern, const SegmentShape& shape,
             for (std::size_t k = 0; k < lines.values.size(); ++k) {
                 values->SetValue(static_cast<vtkIdType>(k), lines.values[k]);
             }
-            vtkNew<vtkPolyData> data;
             data->SetPoints(pointsOf(lines.points, VTK_FLOAT));
             data->SetLines(cells);
             data->GetPointData()->SetScalars(values);
-            auto mapper = newMapper();
-            mapper->SetInputData(data);
-            mapper->SetLookupTable(table);
-            mapper->UseLookupTableScalarRangeOn();
-            mapper->SetScalarModeToUsePointData();
-            return mapper;
         };
-        layers.push_back({d->gapLayer.update(std::move(gap), gapMapper), d->gapLines, true});
+        vtkPolyDataMapper* const gapMapper = d->gapLayer.update(std::move(gap), fillGap);
+        gapMapper->SetLookupTable(d->gapTable);  // VTK's setters leave an equal value be
+        gapMapper->UseLookupTableScalarRangeOn();
+        gapMapper->SetScalarModeToUsePointData();
+        layers.push_back({gapMapper, d->gapLines, true});
     }
 
     for (int k = 0; k < segmentCount; ++k) {
