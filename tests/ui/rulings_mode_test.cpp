@@ -18,6 +18,7 @@
 #include "rotafold/ui/prototype_import.h"
 #include "rotafold/ui/workbench_actions.h"
 #include "ui/workbench_fixture.h"
+#include "wrapped_text.h"
 
 namespace rotafold::ui {
 namespace {
@@ -121,7 +122,7 @@ TEST_F(RulingsMode, ARefusedDragKeepsTheLastValidStateAndSaysWhy) {
     drag(canvas, from, to - from, 1);
     EXPECT_EQ(document.project(), original) << "the last valid state stays";
     EXPECT_EQ(document.undoStack()->count(), commands);
-    QLabel* status = window->creaseEditor()->findChild<QLabel*>("CreaseEditorStatus");
+    auto* status = window->creaseEditor()->findChild<WrappedText*>("CreaseEditorStatus");
     ASSERT_NE(status, nullptr);
     EXPECT_TRUE(status->text().contains("Not applied")) << status->text().toStdString();
     EXPECT_TRUE(status->text().contains("cross")) << status->text().toStdString();

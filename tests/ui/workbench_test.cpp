@@ -53,6 +53,7 @@
 #include "rotafold/ui/viewport_3d.h"
 #include "rotafold/ui/workbench_actions.h"
 #include "ui/workbench_fixture.h"
+#include "wrapped_text.h"
 
 namespace rotafold::ui {
 namespace {
@@ -118,7 +119,7 @@ TEST_F(WorkbenchTest, EveryPaneIsADockWithAViewMenuToggle) {
 // The status line says at which sampling its numbers are: the export's, or a coarser one
 // chosen for speed (the hand-made sphere edits at n = 41), and follows a change and its undo.
 TEST_F(WorkbenchTest, TheStatusLineNamesTheSamplingOfItsNumbers) {
-    auto* status = window->findChild<QLabel*>("StatusMetrics");
+    auto* status = window->findChild<StatusText*>("StatusMetrics");
     ASSERT_NE(status, nullptr);
     EXPECT_TRUE(status->text().contains("n = 41 (exports at n = 161)"))
         << status->text().toStdString();
@@ -199,6 +200,46 @@ TEST_F(WorkbenchTest, ShowingAnotherFramePaintsEachPaneOnce) {
         EXPECT_EQ(paints.count(1) - before[1], 1) << "fold-angle chart, frame " << frame;
         EXPECT_EQ(paints.count(2) - before[2], 1) << "torsion chart, frame " << frame;
     }
+}
+
+// Counts the layout requests some widgets receive.
+class LayoutCounter : public QObject {
+public:
+    explicit LayoutCounter(const std::vector<QWidget*>& widgets) {
+        for (QWidget* widget : widgets) {
+            widget->installEventFilter(this);
+        }
+    }
+    int count = 0;
+
+protected:
+    bool eventFilter(QObject*, QEvent* event) override {
+        count += event->type() == QEvent::LayoutRequest ? 1 : 0;
+        return false;
+    }
+};
+
+TEST_F(WorkbenchTest, ACreaseDragsEventsRelayOutNoPane) {
+    // The status texts change at every event (the metrics line, the crease editor's message):
+    // as labels they laid out the status bar, the crease editor's pane and the main window again.
+    CreaseCanvas* canvas = window->creaseEditor()->canvas();
+    const QPoint point = canvas->controlPointPosition(0).toPoint();
+    QTest::mousePress(canvas, Qt::LeftButton, Qt::NoModifier, point);
+    QTest::mouseMove(canvas, point + QPoint(0, -2));
+    QTest::qWait(50);  // the first message may change the height of the editor's status text
+    auto* metrics = window->findChild<StatusText*>("StatusMetrics");
+    ASSERT_NE(metrics, nullptr);
+    LayoutCounter layouts({window.get(), window->statusBar(), window->creaseEditor(),
+                           window->creaseEditor()->parentWidget()});
+    const QString before = metrics->text();
+    for (int k = 1; k <= 4; ++k) {
+        QTest::mouseMove(canvas, point + QPoint(0, -2 - k));
+        document.waitForCurrentFrame();
+        QTest::qWait(20);
+    }
+    QTest::mouseRelease(canvas, Qt::LeftButton, Qt::NoModifier, point + QPoint(0, -6));
+    EXPECT_NE(metrics->text(), before) << "the metrics line follows the drag";
+    EXPECT_EQ(layouts.count, 0);
 }
 
 TEST_F(WorkbenchTest, DraggingAGraphPointEditsTheKeyFrameAndUndoRestoresItExactly) {

@@ -4,7 +4,6 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
-#include <QLabel>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
@@ -20,6 +19,7 @@
 #include "rotafold/model/document.h"
 #include "rotafold/segment_edges.h"
 #include "rotafold/ui/viewport_3d.h"
+#include "wrapped_text.h"
 
 namespace rotafold::ui {
 
@@ -509,9 +509,9 @@ CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
         tr("What the handles edit: the crease's curvature (the shape by fold angle and torsion "
            "is edited in the graphs), or the rulings of the current frame on both sides of the "
            "crease (the fold follows them)"));
-    m_status = new QLabel;
+    // Rewritten at every mouse event of a drag: a QLabel would relayout the pane each time.
+    m_status = new WrappedText;
     m_status->setObjectName("CreaseEditorStatus");
-    m_status->setWordWrap(true);
 
     auto* form = new QFormLayout;
     form->addRow(tr("Shape by"), m_shapeMode);
@@ -527,7 +527,7 @@ CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
     auto apply = [this](auto edit) {
         try {
             edit();
-            m_status->clear();
+            m_status->setText({});
         } catch (const Error& error) {
             m_status->setText(tr("Not applied: %1").arg(QString::fromStdString(error.what())));
             refresh();
@@ -540,14 +540,14 @@ CreaseEditor::CreaseEditor(model::Document* document, QWidget* parent)
     connect(m_wholeSheet, &QCheckBox::toggled, m_canvas, &CreaseCanvas::setWholeSheet);
     connect(m_shapeMode, &QComboBox::currentIndexChanged, this, [this](int mode) {
         m_canvas->setRulingsMode(mode == 1);
-        m_status->clear();
+        m_status->setText({});
         QSettings().setValue("creaseEditor/shapeBy", mode == 1 ? "rulings" : "fold");
     });
     // The mode the user worked in last time.
     if (QSettings().value("creaseEditor/shapeBy").toString() == "rulings") {
         m_shapeMode->setCurrentIndex(1);
     }
-    connect(m_canvas, &CreaseCanvas::statusMessage, m_status, &QLabel::setText);
+    connect(m_canvas, &CreaseCanvas::statusMessage, m_status, &WrappedText::setText);
     for (auto signal : {&model::Document::projectReplaced, &model::Document::patternChanged}) {
         connect(m_document, signal, this, &CreaseEditor::refresh);
     }

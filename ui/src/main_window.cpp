@@ -45,6 +45,7 @@
 #include "rotafold/ui/viewport_3d.h"
 #include "rotafold/ui/workbench_actions.h"
 #include "rotafold/ui/workbench_tasks.h"
+#include "wrapped_text.h"
 
 // The bundled resources live in this static library: without registering them the linker may
 // drop them, and ":/examples/…" does not exist (Q_INIT_RESOURCE must be outside a namespace).
@@ -70,13 +71,11 @@ MainWindow::MainWindow(model::Document* document, QWidget* parent)
                    QMainWindow::AllowTabbedDocks);
     resize(1400, 900);
 
-    m_metrics = new QLabel;
+    // The text changes at every mouse event of a drag: neither its width nor the change may
+    // reach the layout, or every change re-lays out the window (StatusText). The whole text is
+    // in the tool tip.
+    m_metrics = new StatusText;
     m_metrics->setObjectName("StatusMetrics");
-    // The text changes at every mouse event of a drag: its width must not reach the layout, or
-    // every change re-lays out the window and repaints all its widgets (tool bars, docks, panels:
-    // two thirds of the GUI thread's work per event). The whole text is in the tool tip.
-    m_metrics->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
-    m_metrics->setMinimumWidth(1);
     statusBar()->addPermanentWidget(m_metrics, 1);
     m_task = new BackgroundTask(statusBar(), this);
     m_tasks = new WorkbenchTasks(*this, *m_document, *m_task);

@@ -71,4 +71,30 @@ void WrappedText::paintEvent(QPaintEvent*) {
     painter.drawText(rect(), kTextFlags, m_text);
 }
 
+StatusText::StatusText(QWidget* parent) : QWidget(parent) {
+    setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+}
+
+void StatusText::setText(const QString& text) {
+    if (text != m_text) {
+        m_text = text;
+        update();
+    }
+}
+
+QSize StatusText::sizeHint() const {
+    return {fontMetrics().averageCharWidth() * 40, fontMetrics().height()};
+}
+
+QSize StatusText::minimumSizeHint() const {
+    return {1, fontMetrics().height()};
+}
+
+void StatusText::paintEvent(QPaintEvent*) {
+    QPainter painter(this);
+    painter.setPen(palette().color(QPalette::WindowText));
+    painter.drawText(rect(), Qt::AlignLeft | Qt::AlignVCenter,
+                     fontMetrics().elidedText(m_text, Qt::ElideRight, width()));
+}
+
 }  // namespace rotafold::ui

@@ -33,4 +33,27 @@ private:
     int m_height = 0;  // heightForWidth(width()) of m_text
 };
 
+// One line of text that changes often (the status bar's metrics of the current frame, rewritten
+// at every mouse event of a drag). A QLabel's setText() asks the layout around it for new
+// geometry every time, however its size policy keeps its width out of it: the status bar's
+// layout ran again, and the main window's with it (every dock laid out again). This widget is
+// one line tall, as wide as the layout gives it, never asks, and only repaints; a text wider
+// than it is elided (the caller puts the whole text in the tool tip).
+class StatusText : public QWidget {
+public:
+    explicit StatusText(QWidget* parent = nullptr);
+
+    const QString& text() const { return m_text; }
+    void setText(const QString& text);
+
+    QSize sizeHint() const override;
+    QSize minimumSizeHint() const override;
+
+protected:
+    void paintEvent(QPaintEvent* event) override;
+
+private:
+    QString m_text;
+};
+
 }  // namespace rotafold::ui

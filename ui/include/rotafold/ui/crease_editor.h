@@ -16,7 +16,6 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
-class QLabel;
 class QSpinBox;
 
 namespace rotafold::model {
@@ -24,6 +23,8 @@ class Document;
 }
 
 namespace rotafold::ui {
+
+class WrappedText;
 
 class CreaseCanvas : public QWidget {
     Q_OBJECT
@@ -123,7 +124,7 @@ private:
     QDoubleSpinBox* m_boundaryCurvature;
     QCheckBox* m_wholeSheet;
     QComboBox* m_shapeMode;
-    QLabel* m_status;
+    WrappedText* m_status;
 };
 
 }  // namespace rotafold::ui

@@ -22,7 +22,6 @@ class QAction;
 class QActionGroup;
 class QComboBox;
 class QDockWidget;
-class QLabel;
 class QMenu;
 class QUndoView;
 
@@ -37,6 +36,7 @@ class ControlPanel;
 class CreaseEditor;
 class MetricsChart;
 class ParameterGraphs;
+class StatusText;
 class Timeline;
 class Viewport3D;
 class WorkbenchTasks;
@@ -136,7 +136,7 @@ private:
     BackgroundTask* m_task = nullptr;
     WorkbenchTasks* m_tasks = nullptr;
     QComboBox* m_keyFrameSelector = nullptr;
-    QLabel* m_metrics = nullptr;
+    StatusText* m_metrics = nullptr;
     WorkbenchActions m_actions;
     int m_poseDragKey = -1;  // the key frame a running pose drag edits, −1 when refused
     std::optional<model::Document::Gesture> m_poseGesture;
