@@ -26,7 +26,11 @@ namespace rotafold::ui {
 namespace {
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 constexpr double kHitRadius = 10.0;  // [px]
-constexpr int kCurveSamples = 120;
+// Segments of a drawn profile: ~5 px each across a chart of ~300 px, where a PCHIP through a few
+// control values bends away from its chord by less than a pixel. QtCharts strokes and fills
+// every curve anew when it changes (a crease drag changes all six: the arc length is their x);
+// 120 segments cost ~0.7 ms more per drag event and looked the same.
+constexpr int kCurveSamples = 60;
 }  // namespace
 
 ParameterGraphs::ParameterGraphs(model::Document* document, QWidget* parent)
