@@ -39,6 +39,39 @@ QColor foldColour(double foldAngle) {
     }
     return foldAngle < -1e-6 ? Viewport3D::mountainColour() : QColor(90, 90, 90);
 }
+
+// Lines gathered by pen (cosmetic: widths in pixels, whatever the zoom) and drawn with one
+// drawLines() per pen. Lines of different pens overlap in the order of their pens' first
+// lines, which differs from drawing each line in turn only where lines of two pens cross.
+class LinesByPen {
+public:
+    void add(const QColor& colour, double width, const QPointF& a, const QPointF& b) {
+        for (Batch& batch : m_batches) {
+            if (batch.colour == colour && batch.width == width) {
+                batch.lines.append(QLineF(a, b));
+                return;
+            }
+        }
+        m_batches.push_back({colour, width, {QLineF(a, b)}});
+    }
+    void draw(QPainter& painter) {
+        for (const Batch& batch : m_batches) {
+            QPen pen(batch.colour, batch.width);
+            pen.setCosmetic(true);
+            painter.setPen(pen);
+            painter.drawLines(batch.lines);
+        }
+        m_batches.clear();
+    }
+
+private:
+    struct Batch {
+        QColor colour;
+        double width;
+        QList<QLineF> lines;
+    };
+    std::vector<Batch> m_batches;
+};
 }  // namespace
 
 CreaseCanvas::CreaseCanvas(model::Document* document, QWidget* parent)
@@ -167,6 +200,7 @@ void CreaseCanvas::paintEvent(QPaintEvent*) {
     }
     const std::vector<SegmentEdge> edges = segmentEdges(shape, pattern, result.pose);
     const int copies = m_wholeSheet ? pattern.segmentCount() : 1;
+    LinesByPen lines;
     for (int k = 0; k < copies; ++k) {
         QTransform transform;
         transform.rotateRadians(k * pattern.segmentAngle());
@@ -184,7 +218,10 @@ void CreaseCanvas::paintEvent(QPaintEvent*) {
         painter.setBrush(main ? Viewport3D::highlightPaperColour().lighter(112)
                               : Viewport3D::frontPaperColour().lighter(118));
         painter.drawPath(outline);
-        // Rulings of the current frame (the same on every segment).
+        // Rulings of the current frame (the same on every segment), then the creases with their
+        // fold colours and the paper edge dark: the lines of one pen in one call, in the order
+        // they are drawn in (a wide pen's line is stroked as a path: one path per pen, not one
+        // per line of the ~3n).
         for (Side side : {Side::Left, Side::Right}) {
             for (int i = 0; i < n; ++i) {
                 const Ruling& ruling = shape.rulings(side)[i];
@@ -192,26 +229,22 @@ void CreaseCanvas::paintEvent(QPaintEvent*) {
                     continue;
                 }
                 const bool bad = crossing.count({side, i}) > 0;
-                QPen pen(bad ? Viewport3D::crossingColour() : QColor(150, 150, 150),
-                         bad ? 1.6 : 0.7);
-                pen.setCosmetic(true);  // widths in pixels, whatever the zoom
-                painter.setPen(pen);
-                painter.drawLine(toQt(shape.vertices2d[i]),
-                                 toQt(shape.vertices2d[ruling.endVertex]));
+                lines.add(bad ? Viewport3D::crossingColour() : QColor(150, 150, 150),
+                          bad ? 1.6 : 0.7, toQt(shape.vertices2d[i]),
+                          toQt(shape.vertices2d[ruling.endVertex]));
             }
         }
-        // Creases with their fold colours, the paper edge dark.
+        lines.draw(painter);
         for (const SegmentEdge& edge : edges) {
             if (edge.kind == EdgeKind::Ruling) {
                 continue;
             }
-            QPen pen(
+            lines.add(
                 edge.kind == EdgeKind::PaperEdge ? QColor(40, 40, 40) : foldColour(edge.foldAngle),
-                edge.kind == EdgeKind::PaperEdge ? 1.0 : 2.2);
-            pen.setCosmetic(true);
-            painter.setPen(pen);
-            painter.drawLine(toQt(shape.vertices2d[edge.a]), toQt(shape.vertices2d[edge.b]));
+                edge.kind == EdgeKind::PaperEdge ? 1.0 : 2.2, toQt(shape.vertices2d[edge.a]),
+                toQt(shape.vertices2d[edge.b]));
         }
+        lines.draw(painter);
     }
     // Control points (on segment 0), in widget coordinates.
     painter.resetTransform();
