@@ -195,7 +195,11 @@ TEST_F(WorkbenchTest, ShowingAnotherFramePaintsEachPaneOnce) {
     for (const int frame : {64, 65, 66}) {
         const std::vector<int> before{paints.count(0), paints.count(1), paints.count(2)};
         document.setCurrentFrame(frame);
-        QTest::qWait(100);
+        // The posted events, pass by pass as the event loop delivers them, but not the window
+        // system's: another window on the display taking the focus would repaint everything.
+        for (int pass = 0; pass < 4; ++pass) {
+            QCoreApplication::sendPostedEvents();
+        }
         EXPECT_EQ(paints.count(0) - before[0], 1) << "3D view, frame " << frame;
         EXPECT_EQ(paints.count(1) - before[1], 1) << "fold-angle chart, frame " << frame;
         EXPECT_EQ(paints.count(2) - before[2], 1) << "torsion chart, frame " << frame;
@@ -231,15 +235,21 @@ TEST_F(WorkbenchTest, ACreaseDragsEventsRelayOutNoPane) {
     ASSERT_NE(metrics, nullptr);
     LayoutCounter layouts({window.get(), window->statusBar(), window->creaseEditor(),
                            window->creaseEditor()->parentWidget()});
+    // The events of the drag and the views' refresh, without the event loop in between: what
+    // else the window system delivers meanwhile (another window on the display taking the
+    // focus) may lay out the window too, and is not this test's business. Then the layout
+    // requests the drag posted, if any.
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    layouts.count = 0;
     const QString before = metrics->text();
     for (int k = 1; k <= 4; ++k) {
         QTest::mouseMove(canvas, point + QPoint(0, -2 - k));
         document.waitForCurrentFrame();
-        QTest::qWait(20);
     }
-    QTest::mouseRelease(canvas, Qt::LeftButton, Qt::NoModifier, point + QPoint(0, -6));
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
     EXPECT_NE(metrics->text(), before) << "the metrics line follows the drag";
     EXPECT_EQ(layouts.count, 0);
+    QTest::mouseRelease(canvas, Qt::LeftButton, Qt::NoModifier, point + QPoint(0, -6));
 }
 
 TEST_F(WorkbenchTest, DraggingAGraphPointEditsTheKeyFrameAndUndoRestoresItExactly) {
