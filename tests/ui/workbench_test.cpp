@@ -230,7 +230,11 @@ TEST_F(WorkbenchTest, ACreaseDragsEventsRelayOutNoPane) {
     const QPoint point = canvas->controlPointPosition(0).toPoint();
     QTest::mousePress(canvas, Qt::LeftButton, Qt::NoModifier, point);
     QTest::mouseMove(canvas, point + QPoint(0, -2));
-    QTest::qWait(50);  // the first message may change the height of the editor's status text
+    // The first event's frame and what it relays out (the first message, the panes' first
+    // refresh in the drag) belong to the warm-up: under ASAN the worker's frame of the first
+    // move may not be in after a fixed wait.
+    document.waitForCurrentFrame();
+    QTest::qWait(50);
     auto* metrics = window->findChild<StatusText*>("StatusMetrics");
     ASSERT_NE(metrics, nullptr);
     LayoutCounter layouts({window.get(), window->statusBar(), window->creaseEditor(),
