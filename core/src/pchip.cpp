@@ -6,6 +6,7 @@
 #include <string>
 
 #include "rotafold/error.h"
+#include "simd_double2.h"
 
 namespace rotafold {
 
@@ -58,6 +59,75 @@ Pchip::Pchip(std::vector<double> values, double length) : m_values(std::move(val
     // The exact step, not differences of positions: evenly spaced slopes stay bit-identical.
     m_slopes = slopesFromSteps(std::vector<double>(count - 1, m_step), m_values);
     buildCubics();
+}
+
+// value() of `Count` interpolants that share their grid (length and number of control values) at
+// `count` positions, two per vector operation, the interval located once for all of them: the same
+// results bit for bit. Sorted positions (the Gauss nodes) stay in one interval for many pairs, so
+// its coefficients are loaded when it changes rather than for every pair.
+template <std::size_t Count>
+void Pchip::valuesOnSharedGrid(const std::array<const Pchip*, Count>& curves, const double* s,
+                               std::size_t count, const std::array<double*, Count>& out) {
+    using simd::Double2;
+    const Pchip& grid = *curves[0];
+    const auto last = static_cast<int>(grid.m_cubics.size()) - 1;
+    const double length = grid.m_length, inverseStep = grid.m_inverseStep;
+    int loaded = -1;  // the interval whose coefficients are in `cubic`
+    std::array<std::array<Double2, 4>, Count> cubic{};
+    std::size_t i = 0;
+    for (; i + 2 <= count; i += 2) {
+        // locate() in both lanes.
+        const Double2 position = simd::load2(s + i);
+        const Double2 clamped =
+            simd::select(position < 0.0, simd::broadcast(0.0),
+                         simd::select(position > length, simd::broadcast(length), position));
+        const Double2 x = clamped * inverseStep;
+        const int k0 = static_cast<int>(x[0]) < last ? static_cast<int>(x[0]) : last;
+        const int k1 = static_cast<int>(x[1]) < last ? static_cast<int>(x[1]) : last;
+        const Double2 t = x - Double2{static_cast<double>(k0), static_cast<double>(k1)};
+        if (k0 == k1) {
+            if (k0 != loaded) {
+                for (std::size_t c = 0; c < Count; ++c) {
+                    const std::array<double, 4>& a = curves[c]->m_cubics[k0];
+                    for (int e = 0; e < 4; ++e) {
+                        cubic[c][e] = simd::broadcast(a[e]);
+                    }
+                }
+                loaded = k0;
+            }
+            for (std::size_t c = 0; c < Count; ++c) {
+                const std::array<Double2, 4>& q = cubic[c];
+                simd::store2(out[c] + i, q[0] + t * (q[1] + t * (q[2] + t * q[3])));
+            }
+        } else {
+            for (std::size_t c = 0; c < Count; ++c) {
+                const std::array<double, 4>& a = curves[c]->m_cubics[k0];
+                const std::array<double, 4>& b = curves[c]->m_cubics[k1];
+                const Double2 c0{a[0], b[0]}, c1{a[1], b[1]}, c2{a[2], b[2]}, c3{a[3], b[3]};
+                simd::store2(out[c] + i, c0 + t * (c1 + t * (c2 + t * c3)));
+            }
+        }
+    }
+    for (; i < count; ++i) {
+        for (std::size_t c = 0; c < Count; ++c) {
+            out[c][i] = curves[c]->value(s[i]);
+        }
+    }
+}
+
+void Pchip::valuesAt(const double* s, std::size_t count, double* out) const {
+    valuesOnSharedGrid<1>({this}, s, count, {out});
+}
+
+void Pchip::valuesAt(const Pchip& first, const Pchip& second, const double* s, std::size_t count,
+                     double* outFirst, double* outSecond) {
+    if (first.m_cubics.size() == second.m_cubics.size() && first.m_length == second.m_length &&
+        first.m_inverseStep == second.m_inverseStep) {
+        valuesOnSharedGrid<2>({&first, &second}, s, count, {outFirst, outSecond});
+    } else {
+        first.valuesAt(s, count, outFirst);
+        second.valuesAt(s, count, outSecond);
+    }
 }
 
 std::vector<double> pchipSlopes(const std::vector<double>& x, const std::vector<double>& y) {

@@ -9,6 +9,7 @@
 #include "rotafold/error.h"
 #include "rotafold/fast_trig.h"
 #include "rotafold/frenet.h"
+#include "simd_double2.h"
 
 namespace rotafold {
 
@@ -51,6 +52,35 @@ struct DevelopmentMap {
         return rotation * Eigen::Vector3d(p.x(), p.y(), 0.0) + translation;
     }
 };
+
+// κ = κ2D / cos α with α = ρ/2 (MATH.md §1.4) at `count` nodes, cosHalfTurn() in both lanes of a
+// vector: the same values as the scalar loop, bit for bit, in half its instructions.
+void foldedCurvature(const double* curvature2d, const double* foldAngle, std::size_t count,
+                     double* kappa) {
+    using simd::Double2;
+    std::size_t j = 0;
+    for (; j + 2 <= count; j += 2) {
+        const Double2 alpha = 0.5 * simd::load2(foldAngle + j);
+        const Double2 magnitude = simd::select(alpha < 0.0, -alpha, alpha);
+        const simd::Mask2 nearZero = magnitude <= detail::kQuarterPi;
+        // Neighbouring nodes are almost always on the same side of π/4: one polynomial for both.
+        auto reflected = [&] ROTAFOLD_ALWAYS_INLINE_LAMBDA {
+            return detail::sinQuarter((detail::kHalfPiHigh - magnitude) + detail::kHalfPiLow);
+        };
+        Double2 cosine;
+        if (simd::all(nearZero)) {
+            cosine = detail::cosQuarter(alpha);
+        } else if (simd::none(nearZero)) {
+            cosine = reflected();
+        } else {
+            cosine = simd::select(nearZero, detail::cosQuarter(alpha), reflected());
+        }
+        simd::store2(kappa + j, simd::load2(curvature2d + j) / cosine);
+    }
+    for (; j < count; ++j) {
+        kappa[j] = curvature2d[j] / cosHalfTurn(0.5 * foldAngle[j]);
+    }
+}
 
 }  // namespace
 
@@ -154,13 +184,19 @@ SegmentBuilder::SegmentBuilder(CreasePattern pattern, Sampling sampling)
     const int n = m_sampling.creaseSamples;
     const double h = m_pattern.creaseLength() / (n - 1);
     m_nodeArcLength.reserve(2 * static_cast<std::size_t>(n - 1) * m_substeps);
+    m_stepLength.reserve(static_cast<std::size_t>(n - 1) * m_substeps);
     for (int i = 1; i < n; ++i) {
         const double s0 = (i - 1) * h;
         const double step = (i * h - s0) / m_substeps;
         for (int k = 0; k < m_substeps; ++k) {
+            m_stepLength.push_back(step);
             m_nodeArcLength.push_back(s0 + k * step + kMagnusNode1 * step);
             m_nodeArcLength.push_back(s0 + k * step + kMagnusNode2 * step);
         }
+    }
+    m_midpointArcLength.resize(n - 1);
+    for (int i = 0; i + 1 < n; ++i) {
+        m_midpointArcLength[i] = (i + 0.5) * h;
     }
     m_nodeCurvature.resize(m_nodeArcLength.size());
     for (std::size_t j = 0; j < m_nodeArcLength.size(); ++j) {
@@ -187,78 +223,123 @@ void SegmentBuilder::build(const FoldParameters& fold, const BuildOptions& optio
         directionTau.emplace(options.flatLimitDirection->torsion, length);
     }
     const RulingFormula formula = options.rulingFormula;
-    // α and τ for the Frenet integration (no derivative needed there).
-    auto foldAt = [&](double s, double& alpha, double& torsion) {
-        alpha = 0.5 * rho.value(s);
-        torsion = tau.value(s);
+    // κ and τ at the Gauss nodes of the Frenet integration (no derivative needed there).
+    auto foldAtNodes = [&](const std::vector<double>& arcLength,
+                           const std::vector<double>& curvature2d, std::vector<double>& kappa,
+                           std::vector<double>& torsion) {
+        thread_local std::vector<double> foldAngle;  // per thread: builds run concurrently
+        foldAngle.resize(arcLength.size());
+        Pchip::valuesAt(rho, tau, arcLength.data(), arcLength.size(), foldAngle.data(),
+                        torsion.data());
+        foldedCurvature(curvature2d.data(), foldAngle.data(), arcLength.size(), kappa.data());
     };
-    auto anglesAt = [&](double s, double k2d, SampleAngles& angles) {
-        double rhoValue = 0.0, rhoRate = 0.0;
-        rho.evaluate(s, rhoValue, rhoRate);
-        angles.alpha = 0.5 * rhoValue;
-        angles.alphaRate = 0.5 * rhoRate;
-        angles.torsion = tau.value(s);
-        sinCosHalfTurn(angles.alpha, angles.sinAlpha, angles.cosAlpha);
-        double k = 0.0, rate = 0.0, torsion = 0.0;
-        // Flat here, and not twisted: the rulings are the limit along the approach (§2.3). A
-        // torsion at a flat sample is no such limit — cot β = (α' ± τ)/(κ sin α) → ±∞, the
-        // rulings turn tangent to the crease (§2.4) and the frame is reported invalid below.
-        if (std::abs(angles.sinAlpha) < kFlatSinAlpha &&
-            std::abs(angles.torsion) < kStraightTolerance) {
-            if (!directionRho) {
-                return;  // 90° on both sides
+    // The angles at the crease samples, in passes over all of them: one sample's chain (PCHIP,
+    // sine and cosine, κ sin α, a square root and a division per side) is ~100 cycles long and in
+    // one loop the processor overlapped about two samples; a pass's short iterations overlap many.
+    auto anglesAtSamples = [&](const std::vector<double>& arcLength,
+                               const std::vector<double>& curvature2d,
+                               std::vector<SampleAngles>& samples) {
+        const std::size_t count = arcLength.size();
+        for (std::size_t i = 0; i < count; ++i) {
+            SampleAngles& angles = samples[i];
+            double rhoValue = 0.0, rhoRate = 0.0;
+            rho.evaluate(arcLength[i], rhoValue, rhoRate);
+            angles.alpha = 0.5 * rhoValue;
+            angles.alphaRate = 0.5 * rhoRate;
+            angles.torsion = tau.value(arcLength[i]);
+        }
+        for (std::size_t i = 0; i < count; ++i) {
+            SampleAngles& angles = samples[i];
+            sinCosHalfTurn(angles.alpha, angles.sinAlpha, angles.cosAlpha);
+        }
+        // K = κ sin α and the numerators of cot βL, cot βR per sample; none where the rulings are
+        // free (90° on both sides, the default of SampleAngles).
+        struct CotangentTerms {
+            double k, left, right;
+            bool free;
+        };
+        thread_local std::vector<CotangentTerms> terms;  // per thread: builds run concurrently
+        terms.resize(count);
+        for (std::size_t i = 0; i < count; ++i) {
+            const SampleAngles& angles = samples[i];
+            double k = 0.0, rate = 0.0, torsion = 0.0;
+            // Flat here, and not twisted: the rulings are the limit along the approach (§2.3). A
+            // torsion at a flat sample is no such limit — cot β = (α' ± τ)/(κ sin α) → ±∞, the
+            // rulings turn tangent to the crease (§2.4) and the frame is reported invalid below.
+            if (std::abs(angles.sinAlpha) < kFlatSinAlpha &&
+                std::abs(angles.torsion) < kStraightTolerance) {
+                if (!directionRho) {
+                    terms[i].free = true;  // 90° on both sides
+                    continue;
+                }
+                // Limit along (α, τ) = ε·(a, t), ε → 0: cot β → (a' ± t)/(κ2D a).
+                double a = 0.0, aRate = 0.0;
+                directionRho->evaluate(arcLength[i], a, aRate);
+                k = curvature2d[i] * 0.5 * a;
+                rate = 0.5 * aRate;
+                torsion = directionTau->value(arcLength[i]);
+            } else {
+                // κ sin α with κ = κ2D / cos α
+                k = curvature2d[i] * angles.sinAlpha / angles.cosAlpha;
+                rate = angles.alphaRate;
+                torsion = angles.torsion;
             }
-            // Limit along (α, τ) = ε·(a, t), ε → 0: cot β → (a' ± t)/(κ2D a).
-            double a = 0.0, aRate = 0.0;
-            directionRho->evaluate(s, a, aRate);
-            k = k2d * 0.5 * a;
-            rate = 0.5 * aRate;
-            torsion = directionTau->value(s);
-        } else {
-            k = k2d * angles.sinAlpha / angles.cosAlpha;  // κ sin α with κ = κ2D / cos α
-            rate = angles.alphaRate;
-            torsion = angles.torsion;
+            if (formula == RulingFormula::TorsionSignFlipped) {
+                torsion = -torsion;
+            } else if (formula == RulingFormula::FoldRateSignFlipped) {
+                rate = -rate;
+            }
+            // cot βL = (α' + τ)/(κ sin α),  cot βR = (τ − α')/(κ sin α)   (§1.7)
+            terms[i] = {k, rate + torsion, torsion - rate, false};
         }
-        if (formula == RulingFormula::TorsionSignFlipped) {
-            torsion = -torsion;
-        } else if (formula == RulingFormula::FoldRateSignFlipped) {
-            rate = -rate;
+        for (std::size_t i = 0; i < count; ++i) {
+            if (terms[i].free) {
+                continue;
+            }
+            SampleAngles& angles = samples[i];
+            rulingAngleFrom(terms[i].k, terms[i].left, angles.cosLeft, angles.sinLeft);
+            rulingAngleFrom(terms[i].k, terms[i].right, angles.cosRight, angles.sinRight);
         }
-        // cot βL = (α' + τ)/(κ sin α),  cot βR = (τ − α')/(κ sin α)   (§1.7)
-        rulingAngleFrom(k, rate + torsion, angles.cosLeft, angles.sinLeft);
-        rulingAngleFrom(k, torsion - rate, angles.cosRight, angles.sinRight);
     };
-    assemble(foldAt, anglesAt, shape, options.rulingsOnly);
-    const double h = length / (m_sampling.creaseSamples - 1);
-    for (int i = 0; i + 1 < m_sampling.creaseSamples; ++i) {
-        shape.foldAngleMidpoint[i] = rho.value((i + 0.5) * h);
-    }
+    assemble(foldAtNodes, anglesAtSamples, shape, options.rulingsOnly);
+    rho.valuesAt(m_midpointArcLength.data(), m_midpointArcLength.size(),
+                 shape.foldAngleMidpoint.data());
 }
 
 SegmentShape SegmentBuilder::buildFromRulings(const RulingParameters& rulings) const {
     const InverseFold inverse(m_pattern, rulings,
                               (m_sampling.creaseSamples - 1) * kInverseGridPerInterval);
-    auto foldAt = [&](double s, double& alpha, double& torsion) {
-        double alphaRate = 0.0;
-        inverse.evaluate(s, alpha, alphaRate, torsion);
+    auto foldAtNodes = [&](const std::vector<double>& arcLength,
+                           const std::vector<double>& curvature2d, std::vector<double>& kappa,
+                           std::vector<double>& torsion) {
+        for (std::size_t node = 0; node < arcLength.size(); ++node) {
+            double alpha = 0.0, alphaRate = 0.0;
+            inverse.evaluate(arcLength[node], alpha, alphaRate, torsion[node]);
+            kappa[node] = curvature2d[node] / cosHalfTurn(alpha);
+        }
     };
-    auto anglesAt = [&](double s, double /*k2d*/, SampleAngles& angles) {
-        inverse.evaluate(s, angles.alpha, angles.alphaRate, angles.torsion);
-        sinCosHalfTurn(angles.alpha, angles.sinAlpha, angles.cosAlpha);
-        const double betaLeft = inverse.rulingAngle(s, Side::Left);
-        const double betaRight = inverse.rulingAngle(s, Side::Right);
-        angles.cosLeft = std::cos(betaLeft);
-        angles.sinLeft = std::sin(betaLeft);
-        angles.cosRight = std::cos(betaRight);
-        angles.sinRight = std::sin(betaRight);
+    auto anglesAtSamples = [&](const std::vector<double>& arcLength,
+                               const std::vector<double>& /*curvature2d*/,
+                               std::vector<SampleAngles>& samples) {
+        for (std::size_t i = 0; i < arcLength.size(); ++i) {
+            SampleAngles& angles = samples[i];
+            const double s = arcLength[i];
+            inverse.evaluate(s, angles.alpha, angles.alphaRate, angles.torsion);
+            sinCosHalfTurn(angles.alpha, angles.sinAlpha, angles.cosAlpha);
+            const double betaLeft = inverse.rulingAngle(s, Side::Left);
+            const double betaRight = inverse.rulingAngle(s, Side::Right);
+            angles.cosLeft = std::cos(betaLeft);
+            angles.sinLeft = std::sin(betaLeft);
+            angles.cosRight = std::cos(betaRight);
+            angles.sinRight = std::sin(betaRight);
+        }
     };
     SegmentShape shape;
-    assemble(foldAt, anglesAt, shape);
+    assemble(foldAtNodes, anglesAtSamples, shape);
     shape.foldInfeasible = inverse.infeasible();
-    const double h = m_pattern.creaseLength() / (m_sampling.creaseSamples - 1);
-    for (int i = 0; i + 1 < m_sampling.creaseSamples; ++i) {
+    for (std::size_t i = 0; i < m_midpointArcLength.size(); ++i) {
         double alpha = 0.0, alphaRate = 0.0, torsion = 0.0;
-        inverse.evaluate((i + 0.5) * h, alpha, alphaRate, torsion);
+        inverse.evaluate(m_midpointArcLength[i], alpha, alphaRate, torsion);
         shape.foldAngleMidpoint[i] = 2.0 * alpha;
     }
     return shape;
@@ -294,24 +375,25 @@ void prepareShape(const CreasePattern& pattern, const FlatCrease& flat, int n,
 
 // The 3D crease: κ = κ2D / cos α with the torsion τ (MATH.md §1.4, §3.2), at the same s-samples
 // and with the same Magnus-4 steps as the 2D crease (their nodes and κ2D there are cached by the
-// builder). First κ and τ at every node, then the steps: the node loop has independent
-// iterations that the processor overlaps, the stepping loop only the frame products that depend
-// on each other.
-template <class FoldAt>
-void integrateCrease(FoldAt&& foldAt, const std::vector<double>& nodeArcLength,
-                     const std::vector<double>& nodeCurvature, int substeps, double h,
-                     const CreasePattern& pattern, const FlatCrease& flat, SegmentShape& shape) {
+// builder). First κ and τ at every node, then every step's increment, then the steps: the first
+// two have independent iterations (vectorised in pairs), only the last the frame products that
+// depend on each other.
+template <class FoldAtNodes>
+void integrateCrease(FoldAtNodes&& foldAtNodes, const std::vector<double>& nodeArcLength,
+                     const std::vector<double>& nodeCurvature,
+                     const std::vector<double>& stepLength, int substeps,
+                     const FlatCrease& flat, const CreasePattern& pattern, SegmentShape& shape) {
     const int n = shape.creaseSampleCount;
     // Per-thread scratch arrays: builds run concurrently (motion evaluation) and reuse them.
     thread_local std::vector<double> nodeKappa, nodeTau;
+    thread_local std::vector<MagnusIncrementPair> increments;
     const std::size_t nodes = nodeArcLength.size();
     nodeKappa.resize(nodes);
     nodeTau.resize(nodes);
-    for (std::size_t node = 0; node < nodes; ++node) {
-        double alpha = 0.0;
-        foldAt(nodeArcLength[node], alpha, nodeTau[node]);
-        nodeKappa[node] = nodeCurvature[node] / cosHalfTurn(alpha);
-    }
+    foldAtNodes(nodeArcLength, nodeCurvature, nodeKappa, nodeTau);
+    increments.resize((stepLength.size() + 1) / 2);
+    magnus4Increments(stepLength.data(), nodeKappa.data(), nodeTau.data(), stepLength.size(),
+                      increments.data());
     FrenetFrame state;
     {
         const Eigen::Vector2d& t0 = flat.tangent[0];
@@ -327,36 +409,33 @@ void integrateCrease(FoldAt&& foldAt, const std::vector<double>& nodeArcLength,
     shape.vertices3d.resize(n);
     shape.vertexKinds.assign(n, VertexKind::Crease);
     vertexSigma.assign(n, std::numeric_limits<double>::quiet_NaN());
-    std::size_t node = 0;
-    for (int i = 0; i < n; ++i) {
-        if (i > 0) {
-            const double step = (i * h - (i - 1) * h) / substeps;
-            for (int k = 0; k < substeps; ++k, node += 2) {
-                magnus4Step(state, step, nodeKappa[node], nodeTau[node], nodeKappa[node + 1],
-                            nodeTau[node + 1]);
-            }
-        }
-        shape.frames[i] = state.frame;
-        shape.vertices3d[i] = state.position;
-    }
+    shape.frames[0] = state.frame;
+    shape.vertices3d[0] = state.position;
+    applyMagnusIncrements(state, increments.data(), n - 1, substeps, shape.frames.data() + 1,
+                          shape.vertices3d.data() + 1);
     vertexSigma[0] = 0.0;  // the apex; B+ sees it at σ = P
     vertexSigma[n - 1] = pattern.creaseEndSigma();
 }
 
 // The rulings (MATH.md §1.7, §3.3) and their clipping against the outline (§2.6, §3.4). The
-// angles first, in a loop of independent iterations, as for the crease's nodes.
-template <class Angles, class AnglesAt>
-void placeRulings(AnglesAt&& anglesAt, const CreasePattern& pattern, const FlatCrease& flat,
-                  SegmentShape& shape) {
+// angles first, `anglesAtSamples(arcLength, curvature2d, angles)` at every sample at once, as for
+// the crease's nodes.
+template <class Angles, class AnglesAtSamples>
+void placeRulings(AnglesAtSamples&& anglesAtSamples, const CreasePattern& pattern,
+                  const FlatCrease& flat, SegmentShape& shape) {
     const int n = shape.creaseSampleCount;
     const BoundaryLoop& loop = pattern.loop();
     std::vector<double>& vertexSigma = shape.vertexSigma;
     thread_local std::vector<Angles> sampleAngles;
-    sampleAngles.resize(n);
-    for (int i = 0; i < n; ++i) {
-        sampleAngles[i] = Angles{};
-        anglesAt(shape.arcLength[i], shape.curvature2d[i], sampleAngles[i]);
-    }
+    sampleAngles.assign(n, Angles{});
+    anglesAtSamples(shape.arcLength, shape.curvature2d, sampleAngles);
+    // Room for every ruling end after the crease samples, written in place and trimmed after:
+    // four push_backs per ruling were a twentieth of a rebuild.
+    std::size_t end = shape.vertices2d.size();
+    shape.vertices2d.resize(end + 2 * n);
+    shape.vertices3d.resize(end + 2 * n);
+    shape.vertexKinds.resize(end + 2 * n, VertexKind::RulingEnd);
+    vertexSigma.resize(end + 2 * n);
     for (int i = 0; i < n; ++i) {
         const Angles& angles = sampleAngles[i];
         shape.foldAngle[i] = 2.0 * angles.alpha;
@@ -393,12 +472,11 @@ void placeRulings(AnglesAt&& anglesAt, const CreasePattern& pattern, const FlatC
                 ruling.endLabel = hit->label;
                 ruling.endSigma = hit->sigma;
                 ruling.endEdge = hit->edge;
-                ruling.endVertex = static_cast<int>(shape.vertices2d.size());
-                shape.vertices2d.push_back(origin + ruling.length * ruling.direction2d);
-                shape.vertices3d.push_back(shape.vertices3d[i] +
-                                           ruling.length * ruling.direction3d);
-                shape.vertexKinds.push_back(VertexKind::RulingEnd);
-                vertexSigma.push_back(ruling.endSigma);
+                ruling.endVertex = static_cast<int>(end);
+                shape.vertices2d[end] = origin + ruling.length * ruling.direction2d;
+                shape.vertices3d[end] = shape.vertices3d[i] + ruling.length * ruling.direction3d;
+                vertexSigma[end] = ruling.endSigma;
+                ++end;
             } else {
                 ruling.length = 0.0;
                 ruling.endLabel.reset();
@@ -417,6 +495,10 @@ void placeRulings(AnglesAt&& anglesAt, const CreasePattern& pattern, const FlatC
             }
         }
     }
+    shape.vertices2d.resize(end);
+    shape.vertices3d.resize(end);
+    shape.vertexKinds.resize(end);
+    vertexSigma.resize(end);
 }
 
 // The faces (MATH.md §3.6): a start fill, the ruling faces of each interval, an end fill, on
@@ -428,7 +510,12 @@ public:
           m_flat(flat),
           m_shape(shape),
           m_loop(pattern.loop()),
-          m_cornerVertex(m_loop.points.size(), -1) {}
+          m_cornerVertex(scratch().cornerVertex),
+          m_corners(scratch().corners),
+          m_polygon(scratch().polygon),
+          m_unique(scratch().unique) {
+        m_cornerVertex.assign(m_loop.points.size(), -1);
+    }
 
     void build() {
         const int n = m_shape.creaseSampleCount;
@@ -612,10 +699,19 @@ private:
     const FlatCrease& m_flat;
     SegmentShape& m_shape;
     const BoundaryLoop& m_loop;
-    std::vector<int> m_cornerVertex;  // the vertex of each outline corner, −1 before its face
-    std::vector<int> m_corners;
-    std::vector<int> m_polygon;  // the face being added; corners encoded as -(loop index + 1)
-    std::vector<int> m_unique;   // reused by every face
+    // Per thread and reused by every build (four allocations per build were a fiftieth of it).
+    struct Scratch {
+        std::vector<int> cornerVertex, corners, polygon, unique;
+    };
+    static Scratch& scratch() {
+        thread_local Scratch perThread;
+        return perThread;
+    }
+
+    std::vector<int>& m_cornerVertex;  // the vertex of each outline corner, −1 before its face
+    std::vector<int>& m_corners;
+    std::vector<int>& m_polygon;  // the face being added; corners encoded as -(loop index + 1)
+    std::vector<int>& m_unique;   // reused by every face
 };
 
 // The boundary creases in 3D (MATH.md §3.7): the mesh vertices on B+ and B−, sorted by u.
@@ -627,7 +723,10 @@ void traceBoundaryCreases(const CreasePattern& pattern, SegmentShape& shape) {
     const double sigmaCornerMinus = loop.sigma[loop.cornerMinus];
     const double sigmaCornerPlus = loop.sigma[loop.cornerPlus];
     constexpr double kOnBoundary = 1e-9;
-    std::vector<std::pair<double, int>> onLeft{{0.0, 0}}, onRight{{0.0, 0}};
+    // Per thread and reused: an allocation per build was a fiftieth of a rebuild.
+    thread_local std::vector<std::pair<double, int>> onLeft, onRight;
+    onLeft.assign(1, {0.0, 0});
+    onRight.assign(1, {0.0, 0});
     for (int v = n; v < static_cast<int>(vertexSigma.size()); ++v) {
         const double sigma = vertexSigma[v];
         if (sigma <= sigmaCornerMinus + kOnBoundary) {
@@ -659,15 +758,14 @@ void traceBoundaryCreases(const CreasePattern& pattern, SegmentShape& shape) {
 
 // The mode-independent construction (both modes give the fold and the ruling angles along the
 // crease), in the stages of MATH.md §3.
-template <class FoldAt, class AnglesAt>
-void SegmentBuilder::assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape,
-                              bool rulingsOnly) const {
+template <class FoldAtNodes, class AnglesAtSamples>
+void SegmentBuilder::assemble(FoldAtNodes&& foldAtNodes, AnglesAtSamples&& anglesAtSamples,
+                              SegmentShape& shape, bool rulingsOnly) const {
     const int n = m_sampling.creaseSamples;
-    const double h = m_pattern.creaseLength() / (n - 1);
     prepareShape(m_pattern, m_flat, n, shape);
-    integrateCrease(foldAt, m_nodeArcLength, m_nodeCurvature, m_substeps, h, m_pattern, m_flat,
-                    shape);
-    placeRulings<SampleAngles>(anglesAt, m_pattern, m_flat, shape);
+    integrateCrease(foldAtNodes, m_nodeArcLength, m_nodeCurvature, m_stepLength, m_substeps, m_flat,
+                    m_pattern, shape);
+    placeRulings<SampleAngles>(anglesAtSamples, m_pattern, m_flat, shape);
     if (rulingsOnly) {
         return;  // BuildOptions::rulingsOnly: no faces
     }

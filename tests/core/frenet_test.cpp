@@ -1,6 +1,10 @@
 // MATH.md §7 test 2: the SE(3) exponential and the Magnus-4 integrator.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <random>
+#include <vector>
+
 #include "rotafold/frenet.h"
 
 namespace rotafold {
@@ -75,6 +79,91 @@ TEST(Frenet, MagnusStepMatchesTheExponentialOfItsTwist) {
             << "h = " << h;
         EXPECT_LT((stepped.frame - expectedFrame).cwiseAbs().maxCoeff(), 1e-15) << "h = " << h;
     }
+}
+
+bool sameBits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+// The vectorised increments (two steps per operation, the segment rebuild's) against the scalar
+// step, bit for bit: results must not depend on how they were computed. Steps short enough for
+// the Taylor branch, pairs mixing it with the closed form (the whole pair falls back), and an odd
+// count (the last step alone).
+TEST(Frenet, VectorisedIncrementsAndTheirApplicationAreTheScalarStepsBitForBit) {
+    std::mt19937_64 random(7);
+    std::uniform_real_distribution<double> curvature(-0.08, 0.08), shortStep(0.01, 0.6);
+    for (std::size_t steps : {1u, 2u, 7u, 64u, 641u}) {
+        std::vector<double> stepLength(steps), kappa(2 * steps), tau(2 * steps);
+        for (std::size_t k = 0; k < steps; ++k) {
+            // Every fifth step long: θ² beyond the Taylor series' limit.
+            stepLength[k] = k % 5 == 3 ? 9.0 : shortStep(random);
+            for (std::size_t node : {2 * k, 2 * k + 1}) {
+                kappa[node] = curvature(random);
+                tau[node] = curvature(random);
+            }
+        }
+        std::vector<MagnusIncrementPair> pairs((steps + 1) / 2);
+        magnus4Increments(stepLength.data(), kappa.data(), tau.data(), steps, pairs.data());
+        FrenetFrame scalar;
+        scalar.position << 3.0, -1.0, 2.0;
+        scalar.frame = integrateFrenet(FrenetFrame{}, 0.0, 40.0, 7, helix).frame;
+        FrenetFrame start = scalar;
+        std::vector<Eigen::Matrix3d> frames(steps);
+        std::vector<Eigen::Vector3d> positions(steps);
+        applyMagnusIncrements(start, pairs.data(), static_cast<int>(steps), 1, frames.data(),
+                              positions.data());
+        for (std::size_t k = 0; k < steps; ++k) {
+            MagnusIncrement expected;
+            magnus4Increment(stepLength[k], kappa[2 * k], tau[2 * k], kappa[2 * k + 1],
+                             tau[2 * k + 1], expected);
+            for (int e = 0; e < 9; ++e) {
+                ASSERT_TRUE(sameBits(pairs[k / 2].rotation[e][k % 2], expected.rotation[e]))
+                    << "step " << k << " of " << steps << ", R element " << e;
+            }
+            for (int e = 0; e < 3; ++e) {
+                ASSERT_TRUE(sameBits(pairs[k / 2].translation[e][k % 2], expected.translation[e]))
+                    << "step " << k << " of " << steps << ", p element " << e;
+            }
+            magnus4Step(scalar, stepLength[k], kappa[2 * k], tau[2 * k], kappa[2 * k + 1],
+                        tau[2 * k + 1]);
+            for (int e = 0; e < 9; ++e) {
+                ASSERT_TRUE(sameBits(frames[k].data()[e], scalar.frame.data()[e]))
+                    << "step " << k << ", frame element " << e;
+            }
+            for (int e = 0; e < 3; ++e) {
+                ASSERT_TRUE(sameBits(positions[k][e], scalar.position[e]))
+                    << "step " << k << ", position element " << e;
+            }
+        }
+        EXPECT_EQ(start.frame, scalar.frame);
+        EXPECT_EQ(start.position, scalar.position);
+    }
+}
+
+// Groups of sub-steps store the state after each group only.
+TEST(Frenet, AppliedIncrementsStoreTheStateAfterEachGroup) {
+    const std::size_t groups = 5, perGroup = 3, steps = groups * perGroup;
+    std::vector<double> stepLength(steps, 0.4), kappa(2 * steps), tau(2 * steps);
+    for (std::size_t node = 0; node < 2 * steps; ++node) {
+        kappa[node] = 0.02 + 0.001 * static_cast<double>(node);
+        tau[node] = -0.01 + 0.0005 * static_cast<double>(node);
+    }
+    std::vector<MagnusIncrementPair> pairs((steps + 1) / 2);
+    magnus4Increments(stepLength.data(), kappa.data(), tau.data(), steps, pairs.data());
+    FrenetFrame grouped, stepped;
+    std::vector<Eigen::Matrix3d> frames(groups);
+    std::vector<Eigen::Vector3d> positions(groups);
+    applyMagnusIncrements(grouped, pairs.data(), static_cast<int>(groups),
+                          static_cast<int>(perGroup), frames.data(), positions.data());
+    for (std::size_t k = 0; k < steps; ++k) {
+        magnus4Step(stepped, stepLength[k], kappa[2 * k], tau[2 * k], kappa[2 * k + 1],
+                    tau[2 * k + 1]);
+        if ((k + 1) % perGroup == 0) {
+            EXPECT_EQ(frames[k / perGroup], stepped.frame) << "group " << k / perGroup;
+            EXPECT_EQ(positions[k / perGroup], stepped.position) << "group " << k / perGroup;
+        }
+    }
+    EXPECT_EQ(grouped.frame, stepped.frame);
 }
 
 }  // namespace

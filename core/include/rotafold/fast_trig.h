@@ -41,12 +41,14 @@ inline constexpr double kCosineTerms[] = {1.0,
 // multiplications deep instead of eight. The rebuild evaluates these at every Gauss node, one
 // after another, and the shorter dependency chain lets the processor overlap them (Horner's
 // chain was a fifth of a rebuild's time; Estrin's scheme throughout costs a third ulp).
-template <std::size_t Count>
-ROTAFOLD_ALWAYS_INLINE double evenPolynomial(const double (&c)[Count], double z) {
+// `Value` is double or a vector of doubles (simd_double2.h): the same operations lane by lane,
+// so a vectorised pass gives every lane the scalar result bit for bit.
+template <class Value, std::size_t Count>
+ROTAFOLD_ALWAYS_INLINE Value evenPolynomial(const double (&c)[Count], Value z) {
     static_assert(Count == 8 || Count == 9);
-    const double z2 = z * z;
-    const double z4 = z2 * z2;
-    double tail = (c[3] + c[4] * z) + z2 * (c[5] + c[6] * z);
+    const Value z2 = z * z;
+    const Value z4 = z2 * z2;
+    Value tail = (c[3] + c[4] * z) + z2 * (c[5] + c[6] * z);
     if constexpr (Count == 8) {
         tail += z4 * c[7];
     } else {
@@ -59,10 +61,12 @@ inline constexpr double kQuarterPi = 0.78539816339744830962;
 inline constexpr double kHalfPiHigh = 1.5707963267948966;       // nearest double to π/2
 inline constexpr double kHalfPiLow = 6.123233995736766036e-17;  // π/2 − kHalfPiHigh
 
-ROTAFOLD_ALWAYS_INLINE double sinQuarter(double y) {
+template <class Value>
+ROTAFOLD_ALWAYS_INLINE Value sinQuarter(Value y) {
     return y * evenPolynomial(kSineTerms, y * y);
 }
-ROTAFOLD_ALWAYS_INLINE double cosQuarter(double y) {
+template <class Value>
+ROTAFOLD_ALWAYS_INLINE Value cosQuarter(Value y) {
     return evenPolynomial(kCosineTerms, y * y);
 }
 }  // namespace detail

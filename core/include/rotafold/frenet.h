@@ -5,6 +5,9 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstddef>
+
+#include "rotafold/always_inline.h"
 
 namespace rotafold {
 
@@ -19,19 +22,27 @@ void expSe3(const Eigen::Vector3d& w, const Eigen::Vector3d& v, Eigen::Matrix3d&
             Eigen::Vector3d& translation);
 
 namespace detail {
+// θ² below which exp_se3's scalars come from their Taylor series.
+inline constexpr double kSe3TaylorLimit = 0.05 * 0.05;
+
+// The scalars of exp_se3 by their Taylor series to θ⁶, for θ² < kSe3TaylorLimit: near 0 the closed
+// forms lose digits to cancellation, and for the small steps of the crease integration this
+// avoids sqrt, sin and cos. The first omitted term is below 1.3e-16 relative at θ = 0.05.
+// `Value` is double or a vector of doubles: the same operations in every lane.
+template <class Value>
+ROTAFOLD_ALWAYS_INLINE void se3Taylor(Value theta2, Value& a, Value& b, Value& c) {
+    const Value theta4 = theta2 * theta2;
+    const Value theta6 = theta4 * theta2;
+    // Products with the reciprocal factorials: a division each was most of this branch.
+    a = 1.0 - theta2 * (1.0 / 6.0) + theta4 * (1.0 / 120.0) - theta6 * (1.0 / 5040.0);
+    b = 0.5 - theta2 * (1.0 / 24.0) + theta4 * (1.0 / 720.0) - theta6 * (1.0 / 40320.0);
+    c = 1.0 / 6.0 - theta2 * (1.0 / 120.0) + theta4 * (1.0 / 5040.0) - theta6 * (1.0 / 362880.0);
+}
+
 // The scalars of exp_se3 at θ² = |w|²: a = sin θ/θ, b = (1 − cos θ)/θ², c = (θ − sin θ)/θ³.
 inline void se3Coefficients(double theta2, double& a, double& b, double& c) {
-    if (theta2 < 0.05 * 0.05) {
-        // Taylor series to θ⁶: near 0 the closed forms lose digits to cancellation, and for the
-        // small steps of the crease integration this avoids sqrt, sin and cos. The first omitted
-        // term is below 1.3e-16 relative at θ = 0.05.
-        const double theta4 = theta2 * theta2;
-        const double theta6 = theta4 * theta2;
-        // Products with the reciprocal factorials: a division each was most of this branch.
-        a = 1.0 - theta2 * (1.0 / 6.0) + theta4 * (1.0 / 120.0) - theta6 * (1.0 / 5040.0);
-        b = 0.5 - theta2 * (1.0 / 24.0) + theta4 * (1.0 / 720.0) - theta6 * (1.0 / 40320.0);
-        c = 1.0 / 6.0 - theta2 * (1.0 / 120.0) + theta4 * (1.0 / 5040.0) -
-            theta6 * (1.0 / 362880.0);
+    if (theta2 < kSe3TaylorLimit) {
+        se3Taylor(theta2, a, b, c);
         return;
     }
     const double theta = std::sqrt(theta2);
@@ -41,20 +52,51 @@ inline void se3Coefficients(double theta2, double& a, double& b, double& c) {
     c = (theta - sinTheta) / (theta2 * theta);
 }
 
-// R = I + a[w]× + b[w]×² with [w]×² = w wᵀ − θ² I, written out (expSe3 and magnus4Step).
-inline void se3Rotation(double x, double y, double z, double a, double b, double theta2,
-                        Eigen::Matrix3d& r) {
-    const double bx = b * x, by = b * y, bz = b * z;
-    const double diagonal = 1.0 - b * theta2;
-    r(0, 0) = diagonal + bx * x;
-    r(0, 1) = bx * y - a * z;
-    r(0, 2) = bx * z + a * y;
-    r(1, 0) = by * x + a * z;
-    r(1, 1) = diagonal + by * y;
-    r(1, 2) = by * z - a * x;
-    r(2, 0) = bz * x - a * y;
-    r(2, 1) = bz * y + a * x;
-    r(2, 2) = diagonal + bz * z;
+// R = I + a[w]× + b[w]×² with [w]×² = w wᵀ − θ² I, written out row by row: store(e, R_e) for
+// e = 0 … 8 (a vectorised caller stores each element where it belongs as soon as it is computed,
+// rather than keeping nine vectors alive).
+template <class Value, class Store>
+ROTAFOLD_ALWAYS_INLINE void se3Rotation(Value x, Value y, Value z, Value a, Value b, Value theta2,
+                                        Store&& store) {
+    const Value bx = b * x, by = b * y, bz = b * z;
+    const Value diagonal = 1.0 - b * theta2;
+    store(0, diagonal + bx * x);
+    store(1, bx * y - a * z);
+    store(2, bx * z + a * y);
+    store(3, by * x + a * z);
+    store(4, diagonal + by * y);
+    store(5, by * z - a * x);
+    store(6, bz * x - a * y);
+    store(7, bz * y + a * x);
+    store(8, diagonal + bz * z);
+}
+
+// The twist of a Magnus-4 step of length h from the signed curvature and torsion at its two
+// Gauss nodes; the Darboux vector in body coordinates is (τ, 0, κ). Ω = h/2 (ω1 + ω2) +
+// √3/12 h² [ω1, ω2] with ω1 × ω2 = (0, κ1τ2 − τ1κ2, 0) is (x, y, z), and the translation part
+// h e1 + √3/12 h² (ω1 − ω2) × e1 = (h, vy, 0).
+template <class Value>
+ROTAFOLD_ALWAYS_INLINE void magnusTwist(Value h, Value kappa1, Value tau1, Value kappa2,
+                                        Value tau2, Value& x, Value& y, Value& z, Value& vy) {
+    constexpr double kSqrt3 = 1.7320508075688772;
+    const Value commutatorWeight = kSqrt3 / 12.0 * h * h;
+    x = 0.5 * h * (tau1 + tau2);
+    y = commutatorWeight * (kappa1 * tau2 - tau1 * kappa2);
+    z = 0.5 * h * (kappa1 + kappa2);
+    vy = commutatorWeight * (kappa1 - kappa2);
+}
+
+// exp of the twist: R as in expSe3() into store(0 … 8, ·), p = v + b (w × v) + c (w × (w × v))
+// with the zeros of v = (vx, vy, 0) dropped into store(9 … 11, ·).
+template <class Value, class Store>
+ROTAFOLD_ALWAYS_INLINE void magnusExponential(Value x, Value y, Value z, Value vx, Value vy,
+                                              Value theta2, Value a, Value b, Value c,
+                                              Store&& store) {
+    se3Rotation(x, y, z, a, b, theta2, store);
+    const Value wDotV = x * vx + y * vy;
+    store(9, vx + b * (-z * vy) + c * (wDotV * x - theta2 * vx));
+    store(10, vy + b * (z * vx) + c * (wDotV * y - theta2 * vy));
+    store(11, b * (x * vy - y * vx) + c * (wDotV * z));
 }
 }  // namespace detail
 
@@ -62,44 +104,80 @@ inline void se3Rotation(double x, double y, double z, double a, double b, double
 inline constexpr double kMagnusNode1 = 0.5 - 1.7320508075688772 / 6.0;
 inline constexpr double kMagnusNode2 = 0.5 + 1.7320508075688772 / 6.0;
 
-// One Magnus-4 step of length h from the signed curvature and torsion at its two Gauss nodes;
-// the Darboux vector in body coordinates is (tau, 0, kappa).
+// What a Magnus-4 step does to any state: F ← F R, X += F p. It depends on the curvature and
+// torsion at the step's nodes only, not on the state, so the steps of a crease can compute theirs
+// independently (magnus4Increments) and only applying them is sequential.
+struct MagnusIncrement {
+    double rotation[9];     // R row by row
+    double translation[3];  // p
+};
+
+// The increment of a Magnus-4 step of length h from the signed curvature and torsion at its two
+// Gauss nodes.
 //
-// Written out in scalars: the crease integration takes a step per crease sample and this is its
-// sequential part. With Eigen's 3-vectors and 3×3 products (not inlined at -O2) a step was a
-// thousand instructions and 40 % of a rebuild; the zeros of ω = (τ, 0, κ) and v = (h, ·, 0) also
-// drop a third of the arithmetic. The values are those of expSe3() and the Eigen form.
-inline void magnus4Step(FrenetFrame& state, double h, double kappa1, double tau1, double kappa2,
-                        double tau2) {
-    constexpr double kSqrt3 = 1.7320508075688772;
-    const double commutatorWeight = kSqrt3 / 12.0 * h * h;
-    // Ω = h/2 (ω1 + ω2) + √3/12 h² [ω1, ω2] with ω1 × ω2 = (0, κ1τ2 − τ1κ2, 0), and the
-    // translation part h e1 + √3/12 h² (ω1 − ω2) × e1 = (h, √3/12 h² (κ1 − κ2), 0).
-    const double x = 0.5 * h * (tau1 + tau2);
-    const double y = commutatorWeight * (kappa1 * tau2 - tau1 * kappa2);
-    const double z = 0.5 * h * (kappa1 + kappa2);
-    const double vx = h;
-    const double vy = commutatorWeight * (kappa1 - kappa2);
+// Written out in scalars: with Eigen's 3-vectors and 3×3 products (not inlined at -O2) a step was
+// a thousand instructions and 40 % of a rebuild; the zeros of ω = (τ, 0, κ) and v = (h, ·, 0)
+// also drop a third of the arithmetic. The values are those of expSe3() and the Eigen form.
+inline void magnus4Increment(double h, double kappa1, double tau1, double kappa2, double tau2,
+                             MagnusIncrement& increment) {
+    double x = 0.0, y = 0.0, z = 0.0, vy = 0.0;
+    detail::magnusTwist(h, kappa1, tau1, kappa2, tau2, x, y, z, vy);
     const double theta2 = x * x + y * y + z * z;
     double a = 0.0, b = 0.0, c = 0.0;
     detail::se3Coefficients(theta2, a, b, c);
-    // R as in expSe3(); p = v + b (w × v) + c (w × (w × v)) with the zeros of v dropped.
-    Eigen::Matrix3d r;
-    detail::se3Rotation(x, y, z, a, b, theta2, r);
-    const double wDotV = x * vx + y * vy;
-    const double p0 = vx + b * (-z * vy) + c * (wDotV * x - theta2 * vx);
-    const double p1 = vy + b * (z * vx) + c * (wDotV * y - theta2 * vy);
-    const double p2 = b * (x * vy - y * vx) + c * (wDotV * z);
-    // X += F p, F ← F R (row by row: each row of F is used only for its own row of the result).
+    detail::magnusExponential(x, y, z, h, vy, theta2, a, b, c,
+                              [&](int e, double value) ROTAFOLD_ALWAYS_INLINE_LAMBDA {
+                                  (e < 9 ? increment.rotation[e] : increment.translation[e - 9]) =
+                                      value;
+                              });
+}
+
+// X += F p, F ← F R (row by row: each row of F is used only for its own row of the result).
+inline void applyMagnusIncrement(FrenetFrame& state, const MagnusIncrement& increment) {
+    const double* r = increment.rotation;
+    const double p0 = increment.translation[0], p1 = increment.translation[1],
+                 p2 = increment.translation[2];
     Eigen::Matrix3d& f = state.frame;
     for (int row = 0; row < 3; ++row) {
         const double f0 = f(row, 0), f1 = f(row, 1), f2 = f(row, 2);
         state.position[row] += f0 * p0 + f1 * p1 + f2 * p2;
-        f(row, 0) = f0 * r(0, 0) + f1 * r(1, 0) + f2 * r(2, 0);
-        f(row, 1) = f0 * r(0, 1) + f1 * r(1, 1) + f2 * r(2, 1);
-        f(row, 2) = f0 * r(0, 2) + f1 * r(1, 2) + f2 * r(2, 2);
+        f(row, 0) = f0 * r[0] + f1 * r[3] + f2 * r[6];
+        f(row, 1) = f0 * r[1] + f1 * r[4] + f2 * r[7];
+        f(row, 2) = f0 * r[2] + f1 * r[5] + f2 * r[8];
     }
 }
+
+// The increments of two consecutive steps 2b and 2b + 1, element e of step 2b + lane at [e][lane]:
+// the layout in which magnus4Increments() computes them, two steps per vector operation, and
+// stores them without moving lanes around.
+struct MagnusIncrementPair {
+    double rotation[9][2];
+    double translation[3][2];
+};
+
+// applyMagnusIncrement() of `groups` × `stepsPerGroup` steps in order from `state`, storing the
+// state after each group in frames[g] and positions[g] (a crease sample after its interval's
+// sub-steps). This is the crease integration's sequential part: the state stays in registers,
+// rows 0 and 1 of the frame in the two lanes of vectors and row 2 in scalars, each lane computing
+// what applyMagnusIncrement() computes for its row, bit for bit, in two thirds of the
+// multiplications.
+void applyMagnusIncrements(FrenetFrame& state, const MagnusIncrementPair* pairs, int groups,
+                           int stepsPerGroup, Eigen::Matrix3d* frames, Eigen::Vector3d* positions);
+
+// One Magnus-4 step of length h from the signed curvature and torsion at its two Gauss nodes.
+inline void magnus4Step(FrenetFrame& state, double h, double kappa1, double tau1, double kappa2,
+                        double tau2) {
+    MagnusIncrement increment;
+    magnus4Increment(h, kappa1, tau1, kappa2, tau2, increment);
+    applyMagnusIncrement(state, increment);
+}
+
+// The increments of `steps` consecutive steps into (steps + 1) / 2 pairs, step k of length
+// stepLength[k] with its nodes' curvature and torsion at nodeKappa/nodeTau[2k] and [2k + 1]:
+// magnus4Increment() of each, bit for bit, two steps per vector operation (the segment rebuild
+// takes 640 steps at n = 161).
+void magnus4Increments(const double* stepLength, const double* nodeKappa, const double* nodeTau,
+                       std::size_t steps, MagnusIncrementPair* pairs);
 
 // One Magnus-4 step of length h from arc length s. `curvatureTorsion(s, kappa, tau)` gives the
 // signed curvature and the torsion at s.

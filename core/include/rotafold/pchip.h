@@ -4,6 +4,7 @@
 // (MATH.md §1.2). One control value means a constant, two mean a straight line.
 
 #include <array>
+#include <cstddef>
 #include <vector>
 
 namespace rotafold {
@@ -22,6 +23,13 @@ public:
         const std::array<double, 4>& c = m_cubics[locate(s, t)];
         return c[0] + t * (c[1] + t * (c[2] + t * c[3]));
     }
+    // value() at `count` positions into `out`, two positions per vector operation: the same
+    // results bit for bit (the segment rebuild evaluates the fold at 1280 Gauss nodes).
+    void valuesAt(const double* s, std::size_t count, double* out) const;
+    // valuesAt() of two interpolants at the same positions; where they share their grid (the
+    // fold angle and the torsion of a key frame usually do) the intervals are located once.
+    static void valuesAt(const Pchip& first, const Pchip& second, const double* s,
+                         std::size_t count, double* outFirst, double* outSecond);
     double derivative(double s) const;
     // Value and first derivative at s in one evaluation; s is clamped to [0, length].
     void evaluate(double s, double& value, double& derivative) const {
@@ -36,6 +44,9 @@ public:
     double length() const { return m_length; }
 
 private:
+    template <std::size_t Count>
+    static void valuesOnSharedGrid(const std::array<const Pchip*, Count>& curves, const double* s,
+                                   std::size_t count, const std::array<double*, Count>& out);
     void buildCubics();
     // The interval containing s (clamped to [0, length]) and the local parameter t ∈ [0, 1].
     int locate(double s, double& t) const {

@@ -82,9 +82,12 @@ public:
 private:
     struct SampleAngles;
     // The mode-independent construction: Frenet integration, rulings, clipping, faces.
-    template <class FoldAt, class AnglesAt>
-    void assemble(FoldAt&& foldAt, AnglesAt&& anglesAt, SegmentShape& shape,
-                  bool rulingsOnly = false) const;
+    // `foldAtNodes(arcLength, curvature2d, kappa, torsion)` fills κ (3D) and τ at the Gauss
+    // nodes, `anglesAtSamples(arcLength, curvature2d, angles)` the SampleAngles of every crease
+    // sample.
+    template <class FoldAtNodes, class AnglesAtSamples>
+    void assemble(FoldAtNodes&& foldAtNodes, AnglesAtSamples&& anglesAtSamples,
+                  SegmentShape& shape, bool rulingsOnly = false) const;
 
     CreasePattern m_pattern;
     Sampling m_sampling;
@@ -94,6 +97,8 @@ private:
     // they depend only on the pattern and the sampling, so a rebuild does not re-evaluate them.
     std::vector<double> m_nodeArcLength;
     std::vector<double> m_nodeCurvature;
+    std::vector<double> m_stepLength;  // of each sub-step, as integrateFrenet() computes it
+    std::vector<double> m_midpointArcLength;  // of each crease interval
 };
 
 }  // namespace rotafold
