@@ -8,9 +8,7 @@ namespace rotafold {
 
 namespace {
 
-SegmentMetrics measureFold(const CreasePattern& pattern, const Sampling& sampling,
-                           const FrameFold& state) {
-    const SegmentBuilder builder(pattern, sampling);
+SegmentMetrics measureFold(const SegmentBuilder& builder, const FrameFold& state) {
     BuildOptions options;
     options.flatLimitDirection = state.flatLimitDirection;
     options.rulingsOnly = true;  // what validity reads (measureRulings)
@@ -59,6 +57,22 @@ RulingParameters frameRulings(const Project& project, int frame, int count) {
 
 RulingEdit designFrameByRulings(const Project& project, int frame, RulingParameters design,
                                 const Sampling& checkSampling, const RulingFitOptions& options) {
+    return designFrameByRulings(project, frame, std::move(design),
+                                SegmentBuilder(CreasePattern(project.pattern), checkSampling),
+                                options);
+}
+
+RulingEdit designFrameByRulings(const Project& project, int frame, RulingParameters design,
+                                const SegmentBuilder& checkBuilder,
+                                const RulingFitOptions& options) {
+    const CreasePattern& pattern = checkBuilder.pattern();
+    if (!(pattern.spec() == project.pattern &&
+          pattern.curveSegments() == CreasePattern::kDefaultCurveSegments)) {
+        throw InvalidInputError(
+            "designing by rulings needs the builder of the project's own pattern with " +
+            std::to_string(CreasePattern::kDefaultCurveSegments) + " curve segments");
+    }
+    const Sampling& checkSampling = checkBuilder.sampling();
     RulingEdit edit;
     edit.index = project.keyFrameAt(frame);
     const FrameFold before = frameFold(project, frame);
@@ -70,7 +84,6 @@ RulingEdit designFrameByRulings(const Project& project, int frame, RulingParamet
                             "frame a fold angle first, then design its rulings");
     }
     design.foldAngleAtStart = anchor;
-    const CreasePattern pattern(project.pattern);
     edit.fit = fitFoldToRulings(pattern, design, before.fold, options);
     if (edit.index >= 0) {
         edit.key = project.keyFrames[edit.index];
@@ -89,8 +102,8 @@ RulingEdit designFrameByRulings(const Project& project, int frame, RulingParamet
     }
     edit.key.rulings = design;
     // The new shape, and the old one, judged the same way.
-    edit.metrics = measureFold(pattern, checkSampling, {edit.key.fold, std::nullopt});
-    if (!edit.metrics.valid() && measureFold(pattern, checkSampling, before).valid()) {
+    edit.metrics = measureFold(checkBuilder, {edit.key.fold, std::nullopt});
+    if (!edit.metrics.valid() && measureFold(checkBuilder, before).valid()) {
         throw GeometryError("these rulings are refused: " + describeInvalid(edit.metrics) +
                             " at n = " + std::to_string(checkSampling.creaseSamples) +
                             " crease samples; the frame keeps its rulings");

@@ -51,8 +51,13 @@ RulingFit Document::setKeyFrameRulings(int keyIndex, const RulingParameters& des
     RulingFitOptions options;
     options.emphasised = emphasised;
     const KeyFrame& key = m_project.keyFrames[keyIndex];
+    // The edit builder is the one the ruling edit would make, unless the outline is discretised
+    // more finely for editing.
+    const SegmentBuilder& builder = editBuilder();
     const RulingEdit edit =
-        designFrameByRulings(m_project, key.frame, design, m_project.editSampling, options);
+        builder.pattern().curveSegments() == CreasePattern::kDefaultCurveSegments
+            ? designFrameByRulings(m_project, key.frame, design, builder, options)
+            : designFrameByRulings(m_project, key.frame, design, m_project.editSampling, options);
     Project candidate = m_project;
     applyRulingEdit(candidate, edit);
     candidate.validateMotion();
@@ -163,14 +168,23 @@ bool Document::pushFoldKeepingDesign(int keyIndex, const FoldParameters& fold,
 
 std::vector<std::pair<int, KeyFrame>> Document::refittedDesigns(const Project& candidate) const {
     std::vector<std::pair<int, KeyFrame>> designs;
-    std::optional<CreasePattern> pattern;
+    // The candidate's pattern as the ruling fit makes it: the checked builder's when that is the
+    // one (the pattern edit made it just now; its crease length is root-found).
+    const CreasePattern* pattern = nullptr;
+    std::optional<CreasePattern> made;
     for (int k = 0; k < static_cast<int>(candidate.keyFrames.size()); ++k) {
         const KeyFrame& key = candidate.keyFrames[k];
         if (!key.rulings) {
             continue;
         }
         if (!pattern) {
-            pattern.emplace(candidate.pattern);
+            if (m_checkedBuilder && m_checkedBuilder->pattern().spec() == candidate.pattern &&
+                m_checkedBuilder->pattern().curveSegments() ==
+                    CreasePattern::kDefaultCurveSegments) {
+                pattern = &m_checkedBuilder->pattern();
+            } else {
+                pattern = &made.emplace(candidate.pattern);
+            }
         }
         KeyFrame next = key;
         try {

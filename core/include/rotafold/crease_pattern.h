@@ -62,7 +62,8 @@ class CreasePattern {
 public:
     // Throws InvalidInputError for bad parameters, GeometryError when the crease leaves the
     // segment through a boundary crease or never reaches the rim.
-    explicit CreasePattern(CreasePatternSpec spec, int curveSegments = 64);
+    explicit CreasePattern(CreasePatternSpec spec, int curveSegments = kDefaultCurveSegments);
+    static constexpr int kDefaultCurveSegments = 64;
 
     const CreasePatternSpec& spec() const { return m_spec; }
     int segmentCount() const { return m_spec.segmentCount; }

@@ -8,6 +8,7 @@
 #include "rotafold/project.h"
 #include "rotafold/ruling_design.h"
 #include "rotafold/sampling.h"
+#include "rotafold/segment_builder.h"
 
 namespace rotafold {
 
@@ -40,6 +41,13 @@ struct RulingEdit {
 // handle where it was turned, the others where the fold took them.
 RulingEdit designFrameByRulings(const Project& project, int frame, RulingParameters design,
                                 const Sampling& checkSampling,
+                                const RulingFitOptions& options = {});
+// The same with the builder of the check sampling given, whose pattern must be the one the
+// overload above makes, CreasePattern(project.pattern) (the default curve segments): a drag
+// passes the document's edit builder (making the pattern again, its crease length root-found, was
+// a fifth of a ruling-drag event's own work). Throws InvalidInputError for another builder.
+RulingEdit designFrameByRulings(const Project& project, int frame, RulingParameters design,
+                                const SegmentBuilder& checkBuilder,
                                 const RulingFitOptions& options = {});
 
 // `edit` applied: the key frame replaced or inserted.
