@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "rotafold/error.h"
 #include "rotafold/frenet.h"
@@ -41,15 +42,34 @@ FrenetFrame flatStartFrame(double startAngle) {
 }
 
 // End point of the 2D crease of length `length` whose curvature control values are spread
-// evenly over [0, length].
+// evenly over [0, length]: integrateFrenet() over [0, length] in `steps` steps with κ = κ2D and
+// τ = 0, bit for bit, its passes vectorised as the segment rebuild's (MATH.md §3.2): the curvature
+// at every Gauss node, every step's increment, then the steps. Finding the crease length takes
+// ~26 of these, on the GUI thread for every crease edit.
 Eigen::Vector2d creaseEndPoint(const CreasePatternSpec& spec, double length, int steps) {
     const Pchip curvature(spec.creaseCurvature, length);
-    const FrenetFrame end = integrateFrenet(flatStartFrame(spec.creaseStartAngle), 0.0, length,
-                                            steps, [&](double s, double& kappa, double& tau) {
-                                                kappa = curvature.value(s);
-                                                tau = 0.0;
-                                            });
-    return end.position.head<2>();
+    const double h = (length - 0.0) / steps;  // as integrateFrenet() from s0 = 0
+    // Per thread: patterns are made concurrently (corpora, background tasks).
+    thread_local std::vector<double> nodes, kappa, tau, stepLength;
+    thread_local std::vector<MagnusIncrementPair> increments;
+    const auto count = static_cast<std::size_t>(steps);
+    nodes.resize(2 * count);
+    for (std::size_t k = 0; k < count; ++k) {
+        const double s = 0.0 + static_cast<double>(k) * h;
+        nodes[2 * k] = s + kMagnusNode1 * h;
+        nodes[2 * k + 1] = s + kMagnusNode2 * h;
+    }
+    kappa.resize(2 * count);
+    curvature.valuesAt(nodes.data(), nodes.size(), kappa.data());
+    tau.assign(2 * count, 0.0);
+    stepLength.assign(count, h);
+    increments.resize((count + 1) / 2);
+    magnus4Increments(stepLength.data(), kappa.data(), tau.data(), count, increments.data());
+    FrenetFrame state = flatStartFrame(spec.creaseStartAngle);
+    Eigen::Matrix3d frame;
+    Eigen::Vector3d position;
+    applyMagnusIncrements(state, increments.data(), 1, steps, &frame, &position);
+    return position.head<2>();
 }
 
 // Brent's method on a bracketing interval [a, b] with f(a)·f(b) < 0.

@@ -9,6 +9,7 @@
 
 #include "core/test_support.h"
 #include "rotafold/error.h"
+#include "rotafold/frenet.h"
 
 namespace rotafold {
 namespace {
@@ -23,6 +24,25 @@ TEST(CreasePattern, CreaseLengthsMatchReference) {
     EXPECT_NEAR(b.creaseLength(), ref["L"].get<double>(), 1e-8);
     EXPECT_NEAR(b.creaseEnd().x(), ref["gamma_end"][0].get<double>(), 1e-8);
     EXPECT_NEAR(b.creaseEnd().y(), ref["gamma_end"][1].get<double>(), 1e-8);
+}
+
+// The crease end the root finding settles on is the plain Magnus-4 integration's (512 steps of
+// κ = κ2D, τ = 0 from the start angle's frame), bit for bit: the pattern integrates with the
+// vectorised passes of MATH.md §3.2.
+TEST(CreasePattern, CreaseEndIsThePlainIntegrationsBitForBit) {
+    for (const CreasePatternSpec& spec : {test::creaseA(), test::creaseB()}) {
+        const CreasePattern pattern(spec);
+        FrenetFrame start;
+        const double c = std::cos(spec.creaseStartAngle), s = std::sin(spec.creaseStartAngle);
+        start.frame << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+        const Pchip& curvature = pattern.creaseCurvature();
+        const FrenetFrame end = integrateFrenet(start, 0.0, pattern.creaseLength(), 512,
+                                                [&](double at, double& kappa, double& tau) {
+                                                    kappa = curvature.value(at);
+                                                    tau = 0.0;
+                                                });
+        EXPECT_EQ(pattern.creaseEnd(), end.position.head<2>());
+    }
 }
 
 TEST(CreasePattern, EndSnapShrinksWithSampling) {
