@@ -436,15 +436,26 @@ std::optional<RayHit> CreasePattern::castRay(const Eigen::Vector2d& origin,
 }
 
 bool CreasePattern::contains(const Eigen::Vector2d& point) const {
+    // Crossings of the ray from the point towards +x, counted edge by edge (their order does not
+    // matter). A run whose box lies above, below or left of the point holds no crossing: its
+    // edges' ends are all on one side of the point's y (the box is wider than the ends by
+    // kMargin) or their crossings left of it (the crossing is computed within a few ulps of the
+    // edge, far inside the margin), so skipping it changes no answer. The crease check of a
+    // pattern asks 255 times, and a curved outline has ~200 edges.
     bool inside = false;
     const auto count = m_loop.points.size();
-    for (std::size_t k = 0, previous = count - 1; k < count; previous = k++) {
-        const Eigen::Vector2d& a = m_loop.points[k];
-        const Eigen::Vector2d& b = m_loop.points[previous];
-        if ((a.y() > point.y()) != (b.y() > point.y())) {
-            const double x = a.x() + (point.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-            if (point.x() < x) {
-                inside = !inside;
+    for (const EdgeRun& run : m_edgeRuns) {
+        if (point.y() < run.lower.y() || point.y() > run.upper.y() || point.x() > run.upper.x()) {
+            continue;
+        }
+        for (int edge = run.first; edge < run.end; ++edge) {
+            const Eigen::Vector2d& a = m_loop.points[(edge + 1) % count];
+            const Eigen::Vector2d& b = m_loop.points[edge];
+            if ((a.y() > point.y()) != (b.y() > point.y())) {
+                const double x = a.x() + (point.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+                if (point.x() < x) {
+                    inside = !inside;
+                }
             }
         }
     }

@@ -205,6 +205,69 @@ TEST(CreasePattern, TheNearestOutlinePartIsTheOneTestingEveryEdgeFinds) {
     }
 }
 
+// contains() skips the runs of edges whose boxes cannot hold a crossing: the same answer as the
+// crossing test over every edge, for points on and next to the outline's vertices and edges and
+// anywhere around it, on straight and curved outlines.
+TEST(CreasePattern, ContainmentIsTheCrossingTestOverEveryEdge) {
+    for (const double boundaryCurvature : {0.0, 0.003, -0.002}) {
+        CreasePatternSpec spec = test::creaseA();
+        spec.segmentCount = 5;
+        spec.boundaryCurvature = boundaryCurvature;
+        spec.rim = RimShape::Arc;
+        spec.creaseCurvature = {0.002};
+        const CreasePattern pattern(spec, 64);
+        const BoundaryLoop& loop = pattern.loop();
+        const auto count = loop.points.size();
+        auto everyEdge = [&](const Eigen::Vector2d& point) {
+            bool inside = false;
+            for (std::size_t k = 0, previous = count - 1; k < count; previous = k++) {
+                const Eigen::Vector2d& a = loop.points[k];
+                const Eigen::Vector2d& b = loop.points[previous];
+                if ((a.y() > point.y()) != (b.y() > point.y())) {
+                    const double x =
+                        a.x() + (point.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+                    if (point.x() < x) {
+                        inside = !inside;
+                    }
+                }
+            }
+            return inside;
+        };
+        std::uint64_t state = 99;
+        auto uniform = [&state] {
+            state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+            return static_cast<double>(state >> 11) / 9007199254740992.0;
+        };
+        const double radius = loop.points[loop.cornerMinus].norm();
+        int insideCount = 0;
+        for (int trial = 0; trial < 30000; ++trial) {
+            const std::size_t k = static_cast<std::size_t>(trial) % count;
+            const Eigen::Vector2d nudge(1e-9 * (uniform() - 0.5), 1e-9 * (uniform() - 0.5));
+            Eigen::Vector2d point;
+            switch (trial % 4) {
+                case 0:
+                    point = 0.5 * (loop.points[k] + loop.points[(k + 1) % count]) + nudge;
+                    break;
+                case 1:
+                    point = loop.points[k];
+                    break;
+                case 2:
+                    point = loop.points[k] + nudge;
+                    break;
+                default:
+                    point = Eigen::Vector2d(uniform() * 1.3 * radius - 0.1 * radius,
+                                            (uniform() - 0.5) * 1.2 * radius);
+            }
+            const bool expected = everyEdge(point);
+            insideCount += expected ? 1 : 0;
+            ASSERT_EQ(pattern.contains(point), expected)
+                << "k2D " << boundaryCurvature << ", trial " << trial;
+        }
+        EXPECT_GT(insideCount, 3000);  // both answers were asked for
+        EXPECT_LT(insideCount, 27000);
+    }
+}
+
 TEST(CreasePattern, RejectsInvalidInputWithClearMessages) {
     CreasePatternSpec spec = test::creaseA();
     spec.segmentCount = 2;
