@@ -14,9 +14,8 @@ void expSe3(const Eigen::Vector3d& w, const Eigen::Vector3d& v, Eigen::Matrix3d&
     // V v = v + b (w × v) + c (w × (w × v)) written out (Eigen's cross() needs the Geometry
     // module).
     const double x = w.x(), y = w.y(), z = w.z();
-    detail::se3Rotation(x, y, z, a, b, theta2, [&](int e, double value) {
-        rotation(e / 3, e % 3) = value;
-    });
+    detail::se3Rotation(x, y, z, a, b, theta2,
+                        [&](int e, double value) { rotation(e / 3, e % 3) = value; });
     const Eigen::Vector3d wv(y * v.z() - z * v.y(), z * v.x() - x * v.z(), x * v.y() - y * v.x());
     const double wDotV = x * v.x() + y * v.y() + z * v.z();
     translation = v + b * wv + c * (wDotV * w - theta2 * v);
@@ -64,12 +63,11 @@ void magnus4Increments(const double* stepLength, const double* nodeKappa, const 
         Double2 a, b, c;
         detail::se3Taylor(theta2, a, b, c);
         MagnusIncrementPair& pair = pairs[k / 2];
-        detail::magnusExponential(x, y, z, h, vy, theta2, a, b, c,
-                                  [&](int e, Double2 value) ROTAFOLD_ALWAYS_INLINE_LAMBDA {
-                                      simd::store2(e < 9 ? pair.rotation[e]
-                                                         : pair.translation[e - 9],
-                                                   value);
-                                  });
+        detail::magnusExponential(
+            x, y, z, h, vy, theta2, a, b, c,
+            [&](int e, Double2 value) ROTAFOLD_ALWAYS_INLINE_LAMBDA {
+                simd::store2(e < 9 ? pair.rotation[e] : pair.translation[e - 9], value);
+            });
     }
     for (; k < steps; ++k) {
         magnus4IncrementInLane(stepLength, nodeKappa, nodeTau, k, pairs);

@@ -381,8 +381,8 @@ void prepareShape(const CreasePattern& pattern, const FlatCrease& flat, int n,
 template <class FoldAtNodes>
 void integrateCrease(FoldAtNodes&& foldAtNodes, const std::vector<double>& nodeArcLength,
                      const std::vector<double>& nodeCurvature,
-                     const std::vector<double>& stepLength, int substeps,
-                     const FlatCrease& flat, const CreasePattern& pattern, SegmentShape& shape) {
+                     const std::vector<double>& stepLength, int substeps, const FlatCrease& flat,
+                     const CreasePattern& pattern, SegmentShape& shape) {
     const int n = shape.creaseSampleCount;
     // Per-thread scratch arrays: builds run concurrently (motion evaluation) and reuse them.
     thread_local std::vector<double> nodeKappa, nodeTau;

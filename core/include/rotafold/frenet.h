@@ -76,8 +76,8 @@ ROTAFOLD_ALWAYS_INLINE void se3Rotation(Value x, Value y, Value z, Value a, Valu
 // √3/12 h² [ω1, ω2] with ω1 × ω2 = (0, κ1τ2 − τ1κ2, 0) is (x, y, z), and the translation part
 // h e1 + √3/12 h² (ω1 − ω2) × e1 = (h, vy, 0).
 template <class Value>
-ROTAFOLD_ALWAYS_INLINE void magnusTwist(Value h, Value kappa1, Value tau1, Value kappa2,
-                                        Value tau2, Value& x, Value& y, Value& z, Value& vy) {
+ROTAFOLD_ALWAYS_INLINE void magnusTwist(Value h, Value kappa1, Value tau1, Value kappa2, Value tau2,
+                                        Value& x, Value& y, Value& z, Value& vy) {
     constexpr double kSqrt3 = 1.7320508075688772;
     const Value commutatorWeight = kSqrt3 / 12.0 * h * h;
     x = 0.5 * h * (tau1 + tau2);
@@ -125,11 +125,10 @@ inline void magnus4Increment(double h, double kappa1, double tau1, double kappa2
     const double theta2 = x * x + y * y + z * z;
     double a = 0.0, b = 0.0, c = 0.0;
     detail::se3Coefficients(theta2, a, b, c);
-    detail::magnusExponential(x, y, z, h, vy, theta2, a, b, c,
-                              [&](int e, double value) ROTAFOLD_ALWAYS_INLINE_LAMBDA {
-                                  (e < 9 ? increment.rotation[e] : increment.translation[e - 9]) =
-                                      value;
-                              });
+    detail::magnusExponential(
+        x, y, z, h, vy, theta2, a, b, c, [&](int e, double value) ROTAFOLD_ALWAYS_INLINE_LAMBDA {
+            (e < 9 ? increment.rotation[e] : increment.translation[e - 9]) = value;
+        });
 }
 
 // X += F p, F ← F R (row by row: each row of F is used only for its own row of the result).

@@ -86,8 +86,8 @@ private:
     // nodes, `anglesAtSamples(arcLength, curvature2d, angles)` the SampleAngles of every crease
     // sample.
     template <class FoldAtNodes, class AnglesAtSamples>
-    void assemble(FoldAtNodes&& foldAtNodes, AnglesAtSamples&& anglesAtSamples,
-                  SegmentShape& shape, bool rulingsOnly = false) const;
+    void assemble(FoldAtNodes&& foldAtNodes, AnglesAtSamples&& anglesAtSamples, SegmentShape& shape,
+                  bool rulingsOnly = false) const;
 
     CreasePattern m_pattern;
     Sampling m_sampling;
@@ -97,7 +97,7 @@ private:
     // they depend only on the pattern and the sampling, so a rebuild does not re-evaluate them.
     std::vector<double> m_nodeArcLength;
     std::vector<double> m_nodeCurvature;
-    std::vector<double> m_stepLength;  // of each sub-step, as integrateFrenet() computes it
+    std::vector<double> m_stepLength;         // of each sub-step, as integrateFrenet() computes it
     std::vector<double> m_midpointArcLength;  // of each crease interval
 };
 
