@@ -151,17 +151,36 @@ TEST(CreasePattern, RayCastingFindsTheSameHitAsTestingEveryEdge) {
     EXPECT_GT(hits, 10000);
 }
 
+// Five segments, an arc rim and straight (0) or curved boundary creases: a curved outline has
+// ~200 edges in many runs, a straight one a single run.
+CreasePattern arcRimPattern(double boundaryCurvature) {
+    CreasePatternSpec spec = test::creaseA();
+    spec.segmentCount = 5;
+    spec.boundaryCurvature = boundaryCurvature;
+    spec.rim = RimShape::Arc;
+    spec.creaseCurvature = {0.002};
+    return CreasePattern(spec, 64);
+}
+
+// Portable uniform draws in [0, 1) (a 64-bit LCG): the same points on every compiler.
+class UniformDraws {
+public:
+    explicit UniformDraws(std::uint64_t seed) : m_state(seed) {}
+    double operator()() {
+        m_state = m_state * 6364136223846793005ULL + 1442695040888963407ULL;
+        return static_cast<double>(m_state >> 11) / 9007199254740992.0;
+    }
+
+private:
+    std::uint64_t m_state;
+};
+
 // nearestOutlinePart skips runs of outline edges by their bounding boxes too; it must name the
 // part of the first nearest edge, as testing every edge in order does: for points inside and
 // outside, on the outline (edge midpoints, as segmentEdges asks) and at its corners.
 TEST(CreasePattern, TheNearestOutlinePartIsTheOneTestingEveryEdgeFinds) {
     for (const double boundaryCurvature : {0.0, 0.003, -0.002}) {
-        CreasePatternSpec spec = test::creaseA();
-        spec.segmentCount = 5;
-        spec.boundaryCurvature = boundaryCurvature;
-        spec.rim = RimShape::Arc;
-        spec.creaseCurvature = {0.002};
-        const CreasePattern pattern(spec, 64);
+        const CreasePattern pattern = arcRimPattern(boundaryCurvature);
         const BoundaryLoop& loop = pattern.loop();
         const auto count = loop.points.size();
         auto everyEdge = [&](const Eigen::Vector2d& point) {
@@ -179,11 +198,7 @@ TEST(CreasePattern, TheNearestOutlinePartIsTheOneTestingEveryEdgeFinds) {
             }
             return label;
         };
-        std::uint64_t state = 4242;
-        auto uniform = [&state] {
-            state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-            return static_cast<double>(state >> 11) / 9007199254740992.0;
-        };
+        UniformDraws uniform(4242);
         const double radius = loop.points[loop.cornerMinus].norm();
         for (int trial = 0; trial < 20000; ++trial) {
             Eigen::Vector2d point;
@@ -210,12 +225,7 @@ TEST(CreasePattern, TheNearestOutlinePartIsTheOneTestingEveryEdgeFinds) {
 // anywhere around it, on straight and curved outlines.
 TEST(CreasePattern, ContainmentIsTheCrossingTestOverEveryEdge) {
     for (const double boundaryCurvature : {0.0, 0.003, -0.002}) {
-        CreasePatternSpec spec = test::creaseA();
-        spec.segmentCount = 5;
-        spec.boundaryCurvature = boundaryCurvature;
-        spec.rim = RimShape::Arc;
-        spec.creaseCurvature = {0.002};
-        const CreasePattern pattern(spec, 64);
+        const CreasePattern pattern = arcRimPattern(boundaryCurvature);
         const BoundaryLoop& loop = pattern.loop();
         const auto count = loop.points.size();
         auto everyEdge = [&](const Eigen::Vector2d& point) {
@@ -233,11 +243,7 @@ TEST(CreasePattern, ContainmentIsTheCrossingTestOverEveryEdge) {
             }
             return inside;
         };
-        std::uint64_t state = 99;
-        auto uniform = [&state] {
-            state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-            return static_cast<double>(state >> 11) / 9007199254740992.0;
-        };
+        UniformDraws uniform(99);
         const double radius = loop.points[loop.cornerMinus].norm();
         int insideCount = 0;
         for (int trial = 0; trial < 30000; ++trial) {
