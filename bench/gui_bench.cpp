@@ -8,7 +8,6 @@
 #include <benchmark/benchmark.h>
 
 #include <QApplication>
-#include <QChartView>
 #include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QOpenGLContext>
@@ -273,7 +272,7 @@ BENCHMARK(poseDrag)->ArgName("n")->Arg(41)->Arg(161)->Unit(benchmark::kMilliseco
 void graphPointDrag(benchmark::State& state) {
     Workbench bench(81, static_cast<int>(state.range(0)));
     ParameterGraphs* graphs = bench.window.parameterGraphs();
-    QWidget* chart = graphs->chartView(ParameterGraphs::Profile::FoldAngle)->viewport();
+    QWidget* chart = graphs->plot(ParameterGraphs::Profile::FoldAngle);
     timedDrag(state, bench, chart,
               graphs->controlPointPosition(ParameterGraphs::Profile::FoldAngle, 2), QPointF(0, -1),
               Qt::NoModifier);

@@ -142,7 +142,8 @@ if(ROTAFOLD_BUILD_GUI)
                        PASS_REGULAR_EXPRESSION "needs a display.*xvfb-run")
 
   add_executable(rotafold_ui_tests ui/ui_test_main.cpp ui/viewport_test.cpp ui/workbench_test.cpp
-                                   ui/rulings_mode_test.cpp ui/wrapped_text_test.cpp)
+                                   ui/rulings_mode_test.cpp ui/wrapped_text_test.cpp
+                                   ui/profile_plot_test.cpp)
   target_link_libraries(rotafold_ui_tests PRIVATE rotafold_test_support rotafold::ui Qt6::Test
                         GTest::gtest rotafold_warnings)
   # The widgets private to the UI library (ui/src) are tested directly.

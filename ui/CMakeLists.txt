@@ -28,6 +28,8 @@ add_library(rotafold_ui STATIC
     src/workbench_tasks.cpp
     src/metrics_chart.cpp
     src/parameter_graphs.cpp
+    src/profile_plot.cpp
+    src/profile_plot.h
     src/timeline.cpp
     src/scene_flush_deferral.cpp
     src/scene_flush_deferral.h

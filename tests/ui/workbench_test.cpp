@@ -187,11 +187,12 @@ private:
 };
 
 TEST_F(WorkbenchTest, ShowingAnotherFramePaintsEachPaneOnce) {
-    // Each chart's scene would otherwise paint the window at once when it has processed its
-    // changes (Qt's graphics view does): two charts, two or three paints of everything.
+    // A frame's change reaches each pane through several signals (the frame, its evaluation):
+    // they must end in one paint of each, not one per signal (a graphics view's scene would
+    // paint the window at once when it has processed its changes).
     ParameterGraphs* graphs = window->parameterGraphs();
-    PaintCounter paints({window->viewport(), graphs->chartView(Profile::FoldAngle)->viewport(),
-                         graphs->chartView(Profile::Torsion)->viewport()});
+    PaintCounter paints(
+        {window->viewport(), graphs->plot(Profile::FoldAngle), graphs->plot(Profile::Torsion)});
     for (const int frame : {64, 65, 66}) {
         const std::vector<int> before{paints.count(0), paints.count(1), paints.count(2)};
         document.setCurrentFrame(frame);
@@ -241,9 +242,13 @@ TEST_F(WorkbenchTest, ACreaseDragsEventsRelayOutNoPane) {
                            window->creaseEditor()->parentWidget()});
     // The events of the drag and the views' refresh, without the event loop in between: what
     // else the window system delivers meanwhile (another window on the display taking the
-    // focus) may lay out the window too, and is not this test's business. Then the layout
-    // requests the drag posted, if any.
-    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    // focus) may lay out the window too, and is not this test's business. The warm-up's
+    // layout requests first: each level's relayout posts its parent's (the message's label, the
+    // pane, its dock, the window), one level per pass. Then the layout requests the drag
+    // posted, if any.
+    for (int level = 0; level < 8; ++level) {
+        QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    }
     layouts.count = 0;
     const QString before = metrics->text();
     for (int k = 1; k <= 4; ++k) {
@@ -264,7 +269,7 @@ TEST_F(WorkbenchTest, DraggingAGraphPointEditsTheKeyFrameAndUndoRestoresItExactl
     const auto before = shownVertices();
     const QImage beforeImage = window->viewport()->grabFramebuffer();
     const int commands = document.undoStack()->count();
-    QWidget* chart = window->parameterGraphs()->chartView(Profile::FoldAngle)->viewport();
+    QWidget* chart = window->parameterGraphs()->plot(Profile::FoldAngle);
     const QPoint point =
         window->parameterGraphs()->controlPointPosition(Profile::FoldAngle, 2).toPoint();
     drag(chart, point, QPoint(0, -25));
@@ -285,7 +290,7 @@ TEST_F(WorkbenchTest, EditingAnInterpolatedFrameMakesItAKeyFrameInTheSameUndoSte
     QTest::qWait(20);
     const Project original = document.project();
     const int commands = document.undoStack()->count();
-    QWidget* chart = window->parameterGraphs()->chartView(Profile::Torsion)->viewport();
+    QWidget* chart = window->parameterGraphs()->plot(Profile::Torsion);
     const QPoint point =
         window->parameterGraphs()->controlPointPosition(Profile::Torsion, 1).toPoint();
     drag(chart, point, QPoint(0, 15));
@@ -430,7 +435,7 @@ TEST_F(WorkbenchTest, WithTheAskPreferenceDecliningLeavesTheFrameInterpolated) {
             }
         });
     };
-    QWidget* chart = window->parameterGraphs()->chartView(Profile::FoldAngle)->viewport();
+    QWidget* chart = window->parameterGraphs()->plot(Profile::FoldAngle);
     const QPoint point =
         window->parameterGraphs()->controlPointPosition(Profile::FoldAngle, 0).toPoint();
     answer(QMessageBox::No);
@@ -936,7 +941,7 @@ TEST_F(WorkbenchTest, TheHistoryListsEveryEditAndSelectingAnEntryGoesBackThere) 
     const Project opened = document.project();
     document.setCurrentFrame(81);
     QTest::qWait(20);
-    QWidget* chart = window->parameterGraphs()->chartView(Profile::FoldAngle)->viewport();
+    QWidget* chart = window->parameterGraphs()->plot(Profile::FoldAngle);
     drag(chart, window->parameterGraphs()->controlPointPosition(Profile::FoldAngle, 1).toPoint(),
          QPoint(0, -20));
     document.setCurrentFrame(90);

@@ -1,35 +1,28 @@
 #include "rotafold/ui/parameter_graphs.h"
 
-#include <QChart>
-#include <QChartView>
 #include <QComboBox>
-#include <QGraphicsLayout>
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QLineSeries>
 #include <QMouseEvent>
-#include <QScatterSeries>
 #include <QVBoxLayout>
-#include <QValueAxis>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <utility>
 
+#include "profile_plot.h"
 #include "rotafold/error.h"
 #include "rotafold/model/document.h"
 #include "rotafold/pchip.h"
-#include "scene_flush_deferral.h"
 
 namespace rotafold::ui {
 
 namespace {
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 constexpr double kHitRadius = 10.0;  // [px]
-// Segments of a drawn profile: ~5 px each across a chart of ~300 px, where a PCHIP through a few
-// control values bends away from its chord by less than a pixel. QtCharts strokes and fills
-// every curve anew when it changes (a crease drag changes all six: the arc length is their x);
-// 120 segments cost ~0.7 ms more per drag event and looked the same.
+// Segments of a drawn profile: ~5 px each across a plot of ~300 px, where a PCHIP through a few
+// control values bends away from its chord by less than a pixel (a crease drag changes all six
+// curves: the arc length is their x).
 constexpr int kCurveSamples = 60;
 }  // namespace
 
@@ -53,8 +46,8 @@ ParameterGraphs::ParameterGraphs(model::Document* document, QWidget* parent)
     axisRow->addWidget(m_xAxis);
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(2, 2, 2, 2);
-    layout->addWidget(m_charts[0].view, 1);
-    layout->addWidget(m_charts[1].view, 1);
+    layout->addWidget(m_charts[0].plot, 1);
+    layout->addWidget(m_charts[1].plot, 1);
     layout->addLayout(axisRow);
 
     for (auto signal : {&model::Document::currentFrameChanged, &model::Document::keyFrameChanged,
@@ -75,77 +68,30 @@ ParameterGraphs::ParameterGraphs(model::Document* document, QWidget* parent)
 ParameterGraphs::Chart ParameterGraphs::makeChart(Profile profile, const QString& title) {
     Chart c;
     c.profile = profile;
-    c.chart = new QChart;
-    // The unit sits on the y axis: a chart title would take a third of a short chart's height.
-    c.chart->setBackgroundRoundness(0);
-    c.chart->layout()->setContentsMargins(0, 0, 0, 0);
-    c.chart->legend()->hide();  // the pane's caption explains the curves
-    c.chart->setMargins(QMargins(2, 2, 2, 2));
-    c.previous = new QLineSeries;
-    c.previous->setName(tr("previous key"));
-    c.next = new QLineSeries;
-    c.next->setName(tr("next key"));
-    c.curve = new QLineSeries;
-    c.curve->setName(tr("this frame"));
-    c.points = new QScatterSeries;
-    c.points->setName(tr("control points"));
-    c.points->setMarkerSize(10.0);
+    // The unit sits on the y axis: a title above would take a third of a short plot's height.
     const QColor main = profile == Profile::FoldAngle ? QColor(40, 90, 200) : QColor(190, 90, 20);
-    QPen curvePen(main, 2.2);
-    c.curve->setPen(curvePen);
-    c.points->setColor(main);
-    c.points->setBorderColor(QColor(20, 20, 20));
-    for (QLineSeries* faint : {c.previous, c.next}) {
-        QPen pen(QColor(150, 150, 150), 1.2, faint == c.previous ? Qt::DashLine : Qt::DotLine);
-        faint->setPen(pen);
-    }
-    for (QAbstractSeries* series :
-         std::initializer_list<QAbstractSeries*>{c.previous, c.next, c.curve, c.points}) {
-        c.chart->addSeries(series);
-    }
-    c.x = new QValueAxis;
-    c.y = new QValueAxis;
-    c.y->setLabelFormat(profile == Profile::FoldAngle ? "%.0f" : "%.4f");
-    c.y->setTitleText(title);
-    QFont titleFont = c.y->titleFont();
-    titleFont.setPointSizeF(titleFont.pointSizeF() * 0.85);
-    titleFont.setBold(false);
-    c.y->setTitleFont(titleFont);
-    c.y->setTickCount(4);
-    c.x->setTruncateLabels(false);
-    c.y->setTruncateLabels(false);
-    c.x->setLabelFormat("%.0f");
-    c.chart->addAxis(c.x, Qt::AlignBottom);
-    c.chart->addAxis(c.y, Qt::AlignLeft);
-    for (QAbstractSeries* series : c.chart->series()) {
-        series->attachAxis(c.x);
-        series->attachAxis(c.y);
-    }
-    c.view = new QChartView(c.chart);
-    c.view->setObjectName(profile == Profile::FoldAngle ? "FoldAngleChart" : "TorsionChart");
-    c.view->setRenderHint(QPainter::Antialiasing);
-    deferSceneFlushes(c.view);
-    c.view->setMinimumHeight(100);
-    c.view->viewport()->installEventFilter(this);
-    c.view->viewport()->setMouseTracking(true);
-    c.view->setToolTip(
+    c.plot = new ProfilePlot(title, main);
+    c.plot->setObjectName(profile == Profile::FoldAngle ? "FoldAngleChart" : "TorsionChart");
+    c.plot->installEventFilter(this);
+    c.plot->setMouseTracking(true);
+    c.plot->setToolTip(
         tr("Drag a control point up or down to edit it (at an interpolated frame "
            "the frame becomes a key frame)"));
     return c;
 }
 
-QChartView* ParameterGraphs::chartView(Profile profile) const {
-    return m_charts[profile == Profile::FoldAngle ? 0 : 1].view;
+QWidget* ParameterGraphs::plot(Profile profile) const {
+    return m_charts[profile == Profile::FoldAngle ? 0 : 1].plot;
 }
 
 int ParameterGraphs::controlPointCount(Profile profile) const {
-    return static_cast<int>(m_charts[profile == Profile::FoldAngle ? 0 : 1].points->count());
+    return static_cast<int>(
+        m_charts[profile == Profile::FoldAngle ? 0 : 1].plot->controlPoints().size());
 }
 
 QPointF ParameterGraphs::controlPointPosition(Profile profile, int point) const {
-    const Chart& c = m_charts[profile == Profile::FoldAngle ? 0 : 1];
-    const QPointF scene = c.chart->mapToPosition(c.points->at(point), c.points);
-    return c.view->mapFromScene(scene);
+    const ProfilePlot* plot = m_charts[profile == Profile::FoldAngle ? 0 : 1].plot;
+    return plot->toWidget(plot->controlPoints().at(point));
 }
 
 std::vector<double> ParameterGraphs::displayValues(Profile profile,
@@ -208,18 +154,10 @@ void ParameterGraphs::refreshIfShownChanged() {
 
 namespace {
 
-// QtCharts redraws (and relays out its chart) for every replace(), equal points or not: in a
-// drag the faint neighbouring curves and most marks stay as they are.
-void replaceIfChanged(QXYSeries* series, const QList<QPointF>& points) {
-    if (series->points() != points) {
-        series->replace(points);
-    }
-}
-
 // The y axis for values in [lo, hi]: at least `minimumSpan` wide, with a small margin, rounded
 // out to 2 to 4 steps of 1, 2 or 5 × 10^k (the tightest such range), so that the ticks fall on
 // round numbers and the axis holds still while a drag moves the values inside it (a new range
-// relays out every curve of the chart and its labels).
+// lays out the plot's labels again).
 struct AxisRange {
     double bottom = 0.0, top = 1.0;
     int intervals = 1;
@@ -261,13 +199,15 @@ void ParameterGraphs::fill(Chart& c) {
     const FrameResult& result = m_document->currentFrameResult();
     const FrameState& state = result.state;
     const Project& project = m_document->project();
-    auto curve = [&](const FoldParameters& fold, QLineSeries* series, QScatterSeries* points) {
-        const std::vector<double> values = displayValues(c.profile, fold);
-        const int count = static_cast<int>(values.size());
+    using Curve = ProfilePlot::Curve;
+    auto curve = [&](const FoldParameters* fold, Curve which) {
         QList<QPointF> line;
+        const std::vector<double> values =
+            fold ? displayValues(c.profile, *fold) : std::vector<double>{};
+        const int count = static_cast<int>(values.size());
         if (count == 1) {
             line = {QPointF(controlX(0, 2), values[0]), QPointF(controlX(1, 2), values[0])};
-        } else {
+        } else if (count > 1) {
             // The profile as the geometry uses it: PCHIP between the control values (§1.2).
             const Pchip pchip(values, 1.0);
             for (int k = 0; k <= kCurveSamples; ++k) {
@@ -277,47 +217,40 @@ void ParameterGraphs::fill(Chart& c) {
                 line.append(QPointF(x, pchip.value(u)));
             }
         }
-        replaceIfChanged(series, line);
-        if (points) {
+        c.plot->setCurve(which, line);
+        if (which == Curve::Current) {
             QList<QPointF> marks;
             for (int j = 0; j < count; ++j) {
                 marks.append(QPointF(controlX(j, count), values[j]));
             }
-            replaceIfChanged(points, marks);
+            c.plot->setControlPoints(marks);
         }
     };
-    curve(state.fold, c.curve, c.points);
-    const bool bracketed = state.previousKey >= 0 && state.previousKey != state.nextKey;
-    if (bracketed) {
-        curve(project.keyFrames[state.previousKey].fold, c.previous, nullptr);
-        curve(project.keyFrames[state.nextKey].fold, c.next, nullptr);
+    curve(&state.fold, Curve::Current);
+    const int keys = static_cast<int>(project.keyFrames.size());
+    auto keyFold = [&](int key) {
+        return key >= 0 && key < keys ? &project.keyFrames[key].fold : nullptr;
+    };
+    if (state.previousKey >= 0 && state.previousKey != state.nextKey) {
+        curve(keyFold(state.previousKey), Curve::Previous);
+        curve(keyFold(state.nextKey), Curve::Next);
     } else {
         // At a key frame the faint curves are its neighbours.
         const int key = state.keyIndex;
-        if (key > 0) {
-            curve(project.keyFrames[key - 1].fold, c.previous, nullptr);
-        } else {
-            replaceIfChanged(c.previous, {});
-        }
-        if (key >= 0 && key + 1 < static_cast<int>(project.keyFrames.size())) {
-            curve(project.keyFrames[key + 1].fold, c.next, nullptr);
-        } else {
-            replaceIfChanged(c.next, {});
-        }
+        curve(key > 0 ? keyFold(key - 1) : nullptr, Curve::Previous);
+        curve(key >= 0 ? keyFold(key + 1) : nullptr, Curve::Next);
     }
-    const QString name = state.keyIndex >= 0
-                             ? tr("key frame %1").arg(project.keyFrames[state.keyIndex].frame)
-                             : tr("frame %1 (interpolated)").arg(m_document->currentFrame());
-    if (c.curve->name() != name) {
-        c.curve->setName(name);
-    }
+    const int count = std::max(static_cast<int>(c.plot->controlPoints().size()), 2);
+    // The control-point axis ticks whole points only.
+    c.plot->setXRange(controlX(0, count), controlX(count - 1, count),
+                      m_xAxis->currentIndex() == 1 ? 1.0 : 0.0);
     if (m_drag.point >= 0) {
-        return;  // the axes hold still under a dragged point
+        return;  // the y axis holds still under a dragged point
     }
     double lo = 0.0, hi = 0.0;
     bool first = true;
-    for (QLineSeries* series : {c.curve, c.previous, c.next}) {
-        for (const QPointF& p : series->points()) {
+    for (const Curve which : {Curve::Current, Curve::Previous, Curve::Next}) {
+        for (const QPointF& p : c.plot->curve(which)) {
             lo = first ? p.y() : std::min(lo, p.y());
             hi = first ? p.y() : std::max(hi, p.y());
             first = false;
@@ -325,19 +258,13 @@ void ParameterGraphs::fill(Chart& c) {
     }
     const double minimumSpan = c.profile == Profile::FoldAngle ? 10.0 : 0.002;
     const AxisRange range = niceAxisRange(lo, hi, minimumSpan);
-    if (c.y->tickCount() != range.intervals + 1) {
-        c.y->setTickCount(range.intervals + 1);
-    }
-    c.y->setRange(range.bottom, range.top);  // QtCharts does nothing when the range is the same
-    const int count = static_cast<int>(c.points->count());
-    c.x->setRange(controlX(0, std::max(count, 2)),
-                  controlX(std::max(count, 2) - 1, std::max(count, 2)));
+    c.plot->setYRange(range.bottom, range.top, range.intervals);
 }
 
 bool ParameterGraphs::eventFilter(QObject* watched, QEvent* event) {
     int index = -1;
     for (int k = 0; k < 2; ++k) {
-        if (watched == m_charts[k].view->viewport()) {
+        if (watched == m_charts[k].plot) {
             index = k;
         }
     }
@@ -346,16 +273,29 @@ bool ParameterGraphs::eventFilter(QObject* watched, QEvent* event) {
     }
     Chart& c = m_charts[index];
     auto* mouse = dynamic_cast<QMouseEvent*>(event);
-    if (event->type() == QEvent::MouseButtonPress && mouse->button() == Qt::LeftButton) {
+    auto pointAt = [&](const QPointF& position) {
         int nearest = -1;
         double best = kHitRadius;
-        for (int j = 0; j < c.points->count(); ++j) {
-            const double d = QLineF(controlPointPosition(c.profile, j), mouse->position()).length();
+        for (int j = 0; j < controlPointCount(c.profile); ++j) {
+            const double d = QLineF(controlPointPosition(c.profile, j), position).length();
             if (d <= best) {
                 best = d;
                 nearest = j;
             }
         }
+        return nearest;
+    };
+    if (event->type() == QEvent::MouseMove && m_drag.point < 0) {
+        // Over a mark the cursor says it moves up and down.
+        if (pointAt(mouse->position()) >= 0) {
+            c.plot->setCursor(Qt::SizeVerCursor);
+        } else {
+            c.plot->unsetCursor();
+        }
+        return false;
+    }
+    if (event->type() == QEvent::MouseButtonPress && mouse->button() == Qt::LeftButton) {
+        const int nearest = pointAt(mouse->position());
         if (nearest < 0) {
             return false;
         }
@@ -379,8 +319,7 @@ bool ParameterGraphs::eventFilter(QObject* watched, QEvent* event) {
         return true;
     }
     if (event->type() == QEvent::MouseMove && m_drag.point >= 0 && m_drag.chart == index) {
-        const double value =
-            c.chart->mapToValue(c.view->mapToScene(mouse->position().toPoint()), c.points).y();
+        const double value = c.plot->toValue(mouse->position()).y();
         try {
             if (c.profile == Profile::FoldAngle) {
                 m_document->setFoldAngle(m_drag.keyIndex, m_drag.point, value / kDegreesPerRadian);

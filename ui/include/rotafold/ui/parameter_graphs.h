@@ -1,5 +1,5 @@
 #pragma once
-// The parameter graphs (QtCharts): fold angle and torsion along the crease, one chart each —
+// The parameter graphs: fold angle and torsion along the crease, one plot each —
 // the current frame's curve with its control points, the neighbouring key frames' curves faint.
 // Dragging a control point edits it; at an interpolated frame the frame first becomes a key
 // frame (one undo step with the edit), as in the paper.
@@ -12,19 +12,15 @@
 #include "rotafold/fold_parameters.h"
 #include "rotafold/model/document.h"
 
-class QChart;
-class QChartView;
 class QComboBox;
-class QLabel;
-class QLineSeries;
-class QScatterSeries;
-class QValueAxis;
 
 namespace rotafold::model {
 class Document;
 }
 
 namespace rotafold::ui {
+
+class ProfilePlot;
 
 class ParameterGraphs : public QWidget {
     Q_OBJECT
@@ -34,8 +30,9 @@ public:
 
     explicit ParameterGraphs(model::Document* document, QWidget* parent = nullptr);
 
-    QChartView* chartView(Profile profile) const;
-    // Widget position (in chartView(profile)->viewport()) of a control point's marker.
+    // The widget that shows a profile and takes the mouse.
+    QWidget* plot(Profile profile) const;
+    // Widget position (in plot(profile)) of a control point's marker.
     QPointF controlPointPosition(Profile profile, int point) const;
     int controlPointCount(Profile profile) const;
     // Asked before an interpolated frame becomes a key frame; false cancels the edit. Unset:
@@ -53,14 +50,9 @@ protected:
 private:
     struct Chart {
         Profile profile;
-        QChartView* view = nullptr;
-        QChart* chart = nullptr;
-        QLineSeries* curve = nullptr;      // the current frame, PCHIP between control points
-        QScatterSeries* points = nullptr;  // its control points (draggable at a key frame)
-        QLineSeries* previous = nullptr;   // the bracketing key frames, faint
-        QLineSeries* next = nullptr;
-        QValueAxis* x = nullptr;
-        QValueAxis* y = nullptr;
+        // The current frame's curve (PCHIP between its control points, which are draggable at
+        // a key frame) and the bracketing key frames' curves, faint.
+        ProfilePlot* plot = nullptr;
         // What the last fill() drew: the frame and the profile's values of the folds drawn.
         struct Shown {
             int frame = -1;
