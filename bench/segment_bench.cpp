@@ -10,6 +10,7 @@
 #include "rotafold/motion.h"
 #include "rotafold/pose_optimizer.h"
 #include "rotafold/project_file.h"
+#include "rotafold/ruling_edit.h"
 
 namespace {
 
@@ -167,6 +168,32 @@ void collisionCheck(benchmark::State& state) {
     state.counters["triangle_tests"] = triangleTests;
 }
 BENCHMARK(collisionCheck)->Apply(frameArguments);
+
+// One event of a ruling drag in the crease editor: a key frame of the bundled motion designed
+// by its rulings with one handle turned by half a degree back and forth, the fit emphasising it,
+// the new shape checked at crease samples n (what Document::setRuling does on the GUI thread).
+void rulingDragFit(benchmark::State& state) {
+    const Project& project = motion();
+    const int frame = 81;
+    Sampling sampling = project.editSampling;
+    sampling.creaseSamples = static_cast<int>(state.range(0));
+    const SegmentBuilder builder(CreasePattern(project.pattern), sampling);
+    const RulingHandle handle{1, Side::Left};
+    RulingFitOptions options;
+    options.emphasised = handle;
+    const RulingParameters rulings = frameRulings(project, frame, project.rulingControlCount());
+    int iterations = 0, events = 0;
+    for (auto _ : state) {
+        RulingParameters design = rulings;
+        design.leftAngle[handle.index] += (events % 2 == 0 ? 0.5 : 1.0) * 3.14159265358979 / 180.0;
+        const RulingEdit edit = designFrameByRulings(project, frame, design, builder, options);
+        iterations += edit.fit.iterations;
+        ++events;
+        benchmark::DoNotOptimize(edit.key.fold.torsion.data());
+    }
+    state.counters["fit_iterations"] = static_cast<double>(iterations) / std::max(events, 1);
+}
+BENCHMARK(rulingDragFit)->ArgName("n")->Arg(161)->Unit(benchmark::kMicrosecond);
 
 void projectLoad(benchmark::State& state) {
     const std::string text = serializeProject(example());

@@ -40,6 +40,32 @@ double rulingAngle(double k, double numerator) {
     return std::atan2(std::abs(k), k >= 0.0 ? numerator : -numerator);
 }
 
+// What the rulings at arc length s take from the fold angle curve ρ: sin α, κ sin α (κ = κ2D /
+// cos α) and α', with α = ρ/2 (MATH.md §1.7).
+struct FoldTerms {
+    double sinAlpha = 0.0;
+    double k = 0.0;
+    double rate = 0.0;
+};
+FoldTerms foldTermsAt(const Pchip& rho, double s, double creaseCurvature) {
+    double value = 0.0, rate = 0.0;
+    rho.evaluate(s, value, rate);
+    const double alpha = 0.5 * value;
+    FoldTerms terms;
+    terms.sinAlpha = std::sin(alpha);
+    terms.k = creaseCurvature * terms.sinAlpha / std::cos(alpha);
+    terms.rate = 0.5 * rate;
+    return terms;
+}
+// Flat there (§2.3): the rulings are the limit along a direction, or perpendicular without one.
+bool flatAt(const FoldTerms& fold, double torsion) {
+    return std::abs(fold.sinAlpha) < kFlatSinAlpha && std::abs(torsion) < kStraightTolerance;
+}
+void rulingAnglesFrom(const FoldTerms& fold, double torsion, double& left, double& right) {
+    left = rulingAngle(fold.k, fold.rate + torsion);
+    right = rulingAngle(fold.k, torsion - fold.rate);
+}
+
 // The rulings of a fold at arc length s (what SegmentBuilder's sample angles give there).
 struct FoldRulings {
     const CreasePattern& pattern;
@@ -56,29 +82,22 @@ struct FoldRulings {
     }
 
     void at(double s, double& left, double& right) const {
-        double value = 0.0, rate = 0.0;
-        rho.evaluate(s, value, rate);
-        const double alpha = 0.5 * value;
-        const double alphaRate = 0.5 * rate;
-        const double torsion = tau.value(s);
         const double k2d = pattern.creaseCurvature().value(s);
-        const double sinAlpha = std::sin(alpha);
-        double k = 0.0, numeratorRate = 0.0, numeratorTorsion = 0.0;
-        if (std::abs(sinAlpha) < kFlatSinAlpha && std::abs(torsion) < kStraightTolerance) {
-            if (!directionRho) {
-                left = right = 0.5 * kPi;
-                return;
-            }
-            double a = 0.0, aRate = 0.0;  // limit along (α, τ) = ε(a, t), §2.3
-            directionRho->evaluate(s, a, aRate);
-            k = k2d * 0.5 * a;
-            numeratorRate = 0.5 * aRate;
-            numeratorTorsion = directionTau->value(s);
-        } else {
-            k = k2d * sinAlpha / std::cos(alpha);  // κ sin α with κ = κ2D / cos α
-            numeratorRate = alphaRate;
-            numeratorTorsion = torsion;
+        const FoldTerms fold = foldTermsAt(rho, s, k2d);
+        const double torsion = tau.value(s);
+        if (!flatAt(fold, torsion)) {
+            rulingAnglesFrom(fold, torsion, left, right);
+            return;
         }
+        if (!directionRho) {
+            left = right = 0.5 * kPi;
+            return;
+        }
+        double a = 0.0, aRate = 0.0;  // limit along (α, τ) = ε(a, t), §2.3
+        directionRho->evaluate(s, a, aRate);
+        const double k = k2d * 0.5 * a;
+        const double numeratorRate = 0.5 * aRate;
+        const double numeratorTorsion = directionTau->value(s);
         left = rulingAngle(k, numeratorRate + numeratorTorsion);
         right = rulingAngle(k, numeratorTorsion - numeratorRate);
     }
@@ -92,8 +111,10 @@ public:
         : m_pattern(pattern), m_design(design), m_controlValues(controlValues) {
         const int points = static_cast<int>(design.leftAngle.size());
         m_arcLength.resize(points);
+        m_creaseCurvature.resize(points);
         for (int i = 0; i < points; ++i) {
             m_arcLength[i] = rulingControlArcLength(i, points, pattern.creaseLength());
+            m_creaseCurvature[i] = pattern.creaseCurvature().value(m_arcLength[i]);
         }
         m_weight = Eigen::VectorXd::Ones(2 * points);
         if (options.emphasised) {
@@ -149,12 +170,12 @@ public:
 
     // Unweighted deviations achieved − design, left then right.
     Eigen::VectorXd deviations(const Eigen::VectorXd& x) const {
-        const FoldRulings rulings(m_pattern, unpack(x), std::nullopt);
+        const Pchip rho = foldAngleCurve(x, -1, 0.0), tau = torsionCurve(x, -1, 0.0);
         const int n = points();
         Eigen::VectorXd r(2 * n);
         for (int i = 0; i < n; ++i) {
             double left = 0.0, right = 0.0;
-            rulings.at(m_arcLength[i], left, right);
+            angles(foldAt(rho, i), tau.value(m_arcLength[i]), left, right);
             r[i] = left - m_design.leftAngle[i];
             r[n + i] = right - m_design.rightAngle[i];
         }
@@ -164,24 +185,84 @@ public:
         return deviations(x).cwiseProduct(m_weight);
     }
 
-    // Central differences; the steps are scaled to each unknown's kind (radians, 1/mm).
+    // Central differences; the steps are scaled to each unknown's kind (radians, 1/mm). A fold
+    // angle's step leaves the torsion curve as it is and a torsion's the fold angle curve, so
+    // each column makes only the curve its unknown is in and takes the other's values at the
+    // points from x: the same operations on the same numbers as residuals(x ± step), a
+    // third of the work (the fold angle's sine and cosine and its curve's making dominated).
     Eigen::MatrixXd jacobian(const Eigen::VectorXd& x) const {
-        Eigen::MatrixXd j(2 * points(), unknowns());
+        const int n = points();
+        const Pchip rho = foldAngleCurve(x, -1, 0.0), tau = torsionCurve(x, -1, 0.0);
+        std::vector<FoldTerms> foldAtX(n);
+        std::vector<double> torsionAtX(n);
+        for (int i = 0; i < n; ++i) {
+            foldAtX[i] = foldAt(rho, i);
+            torsionAtX[i] = tau.value(m_arcLength[i]);
+        }
+        Eigen::MatrixXd j(2 * n, unknowns());
         for (int c = 0; c < unknowns(); ++c) {
-            const double step = c < m_controlValues - 1 ? 1e-6 : 1e-8;
-            Eigen::VectorXd plus = x, minus = x;
-            plus[c] += step;
-            minus[c] -= step;
-            j.col(c) = (residuals(plus) - residuals(minus)) / (2.0 * step);
+            const bool foldAngle = c < m_controlValues - 1;
+            const double step = foldAngle ? 1e-6 : 1e-8;
+            // The curve of the column's unknown at x + step and at x − step.
+            const Pchip plus = foldAngle ? foldAngleCurve(x, c, step) : torsionCurve(x, c, step);
+            const Pchip minus = foldAngle ? foldAngleCurve(x, c, -step) : torsionCurve(x, c, -step);
+            for (int i = 0; i < n; ++i) {
+                double leftPlus = 0.0, rightPlus = 0.0, leftMinus = 0.0, rightMinus = 0.0;
+                if (foldAngle) {
+                    angles(foldAt(plus, i), torsionAtX[i], leftPlus, rightPlus);
+                    angles(foldAt(minus, i), torsionAtX[i], leftMinus, rightMinus);
+                } else {
+                    angles(foldAtX[i], plus.value(m_arcLength[i]), leftPlus, rightPlus);
+                    angles(foldAtX[i], minus.value(m_arcLength[i]), leftMinus, rightMinus);
+                }
+                // As (residuals(plus) − residuals(minus)) / (2 step), entry by entry.
+                j(i, c) = ((leftPlus - m_design.leftAngle[i]) * m_weight[i] -
+                           (leftMinus - m_design.leftAngle[i]) * m_weight[i]) /
+                          (2.0 * step);
+                j(n + i, c) = ((rightPlus - m_design.rightAngle[i]) * m_weight[n + i] -
+                               (rightMinus - m_design.rightAngle[i]) * m_weight[n + i]) /
+                              (2.0 * step);
+            }
         }
         return j;
     }
 
 private:
+    FoldTerms foldAt(const Pchip& rho, int i) const {
+        return foldTermsAt(rho, m_arcLength[i], m_creaseCurvature[i]);
+    }
+    // FoldRulings::at without a flat-limit direction: a flat point's rulings are perpendicular.
+    static void angles(const FoldTerms& fold, double torsion, double& left, double& right) {
+        if (flatAt(fold, torsion)) {
+            left = right = 0.5 * kPi;
+            return;
+        }
+        rulingAnglesFrom(fold, torsion, left, right);
+    }
+    // The fold angle (torsion) curve of x, its unknown `changed` (an index into x; −1: none)
+    // moved by `step`.
+    Pchip foldAngleCurve(const Eigen::VectorXd& x, int changed, double step) const {
+        std::vector<double> values(m_controlValues);
+        values[0] = m_design.foldAngleAtStart;
+        for (int j = 1; j < m_controlValues; ++j) {
+            values[j] = j - 1 == changed ? x[j - 1] + step : x[j - 1];
+        }
+        return Pchip(std::move(values), m_pattern.creaseLength());
+    }
+    Pchip torsionCurve(const Eigen::VectorXd& x, int changed, double step) const {
+        std::vector<double> values(m_controlValues);
+        for (int j = 0; j < m_controlValues; ++j) {
+            const int index = m_controlValues - 1 + j;
+            values[j] = index == changed ? x[index] + step : x[index];
+        }
+        return Pchip(std::move(values), m_pattern.creaseLength());
+    }
+
     const CreasePattern& m_pattern;
     const RulingParameters& m_design;
     int m_controlValues;
     std::vector<double> m_arcLength;
+    std::vector<double> m_creaseCurvature;  // κ2D at the ruling control points
     Eigen::VectorXd m_weight;
 };
 
