@@ -239,8 +239,11 @@ void ProfilePlot::paintEvent(QPaintEvent*) {
     painter.setRenderHint(QPainter::Antialiasing);
     painter.save();
     painter.setClipRect(m_area.adjusted(-1.0, -1.0, 1.0, 1.0));
-    const QPen pens[kCurveCount] = {QPen(QColor(150, 150, 150), 1.2, Qt::DashLine),
-                                    QPen(QColor(150, 150, 150), 1.2, Qt::DotLine),
+    // The faint curves one pixel wide: Qt's raster engine strokes such lines directly, dashes
+    // and all, where a wider pen becomes a filled outline (1.2 px dashed cost ~90 µs a curve at
+    // n = 161's drag, 1 px ~5 µs).
+    const QPen pens[kCurveCount] = {QPen(QColor(150, 150, 150), 1.0, Qt::DashLine),
+                                    QPen(QColor(150, 150, 150), 1.0, Qt::DotLine),
                                     QPen(m_colour, 2.2)};
     QList<QPointF> polyline;
     for (int c = 0; c < kCurveCount; ++c) {
