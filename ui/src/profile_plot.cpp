@@ -225,7 +225,7 @@ void ProfilePlot::paintEvent(QPaintEvent*) {
     painter.drawRect(QRectF(snapped(m_area.left()), snapped(m_area.top()),
                             std::floor(m_area.width()), std::floor(m_area.height())));
 
-    painter.setPen(palette().color(QPalette::Active, QPalette::WindowText));
+    painter.setPen(QColor(40, 40, 40));  // on the white plot whatever the style's palette
     for (const Label& label : m_labels) {
         painter.drawStaticText(label.at, label.text);
     }
