@@ -1,5 +1,6 @@
 #include "rotafold/gap.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -79,7 +80,120 @@ GapMetrics measureGap(const SegmentShape& shape, const SegmentPose& pose, int se
     return evaluator.metrics();
 }
 
-SeamFit fitSeam(const SegmentShape& shape, int samples) {
+namespace {
+
+// The rigid fits of B− onto B+ turned about the principal axis (d, through c) of B+ by φ:
+// x ↦ Rφ (R0 x + t0 − c) + c. Everything they need is a combination of cos φ, sin φ and 1 with
+// coefficients from the samples, so a fit costs a few dozen operations (MATH.md §10, seam fit).
+class TurnedSeamFits {
+public:
+    TurnedSeamFits(const Eigen::Matrix3Xd& left, const Eigen::Matrix3Xd& moved,
+                   const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation)
+        : m_count(static_cast<double>(left.cols())) {
+        const Eigen::Vector3d centre = left.rowwise().mean();
+        const Eigen::Matrix3Xd l = left.colwise() - centre;
+        const Eigen::Matrix3Xd m = moved.colwise() - centre;
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(l * l.transpose());
+        const Eigen::Vector3d d = principal.eigenvectors().col(2);  // the largest spread
+        // |Rφ m − l|² summed: Σ|m|² + Σ|l|² − 2(cos φ (A − C) + sin φ B + C) (Rodrigues).
+        double a = 0.0, c = 0.0;
+        Eigen::Vector3d crossSum = Eigen::Vector3d::Zero();
+        for (Eigen::Index k = 0; k < l.cols(); ++k) {
+            a += l.col(k).dot(m.col(k));
+            c += l.col(k).dot(d) * m.col(k).dot(d);
+            crossSum += m.col(k).cross(l.col(k));
+        }
+        m_squares = l.squaredNorm() + m.squaredNorm();
+        m_cosTerm = a - c;
+        m_sinTerm = d.dot(crossSum);
+        m_constTerm = c;
+        // Rφ R0 = cos φ (R0 − d dᵀR0) + sin φ [d]× R0 + d dᵀ R0, and the translation likewise.
+        const Eigen::Matrix3d along = d * d.transpose();
+        Eigen::Matrix3d cross;
+        cross << 0.0, -d.z(), d.y(), d.z(), 0.0, -d.x(), -d.y(), d.x(), 0.0;
+        m_rotationCos = rotation - along * rotation;
+        m_rotationSin = cross * rotation;
+        m_rotationConst = along * rotation;
+        const Eigen::Vector3d w = translation - centre;
+        m_translationCos = w - along * w;
+        m_translationSin = d.cross(w);
+        m_translationConst = along * w + centre;
+    }
+
+    void motionAt(double phi, Eigen::Matrix3d& r, Eigen::Vector3d& t) const {
+        const double cosPhi = std::cos(phi), sinPhi = std::sin(phi);
+        r = cosPhi * m_rotationCos + sinPhi * m_rotationSin + m_rotationConst;
+        t = cosPhi * m_translationCos + sinPhi * m_translationSin + m_translationConst;
+    }
+
+    struct Screw {
+        double rms, turn, shift;
+    };
+    Screw at(double phi) const {
+        const double squares =
+            m_squares - 2.0 * (std::cos(phi) * m_cosTerm + std::sin(phi) * m_sinTerm + m_constTerm);
+        Eigen::Matrix3d r;
+        Eigen::Vector3d t;
+        motionAt(phi, r, t);
+        Screw screw{std::sqrt(std::max(0.0, squares) / m_count), 0.0, 0.0};
+        screw.turn = std::acos(std::clamp(0.5 * (r.trace() - 1.0), -1.0, 1.0));
+        // The axis from the skew part (2 sin(turn) long); near a half turn or no turn it
+        // vanishes and Eigen's angle–axis finds the axis instead.
+        const Eigen::Vector3d skew(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
+        const double length = skew.norm();
+        const Eigen::Vector3d axis =
+            length > 1e-6 ? Eigen::Vector3d(skew / length) : Eigen::AngleAxisd(r).axis();
+        screw.shift = std::abs(axis.dot(t));  // Chasles: the part along the axis
+        return screw;
+    }
+
+private:
+    double m_count;
+    double m_squares = 0.0, m_cosTerm = 0.0, m_sinTerm = 0.0, m_constTerm = 0.0;
+    Eigen::Matrix3d m_rotationCos, m_rotationSin, m_rotationConst;
+    Eigen::Vector3d m_translationCos, m_translationSin, m_translationConst;
+};
+
+// The φ in (−π, π] that minimises `objective` (a function of the turn about the crease line):
+// a scan in 5° steps from φ = 0 (which wins ties), then golden sections around the best step.
+template <class Objective>
+double minimiseOverTurn(Objective&& objective) {
+    constexpr int kSteps = 72;
+    constexpr double kStep = 2.0 * std::numbers::pi / kSteps;
+    double bestPhi = 0.0, best = objective(0.0);
+    for (int k = 1; k < kSteps; ++k) {
+        const double phi = k <= kSteps / 2 ? k * kStep : (k - kSteps) * kStep;
+        const double value = objective(phi);
+        if (value < best) {
+            best = value;
+            bestPhi = phi;
+        }
+    }
+    constexpr double kGolden = 0.6180339887498949;
+    double low = bestPhi - kStep, high = bestPhi + kStep;
+    double x1 = high - kGolden * (high - low), x2 = low + kGolden * (high - low);
+    double f1 = objective(x1), f2 = objective(x2);
+    for (int iteration = 0; iteration < 40 && high - low > 1e-9; ++iteration) {
+        if (f1 <= f2) {
+            high = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = high - kGolden * (high - low);
+            f1 = objective(x1);
+        } else {
+            low = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = low + kGolden * (high - low);
+            f2 = objective(x2);
+        }
+    }
+    return std::min(f1, f2) < best ? (f1 <= f2 ? x1 : x2) : bestPhi;
+}
+
+}  // namespace
+
+SeamFit fitSeam(const SegmentShape& shape, int samples, double symmetryTurn, double turnWeight) {
     if (samples < 3) {
         throw InvalidInputError(
             "the seam bound needs at least three samples along the boundary "
@@ -96,15 +210,49 @@ SeamFit fitSeam(const SegmentShape& shape, int samples) {
         left.col(k) = shape.leftBoundary.pointAt(u);
         right.col(k) = shape.rightBoundary.pointAt(u);
     }
+    return fitSeam(left, right, symmetryTurn, turnWeight);
+}
+
+SeamFit fitSeam(const Eigen::Matrix3Xd& left, const Eigen::Matrix3Xd& right, double symmetryTurn,
+                double turnWeight) {
+    if (left.cols() < 3 || right.cols() != left.cols()) {
+        throw InvalidInputError(
+            "the seam fit needs at least three samples of each boundary crease, as many of one as "
+            "of the other");
+    }
     const Eigen::Matrix4d fit = Eigen::umeyama(right, left, false);
     const Eigen::Matrix3d rotation = fit.topLeftCorner<3, 3>();
     const Eigen::Vector3d translation = fit.topRightCorner<3, 1>();
     const Eigen::Matrix3Xd moved = (rotation * right).colwise() + translation;
     SeamFit seam;
     seam.rms = std::sqrt((moved - left).colwise().squaredNorm().mean());
-    const Eigen::AngleAxisd screw(rotation);
-    seam.turn = screw.angle();
-    seam.shift = std::abs(screw.axis().dot(translation));  // Chasles: the part along the axis
+
+    // The fits turned about B+'s principal axis. Each objective is minimised by a scan in 5°
+    // steps (φ = 0, Kabsch's own, first: it wins ties), then golden sections around the best
+    // step.
+    const TurnedSeamFits turned(left, moved, rotation, translation);
+    constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+    auto turnPenalty = [&](const TurnedSeamFits::Screw& screw) {
+        const double turnError = (screw.turn - symmetryTurn) * kDegreesPerRadian;
+        return screw.shift + turnWeight * turnError * turnError;
+    };
+    // How far from closed: the RMS of the turned fit counted too (for the searches).
+    const double closureAngle = minimiseOverTurn([&](double phi) {
+        const TurnedSeamFits::Screw screw = turned.at(phi);
+        return screw.rms + turnPenalty(screw);
+    });
+    // The screw reported: among the fits as good as Kabsch's (straight creases: all of them).
+    const double reportedAngle = minimiseOverTurn([&](double phi) {
+        const TurnedSeamFits::Screw screw = turned.at(phi);
+        return screw.rms > seam.rms + kSeamFitNoise ? std::numeric_limits<double>::infinity()
+                                                    : turnPenalty(screw);
+    });
+    const TurnedSeamFits::Screw closest = turned.at(closureAngle);
+    seam.closure = closest.rms + turnPenalty(closest);
+    const TurnedSeamFits::Screw reported = turned.at(reportedAngle);
+    seam.turn = reported.turn;
+    seam.shift = reported.shift;
+    turned.motionAt(reportedAngle, seam.rotation, seam.translation);
     return seam;
 }
 

@@ -86,16 +86,51 @@ std::string toString(PoseStart start) {
     return "unknown";
 }
 
+namespace {
+
+// The pose P that carries the screw axis of M(x) = rotation·x + translation onto the z axis, so
+// that P⁻¹·Rz(2π/N)·P = M (the neighbour's B− onto our B+); none when M's turn is not within the
+// gate of 2π/N.
+std::optional<SegmentPose> poseOfScrew(const Eigen::Matrix3d& rotation,
+                                       const Eigen::Vector3d& translation, double wanted,
+                                       double angleGate) {
+    const Eigen::AngleAxisd angleAxis(rotation);
+    if (angleAxis.angle() < 1e-6 || std::abs(angleAxis.angle() - wanted) > angleGate) {
+        return std::nullopt;
+    }
+    const Eigen::Vector3d axis = angleAxis.axis();
+    const Eigen::Vector3d along = translation - translation.dot(axis) * axis;
+    const Eigen::Vector3d centre =
+        (Eigen::Matrix3d::Identity() - rotation).completeOrthogonalDecomposition().solve(along);
+    SegmentPose pose;
+    pose.rotation = Eigen::Quaterniond::FromTwoVectors(axis, Eigen::Vector3d::UnitZ());
+    const Eigen::Vector3d posedCentre = pose.rotation * centre;
+    pose.translation = Eigen::Vector3d(-posedCentre.x(), -posedCentre.y(), 0.0);
+    return pose;
+}
+
+}  // namespace
+
 std::optional<SegmentPose> screwAxisGuess(const GapEvaluator& samples, double angleGate) {
     const std::vector<Eigen::Vector3d>& target = samples.leftSamples();   // B+(u_k)
     const std::vector<Eigen::Vector3d>& source = samples.rightSamples();  // B−(u_k)
     if (target.size() < 3) {
         return std::nullopt;
     }
-    // Both boundary creases straight (the flat state): the axis is undetermined (§5.5).
+    const double wanted = 2.0 * std::numbers::pi / samples.segmentCount();
     const double scale = std::max((target.back() - target.front()).norm(), 1.0);
     if (deviationFromChord(target) < 1e-9 * scale && deviationFromChord(source) < 1e-9 * scale) {
-        return std::nullopt;
+        // Both boundary creases straight (the flat state, or creases on which no ruling ends):
+        // every turn about their line fits them, so Kabsch's axis is arbitrary (§5.5); of those
+        // fits, the one nearest a closed seam's screw (gap.h, fitSeam).
+        Eigen::Matrix3Xd left(3, static_cast<Eigen::Index>(target.size()));
+        Eigen::Matrix3Xd right(3, static_cast<Eigen::Index>(source.size()));
+        for (std::size_t k = 0; k < target.size(); ++k) {
+            left.col(static_cast<Eigen::Index>(k)) = target[k];
+            right.col(static_cast<Eigen::Index>(k)) = source[k];
+        }
+        const SeamFit fit = fitSeam(left, right, wanted);
+        return poseOfScrew(fit.rotation, fit.translation, wanted, angleGate);
     }
     // Kabsch: the rigid motion M with M(B−(u)) ≈ B+(u).
     Eigen::Vector3d sourceMean = Eigen::Vector3d::Zero(), targetMean = Eigen::Vector3d::Zero();
@@ -115,23 +150,7 @@ std::optional<SegmentPose> screwAxisGuess(const GapEvaluator& samples, double an
     correction(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
     const Eigen::Matrix3d rotation = svd.matrixU() * correction * svd.matrixV().transpose();
     const Eigen::Vector3d translation = targetMean - rotation * sourceMean;
-
-    const Eigen::AngleAxisd angleAxis(rotation);
-    const double wanted = 2.0 * std::numbers::pi / samples.segmentCount();
-    if (angleAxis.angle() < 1e-6 || std::abs(angleAxis.angle() - wanted) > angleGate) {
-        return std::nullopt;
-    }
-    // P must carry the screw axis (direction ω through c) onto the z axis, so that
-    // P⁻¹·Rz(2π/N)·P = M (the neighbour's B− onto our B+).
-    const Eigen::Vector3d axis = angleAxis.axis();
-    const Eigen::Vector3d along = translation - translation.dot(axis) * axis;
-    const Eigen::Vector3d centre =
-        (Eigen::Matrix3d::Identity() - rotation).completeOrthogonalDecomposition().solve(along);
-    SegmentPose pose;
-    pose.rotation = Eigen::Quaterniond::FromTwoVectors(axis, Eigen::Vector3d::UnitZ());
-    const Eigen::Vector3d posedCentre = pose.rotation * centre;
-    pose.translation = Eigen::Vector3d(-posedCentre.x(), -posedCentre.y(), 0.0);
-    return pose;
+    return poseOfScrew(rotation, translation, wanted, angleGate);
 }
 
 struct PoseOptimizer::Run {

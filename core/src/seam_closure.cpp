@@ -9,6 +9,7 @@
 #include <nlopt.hpp>
 #include <sstream>
 
+#include "low_discrepancy.h"
 #include "rotafold/collision.h"
 #include "rotafold/error.h"
 #include "rotafold/metrics.h"
@@ -36,7 +37,7 @@ public:
           m_level(level * kDegrees),
           m_shape(shape),
           m_options(options),
-          m_symmetryTurn(symmetryTurn * kDegrees),
+          m_symmetryTurn(symmetryTurn),
           m_cancel(cancel) {}
 
     FoldParameters foldOf(const std::vector<double>& y) const {
@@ -79,9 +80,9 @@ public:
             return detail::kUnbuildable + cost;
         }
         cost += detail::rulingPenalty(measureRulings(m_built), m_shape.focalMargin);
-        const SeamFit fit = fitSeam(m_built, m_shape.pose.gapSamples);
-        const double turnError = fit.turn * kDegrees - m_symmetryTurn;
-        return cost + fit.rms + fit.shift + m_options.turnWeight * turnError * turnError;
+        return cost +
+               fitSeam(m_built, m_shape.pose.gapSamples, m_symmetryTurn, m_options.turnWeight)
+                   .closure;
     }
 
 private:
@@ -90,13 +91,55 @@ private:
     double m_level;  // [deg]
     const ShapeOptimizerOptions& m_shape;
     const SeamClosureOptions& m_options;
-    double m_symmetryTurn;  // [deg]
+    double m_symmetryTurn;  // [rad]
     const std::atomic<bool>* m_cancel;
     SegmentShape m_built;
 };
 
-// The best seam at one level: Subplex from torsion levels of both signs, each with a fold
-// slope along the crease (alternating in sign), the lowest objective kept (ties: the earlier).
+// The start shapes of one level (y as LevelProblem takes it): the 4 narrow starts of old —
+// torsion levels of both signs, each with a fold slope along the crease (alternating in sign) —
+// and `globalSamplesPerLevel` shapes spread over the whole box on Roberts' R5 low-discrepancy
+// sequence: fold slope (±60° from the first to the last control value) and bend (±30°), torsion
+// level, slope and bend (up to the bound). Closed states of strongly graded folds with torsion
+// near its bound exist (issue 37: a design's 80.9° … 160.9° with τ up to 0.02 /mm) that no
+// local search from a near-constant start reaches.
+std::vector<std::vector<double>> levelStarts(std::size_t foldCount, double torsionBound,
+                                             const SeamClosureOptions& options) {
+    const std::size_t size = 2 * foldCount;
+    const double middle = 0.5 * static_cast<double>(foldCount - 1);
+    std::vector<std::vector<double>> starts;
+    for (int s = 0; s < options.startsPerLevel; ++s) {
+        std::vector<double> y(size, 0.0);
+        for (std::size_t j = 0; j < foldCount; ++j) {
+            y[j] = (s % 2 == 1 ? 3.0 : -3.0) * (static_cast<double>(j) - middle);
+            y[foldCount + j] = std::clamp(2.0 * (s - 0.5 * (options.startsPerLevel - 1)),
+                                          -torsionBound, torsionBound);
+        }
+        starts.push_back(std::move(y));
+    }
+    const detail::RobertsSequence sequence(5);
+    for (int k = 0; k < options.globalSamplesPerLevel; ++k) {
+        double u[5];
+        for (int i = 0; i < 5; ++i) {
+            u[i] = 2.0 * sequence.at(k, i) - 1.0;  // in [−1, 1)
+        }
+        std::vector<double> y(size, 0.0);
+        for (std::size_t j = 0; j < foldCount; ++j) {
+            // t in [−1, 1] along the crease; the bend is 0 at the ends' mean, ±1 in the middle.
+            const double t = foldCount > 1 ? static_cast<double>(j) / middle - 1.0 : 0.0;
+            const double bend = 1.0 - 2.0 * t * t;
+            y[j] = 30.0 * u[0] * t + 30.0 * u[1] * bend;
+            y[foldCount + j] =
+                std::clamp(torsionBound * (u[2] + 0.5 * u[3] * t + 0.25 * u[4] * bend),
+                           -torsionBound, torsionBound);
+        }
+        starts.push_back(std::move(y));
+    }
+    return starts;
+}
+
+// The best seam at one level: every start measured, Subplex from the best `startsPerLevel` of
+// them (ties: the earlier), the lowest objective kept (ties: the earlier).
 std::vector<double> bestSeamAt(LevelProblem& problem, std::size_t foldCount,
                                const ShapeOptimizerOptions& shape,
                                const SeamClosureOptions& options) {
@@ -107,17 +150,20 @@ std::vector<double> bestSeamAt(LevelProblem& problem, std::size_t foldCount,
         lower[j] = -torsionBound;
         upper[j] = torsionBound;
     }
+    const std::vector<std::vector<double>> candidates =
+        levelStarts(foldCount, torsionBound, options);
+    std::vector<std::pair<double, std::size_t>> measured;
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+        measured.emplace_back(problem.evaluate(candidates[c]), c);
+    }
+    std::stable_sort(measured.begin(), measured.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     std::vector<double> best;
     double bestValue = std::numeric_limits<double>::infinity();
-    const int starts = options.startsPerLevel;
-    for (int s = 0; s < starts; ++s) {
-        std::vector<double> y(size, 0.0);
-        const double middle = 0.5 * static_cast<double>(foldCount - 1);
-        for (std::size_t j = 0; j < foldCount; ++j) {
-            y[j] = (s % 2 == 1 ? 3.0 : -3.0) * (static_cast<double>(j) - middle);
-            y[foldCount + j] =
-                std::clamp(2.0 * (s - 0.5 * (starts - 1)), -torsionBound, torsionBound);
-        }
+    const std::size_t starts =
+        std::min(measured.size(), static_cast<std::size_t>(options.startsPerLevel));
+    for (std::size_t s = 0; s < starts; ++s) {
+        std::vector<double> y = candidates[measured[s].second];
         nlopt::opt solver(nlopt::LN_SBPLX, static_cast<unsigned>(size));
         solver.set_lower_bounds(lower);
         solver.set_upper_bounds(upper);
@@ -160,7 +206,7 @@ void SeamClosureOptions::validate() const {
             "seam closure: the level step must be in (0.06°, 180°) and the "
             "lowest level in [0°, 180°)");
     }
-    if (startsPerLevel < 1 || evaluationsPerStart < 1) {
+    if (startsPerLevel < 1 || evaluationsPerStart < 1 || globalSamplesPerLevel < 0) {
         throw InvalidInputError(
             "seam closure: at least one start per level and one evaluation per start");
     }
@@ -221,7 +267,8 @@ SeamClosureSearch findSeamClosures(const SegmentBuilder& builder, const FoldPara
             }
             try {
                 const SegmentShape searched = builder.build(level.fold);
-                level.seam = fitSeam(searched, shape.pose.gapSamples);
+                level.seam = fitSeam(searched, shape.pose.gapSamples, result.symmetryTurn,
+                                     options.turnWeight);
                 const SegmentShape built = judge.build(level.fold);
                 const SegmentMetrics metrics = measureRulings(built);
                 level.rulingsValid = metrics.valid() && metrics.focal.margin >= shape.focalMargin;

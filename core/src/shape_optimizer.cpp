@@ -48,8 +48,10 @@ void ShapeOptimizerOptions::validate() const {
         }
     }
     if (!(std::isfinite(meanFoldTolerance) && meanFoldTolerance >= 0.0 &&
-          meanFoldTolerance < 0.5 * limit)) {
-        throw InvalidInputError("the mean-fold tolerance must be between 0° and 90°");
+          meanFoldTolerance < 0.5 * limit) ||
+        (meanFoldCentre && !std::isfinite(*meanFoldCentre))) {
+        throw InvalidInputError(
+            "the mean-fold tolerance must be between 0° and 90° and its centre finite");
     }
     if (globalSamples < 0 || globalSamples > 100000 || leastSquaresIterations < 0 ||
         localStarts < 1 || localStarts > 1000 || threads < 0) {
@@ -300,7 +302,7 @@ void findClosingLevel(const SegmentBuilder& builder, const ShapeOptimizerOptions
         } catch (const Error&) {
             return std::nullopt;
         }
-        const SeamFit fit = fitSeam(shape, samples);
+        const SeamFit fit = fitSeam(shape, samples, result.symmetryTurn);
         if (seamRms) {
             *seamRms = fit.rms;
         }
@@ -503,13 +505,13 @@ ShapeOptimization optimiseShape(const SegmentBuilder& builder, const FoldParamet
     result.materialGapRms =
         measureGap(shape, result.pose, segments, options.pose.gapSamples, GapDefinition::Material)
             .rms;
-    result.seam = fitSeam(shape, options.pose.gapSamples);
+    result.symmetryTurn = 2.0 * std::numbers::pi / segments;
+    result.seam = fitSeam(shape, options.pose.gapSamples, result.symmetryTurn);
     constexpr double kSeamBinds = 1.25;  // the material gap within 25 % of its bound
     constexpr double kSeamNoise = 0.01;  // [mm] below this a bound says nothing
     if (result.seam.rms > kSeamNoise && result.materialGapRms <= kSeamBinds * result.seam.rms) {
         result.binding.emplace_back("the seam");
     }
-    result.symmetryTurn = 2.0 * std::numbers::pi / segments;
     constexpr double kTurnBinds = 1.0;  // [°] a seam that closes meets by 2π/N to well within
     if (std::abs(result.seam.turn - result.symmetryTurn) * kDegrees > kTurnBinds) {
         result.binding.emplace_back("the seam's turn");

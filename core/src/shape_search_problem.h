@@ -67,7 +67,7 @@ public:
         for (double tau : start.torsion) {
             m_x0.push_back(tau / kTorsionUnit);
         }
-        m_targetMean = meanFold(m_x0);
+        m_targetMean = options.meanFoldCentre ? *options.meanFoldCentre * kDegrees : meanFold(m_x0);
     }
 
     const std::vector<double>& start() const { return m_x0; }

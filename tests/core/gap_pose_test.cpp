@@ -50,8 +50,9 @@ INSTANTIATE_TEST_SUITE_P(Reference, ReferenceGaps,
 // apex's vertical; no pose of a folded state brings the material gap's RMS below the fit's; a
 // state that closes has the turn of its N and no shift, one that is far from closing does not.
 TEST(Gap, SeamFitIsTheSymmetryTurnWhenFlatAndBoundsEveryPose) {
+    const double kSixth = 2.0 * std::numbers::pi / 6.0;
     const SegmentShape flat = test::builderFor(test::creaseA(), 81).build(FoldParameters{});
-    const SeamFit flatFit = fitSeam(flat, 100);
+    const SeamFit flatFit = fitSeam(flat, 100, kSixth);
     EXPECT_LT(flatFit.rms, 1e-9);
     EXPECT_NEAR(flatFit.turn, 2.0 * std::numbers::pi / 6.0, 1e-9);
     EXPECT_LT(flatFit.shift, 1e-9);
@@ -59,7 +60,7 @@ TEST(Gap, SeamFitIsTheSymmetryTurnWhenFlatAndBoundsEveryPose) {
     for (const char* key : {"closed", "dome"}) {
         const SegmentShape shape =
             test::builderFor(test::creaseA(), 81).build(test::referenceFold(key));
-        const SeamFit fit = fitSeam(shape, 100);
+        const SeamFit fit = fitSeam(shape, 100, kSixth);
         const SegmentPose pose = test::referencePose(key, 81);
         const double materialRms = measureGap(shape, pose, 6, 100, GapDefinition::Material).rms;
         EXPECT_LE(fit.rms, materialRms + 1e-12) << key;
@@ -71,11 +72,11 @@ TEST(Gap, SeamFitIsTheSymmetryTurnWhenFlatAndBoundsEveryPose) {
             << key;
     }
     // The closed state closes its seam (0.04 mm mean gap): its boundary creases meet by 60°.
-    const SeamFit closed =
-        fitSeam(test::builderFor(test::creaseA(), 81).build(test::referenceFold("closed")), 100);
+    const SeamFit closed = fitSeam(
+        test::builderFor(test::creaseA(), 81).build(test::referenceFold("closed")), 100, kSixth);
     EXPECT_NEAR(closed.turn * 180.0 / std::numbers::pi, 60.0, 1.0);
     EXPECT_LT(closed.shift, 0.1);
-    EXPECT_THROW(fitSeam(flat, 2), InvalidInputError);
+    EXPECT_THROW(fitSeam(flat, 2, kSixth), InvalidInputError);
 }
 
 TEST(Gap, InvariantUnderGaugeMotions) {

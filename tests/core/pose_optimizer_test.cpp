@@ -345,10 +345,7 @@ TEST(PoseOptimizer, FlatStateIsAlreadyClosed) {
     EXPECT_LT(result.gapAfter, 1e-9);
     EXPECT_LT((result.pose.rotation.toRotationMatrix() - Eigen::Matrix3d::Identity()).norm(),
               1e-12);
-    // The flat state has straight boundary creases: no screw axis.
-    GapEvaluator evaluator;
-    evaluator.reset(flat, 6, 100);
-    EXPECT_FALSE(screwAxisGuess(evaluator, 20 * kDeg).has_value());
+    // (Its straight boundary creases' screw guess: SeamFit.TheFlatSheetsScrewGuessIsTheFlatPose.)
 }
 
 // §5.5: for constant fold the Kabsch angle is ≈ 180° − ρ; at ρ = 30° (150°) it is a wrong branch

@@ -39,16 +39,40 @@ GapMetrics measureGap(const SegmentShape& shape, const SegmentPose& pose, int se
 // B− onto B+ best (Kabsch): the seam bound. Every pose P gives a material gap
 // |P B+(u) − Rz(2π/N) P B−(u)| = |B+(u) − g B−(u)| with g = P⁻¹ Rz P, so no pose brings the
 // material gap's RMS below it; 0 for the flat sheet. And because such a g is a turn by exactly
-// 2π/N about some axis without a shift along it, the seam closes only when the best g is one:
-// `turn` [rad] and `shift` [mm] (along its axis) are g's screw parameters, to compare with 2π/N
+// 2π/N about some axis without a shift along it, the seam closes only when a g that fits is one:
+// `turn` [rad] and `shift` [mm] (along its axis) are the screw parameters to compare with 2π/N
 // and 0. A shape with congruent boundary creases (small rms) whose turn is not 2π/N is bound by
 // that, not by the pose.
+//
+// The best fit is not unique where the creases are straight (a boundary crease on which no
+// ruling ends stays a straight line in one flat face): any turn about their line fits as well,
+// and Kabsch's answer among them is arbitrary. So the fits turned about the principal axis of B+
+// by an angle φ are searched (MATH.md §10, seam fit): `turn`, `shift` and the motion
+// (`rotation`, `translation`) are those of the fit nearest a closed seam's screw — least
+// shift(φ) + turnWeight·(turn(φ) − 2π/N)² [mm, the turn in degrees] — among the fits whose RMS is
+// within kSeamFitNoise of the bound (for curved creases, Kabsch's own); `closure` is the least
+// rms(φ) + shift(φ) + turnWeight·(turn(φ) − 2π/N)² over all of them, 0 exactly when some rigid
+// motion that is a turn by 2π/N without shift carries B− onto B+: how far the seam is from
+// closing, for the searches.
 struct SeamFit {
     double rms = 0.0;
     double turn = 0.0;
     double shift = 0.0;
+    double closure = 0.0;
+    // The reported fit: g(x) = rotation·x + translation carries B− onto B+.
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d translation = Eigen::Vector3d::Zero();
 };
-SeamFit fitSeam(const SegmentShape& shape, int samples);
+// mm of seam per (degree of turn error)²: a turn 3° off weighs like 0.09 mm of gap.
+inline constexpr double kSeamTurnWeight = 0.01;
+// Fits whose RMS exceeds the seam bound by less than this fit as well [mm].
+inline constexpr double kSeamFitNoise = 0.01;
+// `symmetryTurn` = 2π/N. Throws InvalidInputError for fewer than 3 samples or an empty crease.
+SeamFit fitSeam(const SegmentShape& shape, int samples, double symmetryTurn,
+                double turnWeight = kSeamTurnWeight);
+// The same of given samples: B+(u_k) and B−(u_k) as columns (at least three).
+SeamFit fitSeam(const Eigen::Matrix3Xd& left, const Eigen::Matrix3Xd& right, double symmetryTurn,
+                double turnWeight = kSeamTurnWeight);
 
 // Repeated gap evaluation of one shape under many poses (the pose optimiser's inner loop). It
 // copies what it needs from the shape, keeps its buffers between calls, and finds the nearest

@@ -66,8 +66,9 @@ struct PoseOptimization {
 std::string toString(PoseStopReason reason);
 std::string toString(PoseStart start);
 
-// The screw-axis initial guess of §5.5, or nothing when the boundary creases are straight (the
-// axis is undetermined) or its angle is outside the gate.
+// The screw-axis initial guess of §5.5, or nothing when its angle is outside the gate. Where both
+// boundary creases are straight, Kabsch's axis is undetermined; the fit among those turned about
+// their line that is nearest a closed seam's screw gives it (fitSeam, gap.h).
 std::optional<SegmentPose> screwAxisGuess(const GapEvaluator& samples, double angleGate);
 
 // Stateful so that repeated calls (dragging, every frame of a motion) reuse their buffers.

@@ -31,9 +31,13 @@ std::string formatDegrees(double radians);
 struct SeamClosureOptions {
     double levelStep = 5.0 * 3.14159265358979323846 / 180.0;     // between mean-fold levels [rad]
     double lowestLevel = 40.0 * 3.14159265358979323846 / 180.0;  // and the fold bounds [rad]
-    int startsPerLevel = 4;          // torsion levels −3 … +3e-3 /mm, fold slopes ±3° each
-    int evaluationsPerStart = 2500;  // Subplex evaluations of the seam objective
-    double turnWeight = 0.01;        // mm of seam bound per (degree of turn error)²
+    // Each level measures its narrow starts (torsion levels −3 … +3e-3 /mm, fold slopes ±3°,
+    // `startsPerLevel` of them) and `globalSamplesPerLevel` shapes spread over the fold slope
+    // and bend and the torsion up to its bound, and searches from the best `startsPerLevel`.
+    int startsPerLevel = 4;
+    int globalSamplesPerLevel = 256;
+    int evaluationsPerStart = 2500;       // Subplex evaluations of the seam objective
+    double turnWeight = kSeamTurnWeight;  // mm of seam bound per (degree of turn error)²
     // A level closes when its shape's paper gap is within these at its optimised pose [mm],
     // its rulings are valid and its segments do not pass through each other deeper than
     // `repairableDepth` (a shallow contact the gap search then clears, as at the bundled

@@ -35,6 +35,9 @@ struct ShapeOptimizerOptions {
     // With holdMeanFoldAngle, the mean fold angle may move this far from the start's [rad]
     // (0: held exactly). The final state may use it; a frame between key frames holds it.
     double meanFoldTolerance = 0.0;
+    // The band's centre [rad]; unset: the start's mean fold (a start outside the band is moved
+    // into it).
+    std::optional<double> meanFoldCentre;
     // Weight of Σ (Δ²ρ [deg])² + Σ (Δ²τ [1e-3/mm])² in mm of gap per unit.
     double smoothnessWeight = 1e-3;
     // Weight of the largest gap added to the mean gap in the objective (0: the mean alone).
