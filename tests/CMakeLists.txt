@@ -8,7 +8,7 @@ if(ROTAFOLD_FUZZ)
   return()  # the fuzz build holds the fuzzers and their corpus replay only
 endif()
 
-add_library(rotafold_test_support STATIC core/test_support.cpp)
+add_library(rotafold_test_support STATIC core/test_support.cpp core/closure_oracle.cpp)
 set_target_properties(rotafold_test_support PROPERTIES AUTOMOC OFF)
 target_include_directories(rotafold_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rotafold_test_support PUBLIC rotafold::core GTest::gtest
@@ -42,6 +42,7 @@ add_executable(rotafold_core_tests
     core/sheet_mesh_test.cpp
     core/shape_optimizer_test.cpp
     core/seam_closure_test.cpp
+    core/final_state_search_test.cpp
     core/motion_generator_test.cpp
     core/design_corpus_test.cpp
 )

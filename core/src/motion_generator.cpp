@@ -559,6 +559,7 @@ void MotionGenerationOptions::validate() const {
     }
     shape.validate();
     seamClosure.validate();
+    closedStateSearch.validate();
 }
 
 std::string toString(MotionGenerationStop stop) {

@@ -7,8 +7,11 @@
 // the key frames (measured on the design corpus: docs/dev/TESTING.md).
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "motion_generator_stages.h"
+#include "rotafold/gap.h"
+#include "rotafold/metrics.h"
 #include "rotafold/seam_closure.h"
 
 namespace rotafold::generation {
@@ -22,6 +25,14 @@ constexpr int kMaxClosingLevelsTried = 3;
 // Clearly open: the last frame misses whatever the frames before it do (a final state just
 // outside the tolerances is left to the evaluation at the export sampling).
 constexpr double kClearlyOpen = 1.5;  // tolerances
+
+// A state the global search found this near the tolerances (and otherwise valid) is searched
+// from by the local final-state search.
+constexpr double kPolishable = 2.0;  // tolerances
+
+// Levels whose seam closes only with the segments through each other that are searched for a
+// closed state without (nearest the asked fold first).
+constexpr std::size_t kCollidingLevelsSearched = 2;
 
 }  // namespace
 
@@ -64,11 +75,15 @@ std::function<double(const FoldParameters&, int)> MotionGenerator::pathPenalty(
 // design's), kept only when the seam closes more.
 MotionGenerator::FinalState MotionGenerator::searchFinal(PathCheck check,
                                                          const FoldParameters& from,
-                                                         const SegmentPose& pose, double target) {
+                                                         const SegmentPose& pose, double target,
+                                                         bool band) {
     const bool keepPath = check == PathCheck::Frames;
     const int lastFrame = motion().keyFrames.back().frame;
     FinalState state;
     ShapeOptimizerOptions run = m_finalOptions;
+    if (band) {
+        run.meanFoldCentre = target;
+    }
     auto constrain = [&](ShapeOptimizerOptions& o, std::size_t controls) {
         o.candidatePenalty = check == PathCheck::None
                                  ? std::function<double(const FoldParameters&, int)>{}
@@ -95,8 +110,10 @@ MotionGenerator::FinalState MotionGenerator::searchFinal(PathCheck check,
         finerOptions.globalSamples = 0;
         finerOptions.localStarts = 1;
         constrain(finerOptions, controls);
-        finerOptions.meanFoldTolerance = std::max(
-            0.0, m_options.finalMeanFoldTolerance - std::abs(meanOf(finer.foldAngle) - target));
+        finerOptions.meanFoldTolerance =
+            band ? m_options.finalMeanFoldTolerance
+                 : std::max(0.0, m_options.finalMeanFoldTolerance -
+                                     std::abs(meanOf(finer.foldAngle) - target));
         say("final key frame: " + std::to_string(controls) + " control values");
         const ShapeOptimization refined =
             optimiseShape(m_search, finer, state.shape.pose, finerOptions, m_cancel, m_verify);
@@ -146,8 +163,8 @@ bool MotionGenerator::moveToWhereTheSeamCloses(FinalState& chosen, double design
         };
     }
     say("looking for the fold at which the design's seam closes");
-    const SeamClosureSearch where =
-        findSeamClosures(m_search, last.fold, m_finalOptions, closure, m_cancel, m_verify);
+    m_closure = findSeamClosures(m_search, last.fold, m_finalOptions, closure, m_cancel, m_verify);
+    const SeamClosureSearch& where = m_closure;
     ++m_searchesDone;
     m_result.seamClosure = where.summary(designMean);
     const PathCheck firstCheck =
@@ -178,6 +195,124 @@ bool MotionGenerator::moveToWhereTheSeamCloses(FinalState& chosen, double design
     return false;
 }
 
+MotionGenerator::FinalState MotionGenerator::finalStateOf(const ClosedStateSearch& search) const {
+    const ClosedStateCandidate& found = search.best;
+    FinalState state;
+    ShapeOptimization& shape = state.shape;
+    shape.fold = found.fold;
+    shape.pose = found.pose;
+    shape.gapBefore = shape.gapAfter = found.gap;
+    shape.maxGapBefore = shape.maxGapAfter = found.maxGap;
+    shape.meanFoldBefore = shape.meanFoldAfter = found.meanFold;
+    shape.rulingsValid = found.rulingsValid;
+    shape.focalMargin = found.focalMargin;
+    shape.collisionDepth = found.collisionDepth;
+    shape.symmetryTurn = m_search.pattern().segmentAngle();
+    shape.stopReason = ShapeStopReason::EvaluationLimit;
+    shape.evaluations = search.evaluations;
+    shape.seconds = search.seconds;
+    // The seam as the local search reports it, at the sampling the state was judged at.
+    const SegmentBuilder& judge = m_verify ? *m_verify : m_search;
+    const SegmentShape built = judge.build(found.fold);
+    const int samples = m_finalOptions.pose.gapSamples;
+    shape.materialGapRms = measureGap(built, found.pose, judge.pattern().segmentCount(), samples,
+                                      GapDefinition::Material)
+                               .rms;
+    shape.seam = fitSeam(built, samples, shape.symmetryTurn);
+    shape.rulingCrossings = measureRulings(built).rulingCrossingCount();
+    state.improved = true;
+    return state;
+}
+
+// The global search of the final state (final_state_search.h) with its mean fold in [lowest,
+// highest], preferring the design's fold, its path from the key before checked; from a closed
+// state it finds, the final-state search goes on (it polishes the gap and the path).
+bool MotionGenerator::closeWithin(FinalState& chosen, double designMean, double lowest,
+                                  double highest) {
+    const KeyFrame& last = motion().keyFrames.back();
+    ClosedStateSearchOptions global = m_options.closedStateSearch;
+    global.lowestMeanFold = std::max(lowest, m_finalOptions.foldAngleMin);
+    global.highestMeanFold = std::min(highest, m_finalOptions.foldAngleMax);
+    global.preferredMeanFold = designMean;
+    global.controlValues = last.fold.foldAngle.size();
+    global.meanGapTolerance = m_options.meanGapTolerance;
+    global.maxGapTolerance = m_options.maxGapTolerance;
+    global.threads = m_options.threads;
+    const auto path = pathPenalty(global.controlValues, true);
+    global.pathPenalty = [path](const FoldParameters& fold) { return path(fold, 1); };
+    if (m_options.progress) {
+        global.progress = [this](int done, int planned) {
+            m_options.progress(
+                std::min(m_searchesDone * kPart + kPart * static_cast<long long>(done) / planned,
+                         static_cast<long long>(m_total - 1)),
+                m_total);
+        };
+    }
+    say("searching mean folds of " + formatDegrees(global.lowestMeanFold) + "–" +
+        formatDegrees(global.highestMeanFold) + " for a closed final state");
+    const ClosedStateSearch found =
+        searchClosedState(m_search, m_verify, m_finalOptions, global, m_cancel);
+    ++m_searchesDone;
+    {
+        std::ostringstream found_;
+        found_.precision(3);
+        found_ << (found.best.closes ? "closed" : "no closed") << " state found (best: mean fold "
+               << formatDegrees(found.best.meanFold) << ", mean gap " << found.best.gap
+               << " mm, max " << found.best.maxGap << " mm"
+               << (found.best.collisionDepth > 0.0 ? ", colliding" : "")
+               << (found.best.pathValid ? "" : ", its path with invalid rulings") << ")";
+        say(found_.str());
+    }
+    m_searchedFrom = std::min(m_searchedFrom, global.lowestMeanFold);
+    m_searchedTo = std::max(m_searchedTo, global.highestMeanFold);
+    if (!m_leastOpen || found.best.closes ||
+        found.best.openness + (found.best.collisionDepth > 0.0 ? 1.0 : 0.0) <
+            m_leastOpen->openness + (m_leastOpen->collisionDepth > 0.0 ? 1.0 : 0.0)) {
+        m_leastOpen = found.best;
+    }
+    // A state just outside the tolerances (the global search ends near the closed set's edge)
+    // is worth the local search too: it polishes the gap.
+    const bool nearlyCloses = found.best.openness < kPolishable && found.best.rulingsValid &&
+                              found.best.collisionDepth == 0.0;
+    if (!(found.best.closes || nearlyCloses) || cancelled()) {
+        return false;
+    }
+    const PathCheck check = m_options.finalKeepsPathValid ? PathCheck::Frames : PathCheck::None;
+    // Within the designer's band the polish stays in it; over the whole range, near what was
+    // found.
+    const bool inBand = highest - lowest <= 2.0 * m_options.finalMeanFoldTolerance + 1e-9;
+    FinalState there = searchFinal(check, found.best.fold, found.best.pose,
+                                   inBand ? designMean : found.best.meanFold, inBand);
+    ++m_searchesDone;
+    if (!closes(there) && !found.best.closes) {
+        return false;
+    }
+    // The local search judges with its own weights (smoothness, staying near): when it lost the
+    // closed state, the state as found is kept.
+    chosen = closes(there) ? std::move(there) : finalStateOf(found);
+    chosen.improved = true;
+    chosen = withValidFlatLimit(std::move(chosen), found.best.fold, found.best.pose,
+                                found.best.meanFold);
+    chosen.improved = true;
+    return true;
+}
+
+std::string MotionGenerator::leastOpenReport() const {
+    std::ostringstream out;
+    out.precision(3);
+    const ClosedStateCandidate& open = *m_leastOpen;
+    out << "; searched over mean folds of " << formatDegrees(m_searchedFrom) << "–"
+        << formatDegrees(m_searchedTo) << ", the least open state found (at a mean fold of "
+        << formatDegrees(open.meanFold) << ") leaves a mean gap of " << open.gap << " mm, max "
+        << open.maxGap << " mm";
+    if (open.collisionDepth > 0.0) {
+        out << ", its segments through each other " << open.collisionDepth << " mm deep";
+    } else if (!open.rulingsValid) {
+        out << ", with invalid rulings";
+    }
+    return out.str();
+}
+
 void MotionGenerator::optimiseFinalState() {
     KeyFrame& last = motion().keyFrames.back();
     const double designMean = meanOf(last.fold.foldAngle);
@@ -189,10 +324,58 @@ void MotionGenerator::optimiseFinalState() {
         m_options.finalKeepsPathValid ? PathCheck::Frames : PathCheck::None;
     FinalState chosen = searchFinal(firstCheck, last.fold, last.pose, designMean);
     ++m_searchesDone;
+    const double band = m_options.finalMeanFoldTolerance;
     if (closes(chosen)) {
         chosen = withValidFlatLimit(std::move(chosen), last.fold, last.pose, designMean);
+    } else if (!cancelled() &&
+               closeWithin(chosen, designMean, designMean - band, designMean + band)) {
+        // closed within the band: the fold stays where the designer asked
     } else if (!cancelled()) {
-        const bool moved = moveToWhereTheSeamCloses(chosen, designMean);
+        const bool movedToALevel = moveToWhereTheSeamCloses(chosen, designMean);
+        bool moved = movedToALevel;
+        // Where the seam closes only with the segments through each other, a shape near that
+        // fold may close without (the seam search does not see collisions): the nearest two such
+        // levels are searched with the collisions counted, then the whole range.
+        std::vector<const SeamClosureLevel*> throughEachOther;
+        for (const SeamClosureLevel& level : m_closure.levels) {
+            if (level.seamCloses && !level.closes) {
+                throughEachOther.push_back(&level);
+            }
+        }
+        std::stable_sort(throughEachOther.begin(), throughEachOther.end(),
+                         [&](const SeamClosureLevel* a, const SeamClosureLevel* b) {
+                             return std::abs(a->meanFold - designMean) <
+                                    std::abs(b->meanFold - designMean);
+                         });
+        const double around = m_options.seamClosure.levelStep;
+        for (std::size_t k = 0;
+             k < std::min<std::size_t>(kCollidingLevelsSearched, throughEachOther.size()) &&
+             !moved && m_options.finalFoldMayMove && !cancelled();
+             ++k) {
+            moved = closeWithin(chosen, designMean, throughEachOther[k]->meanFold - around,
+                                throughEachOther[k]->meanFold + around);
+        }
+        if (!moved && m_options.finalFoldMayMove && !cancelled()) {
+            moved = closeWithin(chosen, designMean, m_options.seamClosure.lowestLevel,
+                                m_finalOptions.foldAngleMax);
+        }
+        if (moved) {
+            const double mean = meanOf(chosen.shape.fold.foldAngle);
+            m_result.finalFoldMoved = std::abs(mean - designMean) > band + 1e-9;
+            if (!m_result.finalFoldMoved) {
+                m_result.seamClosure.clear();  // it closes near the asked fold after all
+            } else if (!movedToALevel) {
+                std::ostringstream out;
+                out.precision(3);
+                out << "a closed state found at a mean fold of " << formatDegrees(mean)
+                    << " (asked " << formatDegrees(designMean) << "): mean gap "
+                    << chosen.shape.gapAfter << " mm, max " << chosen.shape.maxGapAfter << " mm";
+                m_result.seamClosure = out.str();
+            }
+        }
+        if (!moved && m_leastOpen) {
+            m_result.seamClosure += leastOpenReport();
+        }
         if (!moved && !m_options.finalKeepsPathValid && !cancelled()) {
             // Fails at its last frame either way: a final state whose path from the key before
             // keeps valid rulings fails cleanly.

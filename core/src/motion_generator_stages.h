@@ -15,11 +15,13 @@
 #include <chrono>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rotafold/motion.h"
 #include "rotafold/motion_generator.h"
+#include "rotafold/seam_closure.h"
 #include "rotafold/segment_builder.h"
 #include "rotafold/shape_optimizer.h"
 
@@ -108,12 +110,18 @@ private:
     bool closes(const FinalState& state) const;
     std::function<double(const FoldParameters&, int)> pathPenalty(std::size_t controls,
                                                                   bool framesBetween) const;
+    // `band`: hold the mean fold within the final tolerance of the target (else of the start).
     FinalState searchFinal(PathCheck check, const FoldParameters& from, const SegmentPose& pose,
-                           double target);
+                           double target, bool band = false);
     FinalState withValidFlatLimit(FinalState state, const FoldParameters& from,
                                   const SegmentPose& pose, double target);
     // The seam-closure levels tried in turn; true when the final state was moved to one.
     bool moveToWhereTheSeamCloses(FinalState& chosen, double designMean);
+    // A global search for a closed state with its mean fold in [lowest, highest], then the
+    // final-state search from what it found; true when the final state closes there.
+    bool closeWithin(FinalState& chosen, double designMean, double lowest, double highest);
+    // The final state as the global search found it (when the local search from it lost it).
+    FinalState finalStateOf(const ClosedStateSearch& search) const;
 
     // ---- Shared state -------------------------------------------------------------------------
     const std::atomic<bool>* m_cancel;
@@ -148,6 +156,13 @@ private:
     int m_lastAddedFrame = -1;
     int m_refinements = 0;
     bool m_finalStateOpen = false;  // beyond what key frames in between can repair
+    // The least open state the global searches found (for the report when nothing closes).
+    std::optional<ClosedStateCandidate> m_leastOpen;
+    SeamClosureSearch m_closure;  // where the seam closes, when it was looked for
+    double m_searchedFrom = std::numeric_limits<double>::infinity();  // their mean folds [rad]
+    double m_searchedTo = -std::numeric_limits<double>::infinity();
+    // "; searched …: the least open state …" for the report.
+    std::string leastOpenReport() const;
 };
 
 }  // namespace rotafold::generation

@@ -12,10 +12,12 @@
 #include <atomic>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
 
+#include "core/closure_oracle.h"
 #include "rotafold/design_corpus.h"
 #include "rotafold/motion.h"
 #include "rotafold/motion_generator.h"
@@ -34,6 +36,8 @@ constexpr double kPaperThickness = 0.1;  // contact, not collision, below this d
 
 struct Outcome {
     bool pass = false;
+    // For a design said not to close: an independent search's best state (closure_oracle.h).
+    std::optional<test::ClosureOracleResult> oracle;
     int keys = 0;
     double worstMean = 0.0, worstMax = 0.0;
     int invalid = 0, colliding = 0, crossings = 0;
@@ -60,6 +64,18 @@ Outcome generateAndMeasure(const CorpusDesign& design) {
         outcome.colliding += frame.evaluation.collisions.empty() ? 0 : 1;
     }
     outcome.keys = static_cast<int>(motion.keyFrames.size());
+    if (outcome.generated.stop == MotionGenerationStop::FinalStateOpen) {
+        // "No fold closes it" must be true: differential evolution over the fold and torsion
+        // values (a search that shares nothing with the generator's) looks for a closed state
+        // at any mean fold the generator searched, 40° to the fold bound.
+        test::ClosureOracleOptions oracle;
+        oracle.lowestMeanFold = options.seamClosure.lowestLevel;
+        oracle.highestMeanFold = options.shape.foldAngleMax;
+        oracle.meanGapTolerance = options.meanGapTolerance;
+        oracle.maxGapTolerance = options.maxGapTolerance;
+        oracle.contactTolerance = kPaperThickness;
+        outcome.oracle = test::searchClosedState(design.project, oracle);
+    }
     outcome.pass = outcome.worstMean <= options.meanGapTolerance &&
                    outcome.worstMax <= options.maxGapTolerance && outcome.crossings == 0 &&
                    outcome.invalid == 0 && outcome.colliding == 0 &&
@@ -115,6 +131,11 @@ TEST(DesignCorpusAcceptance, GeneratedMotionsMeetTheDefaultsOrSayWhyNot) {
                 << g.summary();
             EXPECT_FALSE(g.finalSearch.empty()) << corpus[k].name;
             if (g.stop == MotionGenerationStop::FinalStateOpen) {
+                // A verdict the independent search refutes is a defect of the generator's.
+                ASSERT_TRUE(o.oracle.has_value());
+                EXPECT_FALSE(o.oracle->closes)
+                    << corpus[k].name << ": said not to close, but " << o.oracle->describe();
+                table << "  independent search: " << o.oracle->describe() << '\n';
                 // Where the seam would close (or that no fold closes it), and no key frame spent
                 // in between, since none could close the last frame.
                 EXPECT_FALSE(g.seamClosure.empty()) << corpus[k].name;

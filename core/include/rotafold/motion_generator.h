@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "rotafold/final_state_search.h"
 #include "rotafold/project.h"
 #include "rotafold/seam_closure.h"
 #include "rotafold/shape_optimizer.h"
@@ -46,6 +47,13 @@ struct MotionGenerationOptions {
     // is kept and the result says where it would close.
     bool finalFoldMayMove = true;
     SeamClosureOptions seamClosure;
+    // When the final state's own search does not close, a global search over the whole box of
+    // fold and torsion values (searchClosedState, final_state_search.h) looks for a closed state
+    // with its mean fold in the band (the design's ± finalMeanFoldTolerance) before the fold is
+    // moved, and, when the fold may move and no closing level closes, over the whole range of
+    // folds (from seamClosure.lowestLevel) before the design is said not to close. The band, the
+    // preferred fold, the tolerances, the path check and the thread count are the generator's.
+    ClosedStateSearchOptions closedStateSearch;
     // The final shape must keep the frames interpolated from the key before it valid (and the
     // flat key's limit rulings, which it sets). Off: that is asked only when the unconstrained
     // final state does not close within the tolerances (a final state that closes leaves the
