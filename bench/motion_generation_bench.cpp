@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include "rotafold/design_corpus.h"
+#include "rotafold/final_state_search.h"
 #include "rotafold/motion_generator.h"
 #include "rotafold/project_file.h"
 
@@ -51,5 +53,65 @@ BENCHMARK_CAPTURE(motionGeneration, origami_sphere_6_unoptimised_final,
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
+
+// Designs the final state's global searches decide (issue 37), from the seeded corpus: d14
+// closes within the band around its asked fold only with a graded fold and torsion; d13 does not
+// close at any fold (the whole range is searched before the run says so).
+void corpusGeneration(benchmark::State& state, int index) {
+    DesignCorpusOptions options;
+    options.count = index + 1;
+    const Project design = makeDesignCorpus(options)[static_cast<std::size_t>(index)].project;
+    MotionGeneration generated;
+    for (auto _ : state) {
+        generated = generateMotion(design, MotionGenerationOptions{});
+        benchmark::DoNotOptimize(generated.project.keyFrames.data());
+    }
+    state.counters["key_frames"] = static_cast<double>(generated.project.keyFrames.size());
+    state.counters["worst_max_gap_mm"] = generated.worstMaxGap;
+    state.counters["within_tolerance"] =
+        generated.stop == MotionGenerationStop::WithinTolerance ? 1.0 : 0.0;
+    state.counters["final_state_open"] =
+        generated.stop == MotionGenerationStop::FinalStateOpen ? 1.0 : 0.0;
+}
+
+BENCHMARK_CAPTURE(corpusGeneration, d14_closes_in_its_band, 14)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(corpusGeneration, d13_closes_nowhere, 13)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+// The closed-state search alone: five segments with straight boundary creases (κ = 0.003 /mm),
+// the band 132°–138° (asked 135°), two runs of 4000 evaluations on the cores.
+void closedStateSearchInABand(benchmark::State& state) {
+    CreasePatternSpec spec;
+    spec.segmentCount = 5;
+    spec.boundaryCurvature = 0.0;
+    spec.rim = RimShape::Arc;
+    spec.creaseCurvature = {0.003};
+    spec.creaseStartAngle = creaseStartAngleToRimMiddle(spec);
+    const CreasePattern pattern(spec);
+    const SegmentBuilder search(pattern, searchSampling(editingSampling()));
+    const SegmentBuilder verification(pattern, exportSampling());
+    ShapeOptimizerOptions shape;
+    shape.collisions.contactTolerance = 0.1;
+    ClosedStateSearchOptions band;
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    band.lowestMeanFold = 132.0 * kDeg;
+    band.highestMeanFold = 138.0 * kDeg;
+    band.preferredMeanFold = 135.0 * kDeg;
+    band.threads = 0;
+    ClosedStateSearch found;
+    for (auto _ : state) {
+        found = searchClosedState(search, &verification, shape, band);
+        benchmark::DoNotOptimize(found.best.fold.foldAngle.data());
+    }
+    state.counters["closes"] = found.best.closes ? 1.0 : 0.0;
+    state.counters["max_gap_mm"] = found.best.maxGap;
+    state.counters["evaluations"] = found.evaluations;
+}
+BENCHMARK(closedStateSearchInABand)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
