@@ -32,6 +32,10 @@ constexpr double kCollision = 2.0;   // plus the depth in contact tolerances
 constexpr double kPath = 0.05;       // a closed state whose path has invalid frames: a preference
 constexpr double kOutsideBounds = 0.5;  // per degree beyond the fold bounds
 constexpr double kPreference = 0.1;     // across the whole band, towards the preferred fold
+// Collisions (3 ms a check) are checked for the candidates this near closing. (Checking from 2
+// tolerances on moved the searches' cliff there: CRS2 then contracted onto unchecked states just
+// above it, openness 1.94–1.97 on the five-segment design.)
+constexpr double kCollisionCheckedBelow = 1.0 + kPreference;
 
 // One run's problem over x = (mean fold [deg], fold deviations [deg], torsion [1e-3/mm]): the
 // fold is mean + deviation − mean(deviations), so the band is the mean's bound.
@@ -99,11 +103,18 @@ public:
         } else if (c.focalMargin < m_shape.focalMargin) {
             cost += kFocalShort + 10.0 * (m_shape.focalMargin - c.focalMargin);
         }
-        const double width = std::max(1e-9, m_options.highestMeanFold - m_options.lowestMeanFold);
-        cost += kPreference * std::abs(c.meanFold - m_options.preferredMeanFold) / width;
+        // At most kPreference, wherever the preferred fold lies (inside the band or not).
+        const double farthest =
+            std::max({1e-9, m_options.highestMeanFold - m_options.lowestMeanFold,
+                      std::abs(m_options.highestMeanFold - m_options.preferredMeanFold),
+                      std::abs(m_options.lowestMeanFold - m_options.preferredMeanFold)});
+        cost += kPreference *
+                std::min(1.0, std::abs(c.meanFold - m_options.preferredMeanFold) / farthest);
         c.pathValid = !m_options.pathPenalty;
-        // Collisions (3 ms a check) and the path only for a candidate otherwise closed.
-        if (cost <= 1.0 + kPreference) {
+        // Collisions and the path only for a candidate near closing.
+        bool collisionsChecked = false;
+        if (cost <= kCollisionCheckedBelow) {
+            collisionsChecked = true;
             c.collisionDepth = findCollisions(m_built, c.pose, builder.pattern().segmentCount(),
                                               m_shape.collisions)
                                    .maxDepth;
@@ -115,7 +126,9 @@ public:
                 cost += c.pathValid ? 0.0 : kPath;
             }
         }
-        c.closes = c.openness <= 1.0 && outside == 0.0 && c.rulingsValid &&
+        // (A candidate that would close always had its collisions checked: its cost is at most
+        // 1 + kPreference < kCollisionCheckedBelow.)
+        c.closes = collisionsChecked && c.openness <= 1.0 && outside == 0.0 && c.rulingsValid &&
                    c.focalMargin >= m_shape.focalMargin && c.collisionDepth == 0.0;
         return c;
     }

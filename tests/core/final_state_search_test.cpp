@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "core/test_support.h"
+#include "rotafold/collision.h"
 #include "rotafold/design_corpus.h"
 #include "rotafold/error.h"
 #include "rotafold/evaluation.h"
@@ -221,6 +222,38 @@ TEST_F(StraightBoundaryDesign, ClosesWithinTheBandAroundTheAskedFold) {
     const SeamFit seam = fitSeam(built, 100, 72.0 * kDeg);
     EXPECT_NEAR(seam.turn, 72.0 * kDeg, 1.0 * kDeg);
     EXPECT_LT(seam.shift, 0.25);
+}
+
+// The preferred fold may lie outside the band (the generator searches around the folds where
+// the seam closes, far from the asked one): the search's verdict is what an evaluation of its own
+// state says. Corpus d11 (asked 85°) searched at 135°–145°: before, the preference lifted the
+// cost of its best past the threshold of the collision check, and a state 17 mm through its
+// neighbours was reported closed.
+TEST(ClosedStateSearch, ItsVerdictIsAnEvaluationsWhenThePreferredFoldIsOutsideTheBand) {
+    const Project design = makeDesignCorpus({})[11].project;
+    const SegmentBuilder search = makeBuilder(design, searchSampling(design.editSampling));
+    const SegmentBuilder verification = makeBuilder(design, design.exportSampling);
+    ShapeOptimizerOptions shape;
+    shape.collisions.contactTolerance = design.motion.paperThickness;
+    ClosedStateSearchOptions band;
+    band.lowestMeanFold = 135.0 * kDeg;
+    band.highestMeanFold = 145.0 * kDeg;
+    band.preferredMeanFold = 85.0 * kDeg;
+    band.threads = 2;
+    const ClosedStateSearch found = searchClosedState(search, &verification, shape, band);
+    const SegmentShape built = verification.build(found.best.fold);
+    const SegmentMetrics rulings = measureRulings(built);
+    const int segments = design.pattern.segmentCount;
+    const GapMetrics gap = measureGap(built, found.best.pose, segments, 100);
+    const double depth =
+        findCollisions(built, found.best.pose, segments, shape.collisions).maxDepth;
+    const bool closes = rulings.valid() && rulings.focal.margin >= shape.focalMargin &&
+                        gap.mean <= 0.25 && gap.max <= 1.0 && depth == 0.0;
+    EXPECT_EQ(found.best.closes, closes)
+        << "mean " << gap.mean << ", max " << gap.max << ", " << depth << " mm deep";
+    if (found.best.closes) {
+        EXPECT_EQ(found.best.collisionDepth, depth);
+    }
 }
 
 TEST_F(StraightBoundaryDesign, TheSearchGivesTheSameStateOnOneAndTwoThreads) {

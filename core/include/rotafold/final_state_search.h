@@ -27,8 +27,8 @@ namespace rotafold {
 struct ClosedStateSearchOptions {
     double lowestMeanFold = 0.0;   // the band [rad]
     double highestMeanFold = 0.0;  // [rad]
-    // Among closed states, those nearer this mean fold are preferred (a tenth of a tolerance per
-    // band width) [rad].
+    // Among closed states, those nearer this mean fold are preferred (up to a tenth of a
+    // tolerance, at the band's point farthest from it; it may lie outside the band) [rad].
     double preferredMeanFold = 0.0;
     std::size_t controlValues = 5;
     int runs = 2;                  // independent seeded runs, the best kept (ties: the earlier)
