@@ -29,9 +29,9 @@ namespace {
 // The share of the corpus that must meet the defaults. Issue 19 asked for 18 of 20; the
 // generator reaches 11 today (7 before issue 19's work, 9 before the search for the folds where
 // the seam closes); the floor leaves one design's worth of room for round-off differences
-// between machines. Of the nine misses, four have no closed state that the generator or the
-// independent search below finds, four close only at high folds and their paths fail, one stops
-// at the key-frame limit (docs/dev/TESTING.md has the table).
+// between machines. Of the nine misses, seven have no closed state that the generator or the
+// independent search below finds, two stop at the key-frame limit (docs/dev/TESTING.md has the
+// table).
 constexpr int kRequiredPasses = 10;
 constexpr double kPaperThickness = 0.1;  // contact, not collision, below this depth [mm]
 
