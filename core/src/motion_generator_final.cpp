@@ -289,11 +289,31 @@ bool MotionGenerator::closeWithin(FinalState& chosen, double designMean, double 
     }
     // The local search judges with its own weights (smoothness, staying near): when it lost the
     // closed state, the state as found is kept.
-    chosen = closes(there) ? std::move(there) : finalStateOf(found);
-    chosen.improved = true;
-    chosen = withValidFlatLimit(std::move(chosen), found.best.fold, found.best.pose,
+    FinalState closed = closes(there) ? std::move(there) : finalStateOf(found);
+    closed.improved = true;
+    closed = withValidFlatLimit(std::move(closed), found.best.fold, found.best.pose,
                                 found.best.meanFold);
-    chosen.improved = true;
+    closed.improved = true;
+    if (inBand && !m_options.finalKeepsPathValid &&
+        pathPenalty(closed.shape.fold.foldAngle.size(), true)(closed.shape.fold, 1) > 0.0) {
+        // Closed in the band, but the frames from the flat key to it have invalid rulings: a
+        // graded fold with much torsion keeps its torsion-to-fold ratio down to small folds,
+        // where the rulings cross, and the keys in between did not repair that on the sphere
+        // guessed at 150° (closed at 147°: 32 invalid frames at the key-frame limit, where the
+        // fold moved to 127° gives a motion within every tolerance). So the band's state is
+        // searched again with its path valid; when that does not close, it is kept for the end
+        // and the other searches go first.
+        FinalState pathValid =
+            searchFinal(PathCheck::Frames, closed.shape.fold, closed.shape.pose, designMean, true);
+        ++m_searchesDone;
+        if (!closes(pathValid)) {
+            m_bandFallback = std::move(closed);
+            return false;
+        }
+        closed = std::move(pathValid);
+        closed.improved = true;
+    }
+    chosen = std::move(closed);
     return true;
 }
 
@@ -372,6 +392,12 @@ void MotionGenerator::optimiseFinalState() {
                     << chosen.shape.gapAfter << " mm, max " << chosen.shape.maxGapAfter << " mm";
                 m_result.seamClosure = out.str();
             }
+        }
+        if (!moved && m_bandFallback && !cancelled()) {
+            // Nothing else closes: the band's closed state, though its path needs the keys.
+            chosen = std::move(*m_bandFallback);
+            moved = true;
+            m_result.seamClosure.clear();
         }
         if (!moved && m_leastOpen) {
             m_result.seamClosure += leastOpenReport();

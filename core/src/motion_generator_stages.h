@@ -159,6 +159,9 @@ private:
     // The least open state the global searches found (for the report when nothing closes).
     std::optional<ClosedStateCandidate> m_leastOpen;
     SeamClosureSearch m_closure;  // where the seam closes, when it was looked for
+    // A state that closes in the band but whose path from the flat key has invalid rulings: taken
+    // when no other search closes.
+    std::optional<FinalState> m_bandFallback;
     double m_searchedFrom = std::numeric_limits<double>::infinity();  // their mean folds [rad]
     double m_searchedTo = -std::numeric_limits<double>::infinity();
     // "; searched …: the least open state …" for the report.

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/test_support.h"
+#include "rotafold/evaluation.h"
 #include "rotafold/motion.h"
 #include "rotafold/motion_generator.h"
 #include "rotafold/project_file.h"
@@ -103,12 +104,12 @@ INSTANTIATE_TEST_SUITE_P(BundledDesigns, GeneratedMotion,
                          });
 
 // A designer who guesses the final fold far off: the sphere's final key left naive at 150°
-// (constant fold, no torsion, identity pose). There its segments pass through each other when
-// the seam closes, and no shape within 3° closes it cleanly; the seam closes without collisions
-// at 105–120°. The generator looks for the folds where the seam closes, folds the final key to
-// the nearest that closes cleanly (near the 120° the sphere was designed for) and says so; the
-// motion then meets the targets like the bundled one. With the final fold kept, it says where it
-// would close instead and spends no key frame.
+// (constant fold, no torsion, identity pose). Within 3° of it a strongly graded fold with torsion
+// closes the seam (the band's global search finds it at 147°), but the frames from the flat sheet
+// to it have invalid rulings that the keys do not repair; the seam also closes at 105–130°. The
+// generator folds the final key to the nearest level that closes (near the 120° the sphere was
+// designed for) and says so; the motion then meets the targets like the bundled one. With the
+// final fold kept, it takes the band's closed state and ends at the key-frame limit.
 TEST(GeneratedMotionFromAGuess, FoldsTheFinalKeyToWhereTheSeamClosesWhenTheGuessIsFarOff) {
     constexpr double kDeg = std::numbers::pi / 180.0;
     Project guess = readProjectFile(test::examplePath("origami-sphere-6.rfold"));
@@ -125,12 +126,22 @@ TEST(GeneratedMotionFromAGuess, FoldsTheFinalKeyToWhereTheSeamClosesWhenTheGuess
     std::cout << "kept: " << stays.summary() << '\n';
     EXPECT_FALSE(stays.finalFoldMoved);
     // Near the asked fold: its band, plus what resampling the profile to more control values
-    // moves the mean of the values by (146.2° here).
+    // moves the mean of the values by.
     EXPECT_NEAR(stays.finalMeanFold, 150.0 * kDeg, 2.0 * kept.finalMeanFoldTolerance);
-    EXPECT_EQ(stays.stop, MotionGenerationStop::FinalStateOpen);
+    // A closed state exists in the band (a graded fold with torsion, found by the band's global
+    // search; before issue 37 the run stopped there with "the final state does not close"), but
+    // the frames from the flat sheet to it have invalid rulings and two key frames cannot repair
+    // them: the fold kept, the run ends at the key-frame limit with its last frame closed.
+    EXPECT_EQ(stays.stop, MotionGenerationStop::KeyFrameLimit) << stays.summary();
     EXPECT_EQ(stays.project.keyFrames.size(), 2u);
-    EXPECT_NE(stays.summary().find("its seam closes at a mean fold of"), std::string::npos)
-        << stays.summary();
+    {
+        const Project& motion = stays.project;
+        const SegmentBuilder builder = makeBuilder(motion, motion.exportSampling);
+        const FrameEvaluation finalFrame = evaluateKeyFrame(builder, motion, 1);
+        EXPECT_LE(finalFrame.gap.mean, kMeanGapTolerance);
+        EXPECT_LE(finalFrame.gap.max, kMaxGapTolerance);
+        EXPECT_TRUE(finalFrame.metrics.valid());
+    }
 
     const MotionGeneration generated = generateMotion(guess, MotionGenerationOptions{});
     std::cout << "moved: " << generated.summary() << '\n';
