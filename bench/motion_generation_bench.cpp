@@ -16,8 +16,8 @@ namespace {
 
 using namespace rotafold;
 
-void motionGeneration(benchmark::State& state, const std::string& path) {
-    const Project design = readProjectFile(path);
+// Generate Motion with the defaults, timed, and what it reached as counters.
+void generateAndReport(benchmark::State& state, const Project& design) {
     MotionGeneration generated;
     for (auto _ : state) {
         generated = generateMotion(design, MotionGenerationOptions{});
@@ -30,6 +30,12 @@ void motionGeneration(benchmark::State& state, const std::string& path) {
     state.counters["colliding_frames"] = generated.collidingFrames;
     state.counters["within_tolerance"] =
         generated.stop == MotionGenerationStop::WithinTolerance ? 1.0 : 0.0;
+    state.counters["final_state_open"] =
+        generated.stop == MotionGenerationStop::FinalStateOpen ? 1.0 : 0.0;
+}
+
+void motionGeneration(benchmark::State& state, const std::string& path) {
+    generateAndReport(state, readProjectFile(path));
 }
 
 const std::string kExamples = ROTAFOLD_EXAMPLES_DIR;
@@ -60,18 +66,7 @@ BENCHMARK_CAPTURE(motionGeneration, origami_sphere_6_unoptimised_final,
 void corpusGeneration(benchmark::State& state, int index) {
     DesignCorpusOptions options;
     options.count = index + 1;
-    const Project design = makeDesignCorpus(options)[static_cast<std::size_t>(index)].project;
-    MotionGeneration generated;
-    for (auto _ : state) {
-        generated = generateMotion(design, MotionGenerationOptions{});
-        benchmark::DoNotOptimize(generated.project.keyFrames.data());
-    }
-    state.counters["key_frames"] = static_cast<double>(generated.project.keyFrames.size());
-    state.counters["worst_max_gap_mm"] = generated.worstMaxGap;
-    state.counters["within_tolerance"] =
-        generated.stop == MotionGenerationStop::WithinTolerance ? 1.0 : 0.0;
-    state.counters["final_state_open"] =
-        generated.stop == MotionGenerationStop::FinalStateOpen ? 1.0 : 0.0;
+    generateAndReport(state, makeDesignCorpus(options)[static_cast<std::size_t>(index)].project);
 }
 
 BENCHMARK_CAPTURE(corpusGeneration, d14_closes_in_its_band, 14)
