@@ -254,14 +254,14 @@ bool MotionGenerator::closeWithin(FinalState& chosen, double designMean, double 
         searchClosedState(m_search, m_verify, m_finalOptions, global, m_cancel);
     ++m_searchesDone;
     {
-        std::ostringstream found_;
-        found_.precision(3);
-        found_ << (found.best.closes ? "closed" : "no closed") << " state found (best: mean fold "
-               << formatDegrees(found.best.meanFold) << ", mean gap " << found.best.gap
-               << " mm, max " << found.best.maxGap << " mm"
-               << (found.best.collisionDepth > 0.0 ? ", colliding" : "")
-               << (found.best.pathValid ? "" : ", its path with invalid rulings") << ")";
-        say(found_.str());
+        std::ostringstream what;
+        what.precision(3);
+        what << (found.best.closes ? "closed" : "no closed") << " state found (best: mean fold "
+             << formatDegrees(found.best.meanFold) << ", mean gap " << found.best.gap
+             << " mm, max " << found.best.maxGap << " mm"
+             << (found.best.collisionDepth > 0.0 ? ", colliding" : "")
+             << (found.best.pathValid ? "" : ", its path with invalid rulings") << ")";
+        say(what.str());
     }
     m_searchedFrom = std::min(m_searchedFrom, global.lowestMeanFold);
     m_searchedTo = std::max(m_searchedTo, global.highestMeanFold);
