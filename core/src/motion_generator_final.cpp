@@ -257,9 +257,8 @@ bool MotionGenerator::closeWithin(FinalState& chosen, double designMean, double 
         std::ostringstream what;
         what.precision(3);
         what << (found.best.closes ? "closed" : "no closed") << " state found (best: mean fold "
-             << formatDegrees(found.best.meanFold) << ", mean gap " << found.best.gap
-             << " mm, max " << found.best.maxGap << " mm"
-             << (found.best.collisionDepth > 0.0 ? ", colliding" : "")
+             << formatDegrees(found.best.meanFold) << ", mean gap " << found.best.gap << " mm, max "
+             << found.best.maxGap << " mm" << (found.best.collisionDepth > 0.0 ? ", colliding" : "")
              << (found.best.pathValid ? "" : ", its path with invalid rulings") << ")";
         say(what.str());
     }
