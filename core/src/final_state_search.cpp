@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <nlopt.hpp>
@@ -41,11 +42,16 @@ constexpr double kCollisionCheckedBelow = 1.0 + kPreference;
 // fold is mean + deviation − mean(deviations), so the band is the mean's bound.
 class BandProblem {
 public:
-    // `pose` is how candidates are posed.
+    // `pose` is how candidates are posed; `counted` (when set) is called after each evaluation.
     BandProblem(const SegmentBuilder& builder, const ShapeOptimizerOptions& shape,
                 const PoseOptimizerOptions& pose, const ClosedStateSearchOptions& options,
-                const std::atomic<bool>* cancel)
-        : m_builder(builder), m_shape(shape), m_options(options), m_cancel(cancel), m_poses([&] {
+                const std::atomic<bool>* cancel, std::function<void()> counted = {})
+        : m_builder(builder),
+          m_shape(shape),
+          m_options(options),
+          m_cancel(cancel),
+          m_counted(std::move(counted)),
+          m_poses([&] {
               PoseOptimizerOptions reproducible = pose;
               reproducible.maxSeconds = 600.0;  // the iterations bound the work
               return reproducible;
@@ -144,8 +150,8 @@ public:
             m_bestCost = cost;
             m_best = x;
         }
-        if (m_options.progress) {
-            m_options.progress(1, 0);
+        if (m_counted) {
+            m_counted();
         }
         return cost;
     }
@@ -158,6 +164,7 @@ private:
     const ShapeOptimizerOptions& m_shape;
     const ClosedStateSearchOptions& m_options;
     const std::atomic<bool>* m_cancel;
+    std::function<void()> m_counted;
     PoseOptimizer m_poses;
     SegmentShape m_built;
     int m_evaluations = 0;
@@ -232,9 +239,9 @@ ClosedStateSearch searchClosedState(const SegmentBuilder& search,
     std::mutex progressMutex;
     int done = 0;
     const int planned = options.runs * options.evaluationsPerRun;
-    ClosedStateSearchOptions runOptions = options;
+    std::function<void()> counted;
     if (options.progress) {
-        runOptions.progress = [&](int, int) {
+        counted = [&] {
             const std::lock_guard lock(progressMutex);
             options.progress(std::min(++done, planned), planned);
         };
@@ -248,7 +255,7 @@ ClosedStateSearch searchClosedState(const SegmentBuilder& search,
     std::vector<Run> runs(static_cast<std::size_t>(options.runs));
     parallelFor(options.runs, threadCount(options.threads), cancel, [&](int r, int) {
         Run& run = runs[static_cast<std::size_t>(r)];
-        BandProblem problem(candidates, shape, searchPose, runOptions, cancel);
+        BandProblem problem(candidates, shape, searchPose, options, cancel, counted);
         // The start: the band's preferred fold, constant, without torsion (CRS2 adds its
         // population at random in the box, from the run's seed: nlopt's generator is per thread).
         std::vector<double> x(problem.size(), 0.0);

@@ -228,7 +228,7 @@ MotionGenerator::FinalState MotionGenerator::finalStateOf(const ClosedStateSearc
 // highest], preferring the design's fold, its path from the key before checked; from a closed
 // state it finds, the final-state search goes on (it polishes the gap and the path).
 bool MotionGenerator::closeWithin(FinalState& chosen, double designMean, double lowest,
-                                  double highest) {
+                                  double highest, bool designersBand) {
     const KeyFrame& last = motion().keyFrames.back();
     ClosedStateSearchOptions global = m_options.closedStateSearch;
     global.lowestMeanFold = std::max(lowest, m_finalOptions.foldAngleMin);
@@ -264,9 +264,11 @@ bool MotionGenerator::closeWithin(FinalState& chosen, double designMean, double 
     }
     m_searchedFrom = std::min(m_searchedFrom, global.lowestMeanFold);
     m_searchedTo = std::max(m_searchedTo, global.highestMeanFold);
-    if (!m_leastOpen || found.best.closes ||
-        found.best.openness + (found.best.collisionDepth > 0.0 ? 1.0 : 0.0) <
-            m_leastOpen->openness + (m_leastOpen->collisionDepth > 0.0 ? 1.0 : 0.0)) {
+    // A colliding state counts one tolerance more open.
+    auto rank = [](const ClosedStateCandidate& c) {
+        return c.openness + (c.collisionDepth > 0.0 ? 1.0 : 0.0);
+    };
+    if (!m_leastOpen || found.best.closes || rank(found.best) < rank(*m_leastOpen)) {
         m_leastOpen = found.best;
     }
     // A state just outside the tolerances (the global search ends near the closed set's edge)
@@ -277,11 +279,9 @@ bool MotionGenerator::closeWithin(FinalState& chosen, double designMean, double 
         return false;
     }
     const PathCheck check = m_options.finalKeepsPathValid ? PathCheck::Frames : PathCheck::None;
-    // Within the designer's band the polish stays in it; over the whole range, near what was
-    // found.
-    const bool inBand = highest - lowest <= 2.0 * m_options.finalMeanFoldTolerance + 1e-9;
+    // Within the designer's band the polish stays in it; elsewhere, near what was found.
     FinalState there = searchFinal(check, found.best.fold, found.best.pose,
-                                   inBand ? designMean : found.best.meanFold, inBand);
+                                   designersBand ? designMean : found.best.meanFold, designersBand);
     ++m_searchesDone;
     if (!closes(there) && !found.best.closes) {
         return false;
@@ -293,7 +293,7 @@ bool MotionGenerator::closeWithin(FinalState& chosen, double designMean, double 
     closed = withValidFlatLimit(std::move(closed), found.best.fold, found.best.pose,
                                 found.best.meanFold);
     closed.improved = true;
-    if (inBand && !m_options.finalKeepsPathValid &&
+    if (designersBand && !m_options.finalKeepsPathValid &&
         pathPenalty(closed.shape.fold.foldAngle.size(), true)(closed.shape.fold, 1) > 0.0) {
         // Closed in the band, but the frames from the flat key to it have invalid rulings: a
         // graded fold with much torsion keeps its torsion-to-fold ratio down to small folds,
@@ -314,6 +314,19 @@ bool MotionGenerator::closeWithin(FinalState& chosen, double designMean, double 
     }
     chosen = std::move(closed);
     return true;
+}
+
+std::vector<double> MotionGenerator::levelsClosingThroughEachOther(double designMean) const {
+    std::vector<double> folds;
+    for (const SeamClosureLevel& level : m_closure.levels) {
+        if (level.seamCloses && !level.closes) {
+            folds.push_back(level.meanFold);
+        }
+    }
+    std::stable_sort(folds.begin(), folds.end(), [&](double a, double b) {
+        return std::abs(a - designMean) < std::abs(b - designMean);
+    });
+    return folds;
 }
 
 std::string MotionGenerator::leastOpenReport() const {
@@ -347,7 +360,7 @@ void MotionGenerator::optimiseFinalState() {
     if (closes(chosen)) {
         chosen = withValidFlatLimit(std::move(chosen), last.fold, last.pose, designMean);
     } else if (!cancelled() &&
-               closeWithin(chosen, designMean, designMean - band, designMean + band)) {
+               closeWithin(chosen, designMean, designMean - band, designMean + band, true)) {
         // closed within the band: the fold stays where the designer asked
     } else if (!cancelled()) {
         const bool movedToALevel = moveToWhereTheSeamCloses(chosen, designMean);
@@ -355,28 +368,18 @@ void MotionGenerator::optimiseFinalState() {
         // Where the seam closes only with the segments through each other, a shape near that
         // fold may close without (the seam search does not see collisions): the nearest two such
         // levels are searched with the collisions counted, then the whole range.
-        std::vector<const SeamClosureLevel*> throughEachOther;
-        for (const SeamClosureLevel& level : m_closure.levels) {
-            if (level.seamCloses && !level.closes) {
-                throughEachOther.push_back(&level);
-            }
-        }
-        std::stable_sort(throughEachOther.begin(), throughEachOther.end(),
-                         [&](const SeamClosureLevel* a, const SeamClosureLevel* b) {
-                             return std::abs(a->meanFold - designMean) <
-                                    std::abs(b->meanFold - designMean);
-                         });
+        const std::vector<double> throughEachOther = levelsClosingThroughEachOther(designMean);
         const double around = m_options.seamClosure.levelStep;
         for (std::size_t k = 0;
              k < std::min<std::size_t>(kCollidingLevelsSearched, throughEachOther.size()) &&
              !moved && m_options.finalFoldMayMove && !cancelled();
              ++k) {
-            moved = closeWithin(chosen, designMean, throughEachOther[k]->meanFold - around,
-                                throughEachOther[k]->meanFold + around);
+            moved = closeWithin(chosen, designMean, throughEachOther[k] - around,
+                                throughEachOther[k] + around, false);
         }
         if (!moved && m_options.finalFoldMayMove && !cancelled()) {
             moved = closeWithin(chosen, designMean, m_options.seamClosure.lowestLevel,
-                                m_finalOptions.foldAngleMax);
+                                m_finalOptions.foldAngleMax, false);
         }
         if (moved) {
             const double mean = meanOf(chosen.shape.fold.foldAngle);

@@ -119,7 +119,13 @@ private:
     bool moveToWhereTheSeamCloses(FinalState& chosen, double designMean);
     // A global search for a closed state with its mean fold in [lowest, highest], then the
     // final-state search from what it found; true when the final state closes there.
-    bool closeWithin(FinalState& chosen, double designMean, double lowest, double highest);
+    // `designersBand`: [lowest, highest] is the band around the design's fold (the polish stays
+    // in it, and a closed state whose path is invalid is kept for last).
+    bool closeWithin(FinalState& chosen, double designMean, double lowest, double highest,
+                     bool designersBand);
+    // The mean folds of the seam-closure levels whose seam closes only with the segments through
+    // each other, nearest the design's first.
+    std::vector<double> levelsClosingThroughEachOther(double designMean) const;
     // The final state as the global search found it (when the local search from it lost it).
     FinalState finalStateOf(const ClosedStateSearch& search) const;
 

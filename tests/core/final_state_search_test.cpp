@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "core/test_support.h"
@@ -273,30 +274,21 @@ TEST_F(StraightBoundaryDesign, TheSearchGivesTheSameStateOnOneAndTwoThreads) {
 }
 
 TEST_F(StraightBoundaryDesign, TheSearchRefusesBadOptions) {
-    auto refused = [&](const ClosedStateSearchOptions& options) {
-        EXPECT_THROW(searchClosedState(search, &verification, shape, options), InvalidInputError);
+    const std::function<void(ClosedStateSearchOptions&)> breakages[] = {
+        [](ClosedStateSearchOptions& o) { o.lowestMeanFold = 140.0 * kDeg; },  // above the highest
+        [](ClosedStateSearchOptions& o) { o.highestMeanFold = 181.0 * kDeg; },
+        [](ClosedStateSearchOptions& o) { o.runs = 0; },
+        [](ClosedStateSearchOptions& o) { o.evaluationsPerRun = 5; },
+        [](ClosedStateSearchOptions& o) { o.meanGapTolerance = 0.0; },
+        [](ClosedStateSearchOptions& o) { o.controlValues = 1; },
+        [](ClosedStateSearchOptions& o) { o.threads = -1; },
+        [](ClosedStateSearchOptions& o) { o.searchCreaseSamples = 2; },
     };
-    ClosedStateSearchOptions bad = band;
-    bad.lowestMeanFold = 140.0 * kDeg;  // above the highest
-    refused(bad);
-    bad = band;
-    bad.highestMeanFold = 181.0 * kDeg;
-    refused(bad);
-    bad = band;
-    bad.runs = 0;
-    refused(bad);
-    bad = band;
-    bad.evaluationsPerRun = 5;
-    refused(bad);
-    bad = band;
-    bad.meanGapTolerance = 0.0;
-    refused(bad);
-    bad = band;
-    bad.controlValues = 1;
-    refused(bad);
-    bad = band;
-    bad.threads = -1;
-    refused(bad);
+    for (const auto& breakIt : breakages) {
+        ClosedStateSearchOptions bad = band;
+        breakIt(bad);
+        EXPECT_THROW(searchClosedState(search, &verification, shape, bad), InvalidInputError);
+    }
 }
 
 }  // namespace
