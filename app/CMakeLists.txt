@@ -16,6 +16,7 @@ add_library(rotafold_cli_lib STATIC
     cli/evaluate.cpp
     cli/optimize_pose.cpp
     cli/optimize_motion.cpp
+    cli/repair.cpp
     cli/add_keyframe.cpp
     cli/export.cpp
     cli/rulings.cpp

@@ -44,6 +44,8 @@ add_library(rotafold_core STATIC
     src/segment_pose.cpp
     src/seam_closure.cpp
     src/final_state_search.cpp
+    src/band_problem.h
+    src/repair.cpp
     src/sheet_mesh.cpp
     src/shape_optimizer.cpp
     src/shape_search_problem.h

@@ -43,6 +43,7 @@ add_executable(rotafold_core_tests
     core/shape_optimizer_test.cpp
     core/seam_closure_test.cpp
     core/final_state_search_test.cpp
+    core/repair_test.cpp
     core/motion_generator_test.cpp
     core/design_corpus_test.cpp
 )
@@ -53,12 +54,12 @@ gtest_discover_tests(rotafold_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 
 # Issue 7's acceptance on the bundled designs (minutes): label acceptance, not in the ASan run.
 add_executable(rotafold_acceptance_tests core/motion_generation_acceptance_test.cpp
-               core/design_corpus_acceptance_test.cpp)
+               core/design_corpus_acceptance_test.cpp core/repair_acceptance_test.cpp)
 set_target_properties(rotafold_acceptance_tests PROPERTIES AUTOMOC OFF)
 target_link_libraries(rotafold_acceptance_tests PRIVATE rotafold_test_support GTest::gtest_main
                       rotafold_warnings)
 gtest_discover_tests(rotafold_acceptance_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS acceptance TIMEOUT 1800)
+                     PROPERTIES LABELS acceptance TIMEOUT 1800 PROCESSORS 2)
 
 # The repository stands on its own: no file names a path outside it (docs/dev/MATH.md is the
 # specification the code cites).
@@ -144,7 +145,7 @@ if(ROTAFOLD_BUILD_GUI)
 
   add_executable(rotafold_ui_tests ui/ui_test_main.cpp ui/viewport_test.cpp ui/workbench_test.cpp
                                    ui/rulings_mode_test.cpp ui/wrapped_text_test.cpp
-                                   ui/profile_plot_test.cpp)
+                                   ui/profile_plot_test.cpp ui/repair_ui_test.cpp)
   target_link_libraries(rotafold_ui_tests PRIVATE rotafold_test_support rotafold::ui Qt6::Test
                         GTest::gtest rotafold_warnings)
   # The widgets private to the UI library (ui/src) are tested directly.

@@ -11,6 +11,7 @@ add_library(rotafold_ui STATIC
     include/rotafold/ui/workbench_actions.h
     include/rotafold/ui/search_options_dialogs.h
     include/rotafold/ui/prototype_import.h
+    include/rotafold/ui/repair_dialog.h
     include/rotafold/ui/workbench_tasks.h
     include/rotafold/ui/metrics_chart.h
     include/rotafold/ui/parameter_graphs.h
@@ -25,6 +26,7 @@ add_library(rotafold_ui STATIC
     src/workbench_actions.cpp
     src/search_options_dialogs.cpp
     src/prototype_import.cpp
+    src/repair_dialog.cpp
     src/workbench_tasks.cpp
     src/metrics_chart.cpp
     src/parameter_graphs.cpp

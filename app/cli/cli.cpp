@@ -22,6 +22,7 @@ constexpr CommandFunction kCommandFunctions[] = {
     rulings,          // Command::Rulings
     setRulings,       // Command::SetRulings
     importPrototype,  // Command::ImportPrototype
+    repair,           // Command::Repair
 };
 static_assert(std::size(kCommandFunctions) == static_cast<std::size_t>(Command::Count),
               "every command of the table has its function");

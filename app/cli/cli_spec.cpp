@@ -71,6 +71,15 @@ constexpr std::array<app::CommandSpec, static_cast<std::size_t>(Command::Count)>
      "pose file (--pose P_m2m3.txt), laid out for N segments (--segments N): a flat and the "
      "file's state as key frames of a 41-frame motion; prints how the file was mapped and the "
      "imported state's gap, crossings and collisions; writes OUT (default P.rfold)"},
+    {"repair", "FILE",
+     "make a design that cannot close fold: the patterns nearest to it (the flat creases moved "
+     "least, in mm RMS) whose final state closes within the tolerances, with valid rulings and "
+     "no collisions, with its mean fold within --fold-band of the final key frame's; the crease "
+     "curvature, its start angle, the boundary curvature and length may change, the rim and the "
+     "segment count only when allowed; lists up to three alternatives (what changed, where it "
+     "closes, its gaps, crossings, collisions) and writes the nearest (or --alternative K) with "
+     "its closed state as the final key frame to OUT (-o); a design that already closes is said "
+     "so and written unchanged; exit status 1 when nothing near closes"},
 }};
 
 constexpr CommandMask kFrameCommands =
@@ -78,7 +87,7 @@ constexpr CommandMask kFrameCommands =
        Command::Rulings, Command::SetRulings);
 constexpr CommandMask kWriters =
     on(Command::OptimizePose, Command::OptimizeMotion, Command::AddKeyFrame, Command::Export,
-       Command::SetRulings, Command::ImportPrototype);
+       Command::SetRulings, Command::ImportPrototype, Command::Repair);
 constexpr CommandMask kSampled = on(Command::Evaluate, Command::OptimizePose, Command::Export);
 
 constexpr std::array<app::OptionSpec, static_cast<std::size_t>(Option::Count)> kOptions{{
@@ -99,12 +108,12 @@ constexpr std::array<app::OptionSpec, static_cast<std::size_t>(Option::Count)> k
     {"--gap-samples", "", "COUNT", ValueKind::PositiveInt, kSampled,
      "samples along the boundary crease for the gap (default: the project's, normally 100; "
      "compare gaps at the same count)"},
-    {"--json", "", "", ValueKind::Flag, on(Command::Evaluate, Command::Rulings),
+    {"--json", "", "", ValueKind::Flag, on(Command::Evaluate, Command::Rulings, Command::Repair),
      "the results as JSON"},
     {"--detail", "", "", ValueKind::Flag, on(Command::Evaluate),
      "also the gap at every sample, each ruling crossing and each colliding face pair"},
     {"--contact-tolerance", "", "MM", ValueKind::Length,
-     on(Command::Evaluate, Command::OptimizeMotion),
+     on(Command::Evaluate, Command::OptimizeMotion, Command::Repair),
      "faces piercing each other by less than this count as touching, not colliding (default: "
      "the project's paper thickness)"},
     {"--apex-on-axis", "", "", ValueKind::Flag, on(Command::OptimizePose),
@@ -112,9 +121,9 @@ constexpr std::array<app::OptionSpec, static_cast<std::size_t>(Option::Count)> k
     {"--material-gap", "", "", ValueKind::Flag, on(Command::OptimizePose, Command::OptimizeMotion),
      "judge the material gap (the same point of paper seen from both segments) instead of the "
      "paper's point-to-crease gap"},
-    {"--tolerance", "", "MM", ValueKind::Length, on(Command::OptimizeMotion),
+    {"--tolerance", "", "MM", ValueKind::Length, on(Command::OptimizeMotion, Command::Repair),
      "the largest mean gap of a frame (default 0.25)"},
-    {"--max-tolerance", "", "MM", ValueKind::Length, on(Command::OptimizeMotion),
+    {"--max-tolerance", "", "MM", ValueKind::Length, on(Command::OptimizeMotion, Command::Repair),
      "the largest gap anywhere in a frame (default 1)"},
     {"--max-key-frames", "", "N", ValueKind::PositiveInt, on(Command::OptimizeMotion),
      "at most this many key frames (default 8)"},
@@ -171,6 +180,15 @@ constexpr std::array<app::OptionSpec, static_cast<std::size_t>(Option::Count)> k
      "pose is the identity"},
     {"--segments", "", "N", ValueKind::PositiveInt, on(Command::ImportPrototype),
      "the number of segments N (3 or more) of the imported design"},
+    {"--allow-segments", "", "", ValueKind::Flag, on(Command::Repair),
+     "repair: the segment count may become N - 1 or N + 1"},
+    {"--allow-rim", "", "", ValueKind::Flag, on(Command::Repair),
+     "repair: the rim may change between straight and arc"},
+    {"--fold-band", "", "DEG|any", ValueKind::Text, on(Command::Repair),
+     "repair: the closed state's mean fold within this many degrees of the final key frame's "
+     "(default 10), or any mean fold the generator searches (40° up to the fold bound)"},
+    {"--alternative", "", "K", ValueKind::PositiveInt, on(Command::Repair),
+     "repair: write the K-th alternative (1 is the nearest, the default)"},
     {"--help", "-h", "", ValueKind::Flag, app::kEveryCommand, "this text"},
     {"--version", "", "", ValueKind::Flag, app::kEveryCommand, "the version"},
 }};
@@ -184,6 +202,7 @@ constexpr app::SectionSpec kSections[] = {
      "- rotafold-cli info sphere.rfold\n"
      "- rotafold-cli evaluate sphere.rfold --frames keys --json\n"
      "- rotafold-cli optimize-motion sphere.rfold -o generated.rfold\n"
+     "- rotafold-cli repair design.rfold --allow-rim --fold-band 15 -o folds.rfold\n"
      "- rotafold-cli export sphere.rfold -o pattern.pdf --page A3 --rulings\n"
      "- rotafold-cli set-rulings sphere.rfold --frame closed --from rulings000.txt -o "
      "by-rulings.rfold\n"

@@ -16,6 +16,7 @@ enum class Command {
     Rulings,
     SetRulings,
     ImportPrototype,
+    Repair,
     Count
 };
 
@@ -59,6 +60,10 @@ enum class Option {
     From,
     Pose,
     Segments,
+    AllowSegments,
+    AllowRim,
+    FoldBand,
+    Alternative,
     Help,
     Version,
     Count

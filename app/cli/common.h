@@ -58,5 +58,6 @@ int exportCommand(const Arguments& arguments, std::ostream& out);
 int rulings(const Arguments& arguments, std::ostream& out);
 int setRulings(const Arguments& arguments, std::ostream& out);
 int importPrototype(const Arguments& arguments, std::ostream& out);
+int repair(const Arguments& arguments, std::ostream& out);
 
 }  // namespace rotafold::cli

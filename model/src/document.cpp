@@ -748,6 +748,50 @@ bool Document::applyGeneratedMotion(const Project& generated, const QString& tex
     return true;
 }
 
+bool Document::applyRepairedDesign(const Project& repaired, const QString& text) {
+    if (repaired.motion.frameCount != m_project.motion.frameCount) {
+        throw InvalidInputError("the repaired design has another frame count: repair it again");
+    }
+    if (repaired.keyFrames.size() < 2 ||
+        repaired.keyFrames.front().frame != m_project.keyFrames.front().frame ||
+        repaired.keyFrames.back().frame != m_project.keyFrames.back().frame) {
+        throw InvalidInputError(
+            "a repaired design starts and ends where the motion does (its first and last key "
+            "frames): repair it again");
+    }
+    if (repaired.pattern == m_project.pattern && repaired.keyFrames == m_project.keyFrames) {
+        return false;
+    }
+    // The end state is checked whole (it must build at the editing sampling); the steps in
+    // between need not be a design of their own.
+    Project candidate = m_project;
+    candidate.pattern = repaired.pattern;
+    candidate.keyFrames = repaired.keyFrames;
+    candidate.validate();
+    std::unique_ptr<SegmentBuilder> builder = checkedBuilder(candidate);
+    for (int k = 0; k < static_cast<int>(candidate.keyFrames.size()); ++k) {
+        buildKeyFrame(*builder, candidate, k);
+    }
+    const UndoMacro macro(m_undoStack, text, UndoMacro::OnException::Undo);
+    while (keyFrameCount() > 2) {
+        removeKeyFrame(1);
+    }
+    if (repaired.pattern != m_project.pattern) {
+        m_checkedBuilder = std::move(builder);  // the new pattern's, for its first frame
+        push(std::make_unique<PatternCommand>(*this, repaired.pattern, text));
+    }
+    for (int index : {0, 1}) {
+        const KeyFrame& key = index == 0 ? repaired.keyFrames.front() : repaired.keyFrames.back();
+        if (!(m_project.keyFrames[index] == key)) {
+            push(std::make_unique<KeyFrameDesignCommand>(*this, index, key, 0, text));
+        }
+    }
+    for (std::size_t k = 1; k + 1 < repaired.keyFrames.size(); ++k) {
+        addKeyFrame(repaired.keyFrames[k]);
+    }
+    return true;
+}
+
 int Document::addFrameAsKeyFrame(int frame) {
     const KeyFrame key = keyFrameFromFrame(m_project, frame, m_project.editSampling);
     Project candidate = m_project;

@@ -579,4 +579,40 @@ TEST(Cli, OptimizeMotionWritesAGeneratedMotion) {
     EXPECT_EQ(run({"optimize-motion", kExample, "--tolerance", "abc"}).code, 2);
 }
 
+
+// repair on a design that already closes says so and writes it unchanged (the very bytes); its
+// options are checked before anything is searched. (The repair of designs that cannot close is
+// the acceptance tests': a minute each.)
+TEST(Cli, RepairLeavesADesignThatClosesUnchangedAndRefusesBadOptions) {
+    const std::string sphere = test::examplePath("origami-sphere-6.rfold");
+    const fs::path out = scratch("repaired.rfold");
+    fs::remove(out);
+    Result r = run({"repair", sphere, "-o", out.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("already closes"), std::string::npos) << r.out;
+    auto bytes = [](const fs::path& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    EXPECT_EQ(bytes(out), bytes(sphere));
+    r = run({"repair", sphere, "--json", "--allow-rim", "--fold-band", "any", "-o",
+             out.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json report = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(report.at("already_closes").get<bool>());
+    EXPECT_TRUE(report.at("alternatives").empty());
+    EXPECT_TRUE(report.at("design_state").at("closes").get<bool>());
+    EXPECT_EQ(report.at("written").get<std::string>(), out.string());
+    for (const std::vector<std::string>& bad :
+         {std::vector<std::string>{"--fold-band", "wide"}, {"--fold-band", "200"},
+          {"--alternative", "0"}, {"--fold-band", "-3"}}) {
+        std::vector<std::string> arguments{"repair", sphere};
+        arguments.insert(arguments.end(), bad.begin(), bad.end());
+        const Result refused = run(arguments);
+        EXPECT_EQ(refused.code, 2) << bad[0] << " " << bad[1] << ": " << refused.err;
+        EXPECT_NE(refused.err.find(bad[0]), std::string::npos) << refused.err;
+    }
+    EXPECT_EQ(run({"repair", sphere, "--samples", "41"}).code, 2);  // not an option of repair
+}
+
 }  // namespace rotafold

@@ -16,6 +16,22 @@ namespace rotafold::test {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+// Whether this build runs under AddressSanitizer (GCC defines __SANITIZE_ADDRESS__, Clang
+// answers __has_feature). Brute-force references (every pair of triangles) run 100–200× slower
+// there at -O1; a test may then judge fewer inputs — the sanitizers look at the code paths, the
+// optimised builds at the whole corpus.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitizedBuild = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitizedBuild = true;
+#else
+constexpr bool kSanitizedBuild = false;
+#endif
+#else
+constexpr bool kSanitizedBuild = false;
+#endif
+
 // Crease A: a circular arc κ2D = 1/380 to the rim midpoint (also the reference project's crease).
 CreasePatternSpec creaseA();
 // Crease B: κ2D = [0.0045, 0.0030, 0.0020, 0.0028, 0.0040], θ0 = −12°.

@@ -398,6 +398,50 @@ TEST_F(DocumentTest, AGeneratedMotionReplacesTheKeyFramesInOneUndoStep) {
     EXPECT_EQ(text(), opened);
 }
 
+TEST_F(DocumentTest, ARepairedDesignReplacesThePatternAndTheKeyFramesInOneUndoStep) {
+    document.setBackgroundEvaluation(false);
+    document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
+    const std::string opened = text();
+    const Project before = document.project();
+    ASSERT_GT(before.keyFrames.size(), 2u);
+    // A repaired design as repairDesign returns it: a new pattern (several values), the flat key
+    // and a closed final state.
+    Project repaired = before;
+    repaired.pattern.boundaryCurvature *= 0.5;
+    repaired.pattern.boundaryLength += 3.0;
+    repaired.pattern.creaseStartAngle += 0.002;
+    repaired.keyFrames = {before.keyFrames.front(), before.keyFrames.back()};
+    repaired.keyFrames.back().fold.foldAngle[2] += 0.01;
+    repaired.keyFrames.back().pose.translation.z() += 0.5;
+    ASSERT_TRUE(document.applyRepairedDesign(repaired, "Make it fold"));
+    EXPECT_EQ(document.project().pattern, repaired.pattern);
+    EXPECT_EQ(document.project().keyFrames, repaired.keyFrames);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    EXPECT_EQ(document.undoStack()->undoText(), "Make it fold");
+    // Its frames are the new pattern's.
+    document.setCurrentFrame(before.motion.frameCount - 1);
+    EXPECT_TRUE(document.editBuilder().builtFor(repaired.pattern, repaired.editSampling));
+    document.undoStack()->undo();
+    EXPECT_EQ(text(), opened);
+    EXPECT_TRUE(document.editBuilder().builtFor(before.pattern, before.editSampling));
+    document.undoStack()->redo();
+    EXPECT_EQ(document.project().pattern, repaired.pattern);
+    EXPECT_EQ(document.project().keyFrames, repaired.keyFrames);
+    // The same design again pushes nothing; one that cannot be built, or of another frame
+    // count, is refused with nothing pushed.
+    EXPECT_FALSE(document.applyRepairedDesign(repaired, "again"));
+    Project unbuildable = repaired;
+    unbuildable.pattern.creaseStartAngle = 1.4;  // the crease leaves through a boundary crease
+    EXPECT_THROW(document.applyRepairedDesign(unbuildable, "bad"), Error);
+    Project frames = repaired;
+    frames.motion.frameCount += 1;
+    EXPECT_THROW(document.applyRepairedDesign(frames, "frames"), InvalidInputError);
+    EXPECT_EQ(document.undoStack()->count(), 1);
+    EXPECT_EQ(document.project().pattern, repaired.pattern);
+    document.undoStack()->undo();
+    EXPECT_EQ(text(), opened);
+}
+
 TEST_F(DocumentTest, AnOptimisedShapeIsOneUndoStep) {
     document.setBackgroundEvaluation(false);
     document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);

@@ -323,6 +323,13 @@ void MainWindow::createActions() {
                       tr("It needs two key frames, and no other long task running."));
         }
     });
+    on(a.makeItFold, [this] {
+        RepairOptions options = rememberedRepairOptions();
+        if (askRepairOptions(this, options) && !makeItFold(options)) {
+            showError(tr("Make It Fold cannot start now."),
+                      tr("It needs a folded final key frame, and no other long task running."));
+        }
+    });
     on(a.optimiseAllPoses, [this] { optimisePoseInAllFrames(); });
     on(a.highSampling, [this] { evaluateAtHighSampling(); });
     connect(a.poseMode, &QAction::toggled, m_viewport, &Viewport3D::setPoseDragMode);
@@ -433,6 +440,10 @@ bool MainWindow::optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& option
 
 bool MainWindow::generateMotion(const MotionGenerationOptions& options) {
     return m_tasks->generateMotion(options);
+}
+
+bool MainWindow::makeItFold(const RepairOptions& options) {
+    return m_tasks->makeItFold(options);
 }
 
 bool MainWindow::evaluateAtHighSampling() {

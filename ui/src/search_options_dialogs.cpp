@@ -1,6 +1,6 @@
 // The options dialogs of the long searches: Motion ▸ Optimise Shape of This Frame… and Motion ▸
-// Generate Motion…, and the choices they remember between sessions (QSettings groups
-// "shapeOptimisation" and "motionGeneration").
+// Generate Motion…, Motion ▸ Make It Fold…, and the choices they remember between sessions
+// (QSettings groups "shapeOptimisation", "motionGeneration" and "repair").
 #include "rotafold/ui/search_options_dialogs.h"
 
 #include <QCheckBox>
@@ -312,6 +312,81 @@ bool askGenerationOptions(QWidget* parent, double paperThickness,
     settings.setValue("finalFoldMayMove", chosen.finalFoldMayMove);
     settings.setValue("verifyAtExportSampling", chosen.verifyAtExportSampling);
     writeShapeOptions(settings, chosen.shape);
+    return true;
+}
+
+RepairOptions rememberedRepairOptions() {
+    QSettings settings;
+    settings.beginGroup("repair");
+    RepairOptions options;
+    options.foldBand =
+        settings.value("foldBandDeg", options.foldBand / kDegree).toDouble() * kDegree;
+    options.freeFold = settings.value("freeFold", options.freeFold).toBool();
+    options.allowRim = settings.value("allowRim", options.allowRim).toBool();
+    options.allowSegmentCount =
+        settings.value("allowSegmentCount", options.allowSegmentCount).toBool();
+    options.generation = rememberedGenerationOptions();
+    try {
+        options.validate();
+    } catch (const Error&) {
+        RepairOptions defaults;
+        defaults.generation = options.generation;
+        options = defaults;
+    }
+    return options;
+}
+
+bool askRepairOptions(QWidget* parent, RepairOptions& options) {
+    QDialog dialog(parent);
+    dialog.setObjectName("RepairOptionsDialog");
+    dialog.setWindowTitle(QObject::tr("Make It Fold"));
+    auto* form = new QFormLayout(&dialog);
+    auto* intro = new QLabel(QObject::tr(
+        "Search the crease patterns nearest to this one whose final state closes within Generate "
+        "Motion's tolerances, with valid rulings and no collisions. The crease's curvature and "
+        "start angle, the boundary creases' curvature and length may change; nearest means the "
+        "flat creases move least (in mm, RMS). Up to three alternatives are shown to choose "
+        "from; applying one is one undo step."));
+    intro->setWordWrap(true);
+    form->addRow(intro);
+    auto* band = numberBox(options.foldBand / kDegree, 0.0, 90.0, 1, " °");
+    band->setObjectName("RepairFoldBand");
+    band->setToolTip(
+        QObject::tr("The closed state's mean fold stays this close to the final key frame's"));
+    auto* anyFold = new QCheckBox(QObject::tr("Any mean fold (40° up to the fold bound)"));
+    anyFold->setObjectName("RepairAnyFold");
+    anyFold->setChecked(options.freeFold);
+    QObject::connect(anyFold, &QCheckBox::toggled, band, &QWidget::setDisabled);
+    band->setDisabled(options.freeFold);
+    auto* rim = new QCheckBox(QObject::tr("The rim may change (straight ↔ arc)"));
+    rim->setObjectName("RepairAllowRim");
+    rim->setChecked(options.allowRim);
+    auto* segments = new QCheckBox(QObject::tr("The number of segments may change by one"));
+    segments->setObjectName("RepairAllowSegments");
+    segments->setChecked(options.allowSegmentCount);
+    form->addRow(QObject::tr("Mean fold within ±:"), band);
+    form->addRow(QString(), anyFold);
+    form->addRow(QString(), rim);
+    form->addRow(QString(), segments);
+    addDialogButtons(dialog, form, QObject::tr("Search"));
+    if (dialog.exec() != QDialog::Accepted) {
+        return false;
+    }
+    RepairOptions chosen = options;
+    chosen.foldBand = band->value() * kDegree;
+    chosen.freeFold = anyFold->isChecked();
+    chosen.allowRim = rim->isChecked();
+    chosen.allowSegmentCount = segments->isChecked();
+    if (!optionsUsable(parent, [&chosen] { chosen.validate(); })) {
+        return false;
+    }
+    options = chosen;
+    QSettings settings;
+    settings.beginGroup("repair");
+    settings.setValue("foldBandDeg", chosen.foldBand / kDegree);
+    settings.setValue("freeFold", chosen.freeFold);
+    settings.setValue("allowRim", chosen.allowRim);
+    settings.setValue("allowSegmentCount", chosen.allowSegmentCount);
     return true;
 }
 

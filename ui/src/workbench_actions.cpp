@@ -115,6 +115,11 @@ void WorkbenchActions::createFileEditAndMotionMenus(QMainWindow& window, QUndoSt
         QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_G),
         tr("Propose the whole motion from the flat and the final key frame: key frames with "
            "optimised shapes where frames miss the gap tolerances, break rulings or collide"));
+    makeItFold = makeAction(
+        motion, tr("Make It &Fold…"), "MakeItFoldAction",
+        QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_M),
+        tr("Search the crease patterns nearest to this one that close, to choose one from: for "
+           "a design whose final state cannot close"));
     optimiseAllPoses = makeAction(
         motion, tr("Optimise Pose in A&ll Frames"), "OptimiseAllPosesAction",
         QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_J),

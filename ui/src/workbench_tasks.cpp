@@ -19,6 +19,8 @@
 #include "rotafold/ui/background_task.h"
 #include "rotafold/ui/main_window.h"
 #include "rotafold/ui/metrics_chart.h"
+#include "rotafold/ui/repair_dialog.h"
+#include "rotafold/ui/search_options_dialogs.h"
 #include "rotafold/ui/viewport_3d.h"
 
 namespace rotafold::ui {
@@ -154,6 +156,18 @@ bool WorkbenchTasks::generateMotion(const MotionGenerationOptions& options) {
                            "Frames that miss:%2\n\nFinal state: %3")
                             .arg(summary, misses, QString::fromStdString(result->finalSearch)),
                         "MotionGenerationNote");
+                    if (result->stop == MotionGenerationStop::FinalStateOpen) {
+                        // No state closes this pattern: offer the patterns nearest it that do.
+                        QPushButton* repair =
+                            note->addButton(tr("Make It Fold…"), QMessageBox::AcceptRole);
+                        repair->setObjectName("MakeItFold");
+                        connect(repair, &QPushButton::clicked, this, [this] {
+                            RepairOptions repairOptions = rememberedRepairOptions();
+                            if (askRepairOptions(&m_window, repairOptions)) {
+                                makeItFold(repairOptions);
+                            }
+                        });
+                    }
                     if (result->stop == MotionGenerationStop::KeyFrameLimit) {
                         // The limit was what stopped it: offer the same run with more room, from
                         // the motion just applied (its optimised final key frame is kept).
@@ -186,6 +200,80 @@ bool WorkbenchTasks::generateMotion(const MotionGenerationOptions& options) {
                 m_window.showError(tr("The generated motion could not be applied."),
                                    QString::fromStdString(e.what()));
             }
+        });
+}
+
+bool WorkbenchTasks::makeItFold(const RepairOptions& options) {
+    if (m_document->keyFrameCount() < 2 || m_task.running()) {
+        return false;
+    }
+    auto snapshot = std::make_shared<Project>(m_document->project());
+    auto result = std::make_shared<Repair>();
+    return m_task.start(
+        tr("Searching patterns that fold"),
+        [snapshot, options, result](const std::atomic<bool>& cancel,
+                                    const BackgroundTask::Progress& progress) {
+            RepairOptions run = options;
+            run.progress = progress;
+            *result = repairDesign(*snapshot, run, &cancel);
+        },
+        [this, snapshot, result](bool cancelled, const QString& error) {
+            if (!error.isEmpty()) {
+                m_window.showError(tr("The design could not be repaired."), error);
+                return;
+            }
+            if (cancelled || result->cancelled) {
+                m_window.statusBar()->showMessage(tr("Make It Fold cancelled: nothing changed"),
+                                                  10000);
+                return;
+            }
+            if (m_document->project() != *snapshot) {
+                m_window.statusBar()->showMessage(
+                    tr("The project changed during the search: nothing applied; run it again"),
+                    10000);
+                return;
+            }
+            if (result->alreadyCloses) {
+                auto* note = new QMessageBox(QMessageBox::Information, tr("Make It Fold"),
+                                             QString::fromStdString(result->summary()),
+                                             QMessageBox::Ok, &m_window);
+                note->setObjectName("RepairNotNeededNote");
+                note->setAttribute(Qt::WA_DeleteOnClose);
+                note->open();
+                return;
+            }
+            auto* dialog = new RepairDialog(*result, &m_window);
+            dialog->setAttribute(Qt::WA_DeleteOnClose);
+            connect(dialog, &QDialog::accepted, this, [this, dialog, snapshot] {
+                const int chosen = dialog->chosenAlternative();
+                if (chosen < 0) {
+                    return;
+                }
+                if (m_document->project() != *snapshot) {
+                    m_window.statusBar()->showMessage(
+                        tr("The project changed meanwhile: nothing applied; run it again"), 10000);
+                    return;
+                }
+                const RepairAlternative& a =
+                    dialog->repair().alternatives[static_cast<std::size_t>(chosen)];
+                try {
+                    m_document->applyRepairedDesign(a.project,
+                                                    tr("Make it fold (%1, creases moved %2 mm)")
+                                                        .arg(QString::fromStdString(a.family))
+                                                        .arg(a.distance, 0, 'f', 1));
+                } catch (const Error& e) {
+                    m_window.showError(tr("The repaired design could not be applied."),
+                                       QString::fromStdString(e.what()));
+                    return;
+                }
+                m_window.statusBar()->showMessage(
+                    tr("Repaired: %1").arg(QString::fromStdString(a.describe())), 30000);
+                if (dialog->generateAfterwards()) {
+                    generateMotion(rememberedGenerationOptions());
+                }
+            });
+            dialog->open();
+            emit repairShown(dialog);
         });
 }
 

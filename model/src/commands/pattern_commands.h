@@ -37,6 +37,16 @@ private:
     int m_point;
 };
 
+// The whole crease pattern at once: a repaired design (Motion ▸ Make It Fold…) changes several
+// of its values together.
+class PatternCommand final : public SetValueCommand<CreasePatternSpec> {
+public:
+    PatternCommand(Document& document, CreasePatternSpec spec, const QString& text)
+        : SetValueCommand(document, CommandId::Pattern, {}, 0, Change::Pattern, std::move(spec),
+                          text) {}
+    CreasePatternSpec& valueIn(Project& project) const override { return project.pattern; }
+};
+
 // The crease samples n of every interactive frame.
 class EditSamplingCommand final : public SetValueCommand<int> {
 public:

@@ -32,6 +32,7 @@ enum class CommandId : int {
     Shape,   // every fold angle and torsion of a key frame at once (shape optimisation)
     Design,  // a key frame's fold with its ruling design (MATH.md §1.9)
     RulingControlPoints,  // the project's number of ruling control points
+    Pattern,              // the whole crease pattern at once (Make It Fold)
 };
 
 // What the commands may touch in the document.

@@ -170,6 +170,12 @@ public:
     // InvalidInputError when `generated` has another pattern or frame count, or does not start
     // and end with key frames where the motion does.
     bool applyGeneratedMotion(const Project& generated, const QString& text);
+    // Replaces the crease pattern and the key frames by a repaired design's (Motion ▸ Make It
+    // Fold…: its pattern, its flat key and its closed final state) as one undo step named
+    // `text`. Returns false and pushes nothing when they are the same. Throws InvalidInputError
+    // (and changes nothing) when `repaired` is not a valid project, has another frame count, or
+    // does not start and end with key frames where the motion does.
+    bool applyRepairedDesign(const Project& repaired, const QString& text);
     // ---- Designing by rulings (MATH.md §1.9; document_rulings.cpp) ----------------------------
     // Designs key frame `keyIndex` by `design` (its fold angle at the crease start is the key
     // frame's): the fold is fitted to the rulings and the key frame keeps the design. Refused with

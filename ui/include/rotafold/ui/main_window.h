@@ -13,6 +13,7 @@
 #include "rotafold/model/document.h"
 #include "rotafold/motion.h"
 #include "rotafold/motion_generator.h"
+#include "rotafold/repair.h"
 #include "rotafold/shape_optimizer.h"
 #include "rotafold/ui/export_dialog.h"
 #include "rotafold/ui/viewport_3d.h"
@@ -81,6 +82,9 @@ public:
     bool optimisePoseInAllFrames();
     bool optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& options);
     bool generateMotion(const MotionGenerationOptions& options);
+    // Motion ▸ Make It Fold…: the alternatives in a dialog; the one applied is one undo step.
+    bool makeItFold(const RepairOptions& options);
+    WorkbenchTasks* tasks() const { return m_tasks; }
     bool evaluateAtHighSampling();
     bool startExport(const ExportRequest& request, QString* why = nullptr);
 

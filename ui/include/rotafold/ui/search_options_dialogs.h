@@ -2,6 +2,7 @@
 // The options of the long searches, asked in dialogs and remembered between sessions.
 
 #include "rotafold/motion_generator.h"
+#include "rotafold/repair.h"
 #include "rotafold/shape_optimizer.h"
 
 class QWidget;
@@ -18,5 +19,10 @@ bool askShapeOptions(QWidget* parent, ShapeOptimizerOptions& options);
 // as the contact tolerance.
 MotionGenerationOptions rememberedGenerationOptions();
 bool askGenerationOptions(QWidget* parent, double paperThickness, MotionGenerationOptions& options);
+
+// Motion ▸ Make It Fold…: the fold band and what may change (QSettings group "repair"); the
+// tolerances and searches are Generate Motion's remembered ones.
+RepairOptions rememberedRepairOptions();
+bool askRepairOptions(QWidget* parent, RepairOptions& options);
 
 }  // namespace rotafold::ui

@@ -37,6 +37,7 @@ struct WorkbenchActions {
     QAction* optimisePose = nullptr;
     QAction* optimiseShape = nullptr;
     QAction* generateMotion = nullptr;
+    QAction* makeItFold = nullptr;
     QAction* optimiseAllPoses = nullptr;
     QAction* highSampling = nullptr;
     QAction* poseMode = nullptr;  // checkable: drags in the 3D view move the segment

@@ -1,7 +1,7 @@
 #pragma once
 // The workbench's long tasks, one at a time on the window's background task (progress in the
-// status bar, Cancel): the poses of every key frame, the shape of a frame, Generate Motion, the
-// evaluation at the export sampling, the exports. Each works on a snapshot of the project and
+// status bar, Cancel): the poses of every key frame, the shape of a frame, Generate Motion, Make
+// It Fold, the evaluation at the export sampling, the exports. Each works on a snapshot of the project and
 // applies its result only when the project did not change meanwhile.
 
 #include <QObject>
@@ -9,8 +9,11 @@
 
 #include "rotafold/export_job.h"
 #include "rotafold/motion_generator.h"
+#include "rotafold/repair.h"
 #include "rotafold/shape_optimizer.h"
 #include "rotafold/ui/export_dialog.h"
+
+class QDialog;
 
 namespace rotafold::model {
 class Document;
@@ -35,12 +38,18 @@ public:
     bool optimisePoseInAllFrames();
     bool optimiseShapeOfCurrentFrame(const ShapeOptimizerOptions& options);
     bool generateMotion(const MotionGenerationOptions& options);
+    // Make It Fold (repair.h): the alternatives in a RepairDialog; the one applied replaces the
+    // pattern and the key frames as one undo step, optionally followed by Generate Motion with
+    // the remembered options.
+    bool makeItFold(const RepairOptions& options);
     bool evaluateAtHighSampling();
     // `why`: the reason it cannot start (a bad file or option).
     bool startExport(const ExportRequest& request, QString* why);
 
 signals:
     void exportFinished(int files);
+    // The repair's dialog is open (tests, scripting).
+    void repairShown(QDialog* dialog);
 
 private:
     void renderAnimation(const ExportJob& job, const Project& project,
