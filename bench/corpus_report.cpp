@@ -6,15 +6,17 @@
 //                          [--final-tolerance DEG] [--final-samples S] [--final-starts K]
 //                          [--max-control-values M] [--final-path-valid] [--evaluations E]
 //                          [--least-squares I] [--verbose] [--focal-margin F]
-//                          [--perturb-length MM] [--key-starts K] [--key-samples S]
+//                          [--perturb-length MM] [--key-starts K] [--key-samples S] [--repair]
 // --jobs runs that many designs at once (each generation single-threaded); --write saves each
-// design and its generated motion as .rfold files.
+// design and its generated motion as .rfold files; --repair runs Make It Fold (repair.h) on each
+// design said not to close and Generate Motion on its nearest alternative (a second row).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -24,6 +26,7 @@
 #include "rotafold/motion.h"
 #include "rotafold/motion_generator.h"
 #include "rotafold/project_file.h"
+#include "rotafold/repair.h"
 
 namespace {
 
@@ -36,30 +39,32 @@ struct Row {
     int crossings = 0, invalid = 0, colliding = 0;
     std::string stop;
     bool pass = false;
+    // --repair, for a design said not to close: the nearest alternative's generated motion.
+    bool repairTried = false;
+    std::shared_ptr<const Row> repaired;
+    double repairSeconds = 0.0;
+    std::string change;
 };
 
 bool verbose = false;
 double lengthPerturbation = 0.0;  // added to every design's boundary length [mm]
 
-Row run(const CorpusDesign& design, const MotionGenerationOptions& options, int exportSamples,
-        const std::string& writeDir) {
-    Project project = design.project;
-    project.pattern.boundaryLength += lengthPerturbation;
-    if (exportSamples > 0) {
-        project.exportSampling.creaseSamples = exportSamples;
-    }
+bool repairOpen = false;
+
+// Generate Motion on `project`, measured by an evaluation of our own at the export sampling.
+Row generateAndMeasure(const std::string& name, const Project& project,
+                       const MotionGenerationOptions& options, MotionGeneration& generated) {
     const auto began = std::chrono::steady_clock::now();
-    const MotionGeneration generated =
-        generateMotion(project, options, nullptr, [&](const std::string& stage) {
-            if (verbose) {
-                std::fprintf(
-                    stderr, "  %7.2f s  %s: %s\n",
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count(),
-                    design.name.c_str(), stage.c_str());
-            }
-        });
+    generated = generateMotion(project, options, nullptr, [&](const std::string& stage) {
+        if (verbose) {
+            std::fprintf(
+                stderr, "  %7.2f s  %s: %s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count(),
+                name.c_str(), stage.c_str());
+        }
+    });
     Row row;
-    row.name = design.name;
+    row.name = name;
     row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
     row.keys = static_cast<int>(generated.project.keyFrames.size());
     row.stop = generated.summary() + "\n    final state: " + generated.finalSearch + ", " +
@@ -80,6 +85,37 @@ Row run(const CorpusDesign& design, const MotionGenerationOptions& options, int 
     row.pass = row.worstMean <= options.meanGapTolerance &&
                row.worstMax <= options.maxGapTolerance && row.crossings == 0 && row.invalid == 0 &&
                row.colliding == 0 && row.keys <= options.maxKeyFrames;
+    return row;
+}
+
+Row run(const CorpusDesign& design, const MotionGenerationOptions& options, int exportSamples,
+        const std::string& writeDir) {
+    Project project = design.project;
+    project.pattern.boundaryLength += lengthPerturbation;
+    if (exportSamples > 0) {
+        project.exportSampling.creaseSamples = exportSamples;
+    }
+    MotionGeneration generated;
+    Row row = generateAndMeasure(design.name, project, options, generated);
+    if (repairOpen && generated.stop == MotionGenerationStop::FinalStateOpen) {
+        RepairOptions repair;
+        repair.threads = 1;
+        repair.generation = options;
+        const Repair found = repairDesign(project, repair);
+        row.repairTried = true;
+        row.repairSeconds = found.seconds;
+        row.change = found.summary();
+        if (!found.alternatives.empty()) {
+            row.change = found.alternatives.front().describe();
+            MotionGeneration again;
+            row.repaired = std::make_shared<const Row>(generateAndMeasure(
+                design.name + " repaired", found.alternatives.front().project, options, again));
+            if (!writeDir.empty()) {
+                writeProjectFile(writeDir + "/" + design.name + "-repaired.rfold", again.project);
+            }
+        }
+        row.stop += "\n    repair (" + std::to_string(found.seconds) + " s): " + row.change;
+    }
     if (!writeDir.empty()) {
         writeProjectFile(writeDir + "/" + design.name + ".rfold", design.project);
         writeProjectFile(writeDir + "/" + design.name + "-generated.rfold", generated.project);
@@ -145,6 +181,8 @@ int main(int argc, char** argv) {
             options.shape.focalMargin = std::stod(value());
         } else if (arg == "--threads") {
             options.threads = std::stoi(value());
+        } else if (arg == "--repair") {
+            repairOpen = true;
         } else if (arg == "--max-key-frames") {
             options.maxKeyFrames = std::stoi(value());
         } else {
@@ -206,5 +244,30 @@ int main(int argc, char** argv) {
     }
     std::printf("%d of %zu designs within the defaults; %.1f s of generation in all\n", passed,
                 selected.size(), total);
+    if (repairOpen) {
+        std::printf(
+            "\n| design said not to close | repair s | change | keys | worst mean mm | "
+            "worst max mm | s | |\n|---|---|---|---|---|---|---|---|\n");
+        int tried = 0, repaired = 0;
+        for (int k : selected) {
+            const Row& r = rows[static_cast<std::size_t>(k)];
+            if (!r.repairTried) {
+                continue;
+            }
+            ++tried;
+            repaired += r.repaired && r.repaired->pass ? 1 : 0;
+            if (r.repaired) {
+                std::printf("| %s | %.1f | %s | %d | %.3f | %.3f | %.1f | %s |\n", r.name.c_str(),
+                            r.repairSeconds, r.change.c_str(), r.repaired->keys,
+                            r.repaired->worstMean, r.repaired->worstMax, r.repaired->seconds,
+                            r.repaired->pass ? "ok" : "miss");
+            } else {
+                std::printf("| %s | %.1f | %s | | | | | not repaired |\n", r.name.c_str(),
+                            r.repairSeconds, r.change.c_str());
+            }
+        }
+        std::printf("%d of %d designs said not to close repaired and then within the defaults\n",
+                    repaired, tried);
+    }
     return 0;
 }

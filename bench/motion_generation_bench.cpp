@@ -11,6 +11,7 @@
 #include "rotafold/final_state_search.h"
 #include "rotafold/motion_generator.h"
 #include "rotafold/project_file.h"
+#include "rotafold/repair.h"
 
 namespace {
 
@@ -108,5 +109,35 @@ void closedStateSearchInABand(benchmark::State& state) {
     state.counters["evaluations"] = found.evaluations;
 }
 BENCHMARK(closedStateSearchInABand)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+// Make It Fold with the defaults on the cores (issue 37: at most 60 s), on corpus designs said
+// not to close: d15 (repaired by the crease and the boundary creases), d19 (its boundary creases
+// made straight), d05 (not repaired: every search runs to its end).
+void repairCorpusDesign(benchmark::State& state, int index) {
+    DesignCorpusOptions corpus;
+    corpus.count = index + 1;
+    const Project design = makeDesignCorpus(corpus)[static_cast<std::size_t>(index)].project;
+    Repair repair;
+    for (auto _ : state) {
+        repair = repairDesign(design, RepairOptions{});
+        benchmark::DoNotOptimize(repair.alternatives.data());
+    }
+    state.counters["alternatives"] = static_cast<double>(repair.alternatives.size());
+    state.counters["nearest_mm"] =
+        repair.alternatives.empty() ? 0.0 : repair.alternatives.front().distance;
+    state.counters["evaluations"] = repair.evaluations;
+}
+BENCHMARK_CAPTURE(repairCorpusDesign, d15, 15)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(repairCorpusDesign, d19, 19)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(repairCorpusDesign, d05_not_repaired, 5)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace

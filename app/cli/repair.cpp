@@ -1,6 +1,7 @@
 // rotafold-cli repair FILE: Make It Fold (MATH.md §10, repair).
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <ostream>
@@ -96,8 +97,9 @@ int repair(const Arguments& arguments, std::ostream& out) {
             out << "  " << k + 1 << ". " << result.alternatives[k].describe() << '\n';
         }
         if (!result.alreadyCloses) {
-            out << "searched in " << result.seconds << " s (" << result.evaluations
-                << " candidates)\n";
+            out << "searched in " << std::fixed << std::setprecision(1) << result.seconds << " s ("
+                << result.evaluations << " candidates)\n"
+                << std::defaultfloat << std::setprecision(6);
         }
     }
     if (!written) {

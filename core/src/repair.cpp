@@ -147,6 +147,18 @@ std::vector<Eigen::Vector2d> creasePoints(const CreasePattern& pattern, int samp
     return points;
 }
 
+PatternDisplacement displacementBetween(const std::vector<Eigen::Vector2d>& a,
+                                        const std::vector<Eigen::Vector2d>& b) {
+    PatternDisplacement d;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        const double moved = (a[k] - b[k]).norm();
+        d.rms += moved * moved;
+        d.max = std::max(d.max, moved);
+    }
+    d.rms = std::sqrt(d.rms / static_cast<double>(a.size()));
+    return d;
+}
+
 // One family's search over y = (the family's pattern variables, the closed-state search's
 // variables: mean fold, fold deviations, torsion).
 class RepairProblem {
@@ -198,15 +210,7 @@ public:
     }
 
     PatternDisplacement displacement(const CreasePattern& pattern) const {
-        const std::vector<Eigen::Vector2d> points = creasePoints(pattern, kDistanceSamples);
-        PatternDisplacement d;
-        for (std::size_t k = 0; k < points.size(); ++k) {
-            const double moved = (points[k] - m_designPoints[k]).norm();
-            d.rms += moved * moved;
-            d.max = std::max(d.max, moved);
-        }
-        d.rms = std::sqrt(d.rms / static_cast<double>(points.size()));
-        return d;
+        return displacementBetween(creasePoints(pattern, kDistanceSamples), m_designPoints);
     }
 
     // The judged cost (closed-state search units) and distance of y.
@@ -434,16 +438,7 @@ PatternDisplacement patternDistance(const CreasePattern& a, const CreasePattern&
     if (samples < 2) {
         throw InvalidInputError("pattern distance: at least 2 samples");
     }
-    const std::vector<Eigen::Vector2d> pa = creasePoints(a, samples);
-    const std::vector<Eigen::Vector2d> pb = creasePoints(b, samples);
-    PatternDisplacement d;
-    for (std::size_t k = 0; k < pa.size(); ++k) {
-        const double moved = (pa[k] - pb[k]).norm();
-        d.rms += moved * moved;
-        d.max = std::max(d.max, moved);
-    }
-    d.rms = std::sqrt(d.rms / static_cast<double>(pa.size()));
-    return d;
+    return displacementBetween(creasePoints(a, samples), creasePoints(b, samples));
 }
 
 std::string RepairAlternative::describe() const {
@@ -493,9 +488,12 @@ std::string Repair::summary() const {
         return s.str();
     }
     if (!alternatives.empty()) {
-        s << alternatives.size() << " pattern" << (alternatives.size() == 1 ? "" : "s")
-          << " near the design fold" << (alternatives.size() == 1 ? "s" : "")
-          << " closed; the nearest changes " << alternatives.front().family << " by "
+        if (alternatives.size() == 1) {
+            s << "a pattern near the design closes";
+        } else {
+            s << alternatives.size() << " patterns near the design close";
+        }
+        s << "; the nearest changes " << alternatives.front().family << ", its creases moved "
           << alternatives.front().distance << " mm RMS";
         return s.str();
     }

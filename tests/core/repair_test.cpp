@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "core/test_support.h"
+#include "rotafold/design_corpus.h"
 #include "rotafold/error.h"
 #include "rotafold/project_file.h"
 #include "rotafold/repair.h"
@@ -110,6 +112,17 @@ TEST(Repair, ADesignThatClosesAsItIsIsLeftAsItIs) {
     EXPECT_TRUE(repair.alternatives.empty());
     EXPECT_EQ(repair.evaluations, 1);
     EXPECT_NE(repair.summary().find("already closes"), std::string::npos) << repair.summary();
+}
+
+// Cancelled before it starts: it says so and proposes nothing (the workbench then changes
+// nothing). Corpus design d19 does not close as it is, so the search would run.
+TEST(Repair, ACancelledRepairSaysSoAndProposesNothing) {
+    const Project design = makeDesignCorpus(DesignCorpusOptions{})[19].project;
+    const std::atomic<bool> cancel{true};
+    const Repair repair = repairDesign(design, {}, &cancel);
+    EXPECT_TRUE(repair.cancelled);
+    EXPECT_FALSE(repair.alreadyCloses);
+    EXPECT_TRUE(repair.alternatives.empty());
 }
 
 }  // namespace

@@ -11,11 +11,14 @@
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QListWidget>
+#include <QMessageBox>
 #include <QPushButton>
+#include <QStatusBar>
 #include <QTest>
 #include <QTimer>
 
 #include "rotafold/design_corpus.h"
+#include "rotafold/motion_generator.h"
 #include "rotafold/repair.h"
 #include "rotafold/ui/background_task.h"
 #include "rotafold/ui/repair_dialog.h"
@@ -73,6 +76,53 @@ TEST_F(WorkbenchTest, MakeItFoldShowsAlternativesWithAPreviewAndAppliesOneAsOneS
     EXPECT_EQ(document.project(), design);
     document.undoStack()->redo();
     EXPECT_EQ(document.project().pattern, chosen.project.pattern);
+}
+
+TEST_F(WorkbenchTest, CancellingMakeItFoldChangesNothing) {
+    const Project design = makeDesignCorpus(DesignCorpusOptions{})[19].project;
+    document.setProject(design, QString());
+    ASSERT_TRUE(document.waitForMotionEvaluation());
+    ASSERT_TRUE(window->makeItFold(RepairOptions{}));
+    QTest::qWait(300);
+    EXPECT_TRUE(window->backgroundTask()->running());
+    window->backgroundTask()->cancel();
+    ASSERT_TRUE(window->backgroundTask()->wait(60000));
+    QTest::qWait(20);
+    EXPECT_EQ(window->findChild<RepairDialog*>(), nullptr);
+    EXPECT_TRUE(window->statusBar()->currentMessage().contains("cancelled"))
+        << window->statusBar()->currentMessage().toStdString();
+    EXPECT_EQ(document.project(), design);
+    EXPECT_EQ(document.undoStack()->count(), 0);
+}
+
+// Generate Motion's note on a design whose final state does not close says so and offers Make
+// It Fold…, which asks for its options and starts the search.
+TEST_F(WorkbenchTest, TheNoteOfADesignThatCannotCloseOffersMakeItFold) {
+    const Project design = makeDesignCorpus(DesignCorpusOptions{})[19].project;
+    document.setProject(design, QString());
+    ASSERT_TRUE(document.waitForMotionEvaluation());
+    MotionGeneration open;  // as generateMotion reports such a design
+    open.project = design;
+    open.stop = MotionGenerationStop::FinalStateOpen;
+    open.misses.push_back({119, "gap", 2.4, 8.5, 0.0});
+    window->tasks()->showMissesNote(open, MotionGenerationOptions{});
+    auto* note = window->findChild<QMessageBox*>("MotionGenerationNote");
+    ASSERT_NE(note, nullptr);
+    EXPECT_TRUE(note->text().startsWith("No final state of this crease pattern closes"))
+        << note->text().toStdString();
+    EXPECT_EQ(note->findChild<QPushButton*>("AllowMoreKeyFrames"), nullptr);
+    auto* repair = note->findChild<QPushButton*>("MakeItFold");
+    ASSERT_NE(repair, nullptr);
+    QTimer::singleShot(0, [this] {
+        auto* dialog = window->findChild<QDialog*>("RepairOptionsDialog");
+        ASSERT_NE(dialog, nullptr);
+        dialog->accept();
+    });
+    repair->click();
+    EXPECT_TRUE(window->backgroundTask()->running());
+    window->backgroundTask()->cancel();
+    ASSERT_TRUE(window->backgroundTask()->wait(60000));
+    EXPECT_EQ(document.project(), design);
 }
 
 TEST_F(WorkbenchTest, MakeItFoldOnADesignThatClosesSaysSoAndChangesNothing) {

@@ -27,6 +27,15 @@ namespace rotafold::ui {
 
 namespace {
 constexpr double kDegree = std::numbers::pi / 180.0;
+
+// Not blocking: the motion is there to look at while the note is read.
+QMessageBox* generationNote(QWidget* parent, const QString& text, const char* name) {
+    auto* note = new QMessageBox(QMessageBox::Information, QObject::tr("Generate Motion"), text,
+                                 QMessageBox::Ok, parent);
+    note->setObjectName(name);
+    note->setAttribute(Qt::WA_DeleteOnClose);
+    return note;
+}
 }  // namespace
 
 WorkbenchTasks::WorkbenchTasks(MainWindow& window, model::Document& document, BackgroundTask& task)
@@ -89,14 +98,6 @@ bool WorkbenchTasks::generateMotion(const MotionGenerationOptions& options) {
             *result = rotafold::generateMotion(*snapshot, run, &cancel);
         },
         [this, snapshot, before, result, options](bool cancelled, const QString& error) {
-            // Not blocking: the motion is there to look at while the note is read.
-            auto generationNote = [this](const QString& text, const char* name) {
-                auto* note = new QMessageBox(QMessageBox::Information, tr("Generate Motion"), text,
-                                             QMessageBox::Ok, &m_window);
-                note->setObjectName(name);
-                note->setAttribute(Qt::WA_DeleteOnClose);
-                return note;
-            };
             if (!error.isEmpty()) {
                 m_window.showError(tr("The motion could not be generated."), error);
                 return;
@@ -129,63 +130,12 @@ bool WorkbenchTasks::generateMotion(const MotionGenerationOptions& options) {
                 }
                 m_window.statusBar()->showMessage(tr("Motion generated: %1").arg(summary), 30000);
                 if (result->stop != MotionGenerationStop::WithinTolerance) {
-                    // Which frames miss, and by how much: the worst few.
-                    QString misses;
-                    constexpr std::size_t kListed = 6;
-                    for (std::size_t k = 0; k < std::min(kListed, result->misses.size()); ++k) {
-                        const MotionGenerationMiss& miss = result->misses[k];
-                        misses += (result->gap == GapDefinition::Material
-                                       ? tr("\n  frame %1 (%2): mean material gap %3 mm, "
-                                            "largest %4 mm")
-                                       : tr("\n  frame %1 (%2): mean gap %3 mm, largest %4 mm"))
-                                      .arg(miss.frame)
-                                      .arg(QString::fromStdString(miss.why))
-                                      .arg(miss.meanGap, 0, 'f', 3)
-                                      .arg(miss.maxGap, 0, 'f', 3);
-                        if (miss.collisionDepth > 0.0) {
-                            misses += tr(", %1 mm deep").arg(miss.collisionDepth, 0, 'f', 3);
-                        }
-                    }
-                    if (result->misses.size() > kListed) {
-                        misses += tr("\n  … and %1 more").arg(result->misses.size() - kListed);
-                    }
-                    QMessageBox* note = generationNote(
-                        tr("The generated motion does not meet every tolerance. It is applied "
-                           "as the best found; refine it by hand or generate again with other "
-                           "options (Edit ▸ Undo restores the motion from before).\n\n%1\n\n"
-                           "Frames that miss:%2\n\nFinal state: %3")
-                            .arg(summary, misses, QString::fromStdString(result->finalSearch)),
-                        "MotionGenerationNote");
-                    if (result->stop == MotionGenerationStop::FinalStateOpen) {
-                        // No state closes this pattern: offer the patterns nearest it that do.
-                        QPushButton* repair =
-                            note->addButton(tr("Make It Fold…"), QMessageBox::AcceptRole);
-                        repair->setObjectName("MakeItFold");
-                        connect(repair, &QPushButton::clicked, this, [this] {
-                            RepairOptions repairOptions = rememberedRepairOptions();
-                            if (askRepairOptions(&m_window, repairOptions)) {
-                                makeItFold(repairOptions);
-                            }
-                        });
-                    }
-                    if (result->stop == MotionGenerationStop::KeyFrameLimit) {
-                        // The limit was what stopped it: offer the same run with more room, from
-                        // the motion just applied (its optimised final key frame is kept).
-                        QPushButton* more =
-                            note->addButton(tr("Allow %1 Key Frames").arg(options.maxKeyFrames + 4),
-                                            QMessageBox::AcceptRole);
-                        more->setObjectName("AllowMoreKeyFrames");
-                        connect(more, &QPushButton::clicked, this, [this, options] {
-                            MotionGenerationOptions wider = options;
-                            wider.maxKeyFrames += 4;
-                            generateMotion(wider);
-                        });
-                    }
-                    note->open();
+                    showMissesNote(*result, options);
                 } else if (result->finalFoldMoved) {
                     // It met the tolerances at another fold than the one asked: say so, since
                     // the shape is not the one the designer drew the final key frame for.
                     generationNote(
+                        &m_window,
                         tr("The final key frame was folded to a mean fold of %1° (you asked for "
                            "%2°), where its seam closes: near your fold no shape closes it. "
                            "Edit ▸ Undo restores the motion from before; to keep your fold, turn "
@@ -201,6 +151,69 @@ bool WorkbenchTasks::generateMotion(const MotionGenerationOptions& options) {
                                    QString::fromStdString(e.what()));
             }
         });
+}
+
+void WorkbenchTasks::showMissesNote(const MotionGeneration& result,
+                                    const MotionGenerationOptions& options) {
+    const QString summary = QString::fromStdString(result.summary());
+    // Which frames miss, and by how much: the worst few.
+    QString misses;
+    constexpr std::size_t kListed = 6;
+    for (std::size_t k = 0; k < std::min(kListed, result.misses.size()); ++k) {
+        const MotionGenerationMiss& miss = result.misses[k];
+        misses += (result.gap == GapDefinition::Material
+                       ? tr("\n  frame %1 (%2): mean material gap %3 mm, "
+                            "largest %4 mm")
+                       : tr("\n  frame %1 (%2): mean gap %3 mm, largest %4 mm"))
+                      .arg(miss.frame)
+                      .arg(QString::fromStdString(miss.why))
+                      .arg(miss.meanGap, 0, 'f', 3)
+                      .arg(miss.maxGap, 0, 'f', 3);
+        if (miss.collisionDepth > 0.0) {
+            misses += tr(", %1 mm deep").arg(miss.collisionDepth, 0, 'f', 3);
+        }
+    }
+    if (result.misses.size() > kListed) {
+        misses += tr("\n  … and %1 more").arg(result.misses.size() - kListed);
+    }
+    const bool open = result.stop == MotionGenerationStop::FinalStateOpen;
+    QMessageBox* note =
+        generationNote(&m_window,
+                       (open ? tr("No final state of this crease pattern closes, so no motion "
+                                  "can: Make It Fold… proposes the patterns nearest to it that "
+                                  "do. The motion is applied as the best found (Edit ▸ Undo "
+                                  "restores the motion from before).")
+                             : tr("The generated motion does not meet every tolerance. It is "
+                                  "applied as the best found; refine it by hand or generate "
+                                  "again with other options (Edit ▸ Undo restores the motion "
+                                  "from before).")) +
+                           tr("\n\n%1\n\nFrames that miss:%2\n\nFinal state: %3")
+                               .arg(summary, misses, QString::fromStdString(result.finalSearch)),
+                       "MotionGenerationNote");
+    if (open) {
+        // No state closes this pattern: offer the patterns nearest it that do.
+        QPushButton* repair = note->addButton(tr("Make It Fold…"), QMessageBox::AcceptRole);
+        repair->setObjectName("MakeItFold");
+        connect(repair, &QPushButton::clicked, this, [this] {
+            RepairOptions repairOptions = rememberedRepairOptions();
+            if (askRepairOptions(&m_window, repairOptions)) {
+                makeItFold(repairOptions);
+            }
+        });
+    }
+    if (result.stop == MotionGenerationStop::KeyFrameLimit) {
+        // The limit was what stopped it: offer the same run with more room, from
+        // the motion just applied (its optimised final key frame is kept).
+        QPushButton* more = note->addButton(tr("Allow %1 Key Frames").arg(options.maxKeyFrames + 4),
+                                            QMessageBox::AcceptRole);
+        more->setObjectName("AllowMoreKeyFrames");
+        connect(more, &QPushButton::clicked, this, [this, options] {
+            MotionGenerationOptions wider = options;
+            wider.maxKeyFrames += 4;
+            generateMotion(wider);
+        });
+    }
+    note->open();
 }
 
 bool WorkbenchTasks::makeItFold(const RepairOptions& options) {

@@ -42,6 +42,10 @@ public:
     // pattern and the key frames as one undo step, optionally followed by Generate Motion with
     // the remembered options.
     bool makeItFold(const RepairOptions& options);
+    // The note after a generated motion that misses a tolerance: the worst frames that miss,
+    // and what to do next (Allow More Key Frames at the key-frame limit, Make It Fold… when no
+    // final state closes).
+    void showMissesNote(const MotionGeneration& result, const MotionGenerationOptions& options);
     bool evaluateAtHighSampling();
     // `why`: the reason it cannot start (a bad file or option).
     bool startExport(const ExportRequest& request, QString* why);
