@@ -39,6 +39,19 @@ constexpr double kPreference = 0.1;     // across the whole band, towards the pr
 // above it, openness 1.94–1.97 on the five-segment design.)
 constexpr double kCollisionCheckedBelow = 1.0 + kPreference;
 
+// The box of x (below) appended to `lower` and `upper`: the band's mean folds [deg], the fold
+// deviations ±kFoldSpread, the torsion ±torsionBound [1e-3/mm].
+inline void appendBandBox(const ClosedStateSearchOptions& options, double torsionBound,
+                          std::vector<double>& lower, std::vector<double>& upper) {
+    const std::size_t m = options.controlValues;
+    lower.push_back(options.lowestMeanFold * kDegrees);
+    upper.push_back(options.highestMeanFold * kDegrees);
+    lower.insert(lower.end(), m, -kFoldSpread);
+    upper.insert(upper.end(), m, kFoldSpread);
+    lower.insert(lower.end(), m, -torsionBound);
+    upper.insert(upper.end(), m, torsionBound);
+}
+
 // One run's problem over x = (mean fold [deg], fold deviations [deg], torsion [1e-3/mm]): the
 // fold is mean + deviation − mean(deviations), so the band is the mean's bound.
 class BandProblem {

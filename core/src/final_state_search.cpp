@@ -24,7 +24,6 @@ namespace {
 using detail::kDegrees;
 using detail::kTorsionUnit;
 using detail::band::BandProblem;
-using detail::band::kFoldSpread;
 
 }  // namespace
 
@@ -78,17 +77,8 @@ ClosedStateSearch searchClosedState(const SegmentBuilder& search,
     PoseOptimizerOptions searchPose = shape.pose;
     searchPose.gapSamples = std::min(searchPose.gapSamples, options.searchGapSamples);
     searchPose.maxIterations = std::min(searchPose.maxIterations, options.searchPoseIterations);
-    const std::size_t m = options.controlValues;
-    const double torsionBound = shape.torsionBound / kTorsionUnit;
-    std::vector<double> lower(1 + 2 * m), upper(1 + 2 * m);
-    lower[0] = options.lowestMeanFold * kDegrees;
-    upper[0] = options.highestMeanFold * kDegrees;
-    for (std::size_t j = 0; j < m; ++j) {
-        lower[1 + j] = -kFoldSpread;
-        upper[1 + j] = kFoldSpread;
-        lower[1 + m + j] = -torsionBound;
-        upper[1 + m + j] = torsionBound;
-    }
+    std::vector<double> lower, upper;
+    detail::band::appendBandBox(options, shape.torsionBound / kTorsionUnit, lower, upper);
     // Progress: the evaluations of every run, serialised.
     std::mutex progressMutex;
     int done = 0;

@@ -277,6 +277,7 @@ public:
 
     void resetBest() {
         m_bestValue = std::numeric_limits<double>::infinity();
+        m_bestCost = std::numeric_limits<double>::infinity();
         m_best.clear();
     }
     const std::vector<double>& best() const { return m_best; }
@@ -609,6 +610,8 @@ Repair repairDesign(const Project& project, const RepairOptions& options,
     const double torsionBound = shape.torsionBound / kTorsionUnit;
     const std::vector<double> startState = bandVariables(
         designSearch.best.fold, band.lowestMeanFold, band.highestMeanFold, torsionBound);
+    const std::vector<double> askedState =
+        bandVariables(final.fold, band.lowestMeanFold, band.highestMeanFold, torsionBound);
     struct Found {
         std::optional<RepairAlternative> alternative;
         int evaluations = 0;
@@ -622,23 +625,10 @@ Repair repairDesign(const Project& project, const RepairOptions& options,
             RepairProblem problem(family, search.pattern(), coarse, shape, searchPose, band, search,
                                   cancel, [&] { report(designPlanned + ++familyWork); });
             const std::size_t p = problem.patternSize();
-            std::vector<double> lower(problem.size()), upper(problem.size());
             const double reachMm = 0.3 * family.start.boundaryLength;  // ± 30 % of the boundary
-            for (std::size_t i = 0; i < p; ++i) {
-                lower[i] = -reachMm;
-                upper[i] = reachMm;
-            }
-            const std::size_t m = band.controlValues;
-            lower[p] = band.lowestMeanFold * kDegrees;
-            upper[p] = band.highestMeanFold * kDegrees;
-            for (std::size_t j = 0; j < m; ++j) {
-                lower[p + 1 + j] = -kFoldSpread;
-                upper[p + 1 + j] = kFoldSpread;
-                lower[p + 1 + m + j] = -torsionBound;
-                upper[p + 1 + m + j] = torsionBound;
-            }
-            std::vector<double> y(p, 0.0);
-            y.insert(y.end(), startState.begin(), startState.end());
+            std::vector<double> lower(p, -reachMm), upper(p, reachMm);
+            detail::band::appendBandBox(band, torsionBound, lower, upper);
+            std::vector<double> y;
             Found& result = found[static_cast<std::size_t>(f)];
             auto minimise = [&](double (RepairProblem::*stage)(const std::vector<double>&),
                                 int evaluations) {
@@ -675,18 +665,36 @@ Repair repairDesign(const Project& project, const RepairOptions& options,
             };
             // Stage 1, restarted from its best while it improves and evaluations remain (a
             // simplex search collapses before a kink of the cost: a collision or a ruling bound).
-            for (int used = 0;
-                 used < options.evaluationsToClose && problem.bestCost() > kClosedEnough;) {
-                const int before = problem.evaluations();
-                const double was = problem.bestCost();
-                minimise(&RepairProblem::reach, options.evaluationsToClose - used);
-                used += problem.evaluations() - before;
-                if (result.cancelled || !(problem.bestCost() < was - 1e-6)) {
+            // From the design's least open state; when that does not close, again from the final
+            // key frame as the designer asked it (another basin), the better kept.
+            double reachedCost = std::numeric_limits<double>::infinity();
+            std::vector<double> reached;
+            for (const std::vector<double>* state :
+                 std::initializer_list<const std::vector<double>*>{&startState, &askedState}) {
+                if (result.cancelled || reachedCost <= 1.0) {
                     break;
                 }
+                y.assign(p, 0.0);
+                y.insert(y.end(), state->begin(), state->end());
+                problem.resetBest();
+                double cost = std::numeric_limits<double>::infinity();
+                for (int used = 0; used < options.evaluationsToClose && cost > kClosedEnough;) {
+                    const int before = problem.evaluations();
+                    const double was = cost;
+                    minimise(&RepairProblem::reach, options.evaluationsToClose - used);
+                    used += problem.evaluations() - before;
+                    cost = problem.bestCost();
+                    if (result.cancelled || !(cost < was - 1e-6)) {
+                        break;
+                    }
+                }
+                if (cost < reachedCost) {
+                    reachedCost = cost;
+                    reached = y;
+                }
             }
-            const std::vector<double> reached = y;
-            if (!result.cancelled && problem.bestCost() <= 1.0) {
+            y = reached.empty() ? y : reached;
+            if (!result.cancelled && reachedCost <= 1.0) {
                 minimise(&RepairProblem::drawBack, options.evaluationsToDrawBack);
             }
             result.evaluations = problem.evaluations();

@@ -7,6 +7,7 @@
 
 #include <QAction>
 #include <QCheckBox>
+#include <QCoreApplication>
 #include <QDialog>
 #include <QDir>
 #include <QDoubleSpinBox>
@@ -38,6 +39,9 @@ TEST_F(WorkbenchTest, MakeItFoldShowsAlternativesWithAPreviewAndAppliesOneAsOneS
     const Project design = makeDesignCorpus(DesignCorpusOptions{})[19].project;
     document.setProject(design, QString());
     ASSERT_TRUE(document.waitForMotionEvaluation());
+    // The 120 frames of each pattern applied, undone and redone are not what this test looks
+    // at (minutes under the sanitizers, and still running when the test ends).
+    document.setBackgroundEvaluation(false);
     // A smaller search than the default, so that the test stays short under the sanitizers.
     RepairOptions options;
     options.generation.closedStateSearch.evaluationsPerRun = 400;
@@ -76,6 +80,9 @@ TEST_F(WorkbenchTest, MakeItFoldShowsAlternativesWithAPreviewAndAppliesOneAsOneS
     EXPECT_EQ(document.project(), design);
     document.undoStack()->redo();
     EXPECT_EQ(document.project().pattern, chosen.project.pattern);
+    // The dialog (and its preview's render window) is gone while the application still runs.
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);
+    EXPECT_EQ(window->findChild<RepairDialog*>(), nullptr);
 }
 
 TEST_F(WorkbenchTest, CancellingMakeItFoldChangesNothing) {
@@ -125,13 +132,17 @@ TEST_F(WorkbenchTest, TheNoteOfADesignThatCannotCloseOffersMakeItFold) {
     EXPECT_EQ(document.project(), design);
 }
 
+// The bundled sphere's final key frame closes as it is: nothing is searched.
 TEST_F(WorkbenchTest, MakeItFoldOnADesignThatClosesSaysSoAndChangesNothing) {
+    ASSERT_TRUE(window->newFromExample());
+    ASSERT_TRUE(document.waitForMotionEvaluation());
     const Project before = document.project();
     ASSERT_TRUE(window->makeItFold(RepairOptions{}));
     ASSERT_TRUE(window->backgroundTask()->wait(60000));
     QTest::qWait(20);
-    auto* note = window->findChild<QWidget*>("RepairNotNeededNote");
+    auto* note = window->findChild<QMessageBox*>("RepairNotNeededNote");
     ASSERT_NE(note, nullptr);
+    EXPECT_TRUE(note->text().contains("already closes")) << note->text().toStdString();
     EXPECT_EQ(document.project(), before);
     EXPECT_EQ(document.undoStack()->count(), 0);
 }
