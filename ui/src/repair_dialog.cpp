@@ -101,7 +101,7 @@ RepairDialog::RepairDialog(Repair repair, QWidget* parent)
     connect(m_list, &QListWidget::currentRowChanged, this, &RepairDialog::showAlternative);
     if (any) {
         m_list->setCurrentRow(0);
-        (any ? m_applyAndGenerate : close)->setDefault(true);
+        m_applyAndGenerate->setDefault(true);
     } else {
         close->setDefault(true);
         const RepairAlternative* best = m_repair.leastOpen ? &*m_repair.leastOpen : nullptr;

@@ -8,7 +8,10 @@
 // the RMS distance in mm between the crease and boundary crease points of the two patterns at
 // the same fractions of their lengths (`patternDistance`). Each family of changes (the crease,
 // the boundaries, both, another rim, another N) is searched on its own, so the alternatives
-// differ in what they change; the result is the same for any thread count.
+// differ in what they change: nlopt's Subplex first drives the judged cost of the closed-state
+// search (final_state_search.h) under the tolerances, from the design's least open state and, when
+// that does not close, from the final key frame as asked, then draws the pattern back towards the
+// design while it stays closed. The result is the same for any thread count.
 
 #include <atomic>
 #include <functional>
