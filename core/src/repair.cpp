@@ -172,6 +172,7 @@ public:
           m_boundaryLength(design.spec().boundaryLength),
           m_sampling(sampling),
           m_judge(anyBuilder, shape, pose, band, cancel),
+          m_verifier(anyBuilder, shape, shape.pose, band, nullptr),
           m_cancel(cancel),
           m_counted(std::move(counted)) {
         m_judge.setCollisionsContinuous(true);
@@ -214,8 +215,10 @@ public:
     }
 
     // The judged cost (closed-state search units) and distance of y.
+    // `verifying`: judged as the closed-state search verifies its runs' bests (the pose optimised
+    // with the full options, its gap at the full gap sampling), not as the candidates are.
     double cost(const std::vector<double>& y, double& distance, const Sampling& sampling,
-                ClosedStateCandidate* judged = nullptr) {
+                ClosedStateCandidate* judged = nullptr, bool verifying = false) {
         const std::optional<CreasePattern> pattern = patternOf(y, distance, sampling.curveSegments);
         if (!pattern) {
             distance = std::numeric_limits<double>::infinity();
@@ -224,7 +227,8 @@ public:
         double value = kUnbuildable;
         try {
             const SegmentBuilder builder(*pattern, sampling);
-            ClosedStateCandidate c = m_judge.judge(builder, foldOf(y), value);
+            ClosedStateCandidate c =
+                (verifying ? m_verifier : m_judge).judge(builder, foldOf(y), value);
             if (judged) {
                 *judged = std::move(c);
             }
@@ -309,7 +313,8 @@ private:
     std::vector<Eigen::Vector2d> m_designPoints;
     double m_boundaryLength;
     Sampling m_sampling;
-    BandProblem m_judge;
+    BandProblem m_judge;     // the candidates'
+    BandProblem m_verifier;  // the results', at the export sampling
     const std::atomic<bool>* m_cancel;
     std::function<void()> m_counted;
     int m_evaluations = 0;
@@ -392,7 +397,8 @@ std::optional<RepairAlternative> judgeAtExportSampling(RepairProblem& problem,
     }
     RepairAlternative alternative;
     alternative.family = family.name;
-    if (problem.cost(y, distance, verification.sampling(), &alternative.state) >= kUnbuildable) {
+    if (problem.cost(y, distance, verification.sampling(), &alternative.state, true) >=
+        kUnbuildable) {
         return std::nullopt;
     }
     const PatternDisplacement moved = problem.displacement(*pattern);
