@@ -39,6 +39,20 @@ constexpr double kPreference = 0.1;     // across the whole band, towards the pr
 // above it, openness 1.94–1.97 on the five-segment design.)
 constexpr double kCollisionCheckedBelow = 1.0 + kPreference;
 
+// What candidates are judged at: the judge's sampling and the pose optimiser coarsened as the
+// options say (the bests are judged again at the full ones).
+inline Sampling candidateSampling(Sampling judge, const ClosedStateSearchOptions& options) {
+    judge.creaseSamples = std::min(judge.creaseSamples, options.searchCreaseSamples);
+    judge.gapSamples = std::min(judge.gapSamples, options.searchGapSamples);
+    return judge;
+}
+inline PoseOptimizerOptions candidatePoseOptions(PoseOptimizerOptions pose,
+                                                 const ClosedStateSearchOptions& options) {
+    pose.gapSamples = std::min(pose.gapSamples, options.searchGapSamples);
+    pose.maxIterations = std::min(pose.maxIterations, options.searchPoseIterations);
+    return pose;
+}
+
 // The box of x (below) appended to `lower` and `upper`: the band's mean folds [deg], the fold
 // deviations ±kFoldSpread, the torsion ±torsionBound [1e-3/mm].
 inline void appendBandBox(const ClosedStateSearchOptions& options, double torsionBound,

@@ -70,13 +70,9 @@ ClosedStateSearch searchClosedState(const SegmentBuilder& search,
     // coarse as the local searches' 41: strongly graded folds' rulings change between such
     // samplings, and candidates judged at 41 rarely survive the verification (measured on a
     // five-segment design, docs/dev/TESTING.md).
-    Sampling coarse = judge.sampling();
-    coarse.creaseSamples = std::min(coarse.creaseSamples, options.searchCreaseSamples);
-    coarse.gapSamples = std::min(coarse.gapSamples, options.searchGapSamples);
-    const SegmentBuilder candidates(search.pattern(), coarse);
-    PoseOptimizerOptions searchPose = shape.pose;
-    searchPose.gapSamples = std::min(searchPose.gapSamples, options.searchGapSamples);
-    searchPose.maxIterations = std::min(searchPose.maxIterations, options.searchPoseIterations);
+    const SegmentBuilder candidates(search.pattern(),
+                                    detail::band::candidateSampling(judge.sampling(), options));
+    const PoseOptimizerOptions searchPose = detail::band::candidatePoseOptions(shape.pose, options);
     std::vector<double> lower, upper;
     detail::band::appendBandBox(options, shape.torsionBound / kTorsionUnit, lower, upper);
     // Progress: the evaluations of every run, serialised.

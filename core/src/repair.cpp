@@ -240,24 +240,15 @@ public:
 
     // Stage 1: close (cost below kClosedEnough), then be near.
     double reach(const std::vector<double>& y) {
-        count();
-        double distance = 0.0;
-        const double c = cost(y, distance, m_sampling);
-        if (c >= kUnbuildable) {
-            return kUnbuildable;
-        }
-        return track(y, std::max(c, kClosedEnough) + kReachWeight * distance / m_boundaryLength, c);
+        return stage(y, [this](double c, double distance) {
+            return std::max(c, kClosedEnough) + kReachWeight * distance / m_boundaryLength;
+        });
     }
     // Stage 2: be near, staying closed.
     double drawBack(const std::vector<double>& y) {
-        count();
-        double distance = 0.0;
-        const double c = cost(y, distance, m_sampling);
-        if (c >= kUnbuildable) {
-            return kUnbuildable;
-        }
-        return track(
-            y, distance / m_boundaryLength + kDrawBackPenalty * std::max(0.0, c - kKeptClosed), c);
+        return stage(y, [this](double c, double distance) {
+            return distance / m_boundaryLength + kDrawBackPenalty * std::max(0.0, c - kKeptClosed);
+        });
     }
 
     // y with the pattern variables below `threshold` set to 0, and a boundary curvature whose
@@ -290,6 +281,18 @@ public:
 
 private:
     static constexpr int kDistanceSamples = 33;
+
+    // A stage's objective of the judged cost c and the distance from the design [mm].
+    template <class Objective>
+    double stage(const std::vector<double>& y, Objective objective) {
+        count();
+        double distance = 0.0;
+        const double c = cost(y, distance, m_sampling);
+        if (c >= kUnbuildable) {
+            return kUnbuildable;
+        }
+        return track(y, objective(c, distance), c);
+    }
 
     void count() {
         if (m_cancel && m_cancel->load()) {
@@ -607,12 +610,8 @@ Repair repairDesign(const Project& project, const RepairOptions& options,
     report(designPlanned);
 
     // Every family from the design's least open state, side by side.
-    Sampling coarse = verification.sampling();
-    coarse.creaseSamples = std::min(coarse.creaseSamples, band.searchCreaseSamples);
-    coarse.gapSamples = std::min(coarse.gapSamples, band.searchGapSamples);
-    PoseOptimizerOptions searchPose = shape.pose;
-    searchPose.gapSamples = std::min(searchPose.gapSamples, band.searchGapSamples);
-    searchPose.maxIterations = std::min(searchPose.maxIterations, band.searchPoseIterations);
+    const Sampling coarse = detail::band::candidateSampling(verification.sampling(), band);
+    const PoseOptimizerOptions searchPose = detail::band::candidatePoseOptions(shape.pose, band);
     const double torsionBound = shape.torsionBound / kTorsionUnit;
     const std::vector<double> startState = bandVariables(
         designSearch.best.fold, band.lowestMeanFold, band.highestMeanFold, torsionBound);

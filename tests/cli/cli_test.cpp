@@ -579,7 +579,6 @@ TEST(Cli, OptimizeMotionWritesAGeneratedMotion) {
     EXPECT_EQ(run({"optimize-motion", kExample, "--tolerance", "abc"}).code, 2);
 }
 
-
 // repair on a design that already closes says so and writes it unchanged (the very bytes); its
 // options are checked before anything is searched. (The repair of designs that cannot close is
 // the acceptance tests': a minute each.)
@@ -595,17 +594,17 @@ TEST(Cli, RepairLeavesADesignThatClosesUnchangedAndRefusesBadOptions) {
         return std::string(std::istreambuf_iterator<char>(in), {});
     };
     EXPECT_EQ(bytes(out), bytes(sphere));
-    r = run({"repair", sphere, "--json", "--allow-rim", "--fold-band", "any", "-o",
-             out.string()});
+    r = run({"repair", sphere, "--json", "--allow-rim", "--fold-band", "any", "-o", out.string()});
     ASSERT_EQ(r.code, 0) << r.err;
     const nlohmann::json report = nlohmann::json::parse(r.out);
     EXPECT_TRUE(report.at("already_closes").get<bool>());
     EXPECT_TRUE(report.at("alternatives").empty());
     EXPECT_TRUE(report.at("design_state").at("closes").get<bool>());
     EXPECT_EQ(report.at("written").get<std::string>(), out.string());
-    for (const std::vector<std::string>& bad :
-         {std::vector<std::string>{"--fold-band", "wide"}, {"--fold-band", "200"},
-          {"--alternative", "0"}, {"--fold-band", "-3"}}) {
+    for (const std::vector<std::string>& bad : {std::vector<std::string>{"--fold-band", "wide"},
+                                                {"--fold-band", "200"},
+                                                {"--alternative", "0"},
+                                                {"--fold-band", "-3"}}) {
         std::vector<std::string> arguments{"repair", sphere};
         arguments.insert(arguments.end(), bad.begin(), bad.end());
         const Result refused = run(arguments);

@@ -1,8 +1,8 @@
 #pragma once
 // The workbench's long tasks, one at a time on the window's background task (progress in the
 // status bar, Cancel): the poses of every key frame, the shape of a frame, Generate Motion, Make
-// It Fold, the evaluation at the export sampling, the exports. Each works on a snapshot of the project and
-// applies its result only when the project did not change meanwhile.
+// It Fold, the evaluation at the export sampling, the exports. Each works on a snapshot of the
+// project and applies its result only when the project did not change meanwhile.
 
 #include <QObject>
 #include <QString>
