@@ -566,13 +566,14 @@ Repair repairDesign(const Project& project, const RepairOptions& options,
     const SegmentBuilder search = makeBuilder(project, project.editSampling);
     const SegmentBuilder verification = makeBuilder(project, project.exportSampling);
     const std::vector<Family> families = familiesOf(search.pattern(), options);
-    // Progress: the design's own search, then every family's two stages.
+    // Progress: the design's own search, then every family's stages (stage 1 from both starts:
+    // an upper bound, so that the bar moves on rather than waits at its end).
     std::mutex progressMutex;
     int done = 0;
     const int designPlanned = band.runs * band.evaluationsPerRun;
     const int planned =
         designPlanned + static_cast<int>(families.size()) *
-                            (options.evaluationsToClose + options.evaluationsToDrawBack);
+                            (2 * options.evaluationsToClose + options.evaluationsToDrawBack);
     auto report = [&](int value) {
         if (options.progress) {
             const std::lock_guard lock(progressMutex);
