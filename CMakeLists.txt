@@ -26,6 +26,15 @@ endif()
 option(ROTAFOLD_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(BUILD_TESTING "Build the test suite" ON)
 option(ROTAFOLD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
+# Each large target parses the standard library, Eigen and GoogleTest headers once instead of in
+# every file (docs/dev/TESTING.md has the build times with and without). The core preset builds
+# without them, so that every file there still includes what it uses.
+option(ROTAFOLD_PRECOMPILED_HEADERS "Precompile the common headers of the large targets" ON)
+function(rotafold_precompile_headers target)
+  if(ROTAFOLD_PRECOMPILED_HEADERS)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 
 # Warnings for our own targets only (VTK and Qt headers are system includes).
 add_library(rotafold_warnings INTERFACE)

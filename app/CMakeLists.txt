@@ -27,6 +27,8 @@ target_include_directories(rotafold_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(rotafold_cli_lib PRIVATE ROTAFOLD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(rotafold_cli_lib PUBLIC rotafold::core rotafold::model rotafold_program_spec
                       PRIVATE nlohmann_json::nlohmann_json rotafold_warnings)
+rotafold_precompile_headers(rotafold_cli_lib <algorithm> <cmath> <filesystem> <iomanip> <ostream>
+                            <string> <vector> <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>)
 
 if(ROTAFOLD_BUILD_GUI)
   # Animations render offscreen through VTK; a build without it says so.

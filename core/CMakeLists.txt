@@ -56,3 +56,5 @@ target_include_directories(rotafold_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_link_libraries(rotafold_core
     PUBLIC Eigen3::Eigen
     PRIVATE nlohmann_json::nlohmann_json NLopt::nlopt_cxx Threads::Threads rotafold_warnings)
+rotafold_precompile_headers(rotafold_core <algorithm> <cmath> <functional> <optional> <sstream>
+                            <string> <vector> <Eigen/Core> <Eigen/Geometry>)

@@ -48,18 +48,23 @@ add_executable(rotafold_core_tests
     core/design_corpus_test.cpp
 )
 set_target_properties(rotafold_core_tests PROPERTIES AUTOMOC OFF)
+rotafold_precompile_headers(rotafold_core_tests <algorithm> <cmath> <string> <vector>
+                            <Eigen/Core> <Eigen/Geometry> <gtest/gtest.h>)
 target_link_libraries(rotafold_core_tests PRIVATE rotafold_test_support GTest::gtest_main
                       rotafold_warnings)
 gtest_discover_tests(rotafold_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
-# Issue 7's acceptance on the bundled designs (minutes): label acceptance, not in the ASan run.
-add_executable(rotafold_acceptance_tests core/motion_generation_acceptance_test.cpp
-               core/design_corpus_acceptance_test.cpp core/repair_acceptance_test.cpp)
-set_target_properties(rotafold_acceptance_tests PROPERTIES AUTOMOC OFF)
-target_link_libraries(rotafold_acceptance_tests PRIVATE rotafold_test_support GTest::gtest_main
-                      rotafold_warnings)
-gtest_discover_tests(rotafold_acceptance_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS acceptance TIMEOUT 1800 PROCESSORS 2)
+# Issue 7's acceptance on the bundled designs (minutes): label acceptance. Not built in the
+# sanitizer builds, which do not run it.
+if(ROTAFOLD_SANITIZER STREQUAL "none")
+  add_executable(rotafold_acceptance_tests core/motion_generation_acceptance_test.cpp
+                 core/design_corpus_acceptance_test.cpp core/repair_acceptance_test.cpp)
+  set_target_properties(rotafold_acceptance_tests PROPERTIES AUTOMOC OFF)
+  target_link_libraries(rotafold_acceptance_tests PRIVATE rotafold_test_support
+                        GTest::gtest_main rotafold_warnings)
+  gtest_discover_tests(rotafold_acceptance_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS acceptance TIMEOUT 1800 PROCESSORS 2)
+endif()
 
 # The repository stands on its own: no file names a path outside it (docs/dev/MATH.md is the
 # specification the code cites).
@@ -148,6 +153,8 @@ if(ROTAFOLD_BUILD_GUI)
                                    ui/profile_plot_test.cpp ui/repair_ui_test.cpp)
   target_link_libraries(rotafold_ui_tests PRIVATE rotafold_test_support rotafold::ui Qt6::Test
                         GTest::gtest rotafold_warnings)
+  rotafold_precompile_headers(rotafold_ui_tests <algorithm> <cmath> <vector> <Eigen/Core>
+                              <gtest/gtest.h> <QAction> <QApplication> <QTest>)
   # The widgets private to the UI library (ui/src) are tested directly.
   target_include_directories(rotafold_ui_tests PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
   # PRE_TEST: discovery at build time would start a QApplication where there is no display.

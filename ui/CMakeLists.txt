@@ -41,6 +41,12 @@ add_library(rotafold_ui STATIC
     ${PROJECT_SOURCE_DIR}/resources/rotafold.qrc
 )
 add_library(rotafold::ui ALIAS rotafold_ui)
+rotafold_precompile_headers(rotafold_ui <algorithm> <cmath> <functional> <optional> <vector>
+                            <Eigen/Core> <QCheckBox> <QComboBox> <QDialog> <QFormLayout>
+                            <QLabel> <QPushButton> <QSettings> <QSpinBox> <QString>
+                            <QVBoxLayout> <QWidget>)
+# The viewport includes VTK's OpenGL headers, which must come before any other OpenGL header.
+set_source_files_properties(src/viewport_3d.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 target_include_directories(rotafold_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(rotafold_ui PRIVATE ROTAFOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            ROTAFOLD_VERSION="${PROJECT_VERSION}")

@@ -301,11 +301,11 @@ TEST(Collisions, ConstructedOverlapIsFoundAndMatchesBruteForce) {
 // to their final state and beyond, at their own pose and at the identity (the segments
 // overlapping), the report equals a test of every pair of triangles of all copies; at the
 // default contact tolerance and at a paper's thickness (the boxes are not widened by it).
-// Under AddressSanitizer the brute-force reference takes ~6 minutes for six designs: two there.
+// Under AddressSanitizer the brute-force reference takes ~6 minutes for six designs: one there.
 TEST(Collisions, BroadPhaseMissesNoPairOverADesignCorpus) {
     DesignCorpusOptions corpusOptions;
     corpusOptions.seed = 23;
-    corpusOptions.count = test::kSanitizedBuild ? 2 : 6;
+    corpusOptions.count = test::kSanitizedBuild ? 1 : 6;
     corpusOptions.maxSegments = 9;
     int colliding = 0, free = 0;
     for (const CorpusDesign& design : makeDesignCorpus(corpusOptions)) {

@@ -96,12 +96,12 @@ Measured generateAndEvaluate(const Project& project) {
     return outcome;
 }
 
-// `judgeOpen`: a design said not to close is searched by the independent search and repaired.
-Outcome generateAndMeasure(const CorpusDesign& design, bool judgeOpen = true) {
+// A design said not to close is searched by the independent search and repaired.
+Outcome generateAndMeasure(const CorpusDesign& design) {
     const MotionGenerationOptions options = generationOptions();
     Outcome outcome;
     static_cast<Measured&>(outcome) = generateAndEvaluate(design.project);
-    if (judgeOpen && outcome.generated.stop == MotionGenerationStop::FinalStateOpen) {
+    if (outcome.generated.stop == MotionGenerationStop::FinalStateOpen) {
         // "No fold closes it" must be true: differential evolution over the fold and torsion
         // values (a search that shares nothing with the generator's) looks for a closed state
         // at any mean fold the generator searched, 40° to the fold bound.
@@ -125,19 +125,58 @@ Outcome generateAndMeasure(const CorpusDesign& design, bool judgeOpen = true) {
     return outcome;
 }
 
+// A design of the corpus with an input moved by 1e-9: the final fold angle in radians, or the
+// boundary length in millimetres.
+struct Perturbed {
+    std::size_t design;
+    bool moveFold;  // else the boundary length
+    bool pass = false;
+};
+
+CorpusDesign perturbed(CorpusDesign design, bool moveFold) {
+    if (moveFold) {
+        for (double& rho : design.project.keyFrames.back().fold.foldAngle) {
+            rho += 1e-9;
+        }
+    } else {
+        design.project.pattern.boundaryLength += 1e-9;
+    }
+    return design;
+}
+
+// Every design of the corpus is generated and measured; designs said not to close are judged by
+// the independent search and repaired. The same run checks that a verdict is not a knife edge of
+// round-off: designs that pass and designs that miss keep their verdict when an input moves by
+// 1e-9 (one test, so that the unmoved designs' runs are not made twice).
 TEST(DesignCorpusAcceptance, GeneratedMotionsMeetTheDefaultsOrSayWhyNot) {
     const std::vector<CorpusDesign> corpus = makeDesignCorpus(DesignCorpusOptions{});
     ASSERT_EQ(corpus.size(), 20u);
     std::vector<Outcome> outcomes(corpus.size());
+    std::vector<Perturbed> moved;
+    for (std::size_t design : {2u, 9u, 16u, 7u, 13u}) {  // three that pass, two that miss
+        moved.push_back({design, true});
+        moved.push_back({design, false});
+    }
+    // The two threads take the next run from one queue: the corpus, then the moved designs.
     std::atomic<std::size_t> next{0};
     auto work = [&] {
-        for (std::size_t k = next++; k < corpus.size(); k = next++) {
-            outcomes[k] = generateAndMeasure(corpus[k]);
+        for (std::size_t k = next++; k < corpus.size() + moved.size(); k = next++) {
+            if (k < corpus.size()) {
+                outcomes[k] = generateAndMeasure(corpus[k]);
+            } else {
+                Perturbed& run = moved[k - corpus.size()];
+                run.pass = generateAndEvaluate(perturbed(corpus[run.design], run.moveFold).project)
+                               .pass;
+            }
         }
     };
     {
         std::jthread second(work);
         work();
+    }
+    for (const Perturbed& run : moved) {
+        EXPECT_EQ(run.pass, outcomes[run.design].pass)
+            << corpus[run.design].name << ", " << (run.moveFold ? "fold" : "length") << " moved";
     }
     int passes = 0, open = 0, repaired = 0;
     std::ostringstream table;
@@ -227,46 +266,6 @@ TEST(DesignCorpusAcceptance, GeneratedMotionsMeetTheDefaultsOrSayWhyNot) {
               << " were repaired and then met them\n";
     EXPECT_GE(passes, kRequiredPasses);
     EXPECT_GE(repaired, kRequiredRepairs);
-}
-
-// A verdict is not a knife edge of round-off: designs that pass and designs that miss keep their
-// verdict when an input moves by 1e-9 (the final fold angle in radians, the boundary length in
-// millimetres).
-TEST(DesignCorpusAcceptance, VerdictsDoNotChangeWhenAnInputMovesBy1e9) {
-    const std::vector<CorpusDesign> corpus = makeDesignCorpus(DesignCorpusOptions{});
-    struct Case {
-        std::size_t design;
-        int perturbation;
-    };
-    std::vector<Case> cases;
-    for (std::size_t design : {2u, 9u, 16u, 7u, 13u}) {  // three that pass, two that miss
-        for (int perturbation = 0; perturbation < 3; ++perturbation) {
-            cases.push_back({design, perturbation});
-        }
-    }
-    std::vector<bool> verdicts(cases.size());
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-        for (std::size_t k = next++; k < cases.size(); k = next++) {
-            CorpusDesign design = corpus[cases[k].design];
-            if (cases[k].perturbation == 1) {
-                for (double& rho : design.project.keyFrames.back().fold.foldAngle) {
-                    rho += 1e-9;
-                }
-            } else if (cases[k].perturbation == 2) {
-                design.project.pattern.boundaryLength += 1e-9;
-            }
-            verdicts[k] = generateAndMeasure(design, false).pass;
-        }
-    };
-    {
-        std::jthread second(work);
-        work();
-    }
-    for (std::size_t k = 0; k < cases.size(); k += 3) {
-        EXPECT_EQ(verdicts[k], verdicts[k + 1]) << corpus[cases[k].design].name << ", fold";
-        EXPECT_EQ(verdicts[k], verdicts[k + 2]) << corpus[cases[k].design].name << ", length";
-    }
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/test_support.h"
 #include "rotafold/error.h"
 #include "rotafold/fold_format.h"
 #include "rotafold/model/document.h"
@@ -557,7 +558,8 @@ TEST_F(DocumentTest, TheEditingSamplingIsAnUndoableEditAndRefusesNonsense) {
 }
 
 // The property: 10 000 random edit sequences, undone completely, give the starting
-// project byte for byte; redone completely, the final one.
+// project byte for byte; redone completely, the final one. The sanitizer build, which looks for
+// memory errors rather than for another sequence, runs the first 2 000 (1.5 minutes for all).
 TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
     document.setBackgroundEvaluation(false);
     document.open(ROTAFOLD_HANDMADE_SPHERE_FILE);
@@ -566,7 +568,8 @@ TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
     auto pick = [&](int count) { return static_cast<int>(random() % std::max(1, count)); };
     int applied = 0, refused = 0;
     QUndoStack& stack = *document.undoStack();
-    for (int sequence = 0; sequence < 10000; ++sequence) {
+    const int sequences = test::kSanitizedBuild ? 2000 : 10000;
+    for (int sequence = 0; sequence < sequences; ++sequence) {
         const std::string startText = text();
         const int startIndex = stack.index();
         const int length = 1 + pick(6);
@@ -671,8 +674,8 @@ TEST_F(DocumentTest, RandomEditSequencesUndoAndRedoToIdenticalBytes) {
         stack.setIndex(endIndex);
         ASSERT_EQ(text(), endText) << "sequence " << sequence << " did not redo";
     }
-    EXPECT_GT(applied, 20000);
-    EXPECT_GT(refused, 100);
+    EXPECT_GT(applied, 2 * sequences);  // most edits apply, some are refused
+    EXPECT_GT(refused, sequences / 100);
     // All the way back to the file as opened.
     stack.setIndex(0);
     EXPECT_EQ(text(), serializeProject(readProjectFile(ROTAFOLD_HANDMADE_SPHERE_FILE)));
