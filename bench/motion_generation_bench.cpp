@@ -78,6 +78,17 @@ BENCHMARK_CAPTURE(corpusGeneration, d13_closes_nowhere, 13)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
+// Issue 37 asks a design that can close to be generated within 10 s on two cores: the slowest two
+// of seed 1. d03 asks 132° and closes at 112°, after the band's search and the seam-closure levels
+// (docs/dev/TESTING.md has every design's seconds); d01 closes in its band.
+BENCHMARK_CAPTURE(corpusGeneration, d03_folded_to_where_its_seam_closes, 3)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(corpusGeneration, d01_closes_in_its_band, 1)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 // The closed-state search alone: five segments with straight boundary creases (κ = 0.003 /mm),
 // the band 132°–138° (asked 135°), two runs of 4000 evaluations on the cores.
