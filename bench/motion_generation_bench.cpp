@@ -17,6 +17,12 @@ namespace {
 
 using namespace rotafold;
 
+// Every benchmark here is one run of seconds to minutes, timed by the clock (the searches use
+// both cores).
+void oneTimedRun(benchmark::internal::Benchmark* run) {
+    run->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+}
+
 // Generate Motion with the defaults, timed, and what it reached as counters.
 void generateAndReport(benchmark::State& state, const Project& design) {
     MotionGeneration generated;
@@ -42,24 +48,15 @@ void motionGeneration(benchmark::State& state, const std::string& path) {
 const std::string kExamples = ROTAFOLD_EXAMPLES_DIR;
 
 BENCHMARK_CAPTURE(motionGeneration, origami_sphere_6, kExamples + "/origami-sphere-6.rfold")
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
+    ->Apply(oneTimedRun);
 BENCHMARK_CAPTURE(motionGeneration, lamp_shade_5, kExamples + "/lamp-shade-5.rfold")
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(motionGeneration, bowl_8, kExamples + "/bowl-8.rfold")
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
+    ->Apply(oneTimedRun);
+BENCHMARK_CAPTURE(motionGeneration, bowl_8, kExamples + "/bowl-8.rfold")->Apply(oneTimedRun);
 // The sphere from the closed state of MATH.md §5.7 (its final key before optimisation):
 // the start of every measurement before the bundled motion was generated.
 BENCHMARK_CAPTURE(motionGeneration, origami_sphere_6_unoptimised_final,
                   std::string(ROTAFOLD_EXAMPLE_FILE))
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
+    ->Apply(oneTimedRun);
 
 // Designs the final state's global searches decide (issue 37), from the seeded corpus: d14
 // closes within the band around its asked fold only with a graded fold and torsion; d13 does not
@@ -70,25 +67,13 @@ void corpusGeneration(benchmark::State& state, int index) {
     generateAndReport(state, makeDesignCorpus(options)[static_cast<std::size_t>(index)].project);
 }
 
-BENCHMARK_CAPTURE(corpusGeneration, d14_closes_in_its_band, 14)
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(corpusGeneration, d13_closes_nowhere, 13)
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
+BENCHMARK_CAPTURE(corpusGeneration, d14_closes_in_its_band, 14)->Apply(oneTimedRun);
+BENCHMARK_CAPTURE(corpusGeneration, d13_closes_nowhere, 13)->Apply(oneTimedRun);
 // Issue 37 asks a design that can close to be generated within 10 s on two cores: the slowest two
 // of seed 1. d03 asks 132° and closes at 112°, after the band's search and the seam-closure levels
 // (docs/dev/TESTING.md has every design's seconds); d01 closes in its band.
-BENCHMARK_CAPTURE(corpusGeneration, d03_folded_to_where_its_seam_closes, 3)
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(corpusGeneration, d01_closes_in_its_band, 1)
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
+BENCHMARK_CAPTURE(corpusGeneration, d03_folded_to_where_its_seam_closes, 3)->Apply(oneTimedRun);
+BENCHMARK_CAPTURE(corpusGeneration, d01_closes_in_its_band, 1)->Apply(oneTimedRun);
 
 // The closed-state search alone: five segments with straight boundary creases (κ = 0.003 /mm),
 // the band 132°–138° (asked 135°), two runs of 4000 evaluations on the cores.
@@ -119,7 +104,7 @@ void closedStateSearchInABand(benchmark::State& state) {
     state.counters["max_gap_mm"] = found.best.maxGap;
     state.counters["evaluations"] = found.evaluations;
 }
-BENCHMARK(closedStateSearchInABand)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(closedStateSearchInABand)->Apply(oneTimedRun);
 
 // Make It Fold with the defaults on the cores (issue 37: at most 60 s), on corpus designs said
 // not to close: d15 (repaired by the crease and the boundary creases), d19 (its boundary creases
@@ -138,17 +123,8 @@ void repairCorpusDesign(benchmark::State& state, int index) {
         repair.alternatives.empty() ? 0.0 : repair.alternatives.front().distance;
     state.counters["evaluations"] = repair.evaluations;
 }
-BENCHMARK_CAPTURE(repairCorpusDesign, d15, 15)
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(repairCorpusDesign, d19, 19)
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(repairCorpusDesign, d05_not_repaired, 5)
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
+BENCHMARK_CAPTURE(repairCorpusDesign, d15, 15)->Apply(oneTimedRun);
+BENCHMARK_CAPTURE(repairCorpusDesign, d19, 19)->Apply(oneTimedRun);
+BENCHMARK_CAPTURE(repairCorpusDesign, d05_not_repaired, 5)->Apply(oneTimedRun);
 
 }  // namespace

@@ -165,8 +165,8 @@ TEST(DesignCorpusAcceptance, GeneratedMotionsMeetTheDefaultsOrSayWhyNot) {
                 outcomes[k] = generateAndMeasure(corpus[k]);
             } else {
                 Perturbed& run = moved[k - corpus.size()];
-                run.pass = generateAndEvaluate(perturbed(corpus[run.design], run.moveFold).project)
-                               .pass;
+                run.pass =
+                    generateAndEvaluate(perturbed(corpus[run.design], run.moveFold).project).pass;
             }
         }
     };
